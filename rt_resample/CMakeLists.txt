@@ -1,0 +1,15 @@
+# rt_resample: the real-time core. Depends on Highway only (and on the generated kernel header).
+add_library(rt_resample
+  src/simd_targets.cpp
+  src/convert.cpp
+)
+target_include_directories(rt_resample PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>   # generated/qi_kernels.h
+)
+target_link_libraries(rt_resample PUBLIC hwy::hwy)
+qiwarp_target_warnings(rt_resample)
+
+if(NOT QIWARP_PORTABLE_ONLY)
+  add_subdirectory(tools)
+endif()
