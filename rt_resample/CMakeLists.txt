@@ -1,4 +1,7 @@
 # rt_resample: the real-time core. Depends on Highway only (and on the generated kernel header).
+# Sources are listed per area so that each area's owner edits only its own list:
+#   src/reference/sources.cmake  double reference path, kernels, warps, camera models, calibration
+#   src/engine/sources.cmake     Highway SIMD + fixed-point engine, static maps, pixel formats
 add_library(rt_resample
   src/simd_targets.cpp
   src/convert.cpp
@@ -9,6 +12,8 @@ target_include_directories(rt_resample PUBLIC
 )
 target_link_libraries(rt_resample PUBLIC hwy::hwy)
 qiwarp_target_warnings(rt_resample)
+include(src/reference/sources.cmake)
+include(src/engine/sources.cmake)
 
 if(NOT QIWARP_PORTABLE_ONLY)
   add_subdirectory(tools)

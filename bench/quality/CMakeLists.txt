@@ -1,0 +1,1 @@
+# The quality bench (core issue).

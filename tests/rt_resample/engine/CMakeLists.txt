@@ -1,0 +1,1 @@
+# Suites of the SIMD / fixed-point engine (each a SIMD suite compared with the reference).

@@ -1,0 +1,1 @@
+# Suites of the double reference path, warps, camera maps, calibration, rt-warp.
