@@ -1,13 +1,6 @@
 # meshfix_vol: tetrahedral meshes inside self-intersecting surfaces (thesis ch. IV-V).
-# CGAL is header-heavy: keep it in few translation units to hold CI compile time down.
-find_package(CGAL 5.5 REQUIRED)
-find_library(TETGEN_LIBRARY tet REQUIRED)
-find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
-add_library(tetgen::tetgen UNKNOWN IMPORTED)
-set_target_properties(tetgen::tetgen PROPERTIES
-  IMPORTED_LOCATION ${TETGEN_LIBRARY}
-  INTERFACE_INCLUDE_DIRECTORIES ${TETGEN_INCLUDE_DIR}
-  INTERFACE_COMPILE_DEFINITIONS TETLIBRARY)
+# CGAL and tetgen::tetgen are found in offline_mesh/CMakeLists.txt. The volumetric map,
+# validator and applications (library meshfix_vol_map) live in map/.
 
 add_library(meshfix_vol INTERFACE)
 target_include_directories(meshfix_vol INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)

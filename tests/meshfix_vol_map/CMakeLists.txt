@@ -1,0 +1,1 @@
+# Suites of meshfix-vol II (volumetric map, validator, applications).
