@@ -8,6 +8,9 @@
 #include "rt_resample/image.h"
 #include "rt_resample/kernel_def.h"
 
+#include <cstddef>
+#include <vector>
+
 namespace rt_resample {
 namespace reference {
 
@@ -20,6 +23,35 @@ void prefilter(ImageView<double> image, const KernelDef& kernel, BorderSpec bord
 // out must be map.width x map.height with coeffs' channel count.
 void resample(ImageView<const double> coeffs, const CoordMap& map, const KernelDef& kernel,
               BorderSpec border, ImageView<double> out);
+
+// As resample, but averages the reconstruction over the axis-aligned box of box_x by box_y input
+// pixels centred at each map position (exactly, through phi's antiderivative): the antialiased
+// reconstruction for downscaling. A box size <= 0 samples that axis at the point instead.
+// kConstant: a position outside the image gives `fill`, as in resample.
+void resample_box(ImageView<const double> coeffs, const CoordMap& map, double box_x, double box_y,
+                  const KernelDef& kernel, BorderSpec border, ImageView<double> out);
+
+// image <- taps * image along x, then along y (taps: n_taps symmetric, centred, n_taps odd), the
+// signal extended by `border` (kConstant as half-symmetric). Applying the kernel's ifir this way to
+// prefilter()'s output gives back its fir applied this way to the input.
+void convolve_separable(ImageView<double> image, const double* taps, int n_taps, BorderSpec border);
+
+// The exact banded LU of one line's IFIR system (ifir * c = g, c extended by `mode`), in the
+// thesis's §3.6 form: exact first rows, then the steady state (KernelDef's ifir_causal/ifir_gain
+// when present, else the rows' own limit), then exact last rows. solve() is O(n * m).
+class IfirLineSolver {
+ public:
+  IfirLineSolver(const KernelDef& kernel, int n, Border mode);
+  // Replaces g (n samples, stride in elements) by c.
+  void solve(double* g, std::ptrdiff_t stride) const;
+  int exact_head_rows() const { return head_; }  // rows computed before the steady state
+  int length() const { return n_; }
+
+ private:
+  int n_ = 0, m_ = 0, head_ = 0;
+  std::vector<double> lower_;  // n * m: lower_[i*m + l-1] = L(i, i-l)
+  std::vector<double> upper_;  // n * (m+1): upper_[i*(m+1) + l] = U(i, i+l)
+};
 
 }  // namespace reference
 }  // namespace rt_resample
