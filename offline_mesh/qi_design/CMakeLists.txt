@@ -1,8 +1,32 @@
 # qi_design: the quasi-interpolator optimizer (thesis ch. III) and the qi-design tool.
-add_library(qi_design INTERFACE)
-target_include_directories(qi_design INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(qi_design INTERFACE Eigen3::Eigen)
+add_library(qi_design STATIC
+  src/admissibility.cpp
+  src/baseline_kernels.cpp
+  src/error_kernel.cpp
+  src/fixed_point_weights.cpp
+  src/kernel_record.cpp
+  src/kernel_set.cpp
+  src/objective.cpp
+  src/polynomial.cpp
+  src/quasi_interpolator.cpp
+  src/shift_gain.cpp
+  src/spectral_factorization.cpp
+  src/write_kernel_files.cpp
+)
+target_include_directories(qi_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(qi_design PUBLIC Eigen3::Eigen)
+qiwarp_target_warnings(qi_design)
 
 add_executable(qi-design qi_design_main.cpp)
 target_link_libraries(qi-design PRIVATE qi_design)
+target_compile_definitions(qi-design PRIVATE QI_DESIGN_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 qiwarp_target_warnings(qi-design)
+
+# qi-kernels: the full search; rewrites the committed rt_resample/generated/qi_kernels.{h,json}
+# (atomically, only when the whole run succeeded) and docs/kernels/.
+add_custom_target(qi-kernels
+  COMMAND qi-design --regenerate --plots ${PROJECT_SOURCE_DIR}/docs/kernels
+  DEPENDS qi-design
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  COMMENT "qi-design: full search, regenerating rt_resample/generated/qi_kernels.{h,json}"
+  USES_TERMINAL)

@@ -1,0 +1,61 @@
+#include "qi_design/objective.h"
+
+#include <cmath>
+#include <map>
+#include <mutex>
+
+namespace qi_design {
+
+void gauss_legendre_unit(int n, std::vector<long double>* nodes, std::vector<long double>* weights) {
+  const long double pi = 3.141592653589793238462643383279502884L;
+  nodes->assign(n, 0);
+  weights->assign(n, 0);
+  for (int i = 0; i < n; ++i) {
+    long double x = std::cos(pi * (i + 0.75L) / (n + 0.5L));
+    long double dp = 0;
+    for (int it = 0; it < 100; ++it) {
+      long double p0 = 1, p1 = x;
+      for (int k = 2; k <= n; ++k) {
+        const long double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = n * (x * p1 - p0) / (x * x - 1);
+      const long double dx = p1 / dp;
+      x -= dx;
+      if (std::fabs(dx) < 1e-21L) break;
+    }
+    (*nodes)[i] = 0.5L * (1 - x);
+    (*weights)[i] = 1 / ((1 - x * x) * dp * dp);  // (2 / ((1-x^2) P'^2)) / 2
+  }
+}
+
+namespace {
+const std::pair<std::vector<long double>, std::vector<long double>>& cached_rule(int n) {
+  static std::mutex mu;
+  static std::map<int, std::pair<std::vector<long double>, std::vector<long double>>> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache.find(n);
+  if (it == cache.end()) {
+    std::pair<std::vector<long double>, std::vector<long double>> r;
+    gauss_legendre_unit(n, &r.first, &r.second);
+    it = cache.emplace(n, std::move(r)).first;
+  }
+  return it->second;
+}
+}  // namespace
+
+long double objective_F(const ErrorKernel& ek, double d, int panels, int nodes) {
+  const auto& rule = cached_rule(nodes);
+  const long double h = static_cast<long double>(d) / panels;
+  long double sum = 0;
+  for (int p = 0; p < panels; ++p)
+    for (int i = 0; i < nodes; ++i) sum += rule.second[i] * ek.E_over_w2(h * (p + rule.first[i]));
+  return sum * h;
+}
+
+double objective_F(const QuasiInterpolator& k, double d) {
+  return static_cast<double>(objective_F(ErrorKernel(k), d));
+}
+
+}  // namespace qi_design
