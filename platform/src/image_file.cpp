@@ -1,1 +1,370 @@
 #include "platform/image_file.h"
+
+#include <png.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+namespace platform {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& why) {
+  throw std::runtime_error(path + ": " + why);
+}
+
+std::string lower_extension(const std::string& path) {
+  const std::size_t dot = path.rfind('.');
+  const std::size_t slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string e = path.substr(dot + 1);
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+void check_size(const std::string& path, long long w, long long h, long long c) {
+  if (w <= 0 || h <= 0 || c <= 0) fail(path, "image size " + std::to_string(w) + "x" + std::to_string(h) + " is empty");
+  if (w > (1 << 24) || h > (1 << 24) || w * h * c > kMaxImageSamples)
+    fail(path, "image size " + std::to_string(w) + "x" + std::to_string(h) + " is too large");
+}
+
+struct File {
+  std::FILE* f = nullptr;
+  File(const std::string& path, const char* mode) : f(std::fopen(path.c_str(), mode)) {}
+  ~File() {
+    if (f) std::fclose(f);
+  }
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+};
+
+// ---- PNG (classic libpng API; errors longjmp back into the function that set the jump) ----
+
+struct PngErr {
+  std::jmp_buf jump;
+  char message[256] = "";
+};
+
+void png_error_fn(png_structp png, png_const_charp msg) {
+  auto* e = static_cast<PngErr*>(png_get_error_ptr(png));
+  std::snprintf(e->message, sizeof e->message, "%s", msg);
+  std::longjmp(e->jump, 1);
+}
+void png_warning_fn(png_structp, png_const_charp) {}
+
+ImageFile read_png(const std::string& path, std::FILE* f) {
+  PngErr err;
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, png_error_fn, png_warning_fn);
+  if (!png) fail(path, "out of memory");
+  png_infop info = png_create_info_struct(png);
+  // Everything the jump can skip over lives outside this frame's C++ objects' lifetimes.
+  ImageFile out;
+  std::vector<png_bytep> rows;
+  if (setjmp(err.jump)) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    fail(path, std::string("bad PNG: ") + err.message);
+  }
+  png_init_io(png, f);
+  png_read_info(png, info);
+  png_uint_32 w = 0, h = 0;
+  int depth = 0, color = 0;
+  png_get_IHDR(png, info, &w, &h, &depth, &color, nullptr, nullptr, nullptr);
+  if (color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if (color == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+  if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+  if (depth == 16) png_set_swap(png);  // to host order (little-endian hosts)
+  png_read_update_info(png, info);
+  const int channels = png_get_channels(png, info);
+  const int out_depth = png_get_bit_depth(png, info);
+  if (w > (1u << 24) || h > (1u << 24) || (long long)w * h * channels > kMaxImageSamples) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    check_size(path, w, h, channels);
+  }
+  rows.resize(h);
+  if (out_depth == 16) {
+    out.format = SampleFormat::kU16;
+    out.max_value = 65535;
+    out.u16 = rt_resample::Image<uint16_t>(int(w), int(h), channels);
+    for (png_uint_32 y = 0; y < h; ++y)
+      rows[y] = reinterpret_cast<png_bytep>(out.u16.samples().data() + std::size_t(y) * w * channels);
+  } else {
+    out.format = SampleFormat::kU8;
+    out.u8 = rt_resample::Image<uint8_t>(int(w), int(h), channels);
+    for (png_uint_32 y = 0; y < h; ++y) rows[y] = out.u8.samples().data() + std::size_t(y) * w * channels;
+  }
+  png_read_image(png, rows.data());
+  png_read_end(png, nullptr);
+  png_destroy_read_struct(&png, &info, nullptr);
+  return out;
+}
+
+void write_png(const std::string& path, std::FILE* f, const void* samples, int w, int h, int c,
+               int depth) {
+  PngErr err;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, png_error_fn, png_warning_fn);
+  if (!png) fail(path, "out of memory");
+  png_infop info = png_create_info_struct(png);
+  std::vector<png_bytep> rows(h);
+  if (setjmp(err.jump)) {
+    png_destroy_write_struct(&png, &info);
+    fail(path, std::string("PNG write failed: ") + err.message);
+  }
+  static const int kColor[] = {0, PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
+                               PNG_COLOR_TYPE_RGB_ALPHA};
+  png_init_io(png, f);
+  png_set_IHDR(png, info, w, h, depth, kColor[c], PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  if (depth == 16) png_set_swap(png);
+  const std::size_t row_bytes = std::size_t(w) * c * (depth / 8);
+  for (int y = 0; y < h; ++y)
+    rows[y] = const_cast<png_bytep>(static_cast<const png_byte*>(samples) + y * row_bytes);
+  png_write_image(png, rows.data());
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+}
+
+// ---- PNM / PFM headers ----
+
+// Reads the next whitespace-separated header token, skipping # comments.
+bool header_token(std::FILE* f, std::string* tok) {
+  tok->clear();
+  int ch;
+  for (;;) {
+    ch = std::fgetc(f);
+    if (ch == '#') {
+      while (ch != EOF && ch != '\n') ch = std::fgetc(f);
+      continue;
+    }
+    if (ch == EOF) return false;
+    if (!std::isspace(ch)) break;
+  }
+  while (ch != EOF && !std::isspace(ch)) {
+    *tok += char(ch);
+    if (tok->size() > 64) return false;
+    ch = std::fgetc(f);
+  }
+  return true;  // the single whitespace after the token is consumed
+}
+
+long long header_int(const std::string& path, std::FILE* f, const char* what) {
+  std::string t;
+  if (!header_token(f, &t)) fail(path, std::string("truncated header (no ") + what + ")");
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(t.c_str(), &end, 10);
+  if (*end || t.empty() || errno) fail(path, std::string("bad ") + what + " '" + t + "'");
+  return v;
+}
+
+ImageFile read_pnm(const std::string& path, std::FILE* f, int channels) {
+  const long long w = header_int(path, f, "width"), h = header_int(path, f, "height");
+  const long long maxval = header_int(path, f, "maxval");
+  check_size(path, w, h, channels);
+  if (maxval < 1 || maxval > 65535) fail(path, "maxval " + std::to_string(maxval) + " out of 1..65535");
+  ImageFile out;
+  out.max_value = int(maxval);
+  const std::size_t n = std::size_t(w) * h * channels;
+  if (maxval < 256) {
+    out.format = SampleFormat::kU8;
+    out.u8 = rt_resample::Image<uint8_t>(int(w), int(h), channels);
+    if (std::fread(out.u8.samples().data(), 1, n, f) != n) fail(path, "truncated pixel data");
+  } else {
+    out.format = SampleFormat::kU16;
+    out.u16 = rt_resample::Image<uint16_t>(int(w), int(h), channels);
+    std::vector<unsigned char> raw(2 * n);
+    if (std::fread(raw.data(), 1, raw.size(), f) != raw.size()) fail(path, "truncated pixel data");
+    for (std::size_t i = 0; i < n; ++i) out.u16.samples()[i] = uint16_t(raw[2 * i] << 8 | raw[2 * i + 1]);
+  }
+  return out;
+}
+
+bool host_little_endian() {
+  const uint16_t one = 1;
+  unsigned char b;
+  std::memcpy(&b, &one, 1);
+  return b == 1;
+}
+
+ImageFile read_pfm(const std::string& path, std::FILE* f, int channels) {
+  const long long w = header_int(path, f, "width"), h = header_int(path, f, "height");
+  std::string t;
+  if (!header_token(f, &t)) fail(path, "truncated header (no scale)");
+  char* end = nullptr;
+  const double scale = std::strtod(t.c_str(), &end);
+  if (*end || scale == 0 || !std::isfinite(scale)) fail(path, "bad PFM scale '" + t + "'");
+  check_size(path, w, h, channels);
+  const bool file_le = scale < 0;
+  ImageFile out;
+  out.format = SampleFormat::kF32;
+  out.max_value = 0;
+  out.f32 = rt_resample::Image<float>(int(w), int(h), channels);
+  const std::size_t row = std::size_t(w) * channels;
+  std::vector<unsigned char> raw(row * 4);
+  for (long long y = h - 1; y >= 0; --y) {  // PFM stores the bottom row first
+    if (std::fread(raw.data(), 1, raw.size(), f) != raw.size()) fail(path, "truncated pixel data");
+    if (file_le != host_little_endian()) {
+      for (std::size_t i = 0; i < row; ++i) std::swap(raw[4 * i], raw[4 * i + 3]), std::swap(raw[4 * i + 1], raw[4 * i + 2]);
+    }
+    std::memcpy(out.f32.samples().data() + std::size_t(y) * row, raw.data(), raw.size());
+  }
+  return out;
+}
+
+// Writes through a temporary file in the same directory, renamed over `path` when complete.
+template <typename Fn>
+void write_atomically(const std::string& path, Fn&& write_body) {
+  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+  {
+    File f(tmp, "wb");
+    if (!f.f) fail(path, std::string("cannot create (") + std::strerror(errno) + ")");
+    try {
+      write_body(f.f);
+    } catch (...) {
+      std::fclose(f.f);
+      f.f = nullptr;
+      std::remove(tmp.c_str());
+      throw;
+    }
+    const bool ok = std::fflush(f.f) == 0 && !std::ferror(f.f);
+    const int close_rc = std::fclose(f.f);
+    f.f = nullptr;
+    if (!ok || close_rc != 0) {
+      std::remove(tmp.c_str());
+      fail(path, std::string("write failed (") + std::strerror(errno) + ")");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::remove(tmp.c_str());
+    fail(path, std::string("cannot replace (") + std::strerror(e) + ")");
+  }
+}
+
+template <typename T>
+std::vector<T> packed(rt_resample::ImageView<const T> v) {
+  std::vector<T> out(std::size_t(v.width) * v.height * v.channels);
+  std::size_t i = 0;
+  for (int y = 0; y < v.height; ++y)
+    for (int x = 0; x < v.width; ++x)
+      for (int c = 0; c < v.channels; ++c) out[i++] = v.at(x, y, c);
+  return out;
+}
+
+template <typename T>
+void write_pfm(const std::string& path, rt_resample::ImageView<const T> v) {
+  if (v.channels != 1 && v.channels != 3) fail(path, "PFM holds 1 or 3 channels, not " + std::to_string(v.channels));
+  write_atomically(path, [&](std::FILE* f) {
+    std::fprintf(f, "%s\n%d %d\n%s\n", v.channels == 3 ? "PF" : "Pf", v.width, v.height,
+                 host_little_endian() ? "-1.0" : "1.0");
+    std::vector<float> row(std::size_t(v.width) * v.channels);
+    for (int y = v.height - 1; y >= 0; --y) {
+      std::size_t i = 0;
+      for (int x = 0; x < v.width; ++x)
+        for (int c = 0; c < v.channels; ++c) row[i++] = static_cast<float>(v.at(x, y, c));
+      if (std::fwrite(row.data(), sizeof(float), row.size(), f) != row.size()) fail(path, "write failed");
+    }
+  });
+}
+
+template <typename T>
+void write_integer(const std::string& path, rt_resample::ImageView<const T> v) {
+  if (v.empty()) fail(path, "nothing to write: empty image");
+  check_size(path, v.width, v.height, v.channels);
+  const int depth = sizeof(T) * 8;
+  switch (file_format_for(path)) {
+    case FileFormat::kPfm:
+      write_pfm(path, v);
+      return;
+    case FileFormat::kPng: {
+      if (v.channels < 1 || v.channels > 4) fail(path, "PNG holds 1 to 4 channels");
+      const std::vector<T> s = packed(v);
+      write_atomically(path, [&](std::FILE* f) { write_png(path, f, s.data(), v.width, v.height, v.channels, depth); });
+      return;
+    }
+    case FileFormat::kPnm: {
+      if (v.channels != 1 && v.channels != 3) fail(path, "PGM/PPM hold 1 or 3 channels");
+      const std::string e = lower_extension(path);
+      if ((e == "pgm" && v.channels != 1) || (e == "ppm" && v.channels != 3))
+        fail(path, "." + e + " cannot hold " + std::to_string(v.channels) + " channels (use ." +
+                       (v.channels == 1 ? "pgm" : "ppm") + ")");
+      const std::vector<T> s = packed(v);
+      write_atomically(path, [&](std::FILE* f) {
+        std::fprintf(f, "P%c\n%d %d\n%d\n", v.channels == 1 ? '5' : '6', v.width, v.height, depth == 8 ? 255 : 65535);
+        std::vector<unsigned char> raw(s.size() * sizeof(T));
+        for (std::size_t i = 0; i < s.size(); ++i) {
+          if (depth == 8) raw[i] = static_cast<unsigned char>(s[i]);
+          else raw[2 * i] = static_cast<unsigned char>(s[i] >> 8), raw[2 * i + 1] = static_cast<unsigned char>(s[i] & 255);
+        }
+        if (std::fwrite(raw.data(), 1, raw.size(), f) != raw.size()) fail(path, "write failed");
+      });
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+FileFormat file_format_for(const std::string& path) {
+  const std::string e = lower_extension(path);
+  if (e == "png") return FileFormat::kPng;
+  if (e == "pgm" || e == "ppm" || e == "pnm") return FileFormat::kPnm;
+  if (e == "pfm") return FileFormat::kPfm;
+  fail(path, "unknown image format '." + e + "' (use .png, .pgm, .ppm or .pfm)");
+}
+
+int ImageFile::width() const {
+  return format == SampleFormat::kU8 ? u8.width() : format == SampleFormat::kU16 ? u16.width() : f32.width();
+}
+int ImageFile::height() const {
+  return format == SampleFormat::kU8 ? u8.height() : format == SampleFormat::kU16 ? u16.height() : f32.height();
+}
+int ImageFile::channels() const {
+  return format == SampleFormat::kU8 ? u8.channels() : format == SampleFormat::kU16 ? u16.channels() : f32.channels();
+}
+
+ImageFile read_image(const std::string& path) {
+  File f(path, "rb");
+  if (!f.f) fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
+  unsigned char magic[8] = {};
+  const std::size_t got = std::fread(magic, 1, 8, f.f);
+  if (got >= 8 && !png_sig_cmp(magic, 0, 8)) {
+    std::rewind(f.f);
+    return read_png(path, f.f);
+  }
+  if (got >= 2 && magic[0] == 'P') {
+    std::fseek(f.f, 2, SEEK_SET);
+    switch (magic[1]) {
+      case '5': return read_pnm(path, f.f, 1);
+      case '6': return read_pnm(path, f.f, 3);
+      case 'f': return read_pfm(path, f.f, 1);
+      case 'F': return read_pfm(path, f.f, 3);
+      default: break;
+    }
+  }
+  if (got == 0) fail(path, "file is empty");
+  fail(path, "not a PNG, binary PGM/PPM (P5/P6) or PFM file");
+}
+
+void write_image(const std::string& path, rt_resample::ImageView<const uint8_t> image) {
+  write_integer(path, image);
+}
+void write_image(const std::string& path, rt_resample::ImageView<const uint16_t> image) {
+  write_integer(path, image);
+}
+void write_image(const std::string& path, rt_resample::ImageView<const float> image) {
+  if (image.empty()) fail(path, "nothing to write: empty image");
+  check_size(path, image.width, image.height, image.channels);
+  if (file_format_for(path) != FileFormat::kPfm)
+    fail(path, "float samples can only be written as .pfm (convert to u8/u16 for PNG/PNM)");
+  write_pfm(path, image);
+}
+
+}  // namespace platform

@@ -26,8 +26,8 @@ KernelList all_kernels();
 // The kernel whose JSON name is `name`, or nullptr.
 const KernelDef* find_kernel(std::string_view name);
 
-// The kernel rt-warp and the benches use when none is named: "sacht-quadratic" when present, else
-// the first kernel of the header; nullptr when there is none.
+// The kernel rt-warp and the benches use when none is named: "sacht-quadratic" (optimized) when
+// present, else "sacht-published-quadratic", else the first kernel of the header; nullptr when there is none.
 const KernelDef* default_kernel();
 
 // "name1, name2, ..." for error messages.

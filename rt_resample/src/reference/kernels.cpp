@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 
 #if __has_include("generated/qi_kernels.h")
 #include "generated/qi_kernels.h"
@@ -26,7 +27,9 @@ const KernelDef* find_kernel(std::string_view name) {
 }
 
 const KernelDef* default_kernel() {
-  if (const KernelDef* k = find_kernel("sacht-quadratic")) return k;
+  for (const char* preferred : {"sacht-quadratic", "sacht-published-quadratic"}) {
+    if (const KernelDef* k = find_kernel(preferred)) return k;
+  }
   const KernelList list = all_kernels();
   return list.count > 0 ? list.data : nullptr;
 }

@@ -6,3 +6,10 @@ target_sources(rt_resample PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/prefilter.cpp
   ${CMAKE_CURRENT_LIST_DIR}/resample.cpp
 )
+target_sources(rt_resample PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/warps.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/camera_model.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/config_tree.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/calibration.cpp
+)
+target_sources(rt_resample PRIVATE ${CMAKE_CURRENT_LIST_DIR}/quality.cpp)

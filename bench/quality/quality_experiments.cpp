@@ -1,0 +1,86 @@
+#include "quality_experiments.h"
+
+#include <random>
+#include <stdexcept>
+
+#include "rt_resample/quality.h"
+#include "rt_resample/reference.h"
+#include "rt_resample/warps.h"
+
+namespace quality {
+
+using namespace rt_resample;
+
+namespace {
+
+Image<double> warp_once(const Image<double>& in, const KernelDef& k, const CoordMap& map) {
+  Image<double> c = in, out(in.width(), in.height(), in.channels());
+  reference::prefilter(c.view(), k, {});
+  reference::resample(c.view(), map, k, {}, out.view());
+  return out;
+}
+
+CoordMap projective(const Image<double>& img, const Projective& t) {
+  return sample_map(img.width(), img.height(), projective_map(t, img.width(), img.height()));
+}
+
+Score score(const Image<double>& a, const Image<double>& b) {
+  return {psnr_disc(a.view(), b.view()), ssim_disc(a.view(), b.view())};
+}
+
+}  // namespace
+
+Score compounded_rotations(const Image<double>& image, const KernelDef& k, int steps, double degrees) {
+  const CoordMap map = projective(image, rotation(degrees, 0.5 * (image.width() - 1), 0.5 * (image.height() - 1)));
+  Image<double> cur = image;
+  for (int s = 0; s < steps; ++s) cur = warp_once(cur, k, map);
+  return score(cur, image);
+}
+
+Score compounded_translations(const Image<double>& image, const KernelDef& k, int steps, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Image<double> cur = image;
+  double sx = 0, sy = 0;
+  for (int s = 0; s < steps; ++s) {
+    double dx = u(rng), dy = u(rng);
+    if (s == steps - 1) dx = -sx, dy = -sy;
+    sx += dx;
+    sy += dy;
+    cur = warp_once(cur, k, projective(cur, translation(dx, dy)));
+  }
+  return score(cur, image);
+}
+
+std::vector<Score> roundtrip_translations(const Image<double>& image, const KernelDef& k, int groups,
+                                          uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Image<double> cur = image;
+  std::vector<Score> out;
+  for (int g = 0; g < groups; ++g) {
+    const double d1x = u(rng), d1y = u(rng), d2x = u(rng), d2y = u(rng);
+    const double d[3][2] = {{d1x, d1y}, {d2x, d2y}, {-d1x - d2x, -d1y - d2y}};
+    for (const auto& t : d) cur = warp_once(cur, k, projective(cur, translation(t[0], t[1])));
+    out.push_back(score(cur, image));
+  }
+  return out;
+}
+
+Score half_pixel_translations(const Image<double>& image, const KernelDef& k, int steps) {
+  if (steps % 2) throw std::invalid_argument("half_pixel_translations: steps must be even");
+  const CoordMap map = projective(image, translation(0.5, 0.5));
+  Image<double> cur = image;
+  for (int s = 0; s < steps; ++s) cur = warp_once(cur, k, map);
+  // The reference: the input moved by the integer steps/2 (exact, no resampling involved).
+  const int n = steps / 2;
+  Image<double> want(image.width(), image.height(), image.channels());
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x)
+      for (int c = 0; c < image.channels(); ++c)
+        want.view().at(x, y, c) = image.view().at(int(extend_index(x - n, image.width(), Border::kHalfSymmetric)),
+                                                  int(extend_index(y - n, image.height(), Border::kHalfSymmetric)), c);
+  return score(cur, want);
+}
+
+}  // namespace quality

@@ -1,0 +1,130 @@
+// The engine's two per-frame stages, exposed for tests, benchmarks and callers that manage their
+// own planes (Resampler, in resampler.h, is the usual entry point):
+//
+//   1. prefilter: one channel of a frame -> a padded plane of coefficients c = q * f (FIR, then
+//      the IFIR inverse as the exact banded LU of thesis §3.6), separable, border-extended into
+//      the padding. float32, or fixed point (int32 work, int16 result, see FixedFormat).
+//   2. gather: for each output pixel of a StaticMap, sum_{ty,tx} wy[ty] wx[tx] c(k0x+tx, k0y+ty).
+//
+// Every stage is a Highway kernel (dynamic dispatch, force_simd_target() selects) with a scalar
+// definition of the same arithmetic in namespace reference beside it: the float kernels agree
+// with it to float rounding, the fixed-point kernels bit for bit.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "rt_resample/border.h"
+#include "rt_resample/engine/static_map.h"
+#include "rt_resample/kernel_def.h"
+
+namespace rt_resample {
+namespace engine {
+
+// One channel of a frame as the prefilter reads it: sample (x, y) is the 8-bit (bytes == 1) or
+// native-endian 16-bit (bytes == 2) value at base + y * row_stride + x * step (all in bytes).
+struct ChannelSource {
+  const uint8_t* base = nullptr;
+  std::ptrdiff_t row_stride = 0;
+  std::ptrdiff_t step = 1;
+  int bytes = 1;
+};
+
+// One output channel row destination: sample i at base + i * step (bytes), 8 or 16-bit.
+struct ChannelDest {
+  uint8_t* base = nullptr;
+  std::ptrdiff_t step = 1;
+  int bytes = 1;
+};
+
+// The exact LU factorization A = L U of one line's IFIR system (row i of A holds e_j at column
+// extend(i + j)), for lines of n samples, in the form the recursions use:
+//   forward   y_i = g_i - sum_{l=1..m} lower[i*m + l-1] * y_{i-l}
+//   backward  c_i = inv_diag[i] * y_i - sum_{l=1..m} upper[i*m + l-1] * c_{i+l}
+// (upper already divided by the diagonal). Away from the ends the rows equal the steady state
+// (KernelDef::ifir_causal, ifir_gain): the first and last rows carry the boundary exactly.
+// Also the FIR taps. Double, float and Q15 fixed-point copies.
+struct LinePlan {
+  LinePlan() = default;
+  LinePlan(const KernelDef& kernel, int n, Border mode);
+
+  int n = 0;
+  int m = 0;  // IFIR half-length (0: no IFIR)
+  Border mode = Border::kHalfSymmetric;
+  std::vector<double> lower, upper, inv_diag;
+  std::vector<float> lower_f, upper_f, inv_diag_f;
+  std::vector<int32_t> lower_q, upper_q, inv_diag_q;  // Q15
+  std::vector<double> fir;                            // 2r+1 taps; empty when the FIR is {1}
+  std::vector<float> fir_f;
+  std::vector<int32_t> fir_q;  // Q15
+
+  // Worst-case gains (l1 norms) of the line operators, for the fixed-point headroom: of the
+  // forward recursion after the FIR, and of the whole line filter q.
+  double forward_gain = 1.0;
+  double line_gain = 1.0;
+};
+
+// Q formats of the fixed-point path for 8-bit input (all chosen from the kernel's gains so that
+// no intermediate can overflow for any input in [0, 255]):
+//   work     int32, value * 2^work_bits (the prefilter's recursions run here; Q15 coefficients,
+//            products formed exactly in 32 bits by splitting the value, rounded to nearest)
+//   coeff    int16, value * 2^coeff_bits, saturated (cannot trigger for 8-bit input)
+//   weights  int16, Q(scale_bits) from KernelDef::weights_q (rows sum to 1 << scale_bits)
+//   gather   int32: row sums in Q(coeff + scale), rounded to Q(coeff), times the vertical weight,
+//            summed in Q(coeff + scale), rounded to an integer and saturated to [0, 255].
+struct FixedFormat {
+  int work_bits = 0;
+  int coeff_bits = 0;
+  int scale_bits = 14;
+  double coeff_bound = 0;  // the largest |c| any 8-bit input can produce (2D)
+};
+FixedFormat fixed_format_for(const LinePlan& rows, const LinePlan& cols, int scale_bits);
+
+// Scratch the prefilters need (elements of their type), for a plane layout and the current target.
+std::size_t prefilter_scratch_elements(const PlaneLayout& layout);
+
+// Prefilters one channel into `plane` (layout.elements() values), padding included.
+void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                   const PlaneLayout& layout, float* plane, float* scratch);
+// Fixed point: the int32 work plane (layout.elements()) and scratch, the int16 result plane.
+void prefilter_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                     const FixedFormat& q, const PlaneLayout& layout, int32_t* work,
+                     int32_t* scratch, int16_t* plane);
+
+// Per-kernel weight data for the gather: float pieces for Horner (float path) and the Q tables
+// (fixed path) built from KernelDef::weights_q (from the pieces when the kernel has none).
+struct GatherKernel {
+  explicit GatherKernel(const KernelDef& kernel);
+  int support = 0, degree = 0, scale_bits = 14;
+  std::vector<float> pieces;       // W * (N+1), as KernelDef
+  std::vector<int32_t> pair_q;     // [phase][ceil(W/2)] packed (w[2k] low, w[2k+1] high) int16
+  std::vector<int32_t> single_q;   // [phase][W]
+  int pairs() const { return (support + 1) / 2; }
+};
+
+// Output row j of a map, for every channel: float values (float path) ...
+void gather_row_f32(const float* const* planes, int channels, const StaticMap& map,
+                    const GatherKernel& kernel, BorderSpec border, int row, float* const* out);
+// ... or 8-bit values (fixed path).
+void gather_row_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
+                      const GatherKernel& kernel, const FixedFormat& q, BorderSpec border,
+                      int row, uint8_t* const* out);
+
+namespace reference {
+// The scalar definitions the kernels above are tested against (same signatures and results:
+// float to rounding, fixed point exactly).
+void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                   const PlaneLayout& layout, float* plane, float* scratch);
+void prefilter_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                     const FixedFormat& q, const PlaneLayout& layout, int32_t* work,
+                     int32_t* scratch, int16_t* plane);
+void gather_row_f32(const float* const* planes, int channels, const StaticMap& map,
+                    const GatherKernel& kernel, BorderSpec border, int row, float* const* out);
+void gather_row_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
+                      const GatherKernel& kernel, const FixedFormat& q, BorderSpec border,
+                      int row, uint8_t* const* out);
+}  // namespace reference
+
+}  // namespace engine
+}  // namespace rt_resample

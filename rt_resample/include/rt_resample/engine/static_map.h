@@ -1,0 +1,92 @@
+// The compact, precomputed form of a CoordMap for live use: a camera's map does not change between
+// frames, so the per-pixel work that does not depend on the image is done once here.
+//
+// Per output pixel (6 bytes; OpenCV's CV_16SC2 + CV_16UC1 maps take 6 too):
+//   offset  int32   element offset, in a padded coefficient plane, of the pixel's first tap
+//                   (k0x, k0y) (kernel_def.h's tap convention)
+//   phase   uint16  the sub-pixel phases, x in the low byte, y in the high byte, in 1/256 pixel
+//                   (kPhases = 256, the count KernelDef's fixed-point weights use)
+// plus 16 bytes per *exception*: a pixel whose taps leave the plane's padding (or, for
+// Border::kConstant, whose position lies outside the image), which the engine computes separately
+// with the border rule. bytes() states the total.
+//
+// Positions are rounded to the nearest 1/256 pixel. The cost of that rounding (PSNR of the
+// quantized against the exact-phase reconstruction) is measured by the engine tests and stated in
+// docs/engine.md. quantized_positions() returns the positions actually sampled, so a reference
+// evaluated there is what the engine must reproduce exactly.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "rt_resample/border.h"
+#include "rt_resample/coord_map.h"
+
+namespace rt_resample {
+namespace engine {
+
+// A padded plane of prefilter coefficients: sample (x, y), -pad <= x < width + pad and
+// -pad <= y < height + pad, lives at element (y + pad) * stride + (x + pad).
+struct PlaneLayout {
+  int width = 0;
+  int height = 0;
+  int pad = 0;
+  std::ptrdiff_t stride = 0;
+  std::size_t elements() const { return std::size_t(stride) * std::size_t(height + 2 * pad); }
+  std::ptrdiff_t index(int x, int y) const { return std::ptrdiff_t(y + pad) * stride + (x + pad); }
+};
+
+// The layout the engine uses for an input grid of width x height and a kernel of `support` taps:
+// padding wide enough for every tap of a position within a few pixels of the image, and a stride
+// that lets vector loops run past the last column.
+PlaneLayout plane_layout_for(int width, int height, int support);
+
+class StaticMap {
+ public:
+  static constexpr int kPhaseBits = 8;
+  static constexpr int kPhases = 1 << kPhaseBits;
+
+  struct Exception {
+    int32_t pixel;   // output pixel index j * width + i
+    int32_t kx, ky;  // first tap (k0x, k0y) in input coordinates, unextended
+    int32_t outside; // 1: Border::kConstant and the position lies outside the image (output fill)
+  };
+
+  StaticMap() = default;
+  // map: output pixel -> input position on `layout`'s grid; support: the kernel's W. Throws
+  // std::invalid_argument for a non-finite or absurdly large (|v| > 1e7) coordinate, naming the
+  // output pixel.
+  StaticMap(const CoordMap& map, int support, const PlaneLayout& layout, BorderSpec border);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int support() const { return support_; }
+  const PlaneLayout& layout() const { return layout_; }
+  const int32_t* offsets() const { return offsets_.data(); }
+  const uint16_t* phases() const { return phases_.data(); }
+  // Sorted by pixel. Their offsets are a harmless in-plane position (the vector loop computes a
+  // value there that the exception pass overwrites).
+  const std::vector<Exception>& exceptions() const { return exceptions_; }
+
+  // First exception index of output row j (row_first(height()) == exceptions().size()).
+  std::size_t row_first(int j) const { return row_first_[std::size_t(j)]; }
+
+  // Memory this map holds, in bytes, and per output pixel.
+  std::size_t bytes() const;
+  double bytes_per_pixel() const;
+
+  // The input positions the engine actually samples (quantized to 1/256 pixel).
+  CoordMap quantized_positions() const;
+
+ private:
+  int width_ = 0, height_ = 0, support_ = 0;
+  PlaneLayout layout_;
+  std::vector<int32_t> offsets_;
+  std::vector<uint16_t> phases_;
+  std::vector<Exception> exceptions_;
+  std::vector<std::size_t> row_first_;
+};
+
+}  // namespace engine
+}  // namespace rt_resample

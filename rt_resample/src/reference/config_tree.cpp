@@ -1,0 +1,280 @@
+#include "config_tree.h"
+
+#include <cctype>
+#include <cstring>
+#include <stdexcept>
+
+namespace rt_resample {
+namespace config {
+
+const Node* Node::find(const std::string& key) const {
+  if (kind != kMap) return nullptr;
+  for (const auto& m : members) {
+    if (m.first == key) return &m.second;
+  }
+  return nullptr;
+}
+
+namespace {
+
+[[noreturn]] void fail(int line, const std::string& what) {
+  throw std::runtime_error("line " + std::to_string(line) + ": " + what);
+}
+
+// Flow-style values: JSON, or YAML flow collections with plain (unquoted) scalars.
+class FlowParser {
+ public:
+  FlowParser(const std::string& text, std::size_t pos, int line, bool json)
+      : s_(text), i_(pos), line_(line), json_(json) {}
+
+  Node value() {
+    skip_space();
+    if (i_ >= s_.size()) fail(line_, "unexpected end of input");
+    Node n;
+    n.line = line_;
+    const char c = s_[i_];
+    if (c == '[') {
+      n.kind = Node::kSequence;
+      ++i_;
+      skip_space();
+      if (peek() == ']') { ++i_; return n; }
+      for (;;) {
+        n.items.push_back(value());
+        skip_space();
+        if (peek() == ',') { ++i_; skip_space(); if (!json_ && peek() == ']') { ++i_; return n; } continue; }
+        if (peek() == ']') { ++i_; return n; }
+        fail(line_, "expected ',' or ']' in a sequence");
+      }
+    }
+    if (c == '{') {
+      n.kind = Node::kMap;
+      ++i_;
+      skip_space();
+      if (peek() == '}') { ++i_; return n; }
+      for (;;) {
+        skip_space();
+        std::string key = json_ || peek() == '"' || peek() == '\'' ? quoted() : plain(":");
+        skip_space();
+        if (peek() != ':') fail(line_, "expected ':' after key '" + key + "'");
+        ++i_;
+        n.members.emplace_back(key, value());
+        skip_space();
+        if (peek() == ',') { ++i_; continue; }
+        if (peek() == '}') { ++i_; return n; }
+        fail(line_, "expected ',' or '}' in a mapping");
+      }
+    }
+    if (c == '"' || c == '\'') {
+      n.scalar = quoted();
+      return n;
+    }
+    if (c == '!' && !json_) {  // a tag such as !!opencv-matrix before the value
+      while (i_ < s_.size() && !std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+      return value();
+    }
+    n.scalar = plain(",]}");
+    if (n.scalar.empty()) fail(line_, std::string("unexpected character '") + c + "'");
+    return n;
+  }
+
+  std::size_t pos() const { return i_; }
+  int line() const { return line_; }
+  void skip_space() {
+    while (i_ < s_.size()) {
+      const char c = s_[i_];
+      if (c == '\n') { ++line_; ++i_; }
+      else if (std::isspace(static_cast<unsigned char>(c))) ++i_;
+      else if (c == '#' && !json_) { while (i_ < s_.size() && s_[i_] != '\n') ++i_; }
+      else break;
+    }
+  }
+  char peek() const { return i_ < s_.size() ? s_[i_] : '\0'; }
+
+ private:
+  std::string quoted() {
+    const char q = peek();
+    if (q != '"' && q != '\'') fail(line_, "expected a quoted string");
+    ++i_;
+    std::string out;
+    while (i_ < s_.size() && s_[i_] != q) {
+      if (s_[i_] == '\n') fail(line_, "unterminated string");
+      if (s_[i_] == '\\' && q == '"' && i_ + 1 < s_.size()) {
+        const char e = s_[++i_];
+        out += e == 'n' ? '\n' : e == 't' ? '\t' : e;
+      } else {
+        out += s_[i_];
+      }
+      ++i_;
+    }
+    if (i_ >= s_.size()) fail(line_, "unterminated string");
+    ++i_;
+    return out;
+  }
+  std::string plain(const char* stops) {
+    const std::size_t b = i_;
+    while (i_ < s_.size() && s_[i_] != '\n' && !std::strchr(stops, s_[i_]) &&
+           !(s_[i_] == '#' && !json_)) {
+      ++i_;
+    }
+    std::size_t e = i_;
+    while (e > b && std::isspace(static_cast<unsigned char>(s_[e - 1]))) --e;
+    return s_.substr(b, e - b);
+  }
+
+  const std::string& s_;
+  std::size_t i_;
+  int line_;
+  bool json_;
+};
+
+struct Line {
+  int number;
+  int indent;
+  std::string text;        // without indentation and comment
+  std::size_t offset;      // of text in the document
+};
+
+std::string strip_comment(const std::string& s) {
+  bool in_q = false;
+  char q = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (in_q) { if (c == q) in_q = false; continue; }
+    if (c == '"' || c == '\'') { in_q = true; q = c; continue; }
+    if (c == '#' && (i == 0 || std::isspace(static_cast<unsigned char>(s[i - 1])))) return s.substr(0, i);
+  }
+  return s;
+}
+
+class YamlParser {
+ public:
+  explicit YamlParser(const std::string& text) : text_(text) {
+    std::size_t pos = 0;
+    int number = 1;
+    while (pos <= text.size()) {
+      std::size_t end = text.find('\n', pos);
+      if (end == std::string::npos) end = text.size();
+      std::string raw = text.substr(pos, end - pos);
+      if (!raw.empty() && raw.back() == '\r') raw.pop_back();
+      if (raw.find('\t') != std::string::npos && raw.find_first_not_of(" \t") != std::string::npos &&
+          raw.find_first_not_of(' ') < raw.size() && raw[raw.find_first_not_of(' ')] == '\t')
+        fail(number, "tab used for indentation");
+      std::string body = strip_comment(raw);
+      const std::size_t first = body.find_first_not_of(' ');
+      if (first != std::string::npos) {
+        std::string t = body.substr(first);
+        while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+        const bool directive = first == 0 && (t[0] == '%' || t == "---" || t == "...");
+        if (!directive && !t.empty()) lines_.push_back({number, int(first), t, pos + first});
+        if (first == 0 && t.rfind("--- ", 0) == 0) fail(number, "content after '---' is not supported");
+      }
+      pos = end + 1;
+      ++number;
+    }
+  }
+
+  Node document() {
+    if (lines_.empty()) fail(1, "empty document");
+    Node n = block(lines_[0].indent);
+    if (k_ < lines_.size()) fail(lines_[k_].number, "unexpected indentation");
+    return n;
+  }
+
+ private:
+  // A block collection whose entries start at exactly `indent`.
+  Node block(int indent) {
+    Node n;
+    n.line = lines_[k_].number;
+    const bool seq = lines_[k_].text[0] == '-' && (lines_[k_].text.size() == 1 || lines_[k_].text[1] == ' ');
+    n.kind = seq ? Node::kSequence : Node::kMap;
+    while (k_ < lines_.size() && lines_[k_].indent == indent) {
+      const Line& l = lines_[k_];
+      if (seq) {
+        if (l.text[0] != '-') fail(l.number, "expected '- ' in a sequence");
+        const std::string rest = l.text.size() > 1 ? l.text.substr(1) : "";
+        const std::size_t off = l.offset + 1;
+        ++k_;
+        n.items.push_back(inline_or_nested(rest, off, l.number, indent));
+      } else {
+        const std::size_t colon = key_end(l.text);
+        if (colon == std::string::npos) fail(l.number, "expected 'key: value'");
+        std::string key = l.text.substr(0, colon);
+        while (!key.empty() && key.back() == ' ') key.pop_back();
+        if (key.size() >= 2 && (key[0] == '"' || key[0] == '\'') && key.back() == key[0])
+          key = key.substr(1, key.size() - 2);
+        const std::size_t off = l.offset + colon + 1;
+        ++k_;
+        n.members.emplace_back(key, inline_or_nested(l.text.substr(colon + 1), off, l.number, indent));
+      }
+    }
+    if (k_ < lines_.size() && lines_[k_].indent > indent) fail(lines_[k_].number, "unexpected indentation");
+    return n;
+  }
+
+  static std::size_t key_end(const std::string& t) {
+    bool in_q = false;
+    char q = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const char c = t[i];
+      if (in_q) { if (c == q) in_q = false; continue; }
+      if ((c == '"' || c == '\'') && i == 0) { in_q = true; q = c; continue; }
+      if (c == ':' && (i + 1 == t.size() || t[i + 1] == ' ')) return i;
+    }
+    return std::string::npos;
+  }
+
+  // The value after "key:" or "-": a scalar, a flow collection (may span lines), a tag alone, or
+  // nothing, in which case a more indented block follows.
+  Node inline_or_nested(std::string rest, std::size_t offset, int number, int indent) {
+    std::size_t b = rest.find_first_not_of(' ');
+    if (b != std::string::npos && rest[b] == '!') {  // drop a tag
+      const std::size_t e = rest.find(' ', b);
+      offset += e == std::string::npos ? rest.size() : e;
+      rest = e == std::string::npos ? "" : rest.substr(e);
+      b = rest.find_first_not_of(' ');
+    }
+    if (b == std::string::npos) {
+      if (k_ < lines_.size() && lines_[k_].indent > indent) return block(lines_[k_].indent);
+      // "key:" followed by a sequence at the same indentation is valid YAML for maps.
+      if (k_ < lines_.size() && lines_[k_].indent == indent && lines_[k_].text[0] == '-' &&
+          (lines_[k_].text.size() == 1 || lines_[k_].text[1] == ' '))
+        return block(indent);
+      Node empty;
+      empty.line = number;
+      return empty;
+    }
+    if (rest[b] == '[' || rest[b] == '{') {
+      FlowParser p(text_, offset + b, number, false);
+      Node v = p.value();
+      // Skip the lines the flow collection consumed.
+      const int last = p.line();
+      while (k_ < lines_.size() && lines_[k_].number <= last) ++k_;
+      return v;
+    }
+    Node s;
+    s.line = number;
+    std::string v = rest.substr(b);
+    if (v.size() >= 2 && (v[0] == '"' || v[0] == '\'') && v.back() == v[0]) v = v.substr(1, v.size() - 2);
+    s.scalar = v;
+    return s;
+  }
+
+  const std::string& text_;
+  std::vector<Line> lines_;
+  std::size_t k_ = 0;
+};
+
+}  // namespace
+
+Node parse_yaml(const std::string& text) { return YamlParser(text).document(); }
+
+Node parse_json(const std::string& text) {
+  FlowParser p(text, 0, 1, true);
+  Node n = p.value();
+  p.skip_space();
+  if (p.pos() < text.size()) fail(p.line(), "trailing characters after the JSON value");
+  return n;
+}
+
+}  // namespace config
+}  // namespace rt_resample
