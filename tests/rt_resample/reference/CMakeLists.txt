@@ -1,6 +1,40 @@
-# Suites of the double reference path, warps, camera maps, calibration, rt-warp.
+# Suites of the double reference path, warps, camera maps, calibration, image files, rt-warp.
 # rt_resample_reference_tests depends on rt_resample alone (also runs on aarch64 under qemu).
 qiwarp_add_doctest(NAME rt_resample_reference_tests
-  SOURCES reference_core_test.cpp
+  SOURCES reference_core_test.cpp warps_camera_test.cpp
   LIBS rt_resample
   LABELS rt_resample)
+
+if(QIWARP_PORTABLE_ONLY)
+  return()
+endif()
+
+# Image files and the rt-warp command line (runs the built tool).
+qiwarp_add_doctest(NAME rt_warp_cli_tests
+  SOURCES image_file_cli_test.cpp
+  LIBS rt_platform
+  LABELS rt_resample)
+target_compile_definitions(rt_warp_cli_tests PRIVATE
+  RT_WARP_EXE="$<TARGET_FILE:rt-warp>"
+  QIWARP_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
+add_dependencies(rt_warp_cli_tests rt-warp)
+
+# The published PSNR numbers of the 30 x 12-degree rotation experiment (a few seconds).
+qiwarp_add_doctest(NAME rt_resample_quality_tests
+  SOURCES quality_published_test.cpp ${CMAKE_SOURCE_DIR}/bench/quality/quality_experiments.cpp
+  LIBS rt_platform
+  LABELS rt_resample)
+target_include_directories(rt_resample_quality_tests PRIVATE ${CMAKE_SOURCE_DIR}/bench/quality)
+
+# Camera maps against OpenCV (test-only reference; OpenCV is linked into this executable only).
+find_package(OpenCV QUIET COMPONENTS core calib3d imgproc)
+if(OpenCV_FOUND)
+  qiwarp_add_doctest(NAME rt_resample_opencv_maps_tests
+    SOURCES opencv_camera_maps_test.cpp
+    LIBS rt_resample ${OpenCV_LIBS}
+    LABELS rt_resample)
+  target_include_directories(rt_resample_opencv_maps_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+else()
+  message(WARNING "OpenCV not found: the camera-map comparison with OpenCV is not built "
+                  "(scripts/install-deps.sh installs libopencv-dev)")
+endif()
