@@ -1,2 +1,28 @@
 # meshfix_vol_map: the locally injective volumetric map onto the input, the independent validator
 # and the applications (meshfix-vol II). Owned by that issue.
+# CGAL is in two translation units only: exact_orientation.cpp (the map) and
+# check_volume_mesh.cpp (the validator's own copy, which keeps it independent of the map).
+add_library(meshfix_vol_map STATIC
+  src/text_tokens.cpp
+  src/tet_mesh_io.cpp
+  src/read_surface_mesh.cpp
+  src/check_volume_mesh.cpp
+  src/run_check.cpp
+  src/exact_orientation.cpp
+  src/tet_splitter.cpp
+  src/split_boundary_only_elements.cpp
+  src/map_to_input.cpp
+  src/tetrahedralize_surface.cpp
+  src/bent_bar.cpp
+  src/tet_fem.cpp
+  src/heat_geodesic.cpp
+  src/biharmonic_weights.cpp
+  src/positive_winding_number_mesh.cpp)
+target_include_directories(meshfix_vol_map PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(meshfix_vol_map PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL tetgen::tetgen)
+qiwarp_target_warnings(meshfix_vol_map)
+
+# The validator as a standalone tool (meshfix-vol --check calls the same run_check()).
+add_executable(meshfix-check tools/meshfix_check_main.cpp)
+target_link_libraries(meshfix-check PRIVATE meshfix_vol_map)
+qiwarp_target_warnings(meshfix-check)

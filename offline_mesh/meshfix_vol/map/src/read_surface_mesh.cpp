@@ -1,0 +1,300 @@
+#include "meshfix_vol_map/read_surface_mesh.h"
+
+#include <array>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "text_tokens.h"
+
+namespace meshfix_vol_map {
+namespace {
+
+using detail::TextTokens;
+
+bool finish(const std::vector<double>& xyz, const std::vector<long long>& faces,
+            Eigen::MatrixXd& V, Eigen::MatrixXi& F, std::string& error, const std::string& path) {
+  const long long nv = static_cast<long long>(xyz.size() / 3);
+  const long long nf = static_cast<long long>(faces.size() / 3);
+  if (nv == 0 || nf == 0) return error = path + ": no vertices or no triangles", false;
+  V.resize(nv, 3);
+  for (long long i = 0; i < nv; ++i)
+    for (int k = 0; k < 3; ++k) V(i, k) = xyz[3 * i + k];
+  F.resize(nf, 3);
+  for (long long f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const long long v = faces[3 * f + k];
+      if (v < 0 || v >= nv)
+        return error = path + ": triangle " + std::to_string(f) + " refers to vertex " +
+                       std::to_string(v) + " of " + std::to_string(nv),
+               false;
+      F(f, k) = static_cast<int>(v);
+    }
+  return true;
+}
+
+void fan(const std::vector<long long>& poly, std::vector<long long>& faces) {
+  for (size_t i = 1; i + 1 < poly.size(); ++i) {
+    faces.push_back(poly[0]);
+    faces.push_back(poly[i]);
+    faces.push_back(poly[i + 1]);
+  }
+}
+
+bool read_obj(const std::string& path, const std::string& text, Eigen::MatrixXd& V,
+              Eigen::MatrixXi& F, std::string& error) {
+  std::vector<double> xyz;
+  std::vector<long long> faces;
+  std::istringstream in(text);
+  std::string line;
+  int ln = 0;
+  while (std::getline(in, line)) {
+    ++ln;
+    const size_t hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream ls(line);
+    std::string key;
+    if (!(ls >> key)) continue;
+    if (key == "v") {
+      for (int k = 0; k < 3; ++k) {
+        std::string t;
+        char* end = nullptr;
+        if (!(ls >> t)) return error = path + ": line " + std::to_string(ln) + ": short vertex", false;
+        xyz.push_back(std::strtod(t.c_str(), &end));
+        if (*end) return error = path + ": line " + std::to_string(ln) + ": bad number '" + t + "'", false;
+      }
+    } else if (key == "f") {
+      std::vector<long long> poly;
+      std::string corner;
+      const long long nv = static_cast<long long>(xyz.size() / 3);
+      while (ls >> corner) {
+        char* end = nullptr;
+        long long v = std::strtoll(corner.c_str(), &end, 10);
+        if (end == corner.c_str() || (*end && *end != '/') || v == 0)
+          return error = path + ": line " + std::to_string(ln) + ": bad face corner '" + corner + "'", false;
+        poly.push_back(v > 0 ? v - 1 : nv + v);
+      }
+      if (poly.size() < 3)
+        return error = path + ": line " + std::to_string(ln) + ": face with fewer than 3 corners", false;
+      fan(poly, faces);
+    }
+  }
+  return finish(xyz, faces, V, F, error, path);
+}
+
+bool read_off(const std::string& path, const std::string& text, Eigen::MatrixXd& V,
+              Eigen::MatrixXi& F, std::string& error) {
+  TextTokens tok(text, '#');
+  if (tok.next() != "OFF") return error = path + ": OFF header expected", false;
+  long long nv = 0, nf = 0, ne = 0;
+  if (!tok.next_int(nv, error, "vertex count") || !tok.next_int(nf, error, "face count") ||
+      !tok.next_int(ne, error, "edge count") || nv < 0 || nf < 0)
+    return error = path + ": " + (error.empty() ? "negative count" : error), false;
+  std::vector<double> xyz(3 * nv);
+  for (long long i = 0; i < 3 * nv; ++i)
+    if (!tok.next_double(xyz[i], error, "vertex coordinate")) return error = path + ": " + error, false;
+  std::vector<long long> faces;
+  for (long long f = 0; f < nf; ++f) {
+    long long k = 0;
+    if (!tok.next_int(k, error, "corner count") || k < 3)
+      return error = path + ": " + (error.empty() ? "face with fewer than 3 corners" : error), false;
+    std::vector<long long> poly(k);
+    for (long long i = 0; i < k; ++i)
+      if (!tok.next_int(poly[i], error, "face corner")) return error = path + ": " + error, false;
+    // A colour may follow on the same line: it is not an index, skip numbers until the next face
+    // cannot be told apart from colour values in free-form OFF, so colours are not supported.
+    fan(poly, faces);
+  }
+  return finish(xyz, faces, V, F, error, path);
+}
+
+// Welds STL corners with bit-identical coordinates, numbering vertices by first appearance.
+struct Welder {
+  std::map<std::array<uint64_t, 3>, long long> index;
+  std::vector<double> xyz;
+  long long add(const double p[3]) {
+    std::array<uint64_t, 3> key;
+    for (int k = 0; k < 3; ++k) {
+      const double v = p[k] == 0.0 ? 0.0 : p[k];  // +0 and -0 are one point
+      std::memcpy(&key[k], &v, 8);
+    }
+    auto [it, fresh] = index.emplace(key, static_cast<long long>(xyz.size() / 3));
+    if (fresh) xyz.insert(xyz.end(), p, p + 3);
+    return it->second;
+  }
+};
+
+bool read_stl(const std::string& path, const std::string& text, Eigen::MatrixXd& V,
+              Eigen::MatrixXi& F, std::string& error) {
+  Welder w;
+  std::vector<long long> faces;
+  const bool maybe_binary = text.size() >= 84;
+  uint32_t count = 0;
+  if (maybe_binary) std::memcpy(&count, text.data() + 80, 4);
+  if (maybe_binary && text.size() == 84 + 50ull * count) {
+    for (uint32_t t = 0; t < count; ++t) {
+      const char* rec = text.data() + 84 + 50ull * t;
+      for (int c = 0; c < 3; ++c) {
+        float f[3];
+        std::memcpy(f, rec + 12 + 12 * c, 12);
+        const double p[3] = {f[0], f[1], f[2]};
+        faces.push_back(w.add(p));
+      }
+    }
+    return finish(w.xyz, faces, V, F, error, path);
+  }
+  TextTokens tok(text, 0);
+  if (tok.next() != "solid") return error = path + ": neither binary nor ASCII STL", false;
+  while (!tok.done()) {
+    const std::string t = tok.next();
+    if (t == "vertex") {
+      double p[3];
+      for (int k = 0; k < 3; ++k)
+        if (!tok.next_double(p[k], error, "vertex coordinate")) return error = path + ": " + error, false;
+      faces.push_back(w.add(p));
+    }
+  }
+  if (faces.size() % 3) return error = path + ": facet without 3 vertices", false;
+  return finish(w.xyz, faces, V, F, error, path);
+}
+
+// PLY: header, then ASCII or binary elements. Only "vertex" x/y/z and the face index list are
+// kept; every other property is read and dropped.
+bool read_ply(const std::string& path, const std::string& text, Eigen::MatrixXd& V,
+              Eigen::MatrixXi& F, std::string& error) {
+  auto fail = [&](const std::string& e) { return error = path + ": " + e, false; };
+  const size_t hend = text.find("end_header");
+  if (text.compare(0, 3, "ply") != 0 || hend == std::string::npos) return fail("not a PLY file");
+  size_t body = text.find('\n', hend);
+  if (body == std::string::npos) return fail("truncated PLY header");
+  ++body;
+  struct Prop {
+    std::string name, type, count_type;  // count_type non-empty for lists
+  };
+  struct Element {
+    std::string name;
+    long long count = 0;
+    std::vector<Prop> props;
+  };
+  std::vector<Element> elems;
+  std::string format;
+  std::istringstream hs(text.substr(0, hend));
+  std::string line;
+  while (std::getline(hs, line)) {
+    std::istringstream ls(line);
+    std::string k;
+    ls >> k;
+    if (k == "format") ls >> format;
+    else if (k == "element") {
+      Element e;
+      ls >> e.name >> e.count;
+      elems.push_back(e);
+    } else if (k == "property") {
+      if (elems.empty()) return fail("property before element");
+      Prop p;
+      std::string t;
+      ls >> t;
+      if (t == "list") ls >> p.count_type >> p.type >> p.name;
+      else {
+        p.type = t;
+        ls >> p.name;
+      }
+      elems.back().props.push_back(p);
+    }
+  }
+  const bool ascii = format == "ascii";
+  const bool big = format == "binary_big_endian";
+  if (!ascii && !big && format != "binary_little_endian") return fail("unknown PLY format '" + format + "'");
+  auto size_of = [](const std::string& t) -> int {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    return 0;
+  };
+  for (const auto& e : elems)
+    for (const auto& p : e.props)
+      if (!size_of(p.type) || (!p.count_type.empty() && !size_of(p.count_type)))
+        return fail("unknown PLY property type in '" + p.name + "'");
+  size_t pos = body;
+  auto bin = [&](const std::string& t, double& out) {
+    const int s = size_of(t);
+    if (pos + s > text.size()) return false;
+    unsigned char b[8];
+    std::memcpy(b, text.data() + pos, s);
+    pos += s;
+    if (big)
+      for (int i = 0; i < s / 2; ++i) std::swap(b[i], b[s - 1 - i]);
+    if (t == "char" || t == "int8") out = static_cast<int8_t>(b[0]);
+    else if (t == "uchar" || t == "uint8") out = b[0];
+    else if (t == "short" || t == "int16") { int16_t v; std::memcpy(&v, b, 2); out = v; }
+    else if (t == "ushort" || t == "uint16") { uint16_t v; std::memcpy(&v, b, 2); out = v; }
+    else if (t == "int" || t == "int32") { int32_t v; std::memcpy(&v, b, 4); out = v; }
+    else if (t == "uint" || t == "uint32") { uint32_t v; std::memcpy(&v, b, 4); out = v; }
+    else if (t == "float" || t == "float32") { float v; std::memcpy(&v, b, 4); out = v; }
+    else { double v; std::memcpy(&v, b, 8); out = v; }
+    return true;
+  };
+  TextTokens tok(ascii ? text.substr(body) : std::string(), 0);
+  auto value = [&](const std::string& t, double& out) {
+    if (!ascii) return bin(t, out);
+    return tok.next_double(out, error, "PLY value");
+  };
+  std::vector<double> xyz;
+  std::vector<long long> faces;
+  for (const auto& e : elems) {
+    for (long long i = 0; i < e.count; ++i) {
+      double p[3] = {0, 0, 0};
+      int have = 0;
+      for (const auto& pr : e.props) {
+        if (pr.count_type.empty()) {
+          double v;
+          if (!value(pr.type, v)) return fail("truncated element '" + e.name + "'");
+          if (e.name == "vertex") {
+            if (pr.name == "x") p[0] = v, have |= 1;
+            else if (pr.name == "y") p[1] = v, have |= 2;
+            else if (pr.name == "z") p[2] = v, have |= 4;
+          }
+        } else {
+          double c;
+          if (!value(pr.count_type, c) || c < 0) return fail("truncated list in '" + e.name + "'");
+          std::vector<long long> poly(static_cast<size_t>(c));
+          for (auto& x : poly) {
+            double v;
+            if (!value(pr.type, v)) return fail("truncated list in '" + e.name + "'");
+            x = static_cast<long long>(v);
+          }
+          if (e.name == "face" && (pr.name == "vertex_indices" || pr.name == "vertex_index")) {
+            if (poly.size() < 3) return fail("face with fewer than 3 corners");
+            fan(poly, faces);
+          }
+        }
+      }
+      if (e.name == "vertex") {
+        if (have != 7) return fail("vertex without x, y and z");
+        xyz.insert(xyz.end(), p, p + 3);
+      }
+    }
+  }
+  return finish(xyz, faces, V, F, error, path);
+}
+
+}  // namespace
+
+bool read_surface_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F,
+                       std::string& error) {
+  const std::string ext = detail::extension_of(path);
+  if (ext != "obj" && ext != "off" && ext != "stl" && ext != "ply")
+    return error = path + ": unknown surface extension '." + ext + "' (use .obj, .off, .ply or .stl)", false;
+  std::string text;
+  if (!detail::read_file(path, text)) return error = path + ": cannot open", false;
+  if (ext == "obj") return read_obj(path, text, V, F, error);
+  if (ext == "off") return read_off(path, text, V, F, error);
+  if (ext == "stl") return read_stl(path, text, V, F, error);
+  return read_ply(path, text, V, F, error);
+}
+
+}  // namespace meshfix_vol_map

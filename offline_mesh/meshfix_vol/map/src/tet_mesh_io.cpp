@@ -1,0 +1,526 @@
+#include "meshfix_vol_map/tet_mesh_io.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "text_tokens.h"
+
+namespace meshfix_vol_map {
+namespace {
+
+using detail::TextTokens;
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool fill(const std::vector<double>& xyz, const std::vector<long long>& tet, long long base,
+          Eigen::MatrixXd& TV, Eigen::MatrixXi& T, std::string& error, const std::string& path) {
+  const long long nv = static_cast<long long>(xyz.size() / 3);
+  TV.resize(nv, 3);
+  for (long long i = 0; i < nv; ++i)
+    for (int k = 0; k < 3; ++k) TV(i, k) = xyz[3 * i + k];
+  const long long nt = static_cast<long long>(tet.size() / 4);
+  T.resize(nt, 4);
+  for (long long t = 0; t < nt; ++t) {
+    for (int k = 0; k < 4; ++k) {
+      const long long v = tet[4 * t + k] - base;
+      if (v < 0 || v > 2147483647LL) {
+        error = path + ": tetrahedron " + std::to_string(t) + " has vertex index " +
+                std::to_string(tet[4 * t + k]) + " below the first index " + std::to_string(base);
+        return false;
+      }
+      T(t, k) = static_cast<int>(v);
+    }
+  }
+  if (nt == 0) {
+    error = path + ": no tetrahedra";
+    return false;
+  }
+  return true;
+}
+
+// ---- Medit .mesh ---------------------------------------------------------------------------
+bool read_medit(const std::string& path, const std::string& text, Eigen::MatrixXd& TV,
+                Eigen::MatrixXi& T, std::string& error) {
+  TextTokens tok(text, '#');
+  std::vector<double> xyz;
+  std::vector<long long> tet;
+  bool have_vertices = false, have_tets = false, ended = false;
+  // Known sections and the number of values per item (Medit's reference counted in).
+  const std::pair<const char*, int> kSkip[] = {
+      {"edges", 3},           {"triangles", 4},        {"quadrilaterals", 5},
+      {"hexahedra", 9},       {"prisms", 7},           {"corners", 1},
+      {"ridges", 1},          {"requiredvertices", 1}, {"requirededges", 1},
+      {"requiredtriangles", 1}, {"normals", 3},        {"normalatvertices", 2},
+      {"tangents", 3},        {"tangentatvertices", 2}};
+  while (!tok.done() && !ended) {
+    const int ln = tok.line();
+    const std::string key = lower(tok.next());
+    long long v = 0;
+    if (key == "meshversionformatted") {
+      if (!tok.next_int(v, error, "mesh version")) return error = path + ": " + error, false;
+      if (v != 1 && v != 2) {
+        error = path + ": unsupported MeshVersionFormatted " + std::to_string(v);
+        return false;
+      }
+    } else if (key == "dimension") {
+      if (!tok.next_int(v, error, "dimension")) return error = path + ": " + error, false;
+      if (v != 3) {
+        error = path + ": Dimension " + std::to_string(v) + " (a tetrahedral mesh needs 3)";
+        return false;
+      }
+    } else if (key == "vertices") {
+      long long n = 0;
+      if (!tok.next_int(n, error, "vertex count") || n < 0)
+        return error = path + ": " + (error.empty() ? "negative vertex count" : error), false;
+      xyz.resize(3 * n);
+      for (long long i = 0; i < n; ++i) {
+        for (int k = 0; k < 3; ++k)
+          if (!tok.next_double(xyz[3 * i + k], error, "vertex coordinate"))
+            return error = path + ": " + error, false;
+        if (!tok.next_int(v, error, "vertex reference")) return error = path + ": " + error, false;
+      }
+      have_vertices = true;
+    } else if (key == "tetrahedra") {
+      long long n = 0;
+      if (!tok.next_int(n, error, "tetrahedron count") || n < 0)
+        return error = path + ": " + (error.empty() ? "negative tetrahedron count" : error), false;
+      tet.resize(4 * n);
+      for (long long i = 0; i < n; ++i) {
+        for (int k = 0; k < 4; ++k)
+          if (!tok.next_int(tet[4 * i + k], error, "tetrahedron vertex"))
+            return error = path + ": " + error, false;
+        if (!tok.next_int(v, error, "tetrahedron reference"))
+          return error = path + ": " + error, false;
+      }
+      have_tets = true;
+    } else if (key == "end") {
+      ended = true;
+    } else {
+      int per = 0;
+      for (const auto& s : kSkip)
+        if (key == s.first) per = s.second;
+      if (!per) {
+        error = path + ": unknown section '" + key + "' at line " + std::to_string(ln);
+        return false;
+      }
+      long long n = 0;
+      if (!tok.next_int(n, error, "item count") || n < 0)
+        return error = path + ": " + (error.empty() ? "negative item count" : error), false;
+      for (long long i = 0; i < n * per; ++i) {
+        double d;
+        if (!tok.next_double(d, error, "value")) return error = path + ": " + error, false;
+      }
+    }
+  }
+  if (!have_vertices || !have_tets) {
+    error = path + ": Medit file without " + std::string(have_vertices ? "Tetrahedra" : "Vertices");
+    return false;
+  }
+  return fill(xyz, tet, 1, TV, T, error, path);
+}
+
+// ---- Gmsh .msh (ASCII 2.2 and 4.1) -----------------------------------------------------------
+bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd& TV,
+               Eigen::MatrixXi& T, std::string& error) {
+  TextTokens tok(text, 0);
+  std::vector<double> xyz;
+  std::vector<long long> tet;
+  std::vector<long long> node_tag;
+  double version = 0;
+  bool have_nodes = false, have_elements = false;
+  auto fail = [&](const std::string& e) {
+    error = path + ": " + e;
+    return false;
+  };
+  auto skip_to = [&](const std::string& end_tag) {
+    while (!tok.done() && tok.peek() != end_tag) tok.next();
+    if (tok.done()) return false;
+    tok.next();
+    return true;
+  };
+  while (!tok.done()) {
+    const std::string sec = tok.next();
+    if (sec == "$MeshFormat") {
+      long long ft = 0, ds = 0;
+      if (!tok.next_double(version, error, "format version") ||
+          !tok.next_int(ft, error, "file type") || !tok.next_int(ds, error, "data size"))
+        return fail(error);
+      if (ft != 0) return fail("binary Gmsh files are not supported (write ASCII)");
+      if (!(version >= 2.0 && version < 3.0) && !(version >= 4.0 && version < 5.0))
+        return fail("unsupported Gmsh format version " + std::to_string(version));
+      if (!skip_to("$EndMeshFormat")) return fail("missing $EndMeshFormat");
+    } else if (sec == "$Nodes") {
+      if (version == 0) return fail("$Nodes before $MeshFormat");
+      if (version < 3) {
+        long long n = 0, tag = 0;
+        if (!tok.next_int(n, error, "node count") || n < 0) return fail(error);
+        xyz.resize(3 * n);
+        node_tag.resize(n);
+        for (long long i = 0; i < n; ++i) {
+          if (!tok.next_int(tag, error, "node tag")) return fail(error);
+          node_tag[i] = tag;
+          for (int k = 0; k < 3; ++k)
+            if (!tok.next_double(xyz[3 * i + k], error, "node coordinate")) return fail(error);
+        }
+      } else {
+        long long blocks = 0, n = 0, mn = 0, mx = 0;
+        if (!tok.next_int(blocks, error, "entity block count") ||
+            !tok.next_int(n, error, "node count") || !tok.next_int(mn, error, "min tag") ||
+            !tok.next_int(mx, error, "max tag"))
+          return fail(error);
+        for (long long b = 0; b < blocks; ++b) {
+          long long dim = 0, ent = 0, param = 0, cnt = 0;
+          if (!tok.next_int(dim, error, "entity dimension") ||
+              !tok.next_int(ent, error, "entity tag") || !tok.next_int(param, error, "parametric") ||
+              !tok.next_int(cnt, error, "block node count"))
+            return fail(error);
+          if (param) return fail("parametric nodes are not supported");
+          const size_t first = node_tag.size();
+          node_tag.resize(first + cnt);
+          xyz.resize(3 * (first + cnt));
+          for (long long i = 0; i < cnt; ++i)
+            if (!tok.next_int(node_tag[first + i], error, "node tag")) return fail(error);
+          for (long long i = 0; i < cnt; ++i)
+            for (int k = 0; k < 3; ++k)
+              if (!tok.next_double(xyz[3 * (first + i) + k], error, "node coordinate"))
+                return fail(error);
+        }
+        if (static_cast<long long>(node_tag.size()) != n)
+          return fail("node blocks hold " + std::to_string(node_tag.size()) + " nodes, header says " +
+                      std::to_string(n));
+      }
+      if (tok.next() != "$EndNodes") return fail("missing $EndNodes");
+      have_nodes = true;
+    } else if (sec == "$Elements") {
+      if (!have_nodes) return fail("$Elements before $Nodes");
+      std::vector<long long> nodes_per = {0, 2, 3, 4, 4, 8, 6, 5, 3, 6, 9, 10, 27, 18, 14, 1, 8, 20};
+      auto nn = [&](long long type) -> long long {
+        return (type >= 0 && type < static_cast<long long>(nodes_per.size())) ? nodes_per[type] : -1;
+      };
+      if (version < 3) {
+        long long n = 0;
+        if (!tok.next_int(n, error, "element count")) return fail(error);
+        for (long long e = 0; e < n; ++e) {
+          long long id = 0, type = 0, ntags = 0, x = 0;
+          if (!tok.next_int(id, error, "element id") || !tok.next_int(type, error, "element type") ||
+              !tok.next_int(ntags, error, "tag count"))
+            return fail(error);
+          for (long long k = 0; k < ntags; ++k)
+            if (!tok.next_int(x, error, "element tag")) return fail(error);
+          const long long k = nn(type);
+          if (k < 0) return fail("unknown element type " + std::to_string(type));
+          for (long long i = 0; i < k; ++i) {
+            if (!tok.next_int(x, error, "element node")) return fail(error);
+            if (type == 4) tet.push_back(x);
+          }
+        }
+      } else {
+        long long blocks = 0, n = 0, mn = 0, mx = 0;
+        if (!tok.next_int(blocks, error, "entity block count") ||
+            !tok.next_int(n, error, "element count") || !tok.next_int(mn, error, "min tag") ||
+            !tok.next_int(mx, error, "max tag"))
+          return fail(error);
+        for (long long b = 0; b < blocks; ++b) {
+          long long dim = 0, ent = 0, type = 0, cnt = 0, x = 0;
+          if (!tok.next_int(dim, error, "entity dimension") ||
+              !tok.next_int(ent, error, "entity tag") || !tok.next_int(type, error, "element type") ||
+              !tok.next_int(cnt, error, "block element count"))
+            return fail(error);
+          const long long k = nn(type);
+          if (k < 0) return fail("unknown element type " + std::to_string(type));
+          for (long long e = 0; e < cnt; ++e) {
+            if (!tok.next_int(x, error, "element tag")) return fail(error);
+            for (long long i = 0; i < k; ++i) {
+              if (!tok.next_int(x, error, "element node")) return fail(error);
+              if (type == 4) tet.push_back(x);
+            }
+          }
+        }
+      }
+      if (tok.next() != "$EndElements") return fail("missing $EndElements");
+      have_elements = true;
+    } else if (!sec.empty() && sec[0] == '$') {
+      const std::string end = "$End" + sec.substr(1);
+      if (!skip_to(end)) return fail("missing " + end);
+    } else {
+      return fail("unexpected '" + sec + "' at line " + std::to_string(tok.line()));
+    }
+  }
+  if (!have_nodes || !have_elements) return fail("Gmsh file without $Nodes or $Elements");
+  // Node tags -> positions in file order.
+  std::vector<std::pair<long long, long long>> by_tag(node_tag.size());
+  for (size_t i = 0; i < node_tag.size(); ++i) by_tag[i] = {node_tag[i], static_cast<long long>(i)};
+  std::sort(by_tag.begin(), by_tag.end());
+  for (size_t i = 1; i < by_tag.size(); ++i)
+    if (by_tag[i].first == by_tag[i - 1].first)
+      return fail("node tag " + std::to_string(by_tag[i].first) + " appears twice");
+  for (long long& x : tet) {
+    auto it = std::lower_bound(by_tag.begin(), by_tag.end(), std::make_pair(x, -1LL));
+    if (it == by_tag.end() || it->first != x)
+      return fail("tetrahedron refers to unknown node tag " + std::to_string(x));
+    x = it->second;
+  }
+  return fill(xyz, tet, 0, TV, T, error, path);
+}
+
+// ---- legacy VTK ------------------------------------------------------------------------------
+bool read_vtk(const std::string& path, const std::string& text, Eigen::MatrixXd& TV,
+              Eigen::MatrixXi& T, std::string& error) {
+  auto fail = [&](const std::string& e) {
+    error = path + ": " + e;
+    return false;
+  };
+  // Line 1 "# vtk DataFile Version x.y", line 2 a free title: tokenize from line 3 on.
+  size_t p1 = text.find('\n');
+  if (p1 == std::string::npos || text.compare(0, 5, "# vtk") != 0)
+    return fail("not a legacy VTK file (no '# vtk DataFile' header)");
+  size_t p2 = text.find('\n', p1 + 1);
+  if (p2 == std::string::npos) return fail("truncated VTK header");
+  TextTokens tok(text.substr(p2 + 1), 0);
+  if (lower(tok.next()) != "ascii") return fail("only ASCII VTK files are supported");
+  if (lower(tok.next()) != "dataset" || lower(tok.next()) != "unstructured_grid")
+    return fail("DATASET UNSTRUCTURED_GRID expected");
+  std::vector<double> xyz;
+  std::vector<long long> conn, offsets;
+  std::vector<long long> types;
+  bool modern = false;
+  while (!tok.done()) {
+    const std::string key = lower(tok.next());
+    if (key == "points") {
+      long long n = 0;
+      if (!tok.next_int(n, error, "point count") || n < 0) return fail(error);
+      tok.next();  // data type
+      xyz.resize(3 * n);
+      for (long long i = 0; i < 3 * n; ++i)
+        if (!tok.next_double(xyz[i], error, "point coordinate")) return fail(error);
+    } else if (key == "cells") {
+      long long a = 0, b = 0;
+      if (!tok.next_int(a, error, "cell count") || !tok.next_int(b, error, "cell list size"))
+        return fail(error);
+      if (lower(tok.peek()) == "offsets") {  // VTK 5.x: OFFSETS a values, CONNECTIVITY b values
+        modern = true;
+        tok.next();
+        tok.next();
+        offsets.resize(a);
+        for (long long i = 0; i < a; ++i)
+          if (!tok.next_int(offsets[i], error, "cell offset")) return fail(error);
+        if (lower(tok.next()) != "connectivity") return fail("CONNECTIVITY expected after OFFSETS");
+        tok.next();
+        conn.resize(b);
+        for (long long i = 0; i < b; ++i)
+          if (!tok.next_int(conn[i], error, "cell connectivity")) return fail(error);
+      } else {
+        conn.resize(b);
+        for (long long i = 0; i < b; ++i)
+          if (!tok.next_int(conn[i], error, "cell list value")) return fail(error);
+        // Turn "k i0 .. ik-1" records into offsets for one code path below.
+        offsets.assign(1, 0);
+        std::vector<long long> flat;
+        for (long long i = 0, c = 0; c < a; ++c) {
+          if (i >= b) return fail("CELLS list shorter than its cell count");
+          const long long k = conn[i];
+          if (k < 0 || i + 1 + k > b) return fail("malformed CELLS record " + std::to_string(c));
+          flat.insert(flat.end(), conn.begin() + i + 1, conn.begin() + i + 1 + k);
+          offsets.push_back(static_cast<long long>(flat.size()));
+          i += 1 + k;
+        }
+        conn.swap(flat);
+      }
+    } else if (key == "cell_types") {
+      long long n = 0;
+      if (!tok.next_int(n, error, "cell type count")) return fail(error);
+      types.resize(n);
+      for (long long i = 0; i < n; ++i)
+        if (!tok.next_int(types[i], error, "cell type")) return fail(error);
+    } else if (key == "point_data" || key == "cell_data" || key == "field" || key == "metadata") {
+      break;  // attributes follow; the geometry is complete
+    } else {
+      return fail("unexpected keyword '" + key + "' at line " + std::to_string(tok.line() + 2));
+    }
+  }
+  const long long ncell = static_cast<long long>(offsets.empty() ? 0 : offsets.size() - 1);
+  if (static_cast<long long>(types.size()) != ncell)
+    return fail("CELL_TYPES count " + std::to_string(types.size()) + " differs from " +
+                std::to_string(ncell) + " cells" + (modern ? "" : ""));
+  std::vector<long long> tet;
+  for (long long c = 0; c < ncell; ++c) {
+    if (types[c] != 10) continue;
+    if (offsets[c + 1] - offsets[c] != 4)
+      return fail("tetrahedron cell " + std::to_string(c) + " without 4 points");
+    for (long long k = offsets[c]; k < offsets[c + 1]; ++k) tet.push_back(conn[k]);
+  }
+  return fill(xyz, tet, 0, TV, T, error, path);
+}
+
+// ---- TetGen .node + .ele ---------------------------------------------------------------------
+bool read_node_ele(const std::string& path, Eigen::MatrixXd& TV, Eigen::MatrixXi& T,
+                   std::string& error) {
+  const std::string stem = path.substr(0, path.find_last_of('.'));
+  const std::string node_path = stem + ".node", ele_path = stem + ".ele";
+  std::string node_text, ele_text;
+  if (!detail::read_file(node_path, node_text)) return error = node_path + ": cannot open", false;
+  if (!detail::read_file(ele_path, ele_text)) return error = ele_path + ": cannot open", false;
+  TextTokens nt(node_text, '#');
+  long long n = 0, dim = 0, nattr = 0, nbm = 0;
+  if (!nt.next_int(n, error, "node count") || !nt.next_int(dim, error, "dimension") ||
+      !nt.next_int(nattr, error, "attribute count") || !nt.next_int(nbm, error, "marker count"))
+    return error = node_path + ": " + error, false;
+  if (dim != 3) return error = node_path + ": dimension " + std::to_string(dim) + ", 3 expected", false;
+  std::vector<double> xyz(3 * n);
+  long long base = 0;
+  for (long long i = 0; i < n; ++i) {
+    long long id = 0;
+    double d = 0;
+    if (!nt.next_int(id, error, "node index")) return error = node_path + ": " + error, false;
+    if (i == 0) base = id;
+    if (id != base + i)
+      return error = node_path + ": node " + std::to_string(id) + " out of sequence", false;
+    for (int k = 0; k < 3; ++k)
+      if (!nt.next_double(xyz[3 * i + k], error, "node coordinate"))
+        return error = node_path + ": " + error, false;
+    for (long long k = 0; k < nattr + (nbm ? 1 : 0); ++k)
+      if (!nt.next_double(d, error, "node attribute")) return error = node_path + ": " + error, false;
+  }
+  TextTokens et(ele_text, '#');
+  long long m = 0, per = 0, eattr = 0;
+  if (!et.next_int(m, error, "tetrahedron count") || !et.next_int(per, error, "nodes per tet") ||
+      !et.next_int(eattr, error, "attribute count"))
+    return error = ele_path + ": " + error, false;
+  if (per != 4 && per != 10)
+    return error = ele_path + ": " + std::to_string(per) + " nodes per tetrahedron", false;
+  std::vector<long long> tet(4 * m);
+  for (long long t = 0; t < m; ++t) {
+    long long id = 0, x = 0;
+    double d = 0;
+    if (!et.next_int(id, error, "tetrahedron index")) return error = ele_path + ": " + error, false;
+    for (long long k = 0; k < per; ++k) {
+      if (!et.next_int(x, error, "tetrahedron node")) return error = ele_path + ": " + error, false;
+      if (k < 4) tet[4 * t + k] = x;
+    }
+    for (long long k = 0; k < eattr; ++k)
+      if (!et.next_double(d, error, "tetrahedron attribute"))
+        return error = ele_path + ": " + error, false;
+  }
+  return fill(xyz, tet, base, TV, T, error, ele_path);
+}
+
+// ---- writers ---------------------------------------------------------------------------------
+struct FileCloser {
+  void operator()(FILE* f) const { std::fclose(f); }
+};
+using File = std::unique_ptr<FILE, FileCloser>;
+
+void put_xyz(FILE* f, const Eigen::MatrixXd& TV, Eigen::Index i) {
+  std::fprintf(f, "%.17g %.17g %.17g", TV(i, 0), TV(i, 1), TV(i, 2));
+}
+
+bool finish(File& f, const std::string& path, std::string& error) {
+  const bool ok = !std::ferror(f.get());
+  if (std::fclose(f.release()) != 0 || !ok) return error = path + ": write failed", false;
+  return true;
+}
+
+}  // namespace
+
+bool read_tet_mesh(const std::string& path, Eigen::MatrixXd& TV, Eigen::MatrixXi& T,
+                   std::string& error) {
+  const std::string ext = detail::extension_of(path);
+  if (ext == "node" || ext == "ele") return read_node_ele(path, TV, T, error);
+  std::string text;
+  if (ext != "mesh" && ext != "msh" && ext != "vtk") {
+    error = path + ": unknown tet mesh extension '." + ext + "' (use .mesh, .msh, .vtk or .node)";
+    return false;
+  }
+  if (!detail::read_file(path, text)) return error = path + ": cannot open", false;
+  if (ext == "mesh") return read_medit(path, text, TV, T, error);
+  if (ext == "msh") return read_gmsh(path, text, TV, T, error);
+  return read_vtk(path, text, TV, T, error);
+}
+
+bool write_tet_mesh(const std::string& path, const Eigen::MatrixXd& TV, const Eigen::MatrixXi& T,
+                    std::string& error, const PointFields& fields) {
+  const std::string ext = detail::extension_of(path);
+  if (ext != "mesh" && ext != "msh" && ext != "vtk" && ext != "node") {
+    error = path + ": unknown tet mesh extension '." + ext + "' (use .mesh, .msh, .vtk or .node)";
+    return false;
+  }
+  const std::string main_path = path;
+  File f(std::fopen(main_path.c_str(), "wb"));
+  if (!f) return error = main_path + ": cannot write", false;
+  const Eigen::Index nv = TV.rows(), nt = T.rows();
+  if (ext == "mesh") {
+    std::fprintf(f.get(), "MeshVersionFormatted 2\nDimension 3\nVertices\n%ld\n", long(nv));
+    for (Eigen::Index i = 0; i < nv; ++i) {
+      put_xyz(f.get(), TV, i);
+      std::fputs(" 0\n", f.get());
+    }
+    std::fprintf(f.get(), "Tetrahedra\n%ld\n", long(nt));
+    for (Eigen::Index t = 0; t < nt; ++t)
+      std::fprintf(f.get(), "%d %d %d %d 1\n", T(t, 0) + 1, T(t, 1) + 1, T(t, 2) + 1, T(t, 3) + 1);
+    std::fputs("End\n", f.get());
+  } else if (ext == "msh") {
+    std::fputs("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n", f.get());
+    std::fprintf(f.get(), "$Nodes\n1 %ld 1 %ld\n3 1 0 %ld\n", long(nv), long(nv), long(nv));
+    for (Eigen::Index i = 0; i < nv; ++i) std::fprintf(f.get(), "%ld\n", long(i + 1));
+    for (Eigen::Index i = 0; i < nv; ++i) {
+      put_xyz(f.get(), TV, i);
+      std::fputc('\n', f.get());
+    }
+    std::fprintf(f.get(), "$EndNodes\n$Elements\n1 %ld 1 %ld\n3 1 4 %ld\n", long(nt), long(nt),
+                 long(nt));
+    for (Eigen::Index t = 0; t < nt; ++t)
+      std::fprintf(f.get(), "%ld %d %d %d %d\n", long(t + 1), T(t, 0) + 1, T(t, 1) + 1,
+                   T(t, 2) + 1, T(t, 3) + 1);
+    std::fputs("$EndElements\n", f.get());
+  } else if (ext == "vtk") {
+    std::fprintf(f.get(),
+                 "# vtk DataFile Version 3.0\nqiwarp meshfix-vol tetrahedral mesh\nASCII\n"
+                 "DATASET UNSTRUCTURED_GRID\nPOINTS %ld double\n",
+                 long(nv));
+    for (Eigen::Index i = 0; i < nv; ++i) {
+      put_xyz(f.get(), TV, i);
+      std::fputc('\n', f.get());
+    }
+    std::fprintf(f.get(), "CELLS %ld %ld\n", long(nt), long(5 * nt));
+    for (Eigen::Index t = 0; t < nt; ++t)
+      std::fprintf(f.get(), "4 %d %d %d %d\n", T(t, 0), T(t, 1), T(t, 2), T(t, 3));
+    std::fprintf(f.get(), "CELL_TYPES %ld\n", long(nt));
+    for (Eigen::Index t = 0; t < nt; ++t) std::fputs("10\n", f.get());
+    if (!fields.empty()) {
+      std::fprintf(f.get(), "POINT_DATA %ld\n", long(nv));
+      for (const auto& [name, values] : fields) {
+        if (values.size() != nv) {
+          error = path + ": field '" + name + "' has " + std::to_string(values.size()) +
+                  " values for " + std::to_string(nv) + " points";
+          return false;
+        }
+        std::fprintf(f.get(), "SCALARS %s double 1\nLOOKUP_TABLE default\n", name.c_str());
+        for (Eigen::Index i = 0; i < nv; ++i) std::fprintf(f.get(), "%.17g\n", values[i]);
+      }
+    }
+  } else {  // .node + .ele
+    std::fprintf(f.get(), "%ld 3 0 0\n", long(nv));
+    for (Eigen::Index i = 0; i < nv; ++i) {
+      std::fprintf(f.get(), "%ld ", long(i));
+      put_xyz(f.get(), TV, i);
+      std::fputc('\n', f.get());
+    }
+    if (!finish(f, main_path, error)) return false;
+    const std::string ele = path.substr(0, path.size() - 5) + ".ele";
+    f.reset(std::fopen(ele.c_str(), "wb"));
+    if (!f) return error = ele + ": cannot write", false;
+    std::fprintf(f.get(), "%ld 4 0\n", long(nt));
+    for (Eigen::Index t = 0; t < nt; ++t)
+      std::fprintf(f.get(), "%ld %d %d %d %d\n", long(t), T(t, 0), T(t, 1), T(t, 2), T(t, 3));
+    return finish(f, ele, error);
+  }
+  return finish(f, main_path, error);
+}
+
+}  // namespace meshfix_vol_map

@@ -1,0 +1,100 @@
+#include "text_tokens.h"
+
+#include <cctype>
+#include <cerrno>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace meshfix_vol_map::detail {
+
+TextTokens::TextTokens(const std::string& text, char comment) {
+  int line = 1;
+  size_t i = 0;
+  const size_t n = text.size();
+  while (i < n) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      ++i;
+    } else if (std::isspace(static_cast<unsigned char>(c))) {
+      ++i;
+    } else if (comment && c == comment) {
+      while (i < n && text[i] != '\n') ++i;
+    } else {
+      size_t j = i;
+      while (j < n && !std::isspace(static_cast<unsigned char>(text[j])) &&
+             !(comment && text[j] == comment))
+        ++j;
+      tokens_.emplace_back(text, i, j - i);
+      lines_.push_back(line);
+      i = j;
+    }
+  }
+}
+
+const std::string& TextTokens::peek() const {
+  static const std::string kEmpty;
+  return done() ? kEmpty : tokens_[pos_];
+}
+
+int TextTokens::line() const {
+  if (tokens_.empty()) return 1;
+  return lines_[pos_ < lines_.size() ? pos_ : lines_.size() - 1];
+}
+
+std::string TextTokens::next() { return done() ? std::string() : tokens_[pos_++]; }
+
+bool TextTokens::next_double(double& v, std::string& error, const char* what) {
+  if (done()) {
+    error = std::string(what) + " expected at line " + std::to_string(line()) + ", got end of file";
+    return false;
+  }
+  const int ln = line();
+  const std::string& t = tokens_[pos_++];
+  char* end = nullptr;
+  errno = 0;
+  v = std::strtod(t.c_str(), &end);  // glibc strtod rounds correctly: 17 digits round-trip exactly
+  if (end == t.c_str() || *end != '\0') {
+    error = std::string(what) + " expected at line " + std::to_string(ln) + ", got '" + t + "'";
+    return false;
+  }
+  return true;
+}
+
+bool TextTokens::next_int(long long& v, std::string& error, const char* what) {
+  if (done()) {
+    error = std::string(what) + " expected at line " + std::to_string(line()) + ", got end of file";
+    return false;
+  }
+  const int ln = line();
+  const std::string& t = tokens_[pos_++];
+  char* end = nullptr;
+  errno = 0;
+  v = std::strtoll(t.c_str(), &end, 10);
+  if (end == t.c_str() || *end != '\0' || errno == ERANGE) {
+    error = std::string(what) + " expected at line " + std::to_string(ln) + ", got '" + t + "'";
+    return false;
+  }
+  return true;
+}
+
+bool read_file(const std::string& path, std::string& text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  text = ss.str();
+  return true;
+}
+
+std::string extension_of(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  const size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string e = path.substr(dot + 1);
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+}  // namespace meshfix_vol_map::detail

@@ -1,0 +1,36 @@
+// Whitespace tokenizer over a whole text file, shared by the mesh readers of this library.
+// Keeps the line of every token so that errors can name it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace meshfix_vol_map::detail {
+
+class TextTokens {
+ public:
+  // Splits `text` at whitespace; when `comment` is non-zero, the rest of a line after it is skipped.
+  TextTokens(const std::string& text, char comment);
+
+  bool done() const { return pos_ >= tokens_.size(); }
+  const std::string& peek() const;
+  int line() const;  // line of the next token (or of the last one at the end)
+  std::string next();
+  // Numeric reads; on failure set `error` ("<what> expected at line L, got 'x'") and return false.
+  bool next_double(double& v, std::string& error, const char* what);
+  bool next_int(long long& v, std::string& error, const char* what);
+
+ private:
+  std::vector<std::string> tokens_;
+  std::vector<int> lines_;
+  size_t pos_ = 0;
+};
+
+// Reads a whole file; false when it cannot be opened.
+bool read_file(const std::string& path, std::string& text);
+
+// Lower-cased extension without the dot ("" when none).
+std::string extension_of(const std::string& path);
+
+}  // namespace meshfix_vol_map::detail

@@ -1,0 +1,121 @@
+// Ω (map_to_input) on bent bars whose ends interpenetrate: the result must satisfy every
+// requirement, checked by the independent validator and directly (bit-identical boundary, exact
+// positivity through CGAL in the validator); bad calls and exhausted budgets must say so.
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <cstring>
+
+#include "bar_fixture.h"
+#include "meshfix_vol_map/check_volume_mesh.h"
+#include "meshfix_vol_map/exact_orientation.h"
+#include "meshfix_vol_map/map_to_input.h"
+#include "meshfix_vol_map/split_boundary_only_elements.h"
+#include "meshfix_vol_map/tetrahedralize_surface.h"
+
+using namespace meshfix_vol_map;
+
+namespace {
+bool bit_identical(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  return A.rows() == B.rows() && A.cols() == B.cols() &&
+         std::memcmp(A.data(), B.data(), sizeof(double) * A.size()) == 0;
+}
+}  // namespace
+
+TEST_CASE("the bent bar input really self-intersects at V0 and not at U0") {
+  const BarCase c = make_bar_case();
+  // The straight-through tets of U0 placed at V0 positions (interior vertices kept) are not all
+  // positive: the naive map is invalid, so the test below is not trivial.
+  Eigen::MatrixXd naive = c.TU;
+  naive.topRows(c.V0.rows()) = c.V0;
+  CHECK(count_nonpositive_tets(naive, c.TT) > 0);
+  const VolumeMeshCheck u = check_volume_mesh(c.TU, c.TT, c.U0, c.bar.F);
+  CHECK(u.valid);
+}
+
+TEST_CASE("split_boundary_only_elements leaves no tet and no interior face without a free vertex") {
+  BarCase c = make_bar_case();
+  const int n = static_cast<int>(c.V0.rows());
+  Eigen::MatrixXd U = c.TU;
+  Eigen::MatrixXi T = c.TT;
+  const BoundarySplitStats st = split_boundary_only_elements(U, T, n, c.bar.F);
+  MESSAGE("boundary-only tets " << st.boundary_only_tets_before << ", split edges " << st.split_edges
+                                << ", split faces " << st.split_faces);
+  CHECK(st.boundary_only_tets_before > 0);  // TetGen -Y on a thin bar makes them
+  CHECK(st.boundary_only_tets_after == 0);
+  CHECK(st.nonpositive_pieces == 0);
+  CHECK(bit_identical(U.topRows(n), c.U0));
+  const VolumeMeshCheck v = check_volume_mesh(U, T, c.U0, c.bar.F);  // still a valid mesh of U0
+  CHECK(v.valid);
+  for (Eigen::Index t = 0; t < T.rows(); ++t) CHECK((T.row(t).array() >= n).any());
+}
+
+TEST_CASE("map_to_input maps the U0 bar onto the interpenetrating V0 bar") {
+  const BarCase c = make_bar_case();
+  MapToInputOptions opt;
+  opt.max_seconds = 60;
+  const MapToInputResult r = map_to_input(c.TU, c.TT, c.V0, c.bar.F, opt);
+  MESSAGE("valid " << r.valid << " " << r.message << " s=" << r.reached << " steps " << r.steps
+                   << " slim " << r.slim_iterations << " refinements " << r.refinements << " tets "
+                   << r.T.rows() << " seconds " << r.seconds << " energy " << r.energy);
+  REQUIRE(r.valid);
+  CHECK(r.inverted == 0);
+  CHECK(r.reached == 1.0);
+  CHECK(bit_identical(r.TV.topRows(c.V0.rows()), c.V0));
+  const VolumeMeshCheck v = check_volume_mesh(r.TV, r.T, c.V0, c.bar.F);
+  CHECK(v.valid);
+  CHECK(v.inverted() == 0);
+  CHECK(v.max_boundary_deviation == 0.0);
+  CHECK(v.min_dihedral_deg > 1.0);
+}
+
+TEST_CASE("map_to_input on a bar bent from a gentle arc: harder homotopy, still valid") {
+  BarCase p;
+  p.pitch_u0 = 2.0;
+  BarCase c = make_bar_case(p);
+  // Re-bend U0 to 60% of the angle at a larger radius (same length): the map now has to rotate
+  // the far end by about 2.7 radians.
+  const double length = c.radius * c.angle();
+  c.U0 = bend_bar(c.bar.P, length / (0.6 * c.angle()), 2.0);
+  std::string error;
+  REQUIRE(tetrahedralize_surface(c.U0, c.bar.F, "pq1.5Y", c.TU, c.TT, error));
+  const MapToInputResult r = map_to_input(c.TU, c.TT, c.V0, c.bar.F);
+  MESSAGE("steps " << r.steps << " slim " << r.slim_iterations << " refinements " << r.refinements
+                   << " seconds " << r.seconds);
+  REQUIRE_MESSAGE(r.valid, r.message);
+  const VolumeMeshCheck v = check_volume_mesh(r.TV, r.T, c.V0, c.bar.F);
+  CHECK(v.valid);
+  CHECK(bit_identical(r.TV.topRows(c.V0.rows()), c.V0));
+}
+
+TEST_CASE("map_to_input reports an exhausted budget with the best attempt, never a silent result") {
+  const BarCase c = make_bar_case();
+  MapToInputOptions opt;
+  opt.max_steps = 1;  // one boundary step cannot reach V0 from U0 here
+  const MapToInputResult r = map_to_input(c.TU, c.TT, c.V0, c.bar.F, opt);
+  CHECK_FALSE(r.valid);
+  CHECK(r.message.find("step budget") != std::string::npos);
+  CHECK(r.reached < 1.0);
+  // The best attempt has the boundary at V0 and its inverted tets are counted exactly.
+  CHECK(bit_identical(r.TV.topRows(c.V0.rows()), c.V0));
+  CHECK(r.inverted == count_nonpositive_tets(r.TV, r.T));
+  CHECK(r.inverted > 0);
+  CHECK_FALSE(check_volume_mesh(r.TV, r.T, c.V0, c.bar.F).valid);
+  CHECK(invalid_output_path("out/bar.mesh") == "out/bar.invalid.mesh");
+  CHECK(invalid_output_path("a.b/bar") == "a.b/bar.invalid");
+}
+
+TEST_CASE("map_to_input refuses malformed calls with a reason") {
+  const BarCase c = make_bar_case();
+  Eigen::MatrixXi flipped = c.TT;
+  std::swap(flipped(0, 0), flipped(0, 1));
+  MapToInputResult r = map_to_input(c.TU, flipped, c.V0, c.bar.F);
+  CHECK_FALSE(r.valid);
+  CHECK(r.message.find("not positive") != std::string::npos);
+  Eigen::MatrixXi fewer = c.bar.F.topRows(c.bar.F.rows() - 1);
+  r = map_to_input(c.TU, c.TT, c.V0, fewer);
+  CHECK_FALSE(r.valid);
+  CHECK(r.message.find("does not conform") != std::string::npos);
+  r = map_to_input(c.TU.topRows(10), c.TT, c.V0, c.bar.F);
+  CHECK_FALSE(r.valid);
+}
