@@ -6,9 +6,10 @@
 //                   (k0x, k0y) (kernel_def.h's tap convention)
 //   phase   uint16  the sub-pixel phases, x in the low byte, y in the high byte, in 1/256 pixel
 //                   (kPhases = 256, the count KernelDef's fixed-point weights use)
-// plus 16 bytes per *exception*: a pixel whose taps leave the plane's padding (or, for
-// Border::kConstant, whose position lies outside the image), which the engine computes separately
-// with the border rule. bytes() states the total.
+// Pixels whose taps leave the plane's padding (or, for Border::kConstant, whose position lies
+// outside the image) are *exceptions*, computed separately with the border rule: their offset
+// field holds the first tap (k0x, k0y) reduced by the border rule's period, packed as two int16,
+// and runs of them are listed (8 bytes per run; a row has a few). bytes() states the total.
 //
 // Positions are rounded to the nearest 1/256 pixel. The cost of that rounding (PSNR of the
 // quantized against the exact-phase reconstruction) is measured by the engine tests and stated in
@@ -47,16 +48,20 @@ class StaticMap {
   static constexpr int kPhaseBits = 8;
   static constexpr int kPhases = 1 << kPhaseBits;
 
+  // A run of consecutive exception pixels of one output row.
   struct Exception {
-    int32_t pixel;   // output pixel index j * width + i
-    int32_t kx, ky;  // first tap (k0x, k0y) in input coordinates, unextended
-    int32_t outside; // 1: Border::kConstant and the position lies outside the image (output fill)
+    int32_t pixel;    // first output pixel index j * width + i
+    int16_t count;    // pixels in the run
+    int16_t outside;  // 1: Border::kConstant and the positions lie outside the image (output fill)
   };
+  // The first tap of an exception pixel (from its offset field).
+  static int first_tap_x(int32_t packed) { return int16_t(uint32_t(packed) & 0xFFFF); }
+  static int first_tap_y(int32_t packed) { return int16_t(uint32_t(packed) >> 16); }
 
   StaticMap() = default;
-  // map: output pixel -> input position on `layout`'s grid; support: the kernel's W. Throws
-  // std::invalid_argument for a non-finite or absurdly large (|v| > 1e7) coordinate, naming the
-  // output pixel.
+  // map: output pixel -> input position on `layout`'s grid (at most 16000 x 16000); support: the
+  // kernel's W. Throws std::invalid_argument for a non-finite or absurdly large (|v| > 1e8)
+  // coordinate, naming the output pixel.
   StaticMap(const CoordMap& map, int support, const PlaneLayout& layout, BorderSpec border);
 
   int width() const { return width_; }
@@ -65,9 +70,11 @@ class StaticMap {
   const PlaneLayout& layout() const { return layout_; }
   const int32_t* offsets() const { return offsets_.data(); }
   const uint16_t* phases() const { return phases_.data(); }
-  // Sorted by pixel. Their offsets are a harmless in-plane position (the vector loop computes a
-  // value there that the exception pass overwrites).
+  // Sorted by pixel. The vector loops clamp every offset to [0, max_offset()] so an exception's
+  // packed taps read a harmless in-plane position; the exception pass overwrites the result.
   const std::vector<Exception>& exceptions() const { return exceptions_; }
+  int32_t max_offset() const { return max_offset_; }
+  bool is_exception(std::size_t pixel) const;
 
   // First exception index of output row j (row_first(height()) == exceptions().size()).
   std::size_t row_first(int j) const { return row_first_[std::size_t(j)]; }
@@ -85,7 +92,8 @@ class StaticMap {
   std::vector<int32_t> offsets_;
   std::vector<uint16_t> phases_;
   std::vector<Exception> exceptions_;
-  std::vector<std::size_t> row_first_;
+  std::vector<uint32_t> row_first_;
+  int32_t max_offset_ = 0;
 };
 
 }  // namespace engine

@@ -1,0 +1,359 @@
+// Gather-and-weight of one output row over a StaticMap (stages.h), float32 and fixed point.
+//
+// One vector holds N consecutive output pixels. Float: tap weights by Horner from the quantized
+// phase, one gather per tap and channel. Fixed point: the taps of a row are fetched two at a time
+// (one 32-bit gather yields two adjacent int16 coefficients) and weighted by a pairwise
+// int16 x int16 -> int32 multiply-add with the packed weight pair of the phase (one gather from a
+// 1-2 KiB table per pair); the row sums are rounded to the coefficient's Q format and weighted
+// vertically in int32. Pixels in the map's exception list (taps beyond the padding, or outside for
+// Border::kConstant) are recomputed afterwards with the border rule by the scalar code below,
+// which is also the reference.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "rt_resample/engine/stages.h"
+#include "src/engine/plane_util.h"
+
+// Scalar pieces, compiled once (foreach_target.h re-includes this file per target).
+#ifndef RT_RESAMPLE_ENGINE_GATHER_SCALAR_ONCE
+#define RT_RESAMPLE_ENGINE_GATHER_SCALAR_ONCE
+namespace rt_resample {
+namespace engine {
+namespace detail {
+
+// Float weights of the W taps at phase s (Horner, the SIMD kernels' order of operations).
+inline void weights_f32(const GatherKernel& k, float s, float* w) {
+  const int W = k.support, N = k.degree;
+  for (int t = 0; t < W; ++t) {
+    const float* c = k.pieces.data() + (W - 1 - t) * (N + 1);
+    float v = c[N];
+    for (int i = N - 1; i >= 0; --i) v = v * s + c[i];
+    w[t] = v;
+  }
+}
+
+inline int32_t first_tap_x(const StaticMap& m, int32_t offset) {
+  return int32_t(offset % m.layout().stride) - m.layout().pad;
+}
+inline int32_t first_tap_y(const StaticMap& m, int32_t offset) {
+  return int32_t(offset / m.layout().stride) - m.layout().pad;
+}
+
+// One pixel with the border rule (taps extended by extend_index), float.
+inline void pixel_f32(const float* const* planes, int channels, const StaticMap& map,
+                      const GatherKernel& k, Border mode, int32_t kx, int32_t ky, uint16_t phase,
+                      float* value) {
+  const PlaneLayout& l = map.layout();
+  float wx[16], wy[16];
+  weights_f32(k, float(phase & 255) * (1.0f / 256), wx);
+  weights_f32(k, float(phase >> 8) * (1.0f / 256), wy);
+  const int W = k.support;
+  for (int c = 0; c < channels; ++c) {
+    float acc = 0;
+    for (int ty = 0; ty < W; ++ty) {
+      const int y = int(extend_index(ky + ty, l.height, mode));
+      float r = 0;
+      for (int tx = 0; tx < W; ++tx) r += wx[tx] * planes[c][l.index(int(extend_index(kx + tx, l.width, mode)), y)];
+      acc += wy[ty] * r;
+    }
+    value[c] = acc;
+  }
+}
+
+// One pixel, fixed point: exactly the SIMD kernel's integer arithmetic.
+inline void pixel_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
+                        const GatherKernel& k, const FixedFormat& q, Border mode, int32_t kx,
+                        int32_t ky, uint16_t phase, uint8_t* value) {
+  const PlaneLayout& l = map.layout();
+  const int W = k.support, sb = k.scale_bits;
+  const int32_t* wx = k.single_q.data() + (phase & 255) * W;
+  const int32_t* wy = k.single_q.data() + (phase >> 8) * W;
+  const int out_shift = q.coeff_bits + sb;
+  for (int c = 0; c < channels; ++c) {
+    int32_t acc = 0;
+    for (int ty = 0; ty < W; ++ty) {
+      const int y = int(extend_index(ky + ty, l.height, mode));
+      int32_t h = 0;
+      for (int tx = 0; tx < W; ++tx) h += wx[tx] * planes[c][l.index(int(extend_index(kx + tx, l.width, mode)), y)];
+      acc += round_shift(h, sb) * wy[ty];
+    }
+    const int32_t v = round_shift(acc, out_shift);
+    value[c] = uint8_t(std::min(255, std::max(0, v)));
+  }
+}
+
+inline uint8_t fill_u8(double fill) {
+  return uint8_t(std::lround(std::min(255.0, std::max(0.0, fill))));
+}
+
+void exceptions_f32(const float* const* planes, int channels, const StaticMap& map,
+                    const GatherKernel& k, BorderSpec border, int row, float* const* out) {
+  const auto& ex = map.exceptions();
+  const Border mode = border.mode == Border::kConstant ? Border::kHalfSymmetric : border.mode;
+  float v[8];
+  for (std::size_t e = map.row_first(row); e < map.row_first(row + 1); ++e) {
+    for (int32_t p = ex[e].pixel; p < ex[e].pixel + ex[e].count; ++p) {
+      const int i = p - row * map.width();
+      if (ex[e].outside) {
+        for (int c = 0; c < channels; ++c) out[c][i] = float(border.fill);
+        continue;
+      }
+      const int32_t o = map.offsets()[p];
+      pixel_f32(planes, channels, map, k, mode, StaticMap::first_tap_x(o), StaticMap::first_tap_y(o),
+                map.phases()[p], v);
+      for (int c = 0; c < channels; ++c) out[c][i] = v[c];
+    }
+  }
+}
+
+void exceptions_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
+                      const GatherKernel& k, const FixedFormat& q, BorderSpec border, int row,
+                      uint8_t* const* out) {
+  const auto& ex = map.exceptions();
+  const Border mode = border.mode == Border::kConstant ? Border::kHalfSymmetric : border.mode;
+  uint8_t v[8];
+  for (std::size_t e = map.row_first(row); e < map.row_first(row + 1); ++e) {
+    for (int32_t p = ex[e].pixel; p < ex[e].pixel + ex[e].count; ++p) {
+      const int i = p - row * map.width();
+      if (ex[e].outside) {
+        for (int c = 0; c < channels; ++c) out[c][i] = fill_u8(border.fill);
+        continue;
+      }
+      const int32_t o = map.offsets()[p];
+      pixel_fixed(planes, channels, map, k, q, mode, StaticMap::first_tap_x(o), StaticMap::first_tap_y(o),
+                  map.phases()[p], v);
+      for (int c = 0; c < channels; ++c) out[c][i] = v[c];
+    }
+  }
+}
+
+}  // namespace detail
+}  // namespace engine
+}  // namespace rt_resample
+#endif  // RT_RESAMPLE_ENGINE_GATHER_SCALAR_ONCE
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "src/engine/gather.cpp"  // relative to rt_resample/
+#include <hwy/foreach_target.h>                   // IWYU pragma: keep
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace rt_resample {
+namespace engine {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Offsets and phases of pixels [i, i + N) of a row; past the row's end (tail) a copy padded with
+// a safe offset.
+struct ChunkSource {
+  const int32_t* off;
+  const uint16_t* ph;
+};
+
+template <class Fn>
+HWY_INLINE void ForEachChunk(const StaticMap& map, int row, size_t N, Fn&& fn) {
+  const int width = map.width();
+  const int32_t* off = map.offsets() + std::size_t(row) * width;
+  const uint16_t* ph = map.phases() + std::size_t(row) * width;
+  int i = 0;
+  for (; i + int(N) <= width; i += int(N)) fn(i, off + i, ph + i, int(N));
+  if (i < width) {
+    HWY_ALIGN int32_t o[detail::kMaxLanes];
+    HWY_ALIGN uint16_t p[detail::kMaxLanes];
+    const int n = width - i;
+    for (int t = 0; t < int(N); ++t) {
+      o[t] = t < n ? off[i + t] : off[i];
+      p[t] = t < n ? ph[i + t] : ph[i];
+    }
+    fn(i, o, p, n);
+  }
+}
+
+void GatherRowF32(const float* const* planes, int channels, const StaticMap& map,
+                  const GatherKernel& k, BorderSpec border, int row, float* const* out) {
+  const hn::ScalableTag<float> d;
+  const hn::RebindToSigned<decltype(d)> di;
+  const hn::Rebind<uint16_t, decltype(d)> du16;
+  const size_t N = hn::Lanes(d);
+  const int W = k.support, deg = k.degree;
+  const std::ptrdiff_t S = map.layout().stride;
+  HWY_ALIGN float wx[16 * detail::kMaxLanes];
+  HWY_ALIGN float wy[16 * detail::kMaxLanes];
+  HWY_ALIGN float tail[detail::kMaxLanes];
+  const auto inv_phases = hn::Set(d, 1.0f / 256);
+  const auto max_off = hn::Set(di, map.max_offset());
+  ForEachChunk(map, row, N, [&](int i, const int32_t* off, const uint16_t* ph, int n) {
+    const auto o = hn::Min(hn::Max(hn::LoadU(di, off), hn::Zero(di)), max_off);
+    const auto p = hn::PromoteTo(di, hn::LoadU(du16, ph));
+    const auto sx = hn::Mul(hn::ConvertTo(d, hn::And(p, hn::Set(di, 255))), inv_phases);
+    const auto sy = hn::Mul(hn::ConvertTo(d, hn::ShiftRight<8>(p)), inv_phases);
+    for (int t = 0; t < W; ++t) {
+      const float* c = k.pieces.data() + (W - 1 - t) * (deg + 1);
+      auto a = hn::Set(d, c[deg]);
+      auto b = a;
+      for (int e = deg - 1; e >= 0; --e) {
+        a = hn::MulAdd(a, sx, hn::Set(d, c[e]));
+        b = hn::MulAdd(b, sy, hn::Set(d, c[e]));
+      }
+      hn::Store(a, d, wx + t * N);
+      hn::Store(b, d, wy + t * N);
+    }
+    for (int c = 0; c < channels; ++c) {
+      auto acc = hn::Zero(d);
+      for (int ty = 0; ty < W; ++ty) {
+        const float* base = planes[c] + ty * S;
+        auto r = hn::Mul(hn::Load(d, wx), hn::GatherIndex(d, base, o));
+        for (int tx = 1; tx < W; ++tx) r = hn::MulAdd(hn::Load(d, wx + tx * N), hn::GatherIndex(d, base + tx, o), r);
+        acc = hn::MulAdd(hn::Load(d, wy + ty * N), r, acc);
+      }
+      if (n == int(N)) {
+        hn::StoreU(acc, d, out[c] + i);
+      } else {
+        hn::Store(acc, d, tail);
+        std::memcpy(out[c] + i, tail, sizeof(float) * std::size_t(n));
+      }
+    }
+  });
+  detail::exceptions_f32(planes, channels, map, k, border, row, out);
+}
+
+// Pairwise int16 products summed into int32 lanes: acc + a.lo * b.lo + a.hi * b.hi, where each
+// int32 lane of a and b holds two int16 (lo in the low half).
+template <class D32, class V32>
+HWY_INLINE V32 PairMulAdd(D32 d32, V32 a, V32 b, V32 acc) {
+#if HWY_ARCH_X86 && HWY_TARGET != HWY_SCALAR
+  const hn::Repartition<int16_t, D32> d16;
+  V32 unused = hn::Zero(d32);
+  return hn::ReorderWidenMulAccumulate(d32, hn::BitCast(d16, a), hn::BitCast(d16, b), acc, unused);
+#else
+  (void)d32;
+  const V32 alo = hn::ShiftRight<16>(hn::ShiftLeft<16>(a)), ahi = hn::ShiftRight<16>(a);
+  const V32 blo = hn::ShiftRight<16>(hn::ShiftLeft<16>(b)), bhi = hn::ShiftRight<16>(b);
+  return hn::Add(acc, hn::Add(hn::Mul(alo, blo), hn::Mul(ahi, bhi)));
+#endif
+}
+
+void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap& map,
+                    const GatherKernel& k, const FixedFormat& q, BorderSpec border, int row,
+                    uint8_t* const* out) {
+  const hn::ScalableTag<int32_t> d32;
+  const hn::Rebind<uint16_t, decltype(d32)> du16;
+  const hn::Rebind<uint8_t, decltype(d32)> du8;
+  const size_t N = hn::Lanes(d32);
+  const int W = k.support, K = k.pairs(), sb = k.scale_bits;
+  const int out_shift = q.coeff_bits + sb;
+  const std::ptrdiff_t S = map.layout().stride;
+  HWY_ALIGN int32_t wx[8 * detail::kMaxLanes];
+  HWY_ALIGN int32_t wy[16 * detail::kMaxLanes];
+  HWY_ALIGN uint8_t tail[detail::kMaxLanes];
+  const auto row_round = hn::Set(d32, 1 << (sb - 1));
+  const auto out_round = hn::Set(d32, 1 << (out_shift - 1));
+  const auto zero = hn::Zero(d32);
+  const auto max8 = hn::Set(d32, 255);
+  const auto max_off = hn::Set(d32, map.max_offset());
+  ForEachChunk(map, row, N, [&](int i, const int32_t* off, const uint16_t* ph, int n) {
+    const auto o = hn::Min(hn::Max(hn::LoadU(d32, off), zero), max_off);
+    const auto p = hn::BitCast(d32, hn::PromoteTo(hn::RebindToUnsigned<decltype(d32)>(), hn::LoadU(du16, ph)));
+    const auto px = hn::And(p, hn::Set(d32, 255));
+    const auto py = hn::ShiftRight<8>(p);
+    const auto pxK = hn::Mul(px, hn::Set(d32, K));
+    const auto pyW = hn::Mul(py, hn::Set(d32, W));
+    for (int kk = 0; kk < K; ++kk) hn::Store(hn::GatherIndex(d32, k.pair_q.data() + kk, pxK), d32, wx + kk * N);
+    for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, pyW), d32, wy + t * N);
+    const auto ob = hn::ShiftLeft<1>(o);  // byte offsets of the first taps
+    for (int c = 0; c < channels; ++c) {
+      const int32_t* base = reinterpret_cast<const int32_t*>(planes[c]);
+      auto acc = zero;
+      for (int ty = 0; ty < W; ++ty) {
+        auto h = zero;
+        for (int kk = 0; kk < K; ++kk) {
+          const auto byte_off = hn::Add(ob, hn::Set(d32, int32_t(2 * (ty * S + 2 * kk))));
+          h = PairMulAdd(d32, hn::GatherOffset(d32, base, byte_off), hn::Load(d32, wx + kk * N), h);
+        }
+        h = hn::ShiftRightSame(hn::Add(h, row_round), sb);
+        acc = hn::Add(acc, hn::Mul(h, hn::Load(d32, wy + ty * N)));
+      }
+      auto v = hn::ShiftRightSame(hn::Add(acc, out_round), out_shift);
+      v = hn::Min(hn::Max(v, zero), max8);
+      const auto b = hn::DemoteTo(du8, v);
+      if (n == int(N)) {
+        hn::StoreU(b, du8, out[c] + i);
+      } else {
+        hn::Store(b, du8, tail);
+        std::memcpy(out[c] + i, tail, std::size_t(n));
+      }
+    }
+  });
+  detail::exceptions_fixed(planes, channels, map, k, q, border, row, out);
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace engine
+}  // namespace rt_resample
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace rt_resample {
+namespace engine {
+
+HWY_EXPORT(GatherRowF32);
+HWY_EXPORT(GatherRowFixed);
+
+namespace {
+void check(const StaticMap& map, const GatherKernel& k, int channels, int row) {
+  if (map.support() != k.support) throw std::invalid_argument("gather: map and kernel support differ");
+  if (channels < 1 || channels > 8) throw std::invalid_argument("gather: 1..8 channels");
+  if (row < 0 || row >= map.height()) throw std::invalid_argument("gather: row outside the map");
+}
+}  // namespace
+
+void gather_row_f32(const float* const* planes, int channels, const StaticMap& map,
+                    const GatherKernel& kernel, BorderSpec border, int row, float* const* out) {
+  check(map, kernel, channels, row);
+  HWY_DYNAMIC_DISPATCH(GatherRowF32)(planes, channels, map, kernel, border, row, out);
+}
+
+void gather_row_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
+                      const GatherKernel& kernel, const FixedFormat& q, BorderSpec border,
+                      int row, uint8_t* const* out) {
+  check(map, kernel, channels, row);
+  HWY_DYNAMIC_DISPATCH(GatherRowFixed)(planes, channels, map, kernel, q, border, row, out);
+}
+
+namespace reference {
+
+void gather_row_f32(const float* const* planes, int channels, const StaticMap& map,
+                    const GatherKernel& kernel, BorderSpec border, int row, float* const* out) {
+  check(map, kernel, channels, row);
+  float v[8];
+  for (int i = 0; i < map.width(); ++i) {
+    const std::size_t p = std::size_t(row) * map.width() + i;
+    const int32_t o = map.offsets()[p];
+    detail::pixel_f32(planes, channels, map, kernel, border.mode, detail::first_tap_x(map, o),
+                      detail::first_tap_y(map, o), map.phases()[p], v);
+    for (int c = 0; c < channels; ++c) out[c][i] = v[c];
+  }
+  detail::exceptions_f32(planes, channels, map, kernel, border, row, out);
+}
+
+void gather_row_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
+                      const GatherKernel& kernel, const FixedFormat& q, BorderSpec border,
+                      int row, uint8_t* const* out) {
+  check(map, kernel, channels, row);
+  uint8_t v[8];
+  for (int i = 0; i < map.width(); ++i) {
+    const std::size_t p = std::size_t(row) * map.width() + i;
+    const int32_t o = map.offsets()[p];
+    detail::pixel_fixed(planes, channels, map, kernel, q, border.mode, detail::first_tap_x(map, o),
+                        detail::first_tap_y(map, o), map.phases()[p], v);
+    for (int c = 0; c < channels; ++c) out[c][i] = v[c];
+  }
+  detail::exceptions_fixed(planes, channels, map, kernel, q, border, row, out);
+}
+
+}  // namespace reference
+}  // namespace engine
+}  // namespace rt_resample
+#endif  // HWY_ONCE

@@ -1,0 +1,60 @@
+// Small scalar helpers shared by the engine's SIMD kernels and their scalar references.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+#include "rt_resample/border.h"
+#include "rt_resample/engine/stages.h"
+
+namespace rt_resample {
+namespace engine {
+namespace detail {
+
+inline uint32_t read_sample(const ChannelSource& in, int x, int y) {
+  const uint8_t* p = in.base + std::ptrdiff_t(y) * in.row_stride + std::ptrdiff_t(x) * in.step;
+  if (in.bytes == 1) return *p;
+  uint16_t v;
+  std::memcpy(&v, p, 2);
+  return v;
+}
+
+// Fills the plane's padding from its interior by the border rule: the columns of every interior
+// row, then whole padded rows.
+template <typename T>
+void fill_padding(T* plane, const PlaneLayout& l, Border mode) {
+  for (int y = 0; y < l.height; ++y) {
+    T* row = plane + l.index(0, y);
+    for (int x = -l.pad; x < 0; ++x) row[x] = row[extend_index(x, l.width, mode)];
+    for (int x = l.width; x < l.width + l.pad; ++x) row[x] = row[extend_index(x, l.width, mode)];
+  }
+  const std::size_t row_bytes = sizeof(T) * std::size_t(l.width + 2 * l.pad);
+  for (int y = -l.pad; y < 0; ++y)
+    std::memcpy(plane + l.index(-l.pad, y), plane + l.index(-l.pad, int(extend_index(y, l.height, mode))), row_bytes);
+  for (int y = l.height; y < l.height + l.pad; ++y)
+    std::memcpy(plane + l.index(-l.pad, y), plane + l.index(-l.pad, int(extend_index(y, l.height, mode))), row_bytes);
+}
+
+// round(v * c / 2^15), exactly, in 32-bit arithmetic: |v| < 2^27 and |c| < 2^17 - 1 keep every
+// partial product in range. The SIMD kernels compute the same expression lane by lane.
+inline int32_t mul_q15(int32_t c, int32_t v) {
+  const int32_t vh = v >> 14;          // floor
+  const int32_t vl = v & 0x3FFF;       // v - vh * 2^14, in [0, 2^14)
+  const int32_t t = vl * c + (1 << 14);
+  return (vh * c + (t >> 14)) >> 1;
+}
+
+inline int16_t saturate_i16(int32_t v) {
+  return int16_t(v < -32768 ? -32768 : v > 32767 ? 32767 : v);
+}
+
+inline int32_t round_shift(int32_t v, int bits) {
+  return bits == 0 ? v : (v + (1 << (bits - 1))) >> bits;
+}
+
+constexpr int kFirStrip = 64;  // columns per strip of the vertical FIR's scratch
+constexpr int kMaxLanes = 64;  // the widest vector of 32-bit lanes on any Highway target
+
+}  // namespace detail
+}  // namespace engine
+}  // namespace rt_resample

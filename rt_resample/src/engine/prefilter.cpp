@@ -1,0 +1,344 @@
+// The prefilter c = q * f of one channel into a padded plane (stages.h), float32 and fixed point.
+//
+// Rows: a band of N rows (N = the vector's lane count) is transposed into scratch so that one
+// vector holds sample x of all N rows; the FIR, the forward and the backward recursion then run
+// along x with every lane an independent row (the "many rows at once" form of the horizontal
+// recursion). Columns: vectors run along the row, the recursions step over rows, in strips of
+// columns so a strip's rows stay in cache between the forward and the backward pass.
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+#include "rt_resample/engine/stages.h"
+#include "src/engine/plane_util.h"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "src/engine/prefilter.cpp"  // relative to rt_resample/
+#include <hwy/foreach_target.h>                      // IWYU pragma: keep
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace rt_resample {
+namespace engine {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Arithmetic policies: float (fused multiply-add) and Q15 fixed point (detail::mul_q15 lane-wise).
+struct FloatArith {
+  using T = float;
+  using D = hn::ScalableTag<float>;
+  using V = hn::Vec<D>;
+  static const float* lower(const LinePlan& p) { return p.lower_f.data(); }
+  static const float* upper(const LinePlan& p) { return p.upper_f.data(); }
+  static const float* inv_diag(const LinePlan& p) { return p.inv_diag_f.data(); }
+  static const float* fir(const LinePlan& p) { return p.fir_f.data(); }
+  static HWY_INLINE V Mul(D d, T c, V v) { return hn::Mul(hn::Set(d, c), v); }
+  static HWY_INLINE V MulAdd(D d, T c, V v, V acc) { return hn::MulAdd(hn::Set(d, c), v, acc); }
+  static HWY_INLINE V NegMulAdd(D d, T c, V v, V acc) { return hn::NegMulAdd(hn::Set(d, c), v, acc); }
+};
+
+struct FixedArith {
+  using T = int32_t;
+  using D = hn::ScalableTag<int32_t>;
+  using V = hn::Vec<D>;
+  static const int32_t* lower(const LinePlan& p) { return p.lower_q.data(); }
+  static const int32_t* upper(const LinePlan& p) { return p.upper_q.data(); }
+  static const int32_t* inv_diag(const LinePlan& p) { return p.inv_diag_q.data(); }
+  static const int32_t* fir(const LinePlan& p) { return p.fir_q.data(); }
+  static HWY_INLINE V Mul(D d, T c, V v) {
+    const V cv = hn::Set(d, c);
+    const V vh = hn::ShiftRight<14>(v);
+    const V vl = hn::And(v, hn::Set(d, 0x3FFF));
+    const V t = hn::Add(hn::Mul(vl, cv), hn::Set(d, 1 << 14));
+    return hn::ShiftRight<1>(hn::Add(hn::Mul(vh, cv), hn::ShiftRight<14>(t)));
+  }
+  static HWY_INLINE V MulAdd(D d, T c, V v, V acc) { return hn::Add(acc, Mul(d, c, v)); }
+  static HWY_INLINE V NegMulAdd(D d, T c, V v, V acc) { return hn::Sub(acc, Mul(d, c, v)); }
+};
+
+// The three line operations on `count` vectors at p, p + step, ... (step in elements).
+template <class A>
+HWY_INLINE void LineFir(typename A::D d, const LinePlan& plan, const typename A::T* src,
+                        std::ptrdiff_t src_step, typename A::T* dst, std::ptrdiff_t dst_step,
+                        int count, std::ptrdiff_t lane_count) {
+  // dst[i] = sum_j fir[r + j] src[extend(i + j)]; lane_count: vectors per position (1 for rows).
+  const int r = int(plan.fir.size()) / 2;
+  const typename A::T* f = A::fir(plan);
+  const size_t N = hn::Lanes(d);
+  for (int i = 0; i < count; ++i) {
+    for (std::ptrdiff_t k = 0; k < lane_count; ++k) {
+      auto acc = hn::Zero(d);
+      for (int j = -r; j <= r; ++j) {
+        const long s = extend_index(i + j, count, plan.mode);
+        acc = A::MulAdd(d, f[r + j], hn::LoadU(d, src + s * src_step + k * std::ptrdiff_t(N)), acc);
+      }
+      hn::StoreU(acc, d, dst + i * dst_step + k * std::ptrdiff_t(N));
+    }
+  }
+}
+
+template <class A>
+HWY_INLINE void LineForward(typename A::D d, const LinePlan& plan, typename A::T* p,
+                            std::ptrdiff_t step) {
+  const int m = plan.m, n = plan.n;
+  const typename A::T* L = A::lower(plan);
+  if (m == 2 && n >= 2) {
+    // Common case (5-tap IFIR): the two previous values stay in registers.
+    auto y2 = hn::LoadU(d, p);
+    auto y1 = A::NegMulAdd(d, L[1 * 2 + 0], y2, hn::LoadU(d, p + step));
+    hn::StoreU(y1, d, p + step);
+    for (int i = 2; i < n; ++i) {
+      typename A::T* q = p + i * step;
+      auto y = A::NegMulAdd(d, L[i * 2 + 0], y1, A::NegMulAdd(d, L[i * 2 + 1], y2, hn::LoadU(d, q)));
+      hn::StoreU(y, d, q);
+      y2 = y1;
+      y1 = y;
+    }
+    return;
+  }
+  for (int i = 1; i < n; ++i) {
+    typename A::T* q = p + i * step;
+    auto y = hn::LoadU(d, q);
+    for (int l = 1; l <= m && l <= i; ++l) y = A::NegMulAdd(d, L[i * m + l - 1], hn::LoadU(d, q - l * step), y);
+    hn::StoreU(y, d, q);
+  }
+}
+
+template <class A>
+HWY_INLINE void LineBackward(typename A::D d, const LinePlan& plan, typename A::T* p,
+                             std::ptrdiff_t step) {
+  const int m = plan.m, n = plan.n;
+  const typename A::T* U = A::upper(plan);
+  const typename A::T* G = A::inv_diag(plan);
+  if (m == 2 && n >= 2) {
+    typename A::T* q = p + (n - 1) * step;
+    auto c2 = A::Mul(d, G[n - 1], hn::LoadU(d, q));
+    hn::StoreU(c2, d, q);
+    q -= step;
+    auto c1 = A::NegMulAdd(d, U[(n - 2) * 2 + 0], c2, A::Mul(d, G[n - 2], hn::LoadU(d, q)));
+    hn::StoreU(c1, d, q);
+    for (int i = n - 3; i >= 0; --i) {
+      q = p + i * step;
+      auto c = A::NegMulAdd(d, U[i * 2 + 1], c2, A::NegMulAdd(d, U[i * 2 + 0], c1, A::Mul(d, G[i], hn::LoadU(d, q))));
+      // Same order as the generic loop: l = 1 first, then l = 2.
+      hn::StoreU(c, d, q);
+      c2 = c1;
+      c1 = c;
+    }
+    return;
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    typename A::T* q = p + i * step;
+    auto c = A::Mul(d, G[i], hn::LoadU(d, q));
+    for (int l = 1; l <= m && i + l < n; ++l) c = A::NegMulAdd(d, U[i * m + l - 1], hn::LoadU(d, q + l * step), c);
+    hn::StoreU(c, d, q);
+  }
+}
+
+// Rows, then columns, into work (T, layout-shaped); the caller converts / pads.
+template <class A>
+void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                    const PlaneLayout& layout, int input_shift, typename A::T* work,
+                    typename A::T* scratch) {
+  using T = typename A::T;
+  const typename A::D d;
+  const size_t N = hn::Lanes(d);
+  const int w = layout.width, h = layout.height;
+  T* band = scratch;
+  T* band2 = scratch + std::size_t(w) * N;
+  for (int y0 = 0; y0 < h; y0 += int(N)) {
+    const int nr = std::min(int(N), h - y0);
+    for (int l = 0; l < int(N); ++l) {
+      if (l >= nr) {
+        for (int x = 0; x < w; ++x) band[std::size_t(x) * N + l] = T(0);
+        continue;
+      }
+      const uint8_t* src = in.base + std::ptrdiff_t(y0 + l) * in.row_stride;
+      if (in.bytes == 1) {
+        for (int x = 0; x < w; ++x) band[std::size_t(x) * N + l] = T(src[x * in.step]) * T(1 << input_shift);
+      } else {
+        for (int x = 0; x < w; ++x) {
+          uint16_t v;
+          std::memcpy(&v, src + x * in.step, 2);
+          band[std::size_t(x) * N + l] = T(v) * T(1 << input_shift);
+        }
+      }
+    }
+    T* line = band;
+    if (!rows.fir.empty()) {
+      LineFir<A>(d, rows, band, std::ptrdiff_t(N), band2, std::ptrdiff_t(N), w, 1);
+      line = band2;
+    }
+    if (rows.m > 0) {
+      LineForward<A>(d, rows, line, std::ptrdiff_t(N));
+      LineBackward<A>(d, rows, line, std::ptrdiff_t(N));
+    }
+    for (int l = 0; l < nr; ++l) {
+      T* dst = work + layout.index(0, y0 + l);
+      for (int x = 0; x < w; ++x) dst[x] = line[std::size_t(x) * N + l];
+    }
+  }
+  // Columns, in strips of kFirStrip columns (whole vectors; the last one runs into the padding).
+  const int strip = detail::kFirStrip;
+  const std::ptrdiff_t S = layout.stride;
+  for (int x0 = 0; x0 < w; x0 += strip) {
+    const int vectors = int((std::min(strip, w - x0) + int(N) - 1) / int(N));
+    T* top = work + layout.index(x0, 0);
+    if (!cols.fir.empty()) {
+      // Copy the strip, then filter it back into the plane.
+      const std::ptrdiff_t bs = std::ptrdiff_t(vectors) * std::ptrdiff_t(N);
+      for (int y = 0; y < h; ++y) std::memcpy(band + y * bs, top + y * S, sizeof(T) * std::size_t(bs));
+      LineFir<A>(d, cols, band, bs, top, S, h, vectors);
+    }
+    if (cols.m > 0) {
+      for (int k = 0; k < vectors; ++k) {
+        LineForward<A>(d, cols, top + k * std::ptrdiff_t(N), S);
+      }
+      for (int k = 0; k < vectors; ++k) {
+        LineBackward<A>(d, cols, top + k * std::ptrdiff_t(N), S);
+      }
+    }
+  }
+}
+
+void PrefilterF32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                  const PlaneLayout& layout, float* plane, float* scratch) {
+  PrefilterPlane<FloatArith>(in, rows, cols, layout, 0, plane, scratch);
+  detail::fill_padding(plane, layout, rows.mode);
+}
+
+void PrefilterFixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                    const FixedFormat& q, const PlaneLayout& layout, int32_t* work,
+                    int32_t* scratch, int16_t* plane) {
+  PrefilterPlane<FixedArith>(in, rows, cols, layout, q.work_bits, work, scratch);
+  // Q(work) int32 -> Q(coeff) int16, rounded and saturated.
+  const hn::ScalableTag<int32_t> d32;
+  const hn::Rebind<int16_t, decltype(d32)> d16;
+  const size_t N = hn::Lanes(d32);
+  const int sh = q.work_bits - q.coeff_bits;
+  const auto round = hn::Set(d32, sh ? 1 << (sh - 1) : 0);
+  for (int y = 0; y < layout.height; ++y) {
+    const int32_t* src = work + layout.index(0, y);
+    int16_t* dst = plane + layout.index(0, y);
+    int x = 0;
+    for (; x + int(N) <= layout.width; x += int(N)) {
+      const auto v = hn::ShiftRightSame(hn::Add(hn::LoadU(d32, src + x), round), sh);
+      hn::StoreU(hn::DemoteTo(d16, v), d16, dst + x);  // DemoteTo saturates
+    }
+    for (; x < layout.width; ++x) dst[x] = detail::saturate_i16(detail::round_shift(src[x], sh));
+  }
+  detail::fill_padding(plane, layout, rows.mode);
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace engine
+}  // namespace rt_resample
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace rt_resample {
+namespace engine {
+
+HWY_EXPORT(PrefilterF32);
+HWY_EXPORT(PrefilterFixed);
+
+namespace {
+void check_plans(const LinePlan& rows, const LinePlan& cols, const PlaneLayout& layout) {
+  if (rows.n != layout.width || cols.n != layout.height)
+    throw std::invalid_argument("prefilter: line plans do not match the plane size");
+}
+}  // namespace
+
+std::size_t prefilter_scratch_elements(const PlaneLayout& layout) {
+  return std::max(2 * std::size_t(layout.width) * detail::kMaxLanes,
+                  std::size_t(layout.height) * (detail::kFirStrip + detail::kMaxLanes));
+}
+
+void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                   const PlaneLayout& layout, float* plane, float* scratch) {
+  check_plans(rows, cols, layout);
+  HWY_DYNAMIC_DISPATCH(PrefilterF32)(in, rows, cols, layout, plane, scratch);
+}
+
+void prefilter_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                     const FixedFormat& q, const PlaneLayout& layout, int32_t* work,
+                     int32_t* scratch, int16_t* plane) {
+  check_plans(rows, cols, layout);
+  HWY_DYNAMIC_DISPATCH(PrefilterFixed)(in, rows, cols, q, layout, work, scratch, plane);
+}
+
+namespace reference {
+
+namespace {
+// One line, in place, scalar: FIR, forward, backward. Mul/NegMulAdd as the SIMD policies.
+template <typename T, typename MulFn>
+void filter_line(const LinePlan& p, const T* fir, const T* lower, const T* upper, const T* inv,
+                 std::vector<T>& v, std::vector<T>& tmp, MulFn mul) {
+  const int n = p.n, m = p.m;
+  if (!p.fir.empty()) {
+    const int r = int(p.fir.size()) / 2;
+    tmp = v;
+    for (int i = 0; i < n; ++i) {
+      T acc = T(0);
+      for (int j = -r; j <= r; ++j) acc = acc + mul(fir[r + j], tmp[extend_index(i + j, n, p.mode)]);
+      v[i] = acc;
+    }
+  }
+  if (m == 0) return;
+  for (int i = 1; i < n; ++i) {
+    for (int l = 1; l <= m && l <= i; ++l) v[i] = v[i] - mul(lower[i * m + l - 1], v[i - l]);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    T c = mul(inv[i], v[i]);
+    for (int l = 1; l <= m && i + l < n; ++l) c = c - mul(upper[i * m + l - 1], v[i + l]);
+    v[i] = c;
+  }
+}
+
+template <typename T, typename MulFn>
+void prefilter_plane(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                     const PlaneLayout& layout, int shift, const T* const* rc, const T* const* cc,
+                     T* work, MulFn mul) {
+  std::vector<T> v, tmp;
+  v.resize(layout.width);
+  for (int y = 0; y < layout.height; ++y) {
+    for (int x = 0; x < layout.width; ++x) v[x] = T(detail::read_sample(in, x, y)) * T(1 << shift);
+    filter_line(rows, rc[0], rc[1], rc[2], rc[3], v, tmp, mul);
+    for (int x = 0; x < layout.width; ++x) work[layout.index(x, y)] = v[x];
+  }
+  v.resize(layout.height);
+  for (int x = 0; x < layout.width; ++x) {
+    for (int y = 0; y < layout.height; ++y) v[y] = work[layout.index(x, y)];
+    filter_line(cols, cc[0], cc[1], cc[2], cc[3], v, tmp, mul);
+    for (int y = 0; y < layout.height; ++y) work[layout.index(x, y)] = v[y];
+  }
+}
+}  // namespace
+
+void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                   const PlaneLayout& layout, float* plane, float* /*scratch*/) {
+  check_plans(rows, cols, layout);
+  const float* rc[4] = {rows.fir_f.data(), rows.lower_f.data(), rows.upper_f.data(), rows.inv_diag_f.data()};
+  const float* cc[4] = {cols.fir_f.data(), cols.lower_f.data(), cols.upper_f.data(), cols.inv_diag_f.data()};
+  prefilter_plane<float>(in, rows, cols, layout, 0, rc, cc, plane, [](float c, float v) { return c * v; });
+  detail::fill_padding(plane, layout, rows.mode);
+}
+
+void prefilter_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                     const FixedFormat& q, const PlaneLayout& layout, int32_t* work,
+                     int32_t* /*scratch*/, int16_t* plane) {
+  check_plans(rows, cols, layout);
+  const int32_t* rc[4] = {rows.fir_q.data(), rows.lower_q.data(), rows.upper_q.data(), rows.inv_diag_q.data()};
+  const int32_t* cc[4] = {cols.fir_q.data(), cols.lower_q.data(), cols.upper_q.data(), cols.inv_diag_q.data()};
+  prefilter_plane<int32_t>(in, rows, cols, layout, q.work_bits, rc, cc, work, detail::mul_q15);
+  const int sh = q.work_bits - q.coeff_bits;
+  for (int y = 0; y < layout.height; ++y)
+    for (int x = 0; x < layout.width; ++x)
+      plane[layout.index(x, y)] = detail::saturate_i16(detail::round_shift(work[layout.index(x, y)], sh));
+  detail::fill_padding(plane, layout, rows.mode);
+}
+
+}  // namespace reference
+}  // namespace engine
+}  // namespace rt_resample
+#endif  // HWY_ONCE

@@ -1,0 +1,429 @@
+#include "rt_resample/engine/resampler.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <hwy/aligned_allocator.h>
+
+#include "rt_resample/convert.h"
+#include "rt_resample/engine/stages.h"
+#include "rt_resample/engine/static_map.h"
+#include "rt_resample/kernels.h"
+#include "rt_resample/simd_targets.h"
+#include "src/engine/worker_pool.h"
+
+namespace rt_resample {
+namespace engine {
+
+const char* arithmetic_name(Arithmetic a) {
+  switch (a) {
+    case Arithmetic::kAuto: return "auto";
+    case Arithmetic::kFloat: return "float";
+    case Arithmetic::kFixed: return "fixed";
+  }
+  return "?";
+}
+
+namespace {
+
+// Where one channel's samples are in a frame: plane, byte offset of sample 0, byte step.
+struct ChannelPlace {
+  int plane;
+  int offset;
+  int step;
+};
+
+template <typename T>
+struct AlignedBuffer {
+  hwy::AlignedFreeUniquePtr<T[]> data;
+  std::size_t size = 0;
+  void resize(std::size_t n) {
+    data = hwy::AllocateAligned<T>(n);
+    if (!data) throw std::bad_alloc();
+    std::memset(data.get(), 0, n * sizeof(T));  // padding lanes start defined
+    size = n;
+  }
+  T* get() const { return data.get(); }
+};
+
+// One sampling grid (luma, or chroma) and its channels.
+struct Grid {
+  PlaneLayout layout;
+  LinePlan rows, cols;
+  StaticMap map;
+  FixedFormat q;
+  std::vector<ChannelPlace> places;
+  std::vector<AlignedBuffer<float>> planes_f;
+  std::vector<AlignedBuffer<int16_t>> planes_q;
+};
+
+// The luma map carried to a chroma grid: chroma sample (i, j) sits at luma position
+// (sx * i + ox, sy * j + oy) on both the input and the output grids.
+CoordMap chroma_map(const CoordMap& luma, int cw, int ch, int sy, double oy) {
+  CoordMap m;
+  m.width = cw;
+  m.height = ch;
+  m.x.resize(std::size_t(cw) * ch);
+  m.y.resize(m.x.size());
+  for (int j = 0; j < ch; ++j) {
+    for (int i = 0; i < cw; ++i) {
+      // Output luma position (2i, sy*j + oy): oy is 0 or 0.5, between luma rows sy*j and sy*j+1.
+      const std::size_t a = std::size_t(sy * j) * luma.width + 2 * i;
+      double X = luma.x[a], Y = luma.y[a];
+      if (oy != 0) {
+        const std::size_t b = a + luma.width;
+        X = (1 - oy) * X + oy * luma.x[b];
+        Y = (1 - oy) * Y + oy * luma.y[b];
+      }
+      m.x[std::size_t(j) * cw + i] = X / 2;
+      m.y[std::size_t(j) * cw + i] = (Y - oy) / sy;
+    }
+  }
+  return m;
+}
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+struct Resampler::Impl {
+  const KernelDef* kernel = nullptr;
+  PixelFormat format = PixelFormat::kGray8;
+  Arithmetic arithmetic = Arithmetic::kFloat;
+  ResamplerOptions options;
+  int in_w = 0, in_h = 0, out_w = 0, out_h = 0;
+  std::vector<Grid> grids;
+  GatherKernel gk;
+  std::unique_ptr<detail::WorkerPool> pool;
+  // Per task: prefilter scratch (+ fixed work plane), gather row buffers.
+  struct Scratch {
+    AlignedBuffer<float> f;
+    AlignedBuffer<int32_t> i, work;
+    AlignedBuffer<float> row_f;
+    AlignedBuffer<uint8_t> row_u8;
+  };
+  std::vector<Scratch> scratch;
+  StageTimes times;
+  std::size_t row_capacity = 0;
+
+  // The frame being processed (set by process(), read by the tasks).
+  ConstFrameView in;
+  FrameView out;
+
+  explicit Impl(const KernelDef& k) : kernel(&k), gk(k) {}
+
+  int channels_total() const {
+    int c = 0;
+    for (const Grid& g : grids) c += int(g.places.size());
+    return c;
+  }
+
+  void prefilter_channel(int task) {
+    int gi = 0, c = task;
+    while (c >= int(grids[gi].places.size())) c -= int(grids[gi++].places.size());
+    Grid& g = grids[gi];
+    const ChannelPlace& pl = g.places[c];
+    ChannelSource src;
+    src.base = in.plane[pl.plane] + pl.offset;
+    src.row_stride = in.stride[pl.plane];
+    src.step = pl.step;
+    src.bytes = sample_bytes(format);
+    Scratch& s = scratch[std::size_t(task) % scratch.size()];
+    if (arithmetic == Arithmetic::kFloat) {
+      prefilter_f32(src, g.rows, g.cols, g.layout, g.planes_f[c].get(), s.f.get());
+    } else {
+      prefilter_fixed(src, g.rows, g.cols, g.q, g.layout, s.work.get(), s.i.get(), g.planes_q[c].get());
+    }
+  }
+
+  // Gather task t: a band of output rows of every grid.
+  void gather_band(int task, int tasks) {
+    Scratch& s = scratch[std::size_t(task)];
+    for (Grid& g : grids) {
+      const int H = g.map.height(), W = g.map.width();
+      const int j0 = int(int64_t(H) * task / tasks), j1 = int(int64_t(H) * (task + 1) / tasks);
+      const int nc = int(g.places.size());
+      const float* pf[8];
+      const int16_t* pq[8];
+      float* rf[8];
+      uint8_t* ru[8];
+      for (int c = 0; c < nc; ++c) {
+        if (arithmetic == Arithmetic::kFloat) pf[c] = g.planes_f[c].get();
+        else pq[c] = g.planes_q[c].get();
+        rf[c] = s.row_f.get() + std::size_t(c) * row_capacity;
+        ru[c] = s.row_u8.get() + std::size_t(c) * row_capacity;
+      }
+      for (int j = j0; j < j1; ++j) {
+        if (arithmetic == Arithmetic::kFloat) {
+          gather_row_f32(pf, nc, g.map, gk, options.border, j, rf);
+        } else {
+          gather_row_fixed(pq, nc, g.map, gk, g.q, options.border, j, ru);
+        }
+        for (int c = 0; c < nc; ++c) {
+          const ChannelPlace& pl = g.places[c];
+          uint8_t* dst = out.plane[pl.plane] + std::ptrdiff_t(j) * out.stride[pl.plane] + pl.offset;
+          if (sample_bytes(format) == 2) {
+            for (int i = 0; i < W; ++i) {
+              const float v = std::nearbyint(std::min(std::max(rf[c][i], 0.0f), 65535.0f));
+              const uint16_t u = uint16_t(v);
+              std::memcpy(dst + std::ptrdiff_t(i) * pl.step, &u, 2);
+            }
+            continue;
+          }
+          if (arithmetic == Arithmetic::kFloat) convert_f32_to_u8(rf[c], ru[c], std::size_t(W));
+          if (pl.step == 1) {
+            std::memcpy(dst, ru[c], std::size_t(W));
+          } else {
+            const uint8_t* src = ru[c];
+            for (int i = 0; i < W; ++i) dst[std::ptrdiff_t(i) * pl.step] = src[i];
+          }
+        }
+      }
+    }
+  }
+};
+
+Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, int in_height,
+                     const CoordMap& map, const ResamplerOptions& options) {
+  const std::string why = validate_kernel(kernel);
+  if (!why.empty()) throw std::invalid_argument("Resampler: " + why);
+  if (const char* p = frame_size_problem(format, in_width, in_height); *p)
+    throw std::invalid_argument(std::string("Resampler: input ") + p);
+  if (const char* p = frame_size_problem(format, map.width, map.height); *p)
+    throw std::invalid_argument(std::string("Resampler: output (map) ") + p);
+  if (map.x.size() != std::size_t(map.width) * map.height || map.y.size() != map.x.size())
+    throw std::invalid_argument("Resampler: the map's x/y sizes do not match its width x height");
+  if (options.threads < 1 || options.threads > 256)
+    throw std::invalid_argument("Resampler: threads must be 1..256");
+  if (kernel.degree > 15 || kernel.support > 16)
+    throw std::invalid_argument("Resampler: kernels up to 16 taps and degree 15 are supported");
+
+  impl_ = std::make_unique<Impl>(kernel);
+  Impl& m = *impl_;
+  m.format = format;
+  m.options = options;
+  m.in_w = in_width;
+  m.in_h = in_height;
+  m.out_w = map.width;
+  m.out_h = map.height;
+  m.arithmetic = options.arithmetic;
+  if (m.arithmetic == Arithmetic::kAuto)
+    m.arithmetic = format == PixelFormat::kGray16 ? Arithmetic::kFloat : Arithmetic::kFixed;
+  if (m.arithmetic == Arithmetic::kFixed && format == PixelFormat::kGray16)
+    throw std::invalid_argument("Resampler: the fixed-point path is for 8-bit formats; gray16 uses float");
+
+  // Grids and where their channels live in a frame.
+  struct GridSpec {
+    int in_w, in_h;
+    CoordMap map;
+    std::vector<ChannelPlace> places;
+  };
+  std::vector<GridSpec> specs;
+  switch (format) {
+    case PixelFormat::kGray8: specs.push_back({in_width, in_height, map, {{0, 0, 1}}}); break;
+    case PixelFormat::kGray16: specs.push_back({in_width, in_height, map, {{0, 0, 2}}}); break;
+    case PixelFormat::kRgb24:
+    case PixelFormat::kBgr24: specs.push_back({in_width, in_height, map, {{0, 0, 3}, {0, 1, 3}, {0, 2, 3}}}); break;
+    case PixelFormat::kRgba32:
+      specs.push_back({in_width, in_height, map, {{0, 0, 4}, {0, 1, 4}, {0, 2, 4}, {0, 3, 4}}});
+      break;
+    case PixelFormat::kYuyv:
+      specs.push_back({in_width, in_height, map, {{0, 0, 2}}});
+      specs.push_back({in_width / 2, in_height, chroma_map(map, map.width / 2, map.height, 1, 0.0),
+                       {{0, 1, 4}, {0, 3, 4}}});
+      break;
+    case PixelFormat::kNv12:
+      specs.push_back({in_width, in_height, map, {{0, 0, 1}}});
+      specs.push_back({in_width / 2, in_height / 2,
+                       chroma_map(map, map.width / 2, map.height / 2, 2, 0.5), {{1, 0, 2}, {1, 1, 2}}});
+      break;
+  }
+  std::size_t max_scratch = 0, max_work = 0;
+  for (GridSpec& s : specs) {
+    Grid g;
+    g.layout = plane_layout_for(s.in_w, s.in_h, kernel.support);
+    g.rows = LinePlan(kernel, s.in_w, options.border.mode);
+    g.cols = LinePlan(kernel, s.in_h, options.border.mode);
+    g.map = StaticMap(s.map, kernel.support, g.layout, options.border);
+    g.places = s.places;
+    if (m.arithmetic == Arithmetic::kFixed) g.q = fixed_format_for(g.rows, g.cols, m.gk.scale_bits);
+    for (std::size_t c = 0; c < g.places.size(); ++c) {
+      if (m.arithmetic == Arithmetic::kFloat) {
+        g.planes_f.emplace_back();
+        g.planes_f.back().resize(g.layout.elements());
+      } else {
+        g.planes_q.emplace_back();
+        g.planes_q.back().resize(g.layout.elements());
+      }
+    }
+    max_scratch = std::max(max_scratch, prefilter_scratch_elements(g.layout));
+    max_work = std::max(max_work, g.layout.elements());
+    m.row_capacity = std::max(m.row_capacity, std::size_t(g.map.width()) + 64);
+    m.grids.push_back(std::move(g));
+  }
+  m.pool = std::make_unique<detail::WorkerPool>(options.threads);
+  m.scratch.resize(std::size_t(options.threads));
+  for (Impl::Scratch& s : m.scratch) {
+    if (m.arithmetic == Arithmetic::kFloat) {
+      s.f.resize(max_scratch);
+      s.row_f.resize(m.row_capacity * 4);
+    } else {
+      s.i.resize(max_scratch);
+      s.work.resize(max_work);
+    }
+    s.row_u8.resize(m.row_capacity * 4);
+  }
+}
+
+Resampler::~Resampler() = default;
+Resampler::Resampler(Resampler&&) noexcept = default;
+Resampler& Resampler::operator=(Resampler&&) noexcept = default;
+
+void Resampler::process(const ConstFrameView& in, const FrameView& out) {
+  Impl& m = *impl_;
+  if (in.format != m.format || out.format != m.format)
+    throw std::invalid_argument(std::string("Resampler::process: frames must be ") + pixel_format_name(m.format));
+  if (in.width != m.in_w || in.height != m.in_h)
+    throw std::invalid_argument("Resampler::process: input frame is " + std::to_string(in.width) + "x" +
+                                std::to_string(in.height) + ", prepared for " + std::to_string(m.in_w) +
+                                "x" + std::to_string(m.in_h));
+  if (out.width != m.out_w || out.height != m.out_h)
+    throw std::invalid_argument("Resampler::process: output frame is " + std::to_string(out.width) + "x" +
+                                std::to_string(out.height) + ", the map gives " + std::to_string(m.out_w) +
+                                "x" + std::to_string(m.out_h));
+  const int planes = m.format == PixelFormat::kNv12 ? 2 : 1;
+  for (int p = 0; p < planes; ++p) {
+    if (!in.plane[p] || !out.plane[p]) throw std::invalid_argument("Resampler::process: null plane");
+  }
+  m.in = in;
+  m.out = out;
+  const auto t0 = Clock::now();
+  const int channels = m.channels_total();
+  m.pool->run(channels, [](void* ctx, int t) { static_cast<Impl*>(ctx)->prefilter_channel(t); }, &m);
+  const auto t1 = Clock::now();
+  m.times.prefilter_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  struct BandCtx {
+    Impl* impl;
+    int tasks;
+  } ctx{&m, m.pool->threads()};
+  m.pool->run(ctx.tasks, [](void* c, int t) {
+    auto* b = static_cast<BandCtx*>(c);
+    b->impl->gather_band(t, b->tasks);
+  }, &ctx);
+  m.times.gather_ms = ms_since(t1);
+}
+
+namespace {
+int format_channels(PixelFormat f) {
+  switch (f) {
+    case PixelFormat::kGray8:
+    case PixelFormat::kGray16: return 1;
+    case PixelFormat::kRgb24:
+    case PixelFormat::kBgr24: return 3;
+    case PixelFormat::kRgba32: return 4;
+    default: return 0;
+  }
+}
+
+template <typename T, typename U>
+void check_view(const ImageView<T>& v, PixelFormat f, const char* which) {
+  const int c = format_channels(f);
+  if (c == 0) throw std::invalid_argument(std::string("Resampler::process: ") + pixel_format_name(f) +
+                                          " frames need the FrameView overload");
+  if (v.channels != c || v.pixel_stride != c || v.channel_stride != 1)
+    throw std::invalid_argument(std::string("Resampler::process: the ") + which + " image must be interleaved with " +
+                                std::to_string(c) + " channel(s) for " + pixel_format_name(f));
+  (void)sizeof(U);
+}
+}  // namespace
+
+void Resampler::process(ImageView<const uint8_t> in, ImageView<uint8_t> out) {
+  if (sample_bytes(impl_->format) != 1)
+    throw std::invalid_argument("Resampler::process: gray16 needs uint16 images");
+  check_view<const uint8_t, uint8_t>(in, impl_->format, "input");
+  check_view<uint8_t, uint8_t>(out, impl_->format, "output");
+  ConstFrameView fi;
+  fi.format = impl_->format;
+  fi.width = in.width;
+  fi.height = in.height;
+  fi.plane[0] = in.data;
+  fi.stride[0] = in.row_stride;
+  FrameView fo;
+  fo.format = impl_->format;
+  fo.width = out.width;
+  fo.height = out.height;
+  fo.plane[0] = out.data;
+  fo.stride[0] = out.row_stride;
+  process(fi, fo);
+}
+
+void Resampler::process(ImageView<const uint16_t> in, ImageView<uint16_t> out) {
+  if (impl_->format != PixelFormat::kGray16)
+    throw std::invalid_argument("Resampler::process: uint16 images are for gray16");
+  check_view<const uint16_t, uint16_t>(in, impl_->format, "input");
+  check_view<uint16_t, uint16_t>(out, impl_->format, "output");
+  ConstFrameView fi;
+  fi.format = impl_->format;
+  fi.width = in.width;
+  fi.height = in.height;
+  fi.plane[0] = reinterpret_cast<const uint8_t*>(in.data);
+  fi.stride[0] = in.row_stride * 2;
+  FrameView fo;
+  fo.format = impl_->format;
+  fo.width = out.width;
+  fo.height = out.height;
+  fo.plane[0] = reinterpret_cast<uint8_t*>(out.data);
+  fo.stride[0] = out.row_stride * 2;
+  process(fi, fo);
+}
+
+PixelFormat Resampler::format() const { return impl_->format; }
+Arithmetic Resampler::arithmetic() const { return impl_->arithmetic; }
+int Resampler::in_width() const { return impl_->in_w; }
+int Resampler::in_height() const { return impl_->in_h; }
+int Resampler::out_width() const { return impl_->out_w; }
+int Resampler::out_height() const { return impl_->out_h; }
+int Resampler::threads() const { return impl_->pool->threads(); }
+const KernelDef& Resampler::kernel() const { return *impl_->kernel; }
+const StageTimes& Resampler::last_times() const { return impl_->times; }
+
+std::size_t Resampler::map_bytes() const {
+  std::size_t b = 0;
+  for (const Grid& g : impl_->grids) b += g.map.bytes();
+  return b;
+}
+
+double Resampler::map_bytes_per_pixel() const {
+  return double(map_bytes()) / (double(impl_->out_w) * impl_->out_h);
+}
+
+std::size_t Resampler::buffer_bytes() const {
+  std::size_t b = 0;
+  for (const Grid& g : impl_->grids) {
+    for (const auto& p : g.planes_f) b += p.size * sizeof(float);
+    for (const auto& p : g.planes_q) b += p.size * sizeof(int16_t);
+  }
+  for (const auto& s : impl_->scratch)
+    b += s.f.size * 4 + s.i.size * 4 + s.work.size * 4 + s.row_f.size * 4 + s.row_u8.size;
+  return b;
+}
+
+std::string Resampler::describe() const {
+  const Impl& m = *impl_;
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%s %s %dx%d->%dx%d %s %s %d thread%s, map %.2f B/px", m.kernel->name,
+                pixel_format_name(m.format), m.in_w, m.in_h, m.out_w, m.out_h, arithmetic_name(m.arithmetic),
+                active_simd_target().c_str(), threads(), threads() == 1 ? "" : "s", map_bytes_per_pixel());
+  return buf;
+}
+
+}  // namespace engine
+}  // namespace rt_resample

@@ -1,0 +1,490 @@
+// The real-time engine (rt_resample/engine) against the double reference (reference::prefilter +
+// reference::resample, evaluated at the static map's quantized positions), on whichever Highway
+// target the suite was started with (QIWARP_SIMD_TARGET): float within 1e-4 relative, fixed point
+// within 1 LSB, SIMD kernels against their scalar definitions (fixed point bit for bit), every
+// pixel format, borders, threads, no allocation per frame, and the cost of the 1/256-pixel phase
+// quantization in PSNR.
+// This file replaces the global operator new/delete (malloc/free) to count allocations; GCC's
+// pairing check cannot see that they match.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#include <doctest/doctest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../reference/test_kernels.h"
+#include "rt_resample/engine/resampler.h"
+#include "rt_resample/engine/stages.h"
+#include "rt_resample/kernels.h"
+#include "rt_resample/reference.h"
+#include "rt_resample/warps.h"
+
+// Counts heap allocations while armed (the "no allocation per frame" check).
+static std::atomic<bool> g_count_allocations{false};
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  if (g_count_allocations) ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace rt_resample;
+using namespace rt_resample::engine;
+namespace rr = rt_resample::reference;
+namespace er = rt_resample::engine::reference;
+
+const KernelDef& kernel(const char* name) {
+  const KernelDef* k = find_kernel(name);
+  REQUIRE_MESSAGE(k != nullptr, "generated kernel missing: " << name);
+  return *k;
+}
+
+// A test image with smooth gradients, fine texture and sharp edges, values in [0, peak].
+std::vector<double> test_image(int w, int h, int channels, double peak, unsigned seed) {
+  std::vector<double> img(std::size_t(w) * h * channels);
+  uint32_t s = seed * 2654435761u + 1;
+  auto rnd = [&] {
+    s = s * 1664525u + 1013904223u;
+    return double(s >> 8) / double(1u << 24);
+  };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < channels; ++c) {
+        double v = 0.5 + 0.25 * std::sin(0.13 * x + 0.7 * c) * std::cos(0.09 * y - 0.3 * c);
+        v += ((x / 7 + y / 5 + c) % 2 ? 0.15 : -0.15);  // edges
+        v += 0.1 * (rnd() - 0.5);                        // texture
+        img[(std::size_t(y) * w + x) * channels + c] = std::round(std::min(1.0, std::max(0.0, v)) * peak);
+      }
+  return img;
+}
+
+// A rotation + scale + shift map reaching a few pixels beyond the input on every side (so the
+// exception path and every border rule are exercised), or far outside for some pixels.
+CoordMap warp_map(int out_w, int out_h, int in_w, int in_h, double degrees, double scale) {
+  const double c = std::cos(degrees * M_PI / 180) / scale, s = std::sin(degrees * M_PI / 180) / scale;
+  CoordMap m;
+  m.width = out_w;
+  m.height = out_h;
+  for (int j = 0; j < out_h; ++j)
+    for (int i = 0; i < out_w; ++i) {
+      const double u = i - 0.5 * (out_w - 1), v = j - 0.5 * (out_h - 1);
+      m.x.push_back(c * u - s * v + 0.5 * (in_w - 1) + 0.37);
+      m.y.push_back(s * u + c * v + 0.5 * (in_h - 1) - 0.21);
+    }
+  return m;
+}
+
+// reference::prefilter then reference::resample of channel-interleaved doubles at `map`.
+std::vector<double> reference_output(const std::vector<double>& img, int w, int h, int channels,
+                                     const KernelDef& k, const CoordMap& map, BorderSpec border) {
+  std::vector<double> c = img;
+  rr::prefilter(interleaved_view(c.data(), w, h, channels), k, border);
+  std::vector<double> out(std::size_t(map.width) * map.height * channels);
+  rr::resample(interleaved_view<const double>(c.data(), w, h, channels), map, k, border,
+                      interleaved_view(out.data(), map.width, map.height, channels));
+  return out;
+}
+
+std::vector<uint8_t> to_u8(const std::vector<double>& v) {
+  std::vector<uint8_t> o(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) o[i] = uint8_t(v[i]);
+  return o;
+}
+
+const char* const kKernels[] = {"sacht-published-quadratic", "sacht-published-linear", "bspline3",
+                                "keys", "bspline5", "omoms3"};
+const Border kBorders[] = {Border::kHalfSymmetric, Border::kWholeSymmetric, Border::kClamp,
+                           Border::kConstant};
+
+}  // namespace
+
+TEST_CASE("LinePlan solves the IFIR system exactly for every border rule and short lines") {
+  for (const char* name : {"sacht-published-quadratic", "bspline3", "bspline5"}) {
+    const KernelDef& k = kernel(name);
+    for (Border b : kBorders) {
+      for (int n : {1, 2, 3, 5, 17, 300}) {
+        CAPTURE(std::string(name));
+        CAPTURE(n);
+        const LinePlan p(k, n, b);
+        // Solve with the plan in double, then apply e with the extension: must give g back.
+        std::vector<double> g(n), c(n);
+        for (int i = 0; i < n; ++i) g[i] = std::sin(1.7 * i) * 100 + 50;
+        c = g;
+        for (int i = 0; i < n; ++i)
+          for (int l = 1; l <= p.m && l <= i; ++l) c[i] -= p.lower[i * p.m + l - 1] * c[i - l];
+        for (int i = n - 1; i >= 0; --i) {
+          double s = p.inv_diag[i] * c[i];
+          for (int l = 1; l <= p.m && i + l < n; ++l) s -= p.upper[i * p.m + l - 1] * c[i + l];
+          c[i] = s;
+        }
+        const Border mode = b == Border::kConstant ? Border::kHalfSymmetric : b;
+        const int m = k.ifir_taps / 2;
+        for (int i = 0; i < n; ++i) {
+          double s = 0;
+          for (int j = -m; j <= m; ++j) s += k.ifir[m + j] * c[extend_index(i + j, n, mode)];
+          REQUIRE(s == doctest::Approx(g[i]).epsilon(1e-12));
+        }
+        if (n == 300 && k.ifir_causal) {
+          // The middle rows are the kernel's steady state (thesis §3.6).
+          CHECK(p.lower[150 * p.m] == doctest::Approx(k.ifir_causal[0]).epsilon(1e-12));
+          CHECK(1.0 / p.inv_diag[150] == doctest::Approx(k.ifir_gain).epsilon(1e-12));
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("float prefilter: SIMD equals its scalar definition and the double reference") {
+  const int w = 53, h = 37;
+  const auto img = test_image(w, h, 1, 255, 3);
+  const auto bytes = to_u8(img);
+  for (const char* name : kKernels) {
+    const KernelDef& k = kernel(name);
+    for (Border b : kBorders) {
+      CAPTURE(std::string(name));
+      CAPTURE(int(b));
+      const PlaneLayout L = plane_layout_for(w, h, k.support);
+      const LinePlan rows(k, w, b), cols(k, h, b);
+      std::vector<float> simd(L.elements()), ref(L.elements()), scratch(prefilter_scratch_elements(L));
+      const ChannelSource src{bytes.data(), w, 1, 1};
+      prefilter_f32(src, rows, cols, L, simd.data(), scratch.data());
+      er::prefilter_f32(src, rows, cols, L, ref.data(), scratch.data());
+      std::vector<double> exact = img;
+      rr::prefilter(interleaved_view(exact.data(), w, h, 1), k, {b, 0.0});
+      double peak = 0;
+      for (double v : exact) peak = std::max(peak, std::fabs(v));
+      for (int y = -L.pad; y < h + L.pad; ++y)
+        for (int x = -L.pad; x < w + L.pad; ++x) {
+          const Border mode = b == Border::kConstant ? Border::kHalfSymmetric : b;
+          const double want = exact[extend_index(y, h, mode) * w + extend_index(x, w, mode)];
+          REQUIRE(std::fabs(simd[L.index(x, y)] - want) <= 1e-5 * peak);
+          REQUIRE(std::fabs(ref[L.index(x, y)] - want) <= 1e-5 * peak);
+        }
+    }
+  }
+}
+
+TEST_CASE("fixed-point prefilter: SIMD equals its scalar definition bit for bit, near the reference") {
+  const int w = 61, h = 29;
+  const auto img = test_image(w, h, 1, 255, 5);
+  const auto bytes = to_u8(img);
+  for (const char* name : kKernels) {
+    const KernelDef& k = kernel(name);
+    for (Border b : {Border::kHalfSymmetric, Border::kClamp}) {
+      CAPTURE(std::string(name));
+      const PlaneLayout L = plane_layout_for(w, h, k.support);
+      const LinePlan rows(k, w, b), cols(k, h, b);
+      const FixedFormat q = fixed_format_for(rows, cols, 14);
+      CHECK(q.coeff_bound * (1 << q.coeff_bits) <= 32767);
+      std::vector<int16_t> simd(L.elements()), ref(L.elements());
+      std::vector<int32_t> work(L.elements()), scratch(prefilter_scratch_elements(L));
+      const ChannelSource src{bytes.data(), w, 1, 1};
+      prefilter_fixed(src, rows, cols, q, L, work.data(), scratch.data(), simd.data());
+      er::prefilter_fixed(src, rows, cols, q, L, work.data(), scratch.data(), ref.data());
+      REQUIRE(simd == ref);
+      std::vector<double> exact = img;
+      rr::prefilter(interleaved_view(exact.data(), w, h, 1), k, {b, 0.0});
+      double worst = 0;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          worst = std::max(worst, std::fabs(simd[L.index(x, y)] / double(1 << q.coeff_bits) - exact[y * w + x]));
+      CAPTURE(q.coeff_bits);
+      CAPTURE(q.work_bits);
+      // int16 rounding, plus the int32 recursions (Q15 coefficients: ~2^-16 relative per product)
+      CHECK(worst <= 0.5 / (1 << q.coeff_bits) + 0.03);
+    }
+  }
+}
+
+TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double reference") {
+  const int w = 47, h = 41, ow = 45, oh = 43;
+  const auto img = test_image(w, h, 2, 255, 9);
+  std::vector<uint8_t> bytes = to_u8(img);
+  for (const char* name : kKernels) {
+    const KernelDef& k = kernel(name);
+    for (Border b : kBorders) {
+      for (double deg : {0.0, 7.0, 33.0}) {
+        CAPTURE(std::string(name));
+        CAPTURE(int(b));
+        CAPTURE(deg);
+        const BorderSpec border{b, 17.0};
+        const PlaneLayout L = plane_layout_for(w, h, k.support);
+        CoordMap raw = warp_map(ow, oh, w, h, deg, deg == 33.0 ? 0.8 : 1.03);
+        raw.x[5] = kOutsideCoordinate;  // far outside: border rule / fill
+        const StaticMap map(raw, k.support, L, border);
+        CHECK(map.bytes_per_pixel() <= 8.0);
+        const CoordMap qmap = map.quantized_positions();
+        const auto want = reference_output(img, w, h, 2, k, qmap, border);
+        const LinePlan rows(k, w, b), cols(k, h, b);
+        const GatherKernel gk(k);
+        const FixedFormat q = fixed_format_for(rows, cols, gk.scale_bits);
+        std::vector<float> pf[2], scratch(prefilter_scratch_elements(L));
+        std::vector<int16_t> pq[2];
+        std::vector<int32_t> work(L.elements()), iscratch(prefilter_scratch_elements(L));
+        for (int c = 0; c < 2; ++c) {
+          pf[c].resize(L.elements());
+          pq[c].resize(L.elements());
+          const ChannelSource src{bytes.data() + c, 2 * w, 2, 1};
+          prefilter_f32(src, rows, cols, L, pf[c].data(), scratch.data());
+          prefilter_fixed(src, rows, cols, q, L, work.data(), iscratch.data(), pq[c].data());
+        }
+        const float* planes_f[2] = {pf[0].data(), pf[1].data()};
+        const int16_t* planes_q[2] = {pq[0].data(), pq[1].data()};
+        std::vector<float> of[2], rf[2];
+        std::vector<uint8_t> oq[2], rq[2];
+        for (int c = 0; c < 2; ++c) of[c].resize(ow), rf[c].resize(ow), oq[c].resize(ow), rq[c].resize(ow);
+        float* pof[2] = {of[0].data(), of[1].data()};
+        float* prf[2] = {rf[0].data(), rf[1].data()};
+        uint8_t* poq[2] = {oq[0].data(), oq[1].data()};
+        uint8_t* prq[2] = {rq[0].data(), rq[1].data()};
+        double worst_f = 0;
+        int worst_q = 0;
+        for (int j = 0; j < oh; ++j) {
+          gather_row_f32(planes_f, 2, map, gk, border, j, pof);
+          er::gather_row_f32(planes_f, 2, map, gk, border, j, prf);
+          gather_row_fixed(planes_q, 2, map, gk, q, border, j, poq);
+          er::gather_row_fixed(planes_q, 2, map, gk, q, border, j, prq);
+          for (int c = 0; c < 2; ++c) {
+            REQUIRE(oq[c] == rq[c]);
+            for (int i = 0; i < ow; ++i) {
+              const double r = want[(std::size_t(j) * ow + i) * 2 + c];
+              worst_f = std::max(worst_f, std::fabs(of[c][i] - r));
+              REQUIRE(std::fabs(rf[c][i] - of[c][i]) <= 1e-4 * 255);
+              const double rr = std::min(255.0, std::max(0.0, r));
+              worst_q = std::max(worst_q, int(std::ceil(std::fabs(oq[c][i] - rr) - 0.5)));
+            }
+          }
+        }
+        CHECK(worst_f <= 1e-4 * 255);  // relative to the 8-bit range
+        CHECK(worst_q <= 1);           // |fixed - reference| <= 1 LSB after rounding
+      }
+    }
+  }
+}
+
+namespace {
+
+// Runs a Resampler on an interleaved 8-bit (or 16-bit) image and compares every channel with the
+// double reference at the map's quantized positions.
+template <typename T>
+void check_format(PixelFormat f, int channels, Arithmetic a, const KernelDef& k, int threads) {
+  const int w = 64, h = 40, ow = 58, oh = 46;
+  const double peak = sizeof(T) == 2 ? 65535.0 : 255.0;
+  const auto img = test_image(w, h, channels, peak, 11);
+  std::vector<T> in(img.begin(), img.end()), out(std::size_t(ow) * oh * channels);
+  const CoordMap raw = warp_map(ow, oh, w, h, 7.0, 1.05);
+  ResamplerOptions o;
+  o.arithmetic = a;
+  o.threads = threads;
+  Resampler r(k, f, w, h, raw, o);
+  r.process(interleaved_view<const T>(in.data(), w, h, channels), interleaved_view(out.data(), ow, oh, channels));
+  const PlaneLayout L = plane_layout_for(w, h, k.support);
+  const StaticMap map(raw, k.support, L, o.border);
+  const auto want = reference_output(img, w, h, channels, k, map.quantized_positions(), o.border);
+  double worst = 0;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    worst = std::max(worst, std::fabs(out[i] - std::min(peak, std::max(0.0, want[i]))));
+  CAPTURE(pixel_format_name(f));
+  CAPTURE(arithmetic_name(r.arithmetic()));
+  CHECK(worst <= 1.0);  // 8-bit: 1 LSB; 16-bit: float rounding of 65535-scale values
+}
+
+}  // namespace
+
+TEST_CASE("Resampler: interleaved formats against the reference, fixed and float") {
+  const KernelDef& k = kernel("sacht-published-quadratic");
+  check_format<uint8_t>(PixelFormat::kGray8, 1, Arithmetic::kFixed, k, 1);
+  check_format<uint8_t>(PixelFormat::kGray8, 1, Arithmetic::kFloat, k, 1);
+  check_format<uint8_t>(PixelFormat::kRgb24, 3, Arithmetic::kFixed, k, 2);
+  check_format<uint8_t>(PixelFormat::kBgr24, 3, Arithmetic::kFloat, k, 1);
+  check_format<uint8_t>(PixelFormat::kRgba32, 4, Arithmetic::kAuto, k, 3);
+  check_format<uint16_t>(PixelFormat::kGray16, 1, Arithmetic::kAuto, k, 1);
+  check_format<uint8_t>(PixelFormat::kRgb24, 3, Arithmetic::kFixed, kernel("bspline5"), 1);
+}
+
+TEST_CASE("Resampler: YUYV and NV12 chroma is warped on its own grid with the format's siting") {
+  const KernelDef& k = kernel("bspline3");
+  const int w = 48, h = 36;
+  // An affine warp, so the expected chroma map is known in closed form.
+  const double deg = 9.0, c = std::cos(deg * M_PI / 180), s = std::sin(deg * M_PI / 180);
+  auto luma_pos = [&](double u, double v) {
+    const double x = u - 23.5, y = v - 17.5;
+    return Point2{c * x - s * y + 23.5 + 0.3, s * x + c * y + 17.5 - 0.4};
+  };
+  CoordMap map;
+  map.width = w;
+  map.height = h;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const Point2 p = luma_pos(i, j);
+      map.x.push_back(p.x);
+      map.y.push_back(p.y);
+    }
+  const auto y_img = test_image(w, h, 1, 255, 21);
+  const auto u_img = test_image(w / 2, h, 1, 255, 22);
+  const auto v_img = test_image(w / 2, h, 1, 255, 23);
+  const auto luma_want = [&] {
+    const StaticMap sm(map, k.support, plane_layout_for(w, h, k.support), {});
+    return reference_output(y_img, w, h, 1, k, sm.quantized_positions(), {});
+  }();
+  for (PixelFormat f : {PixelFormat::kYuyv, PixelFormat::kNv12}) {
+    const int ch = f == PixelFormat::kNv12 ? h / 2 : h;
+    const double oy = f == PixelFormat::kNv12 ? 0.5 : 0.0;  // MPEG-2: centred vertically
+    const int sy = f == PixelFormat::kNv12 ? 2 : 1;
+    // Chroma sample (i, j) sits at luma (2i, sy*j + oy); on the input likewise.
+    CoordMap cmap;
+    cmap.width = w / 2;
+    cmap.height = ch;
+    for (int j = 0; j < ch; ++j)
+      for (int i = 0; i < w / 2; ++i) {
+        const Point2 p = luma_pos(2.0 * i, sy * j + oy);
+        cmap.x.push_back(p.x / 2);
+        cmap.y.push_back((p.y - oy) / sy);
+      }
+    std::vector<double> uv_img(std::size_t(w / 2) * ch * 2);
+    for (std::size_t i = 0; i < uv_img.size() / 2; ++i) uv_img[2 * i] = u_img[i], uv_img[2 * i + 1] = v_img[i];
+    std::vector<uint8_t> in(packed_frame_bytes(f, w, h)), out(in.size());
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        if (f == PixelFormat::kYuyv) {
+          in[j * 2 * w + 2 * i] = uint8_t(y_img[j * w + i]);
+          if (i % 2 == 0) {
+            in[j * 2 * w + 2 * i + 1] = uint8_t(u_img[j * (w / 2) + i / 2]);
+            in[j * 2 * w + 2 * i + 3] = uint8_t(v_img[j * (w / 2) + i / 2]);
+          }
+        } else {
+          in[j * w + i] = uint8_t(y_img[j * w + i]);
+        }
+      }
+    if (f == PixelFormat::kNv12)
+      for (std::size_t i = 0; i < uv_img.size(); ++i) in[std::size_t(w) * h + i] = uint8_t(uv_img[i]);
+    for (Arithmetic a : {Arithmetic::kFixed, Arithmetic::kFloat}) {
+      CAPTURE(pixel_format_name(f));
+      CAPTURE(arithmetic_name(a));
+      ResamplerOptions o;
+      o.arithmetic = a;
+      Resampler r(k, f, w, h, map, o);
+      r.process(packed_frame(f, w, h, static_cast<const uint8_t*>(in.data())), packed_frame(f, w, h, out.data()));
+      const StaticMap cm(cmap, k.support, plane_layout_for(w / 2, ch, k.support), {});
+      const auto uv_want = reference_output(uv_img, w / 2, ch, 2, k, cm.quantized_positions(), {});
+      double worst_y = 0, worst_c = 0;
+      for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+          const double yw = std::min(255.0, std::max(0.0, luma_want[j * w + i]));
+          const double yg = f == PixelFormat::kYuyv ? out[j * 2 * w + 2 * i] : out[j * w + i];
+          worst_y = std::max(worst_y, std::fabs(yg - yw));
+        }
+      for (int j = 0; j < ch; ++j)
+        for (int i = 0; i < w / 2; ++i)
+          for (int cc = 0; cc < 2; ++cc) {
+            const double cw = std::min(255.0, std::max(0.0, uv_want[(std::size_t(j) * (w / 2) + i) * 2 + cc]));
+            const double cg = f == PixelFormat::kYuyv ? out[j * 2 * w + 4 * i + 1 + 2 * cc]
+                                                      : out[std::size_t(w) * h + (std::size_t(j) * (w / 2) + i) * 2 + cc];
+            worst_c = std::max(worst_c, std::fabs(cg - cw));
+          }
+      CHECK(worst_y <= 1.0);
+      CHECK(worst_c <= 1.0);
+    }
+  }
+}
+
+TEST_CASE("Resampler: bit-identical output for 1 and 4 threads, and no allocation per frame") {
+  const KernelDef& k = kernel("sacht-published-quadratic");
+  const int w = 96, h = 70;
+  const auto img = test_image(w, h, 3, 255, 31);
+  const std::vector<uint8_t> in(img.begin(), img.end());
+  const CoordMap map = warp_map(w, h, w, h, 7.0, 1.0);
+  for (Arithmetic a : {Arithmetic::kFixed, Arithmetic::kFloat}) {
+    std::vector<uint8_t> out1(in.size()), out4(in.size());
+    ResamplerOptions o;
+    o.arithmetic = a;
+    Resampler r1(k, PixelFormat::kRgb24, w, h, map, o);
+    o.threads = 4;
+    Resampler r4(k, PixelFormat::kRgb24, w, h, map, o);
+    r1.process(interleaved_view<const uint8_t>(in.data(), w, h, 3), interleaved_view(out1.data(), w, h, 3));
+    g_allocations = 0;
+    g_count_allocations = true;
+    for (int frame = 0; frame < 3; ++frame)
+      r4.process(interleaved_view<const uint8_t>(in.data(), w, h, 3), interleaved_view(out4.data(), w, h, 3));
+    g_count_allocations = false;
+    CHECK(g_allocations.load() == 0);
+    CHECK(out1 == out4);
+    CHECK(r4.map_bytes_per_pixel() <= 8.0);
+  }
+}
+
+TEST_CASE("phase quantization to 1/256 pixel costs at most 0.05 dB: PSNR >= 50 dB against exact phases") {
+  const int w = 80, h = 60;
+  const auto img = test_image(w, h, 1, 255, 41);
+  for (const char* name : {"sacht-published-quadratic", "sacht-published-linear", "bspline3"}) {
+    const KernelDef& k = kernel(name);
+    const CoordMap exact = warp_map(w, h, w, h, 7.0, 1.0);
+    const StaticMap sm(exact, k.support, plane_layout_for(w, h, k.support), {});
+    const auto a = reference_output(img, w, h, 1, k, exact, {});
+    const auto b = reference_output(img, w, h, 1, k, sm.quantized_positions(), {});
+    double se = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) se += (a[i] - b[i]) * (a[i] - b[i]);
+    const double psnr = 10 * std::log10(255.0 * 255.0 / (se / double(a.size())));
+    CAPTURE(std::string(name));
+    MESSAGE(std::string(name) << ": phase quantization PSNR " << psnr << " dB");
+    CHECK(psnr >= 50.0);
+  }
+}
+
+TEST_CASE("FIR part of a prefilter: float and fixed agree with the reference") {
+  // A kernel with both parts (not among the generated ones): cardinal cubic B-spline IFIR with a
+  // sharpening FIR in front.
+  auto owned = testk::make_kernel("fir-test", 3, 4, [](double x) { return testk::bspline(3, x); },
+                                  {1.0 / 6, 4.0 / 6, 1.0 / 6}, {-0.1, 1.2, -0.1}, 4);
+  const KernelDef& k = owned->def;
+  const int w = 33, h = 27;
+  const auto img = test_image(w, h, 1, 255, 51);
+  const auto bytes = to_u8(img);
+  const PlaneLayout L = plane_layout_for(w, h, 4);
+  const LinePlan rows(k, w, Border::kHalfSymmetric), cols(k, h, Border::kHalfSymmetric);
+  std::vector<float> pf(L.elements()), scratch(prefilter_scratch_elements(L));
+  const ChannelSource src{bytes.data(), w, 1, 1};
+  prefilter_f32(src, rows, cols, L, pf.data(), scratch.data());
+  std::vector<double> exact = img;
+  rr::prefilter(interleaved_view(exact.data(), w, h, 1), k, {});
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) REQUIRE(pf[L.index(x, y)] == doctest::Approx(exact[y * w + x]).epsilon(1e-5).scale(255));
+  const FixedFormat q = fixed_format_for(rows, cols, 14);
+  std::vector<int16_t> simd(L.elements()), ref(L.elements());
+  std::vector<int32_t> work(L.elements()), iscratch(prefilter_scratch_elements(L));
+  prefilter_fixed(src, rows, cols, q, L, work.data(), iscratch.data(), simd.data());
+  er::prefilter_fixed(src, rows, cols, q, L, work.data(), iscratch.data(), ref.data());
+  CHECK(simd == ref);
+}
+
+TEST_CASE("Resampler rejects bad input with a message") {
+  const KernelDef& k = kernel("bspline3");
+  CoordMap map = warp_map(10, 10, 10, 10, 0, 1);
+  CHECK_THROWS_WITH_AS(Resampler(k, PixelFormat::kYuyv, 11, 10, map), doctest::Contains("even width"),
+                       std::invalid_argument);
+  ResamplerOptions o;
+  o.arithmetic = Arithmetic::kFixed;
+  CHECK_THROWS_AS(Resampler(k, PixelFormat::kGray16, 10, 10, map, o), std::invalid_argument);
+  o.arithmetic = Arithmetic::kAuto;
+  o.threads = 0;
+  CHECK_THROWS_AS(Resampler(k, PixelFormat::kGray8, 10, 10, map, o), std::invalid_argument);
+  map.x[3] = std::nan("");
+  CHECK_THROWS_WITH_AS(Resampler(k, PixelFormat::kGray8, 10, 10, map), doctest::Contains("(3, 0)"),
+                       std::invalid_argument);
+  Resampler r(k, PixelFormat::kGray8, 10, 10, warp_map(10, 10, 10, 10, 0, 1));
+  std::vector<uint8_t> a(100), b(120);
+  CHECK_THROWS_AS(r.process(interleaved_view<const uint8_t>(a.data(), 10, 10, 1), interleaved_view(b.data(), 12, 10, 1)),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(r.process(interleaved_view<const uint8_t>(a.data(), 10, 10, 3), interleaved_view(b.data(), 10, 10, 1)),
+                  std::invalid_argument);
+}
