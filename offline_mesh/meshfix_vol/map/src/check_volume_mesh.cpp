@@ -115,7 +115,7 @@ VolumeMeshCheck check_volume_mesh(const Eigen::MatrixXd& TV, const Eigen::Matrix
     }
     bool same = true;
     for (int k = 0; k < 3; ++k) same = same && same_bits(TV(i, k), V0(i, k));
-    const double dev = (TV.row(i) - V0.row(i)).norm();
+    const double dev = (TV.row(i) - V0.row(i)).stableNorm();  // a 1-ulp move of a denormal stays > 0
     c.max_boundary_deviation = std::max(c.max_boundary_deviation, std::isnan(dev) ? INFINITY : dev);
     if (!same) {
       ++c.boundary_vertex_mismatches;
