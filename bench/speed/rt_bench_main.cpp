@@ -1,20 +1,332 @@
-// rt-bench: Speed of rt_resample's kernels against OpenCV remap, 1920x1080, one thread.
-// Placeholder until its issue lands: a real --help that says so, and exit status 2 otherwise.
+// rt-bench: speed of rt_resample's real-time engine against OpenCV remap, 1920x1080, one thread
+// by default, on two maps (the undistortion of K = [1400 0 960; 0 1400 540; 0 0 1],
+// D = [-0.28, 0.09, 0.001, -0.0005, -0.01], and a 7 degree rotation about the centre).
+//
+// For every (map, format, kernel, arithmetic, SIMD target): the median of >= 20 frames of
+// Resampler::process (prefilter included), its stage split, Mpixel/s and the static map's memory;
+// OpenCV's remap INTER_LINEAR / INTER_CUBIC / INTER_LANCZOS4 with fixed-point maps (convertMaps to
+// CV_16SC2 + CV_16UC1) is timed in the same process on the same input, and the ratios printed.
+// --json prints one JSON object per case (one per line).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "rt_resample/camera_model.h"
+#include "rt_resample/engine/resampler.h"
+#include "rt_resample/kernels.h"
+#include "rt_resample/simd_targets.h"
+#include "rt_resample/warps.h"
+
+#if QIWARP_HAVE_OPENCV
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#endif
+
+namespace {
+
+using namespace rt_resample;
+using engine::Arithmetic;
+using engine::PixelFormat;
+using Clock = std::chrono::steady_clock;
+
+const char kHelp[] =
+    "usage: rt-bench [options]\n"
+    "\n"
+    "Speed of rt_resample's real-time engine (prefilter + gather, Resampler::process) against\n"
+    "OpenCV remap with fixed-point maps, measured in the same process on the same input.\n"
+    "\n"
+    "  --json               one JSON object per case on stdout (else a table)\n"
+    "  --frames N           frames per measurement, the median is reported (default 25, >= 1)\n"
+    "  --kernels a,b        kernels (default: sacht-linear, sacht-quadratic, sacht-cubic, or their\n"
+    "                       published versions when the optimized ones are absent)\n"
+    "  --formats a,b        gray8, rgb24, bgr24, rgba32, yuyv, nv12, gray16 (default gray8,rgb24)\n"
+    "  --maps a,b           undistort, rotate7 (default both)\n"
+    "  --targets a,b        Highway targets, e.g. AVX3,AVX2,SSE4 (default: every available one)\n"
+    "  --arithmetic a,b     fixed, float (default fixed,float; gray16 is always float)\n"
+    "  --threads N          engine threads (default 1; OpenCV is always run with 1)\n"
+    "  --size WxH           frame size (default 1920x1080; the maps scale with it)\n"
+    "  --no-opencv          skip the OpenCV peers\n"
+    "  -h, --help           this text\n"
+    "\n"
+    "Numbers measured under qemu (aarch64 cross builds) are emulation, not timings.\n";
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t a = 0;
+  while (a <= s.size()) {
+    const std::size_t b = s.find(',', a);
+    const std::string t = s.substr(a, b == std::string::npos ? std::string::npos : b - a);
+    if (!t.empty()) out.push_back(t);
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  return out;
+}
+
+[[noreturn]] void usage_error(const std::string& msg) {
+  std::fprintf(stderr, "rt-bench: %s (see --help)\n", msg.c_str());
+  std::exit(2);
+}
+
+int parse_int(const char* s, const char* what, int lo, int hi) {
+  char* end = nullptr;
+  const long v = std::strtol(s, &end, 10);
+  if (!s[0] || *end || v < lo || v > hi)
+    usage_error(std::string(what) + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return int(v);
+}
+
+CoordMap make_map(const std::string& name, int w, int h) {
+  if (name == "undistort") {
+    CameraModel cam;
+    const double s = w / 1920.0;  // the 1080p camera, scaled to other sizes
+    cam.K = {1400 * s, 0, 960 * s, 0, 1400 * s, 540 * s * (h / 1080.0) / s, 0, 0, 1};
+    cam.K[5] = 540.0 * h / 1080.0;
+    cam.distortion = {-0.28, 0.09, 0.001, -0.0005, -0.01};
+    cam.width = w;
+    cam.height = h;
+    return sample_map(w, h, undistort_rectify_map(cam));
+  }
+  if (name == "rotate7") return sample_map(w, h, projective_map(rotation(7.0, 0.5 * (w - 1), 0.5 * (h - 1)), w, h));
+  usage_error("unknown map '" + name + "' (undistort, rotate7)");
+}
+
+// A deterministic natural-looking test frame: smooth shading, edges and texture in every byte.
+std::vector<uint8_t> make_frame(PixelFormat f, int w, int h) {
+  std::vector<uint8_t> data(engine::packed_frame_bytes(f, w, h));
+  uint32_t s = 12345;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    s = s * 1664525u + 1013904223u;
+    const std::size_t px = i / 3;
+    const double x = double(px % std::size_t(w)), y = double(px / std::size_t(w) % std::size_t(h));
+    double v = 128 + 60 * std::sin(0.021 * x + 0.3 * double(i % 3)) * std::cos(0.017 * y);
+    v += ((int(x) / 40 + int(y) / 30) % 2) ? 30 : -30;
+    v += double(s >> 27) - 16;
+    data[i] = uint8_t(std::min(255.0, std::max(0.0, v)));
+  }
+  return data;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+template <typename Fn>
+double time_median_ms(int frames, Fn&& fn, std::vector<double>* extra = nullptr) {
+  fn();  // warm-up: caches, page faults, lazily chosen dispatch
+  std::vector<double> t;
+  for (int i = 0; i < frames; ++i) {
+    const auto t0 = Clock::now();
+    fn();
+    t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    if (extra) extra->push_back(t.back());
+  }
+  return median(t);
+}
+
+struct OpenCvPeers {
+  bool have = false;
+  double linear = 0, cubic = 0, lanczos4 = 0;
+};
+
+#if QIWARP_HAVE_OPENCV
+OpenCvPeers time_opencv(PixelFormat f, const std::vector<uint8_t>& frame, int w, int h,
+                        const CoordMap& map, int frames) {
+  OpenCvPeers p;
+  int type = 0;
+  switch (f) {
+    case PixelFormat::kGray8: type = CV_8UC1; break;
+    case PixelFormat::kRgb24:
+    case PixelFormat::kBgr24: type = CV_8UC3; break;
+    case PixelFormat::kRgba32: type = CV_8UC4; break;
+    case PixelFormat::kGray16: type = CV_16UC1; break;
+    default: return p;  // no OpenCV remap of YUYV / NV12 as such
+  }
+  cv::setNumThreads(1);
+  cv::Mat src(h, w, type, const_cast<uint8_t*>(frame.data()));
+  cv::Mat mx(map.height, map.width, CV_32FC1), my(map.height, map.width, CV_32FC1);
+  for (int j = 0; j < map.height; ++j)
+    for (int i = 0; i < map.width; ++i) {
+      mx.at<float>(j, i) = float(map.x[std::size_t(j) * map.width + i]);
+      my.at<float>(j, i) = float(map.y[std::size_t(j) * map.width + i]);
+    }
+  cv::Mat m1, m2, dst;
+  cv::convertMaps(mx, my, m1, m2, CV_16SC2);
+  auto run = [&](int interp) {
+    return time_median_ms(frames, [&] { cv::remap(src, dst, m1, m2, interp, cv::BORDER_REFLECT); });
+  };
+  p.have = true;
+  p.linear = run(cv::INTER_LINEAR);
+  p.cubic = run(cv::INTER_CUBIC);
+  p.lanczos4 = run(cv::INTER_LANCZOS4);
+  return p;
+}
+#endif
+
+// The kernels the targets name, falling back to the published ones when qi-design has not written
+// the optimized ones yet.
+std::vector<std::string> default_kernels() {
+  std::vector<std::string> out;
+  for (const char* base : {"sacht-linear", "sacht-quadratic", "sacht-cubic"}) {
+    const std::string published = std::string("sacht-published-") + (base + 6);
+    if (find_kernel(base)) out.push_back(base);
+    else if (find_kernel(published)) out.push_back(published);
+  }
+  return out;
+}
+
+// The issue's speed targets: kernel family -> (OpenCV peer, allowed ratio).
+bool target_for(const std::string& kernel, const char** peer, double* ratio) {
+  if (kernel.find("linear") != std::string::npos) { *peer = "linear"; *ratio = 1.0; return true; }
+  if (kernel.find("quadratic") != std::string::npos) { *peer = "linear"; *ratio = 1.2; return true; }
+  if (kernel.find("cubic") != std::string::npos) { *peer = "cubic"; *ratio = 0.4; return true; }
+  return false;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  static const char kHelp[] =
-      "usage: rt-bench [options]\n"
-      "\n"
-      "Speed of rt_resample's kernels against OpenCV remap, 1920x1080, one thread.\n"
-      "\n"
-      "STATUS: NOT IMPLEMENTED YET in this build (it comes with the real-time engine issue); every request exits with status 2.\n"
-      "  -h, --help   this text\n";
-  if (argc == 2 && (!std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help"))) {
-    std::fputs(kHelp, stdout);
-    return 0;
+  bool json = false, opencv = true;
+  int frames = 25, threads = 1, w = 1920, h = 1080;
+  std::vector<std::string> kernels, formats = {"gray8", "rgb24"}, maps = {"undistort", "rotate7"};
+  std::vector<std::string> targets = available_simd_targets(), arith = {"fixed", "float"};
+  targets.erase(std::remove_if(targets.begin(), targets.end(),
+                               [](const std::string& t) { return t == "SCALAR" || t == "EMU128" || t == "SSSE3"; }),
+                targets.end());
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> const char* {
+      if (i + 1 >= argc) usage_error(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "-h" || a == "--help") {
+      std::fputs(kHelp, stdout);
+      return 0;
+    } else if (a == "--json") json = true;
+    else if (a == "--no-opencv") opencv = false;
+    else if (a == "--frames") frames = parse_int(value(), "--frames", 1, 100000);
+    else if (a == "--threads") threads = parse_int(value(), "--threads", 1, 256);
+    else if (a == "--kernels") kernels = split(value());
+    else if (a == "--formats") formats = split(value());
+    else if (a == "--maps") maps = split(value());
+    else if (a == "--targets") targets = split(value());
+    else if (a == "--arithmetic") arith = split(value());
+    else if (a == "--size") {
+      const std::string s = value();
+      if (std::sscanf(s.c_str(), "%dx%d", &w, &h) != 2 || w < 16 || h < 16 || w > 16000 || h > 16000)
+        usage_error("--size must be WxH with 16 <= W, H <= 16000");
+    } else usage_error("unknown option '" + a + "'");
   }
-  std::fputs("rt-bench: not implemented yet (see --help)\n", stderr);
-  return 2;
+  if (kernels.empty()) kernels = default_kernels();
+  if (kernels.empty()) usage_error("no kernel available: the generated kernel header is empty");
+  for (const std::string& k : kernels)
+    if (!find_kernel(k)) usage_error("unknown kernel '" + k + "' (have: " + kernel_names() + ")");
+  std::vector<PixelFormat> fmts;
+  for (const std::string& f : formats) {
+    PixelFormat pf;
+    if (!engine::parse_pixel_format(f, &pf)) usage_error("unknown format '" + f + "'");
+    fmts.push_back(pf);
+  }
+  for (const std::string& a : arith)
+    if (a != "fixed" && a != "float") usage_error("unknown arithmetic '" + a + "' (fixed, float)");
+  for (const std::string& t : targets) {
+    if (!force_simd_target(t)) usage_error("SIMD target '" + t + "' is not available on this machine");
+  }
+  force_simd_target("");
+  if (targets.empty()) targets.push_back(active_simd_target());
+#if !QIWARP_HAVE_OPENCV
+  opencv = false;
+#endif
+  if (!json)
+    std::printf("rt-bench %dx%d, %d frames (median), engine threads %d, OpenCV %s\n", w, h, frames, threads,
+                opencv ? "remap 1 thread, CV_16SC2 maps" : "not measured");
+
+  int failures = 0;
+  for (const std::string& map_name : maps) {
+    const CoordMap map = make_map(map_name, w, h);
+    for (PixelFormat f : fmts) {
+      const std::vector<uint8_t> frame = make_frame(f, w, h);
+      std::vector<uint8_t> out(engine::packed_frame_bytes(f, map.width, map.height));
+      OpenCvPeers cv;
+#if QIWARP_HAVE_OPENCV
+      if (opencv) cv = time_opencv(f, frame, w, h, map, frames);
+#endif
+      if (!json && cv.have)
+        std::printf("\n%s %s: OpenCV remap linear %.2f ms, cubic %.2f ms, lanczos4 %.2f ms\n", map_name.c_str(),
+                    engine::pixel_format_name(f), cv.linear, cv.cubic, cv.lanczos4);
+      for (const std::string& kname : kernels) {
+        const KernelDef& k = *find_kernel(kname);
+        for (const std::string& a : arith) {
+          const Arithmetic ar = a == "fixed" ? Arithmetic::kFixed : Arithmetic::kFloat;
+          if (ar == Arithmetic::kFixed && f == PixelFormat::kGray16) continue;
+          for (const std::string& t : targets) {
+            force_simd_target(t);
+            engine::ResamplerOptions o;
+            o.arithmetic = ar;
+            o.threads = threads;
+            try {
+              engine::Resampler r(k, f, w, h, map, o);
+              const auto in = engine::packed_frame(f, w, h, static_cast<const uint8_t*>(frame.data()));
+              const auto dst = engine::packed_frame(f, map.width, map.height, out.data());
+              std::vector<double> pre, gat;
+              const double ms = time_median_ms(frames, [&] {
+                r.process(in, dst);
+                pre.push_back(r.last_times().prefilter_ms);
+                gat.push_back(r.last_times().gather_ms);
+              });
+              const double mpix = double(map.width) * map.height / (ms * 1e3);
+              const char* peer = nullptr;
+              double allowed = 0;
+              const bool has_target = target_for(kname, &peer, &allowed);
+              const double peer_ms = !cv.have ? 0 : (peer && std::string(peer) == "cubic" ? cv.cubic : cv.linear);
+              const double ratio = cv.have && has_target ? ms / peer_ms : 0;
+              if (json) {
+                std::printf("{\"kernel\":\"%s\",\"format\":\"%s\",\"map\":\"%s\",\"target\":\"%s\","
+                            "\"arithmetic\":\"%s\",\"threads\":%d,\"width\":%d,\"height\":%d,\"frames\":%d,"
+                            "\"ms_median\":%.4f,\"mpix_per_s\":%.2f,\"prefilter_ms_median\":%.4f,"
+                            "\"gather_ms_median\":%.4f,\"map_bytes\":%zu,\"map_bytes_per_pixel\":%.3f,"
+                            "\"buffer_bytes\":%zu",
+                            kname.c_str(), engine::pixel_format_name(f), map_name.c_str(), t.c_str(), a.c_str(),
+                            threads, w, h, frames, ms, mpix, median(pre), median(gat), r.map_bytes(),
+                            r.map_bytes_per_pixel(), r.buffer_bytes());
+                if (cv.have) {
+                  std::printf(",\"opencv_linear_ms_median\":%.4f,\"opencv_cubic_ms_median\":%.4f,"
+                              "\"opencv_lanczos4_ms_median\":%.4f,\"ratio_vs_opencv_linear\":%.4f,"
+                              "\"ratio_vs_opencv_cubic\":%.4f,\"ratio_vs_opencv_lanczos4\":%.4f",
+                              cv.linear, cv.cubic, cv.lanczos4, ms / cv.linear, ms / cv.cubic, ms / cv.lanczos4);
+                  if (has_target)
+                    std::printf(",\"target_peer\":\"opencv_%s\",\"target_ratio\":%.2f,\"ratio\":%.4f,\"meets_target\":%s",
+                                peer, allowed, ratio, ratio <= allowed ? "true" : "false");
+                }
+                std::printf("}\n");
+              } else {
+                std::printf("  %-26s %-5s %-5s %7.2f ms (prefilter %6.2f, gather %6.2f) %7.1f Mpix/s  map %.2f B/px",
+                            kname.c_str(), a.c_str(), t.c_str(), ms, median(pre), median(gat), mpix,
+                            r.map_bytes_per_pixel());
+                if (cv.have) std::printf("  x%.2f linear x%.2f cubic", ms / cv.linear, ms / cv.cubic);
+                if (cv.have && has_target)
+                  std::printf("  [target <= %.1f x %s: %s]", allowed, peer, ratio <= allowed ? "met" : "MISSED");
+                std::printf("\n");
+              }
+              std::fflush(stdout);
+            } catch (const std::exception& e) {
+              std::fprintf(stderr, "rt-bench: %s %s %s %s: %s\n", kname.c_str(), engine::pixel_format_name(f),
+                           a.c_str(), t.c_str(), e.what());
+              ++failures;
+            }
+          }
+        }
+      }
+      force_simd_target("");
+    }
+  }
+  return failures ? 1 : 0;
 }

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 #include "rt_resample/engine/stages.h"
 #include "src/engine/plane_util.h"
@@ -171,6 +172,48 @@ HWY_INLINE void ForEachChunk(const StaticMap& map, int row, size_t N, Fn&& fn) {
   }
 }
 
+// Lane i of the result is lane idx[i] of the 2N-lane table (lo, hi); 0 <= idx < 2N.
+template <class D, class V>
+HWY_INLINE V Lookup2(D d, V lo, V hi, hn::Vec<hn::RebindToSigned<D>> idx) {
+#if HWY_TARGET == HWY_AVX3
+  (void)d;
+  if constexpr (std::is_same_v<hn::TFromD<D>, float>) {
+    return V{_mm512_permutex2var_ps(lo.raw, idx.raw, hi.raw)};
+  } else {
+    return V{_mm512_permutex2var_epi32(lo.raw, idx.raw, hi.raw)};
+  }
+#else
+  const hn::RebindToSigned<D> di;
+  const auto n = hn::Set(di, int32_t(hn::Lanes(d)));
+  const auto in_lo = hn::Lt(idx, n);
+  const auto i = hn::IfThenElse(in_lo, idx, hn::Sub(idx, n));
+  const auto a = hn::TableLookupLanes(lo, hn::IndicesFromVec(d, i));
+  const auto b = hn::TableLookupLanes(hi, hn::IndicesFromVec(d, i));
+  return hn::IfThenElse(hn::RebindMask(d, in_lo), a, b);
+#endif
+}
+
+// Per-lane window coordinates of a tile chunk: offset - base = dy * S + dx, 0 <= dx < 2N.
+template <class DI>
+HWY_INLINE void TileCoords(DI di, hn::Vec<DI> rel, std::ptrdiff_t S, hn::Vec<DI>& dx, hn::Vec<DI>& dy) {
+  const hn::Rebind<float, DI> df;
+  // (rel + 0.5) / S lies at least 0.5 / S away from an integer, far beyond float rounding.
+  const auto q = hn::Mul(hn::Add(hn::ConvertTo(df, rel), hn::Set(df, 0.5f)), hn::Set(df, float(1.0 / double(S))));
+  dy = hn::ConvertTo(di, hn::Floor(q));
+  dx = hn::Sub(rel, hn::Mul(dy, hn::Set(di, int32_t(S))));
+}
+
+// The vertical weight of window row rr for every lane: wy[rr - dy] when that tap exists, else 0.
+template <class D>
+HWY_INLINE hn::Vec<D> RowWeight(D d, const hn::TFromD<D>* wy, size_t N, int W, int rows, int rr,
+                                hn::Vec<hn::RebindToSigned<D>> dy) {
+  const hn::RebindToSigned<D> di;
+  auto w = hn::Zero(d);
+  for (int t = std::max(0, rr - rows + 1); t <= std::min(W - 1, rr); ++t)
+    w = hn::IfThenElse(hn::RebindMask(d, hn::Eq(dy, hn::Set(di, rr - t))), hn::Load(d, wy + t * N), w);
+  return w;
+}
+
 void GatherRowF32(const float* const* planes, int channels, const StaticMap& map,
                   const GatherKernel& k, BorderSpec border, int row, float* const* out) {
   const hn::ScalableTag<float> d;
@@ -182,6 +225,8 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
   HWY_ALIGN float wx[16 * detail::kMaxLanes];
   HWY_ALIGN float wy[16 * detail::kMaxLanes];
   HWY_ALIGN float tail[detail::kMaxLanes];
+  HWY_ALIGN float wv[(StaticMap::kMaxTileRows + 16) * detail::kMaxLanes];
+  const bool tiles = map.tile_lanes() == int(N);
   const auto inv_phases = hn::Set(d, 1.0f / 256);
   const auto max_off = hn::Set(di, map.max_offset());
   ForEachChunk(map, row, N, [&](int i, const int32_t* off, const uint16_t* ph, int n) {
@@ -199,6 +244,27 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
       }
       hn::Store(a, d, wx + t * N);
       hn::Store(b, d, wy + t * N);
+    }
+    const std::size_t chunk = std::size_t(row) * map.chunks_per_row() + std::size_t(i) / N;
+    if (tiles && map.tile_rows()[chunk]) {
+      const int rows = map.tile_rows()[chunk], R = rows + W - 1;
+      const int32_t tb = map.tile_base()[chunk];
+      hn::Vec<decltype(di)> dx, dy;
+      TileCoords(di, hn::Sub(hn::LoadU(di, off), hn::Set(di, tb)), S, dx, dy);
+      for (int rr = 0; rr < R; ++rr) hn::Store(RowWeight(d, wy, N, W, rows, rr, dy), d, wv + rr * N);
+      for (int c = 0; c < channels; ++c) {
+        auto acc = hn::Zero(d);
+        for (int rr = 0; rr < R; ++rr) {
+          const float* src = planes[c] + tb + rr * S;
+          const auto lo = hn::LoadU(d, src), hi = hn::LoadU(d, src + N);
+          auto h = hn::Mul(hn::Load(d, wx), Lookup2(d, lo, hi, dx));
+          for (int tx = 1; tx < W; ++tx)
+            h = hn::MulAdd(hn::Load(d, wx + tx * N), Lookup2(d, lo, hi, hn::Add(dx, hn::Set(di, tx))), h);
+          acc = hn::MulAdd(hn::Load(d, wv + rr * N), h, acc);
+        }
+        hn::StoreU(acc, d, out[c] + i);  // tiles are whole vectors
+      }
+      return;
     }
     for (int c = 0; c < channels; ++c) {
       auto acc = hn::Zero(d);
@@ -235,6 +301,8 @@ HWY_INLINE V32 PairMulAdd(D32 d32, V32 a, V32 b, V32 acc) {
 #endif
 }
 
+int VectorLanes32() { return int(hn::Lanes(hn::ScalableTag<int32_t>())); }
+
 void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap& map,
                     const GatherKernel& k, const FixedFormat& q, BorderSpec border, int row,
                     uint8_t* const* out) {
@@ -253,6 +321,10 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
   const auto zero = hn::Zero(d32);
   const auto max8 = hn::Set(d32, 255);
   const auto max_off = hn::Set(d32, map.max_offset());
+  const hn::Rebind<int16_t, decltype(d32)> d16h;
+  HWY_ALIGN int32_t wxs[16 * detail::kMaxLanes];
+  HWY_ALIGN int32_t wv[(StaticMap::kMaxTileRows + 16) * detail::kMaxLanes];
+  const bool tiles = map.tile_lanes() == int(N);
   ForEachChunk(map, row, N, [&](int i, const int32_t* off, const uint16_t* ph, int n) {
     const auto o = hn::Min(hn::Max(hn::LoadU(d32, off), zero), max_off);
     const auto p = hn::BitCast(d32, hn::PromoteTo(hn::RebindToUnsigned<decltype(d32)>(), hn::LoadU(du16, ph)));
@@ -260,8 +332,34 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
     const auto py = hn::ShiftRight<8>(p);
     const auto pxK = hn::Mul(px, hn::Set(d32, K));
     const auto pyW = hn::Mul(py, hn::Set(d32, W));
-    for (int kk = 0; kk < K; ++kk) hn::Store(hn::GatherIndex(d32, k.pair_q.data() + kk, pxK), d32, wx + kk * N);
     for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, pyW), d32, wy + t * N);
+    const std::size_t chunk = std::size_t(row) * map.chunks_per_row() + std::size_t(i) / N;
+    if (tiles && map.tile_rows()[chunk]) {
+      // Gather-free: single weights (x from the table of singles), window rows promoted to int32.
+      for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, hn::Mul(px, hn::Set(d32, W))), d32, wxs + t * N);
+      const int rows = map.tile_rows()[chunk], R = rows + W - 1;
+      const int32_t tb = map.tile_base()[chunk];
+      hn::Vec<decltype(d32)> dx, dy;
+      TileCoords(d32, hn::Sub(hn::LoadU(d32, off), hn::Set(d32, tb)), S, dx, dy);
+      for (int rr = 0; rr < R; ++rr) hn::Store(RowWeight(d32, wy, N, W, rows, rr, dy), d32, wv + rr * N);
+      for (int c = 0; c < channels; ++c) {
+        auto acc = zero;
+        for (int rr = 0; rr < R; ++rr) {
+          const int16_t* src = planes[c] + tb + rr * S;
+          const auto lo = hn::PromoteTo(d32, hn::LoadU(d16h, src)), hi = hn::PromoteTo(d32, hn::LoadU(d16h, src + N));
+          auto h = hn::Mul(hn::Load(d32, wxs), Lookup2(d32, lo, hi, dx));
+          for (int tx = 1; tx < W; ++tx)
+            h = hn::Add(h, hn::Mul(hn::Load(d32, wxs + tx * N), Lookup2(d32, lo, hi, hn::Add(dx, hn::Set(d32, tx)))));
+          h = hn::ShiftRightSame(hn::Add(h, row_round), sb);
+          acc = hn::Add(acc, hn::Mul(h, hn::Load(d32, wv + rr * N)));
+        }
+        auto v = hn::ShiftRightSame(hn::Add(acc, out_round), out_shift);
+        v = hn::Min(hn::Max(v, zero), max8);
+        hn::StoreU(hn::DemoteTo(du8, v), du8, out[c] + i);
+      }
+      return;
+    }
+    for (int kk = 0; kk < K; ++kk) hn::Store(hn::GatherIndex(d32, k.pair_q.data() + kk, pxK), d32, wx + kk * N);
     const auto ob = hn::ShiftLeft<1>(o);  // byte offsets of the first taps
     for (int c = 0; c < channels; ++c) {
       const int32_t* base = reinterpret_cast<const int32_t*>(planes[c]);
@@ -299,6 +397,7 @@ namespace rt_resample {
 namespace engine {
 
 HWY_EXPORT(GatherRowF32);
+HWY_EXPORT(VectorLanes32);
 HWY_EXPORT(GatherRowFixed);
 
 namespace {
@@ -308,6 +407,8 @@ void check(const StaticMap& map, const GatherKernel& k, int channels, int row) {
   if (row < 0 || row >= map.height()) throw std::invalid_argument("gather: row outside the map");
 }
 }  // namespace
+
+int vector_lanes32() { return HWY_DYNAMIC_DISPATCH(VectorLanes32)(); }
 
 void gather_row_f32(const float* const* planes, int channels, const StaticMap& map,
                     const GatherKernel& kernel, BorderSpec border, int row, float* const* out) {

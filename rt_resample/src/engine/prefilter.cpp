@@ -135,15 +135,71 @@ HWY_INLINE void LineBackward(typename A::D d, const LinePlan& plan, typename A::
   }
 }
 
-// Rows, then columns, into work (T, layout-shaped); the caller converts / pads.
+// Vertical forward step of row y over the whole width: row_y -= sum_l lower[y][l] row_{y-l}.
 template <class A>
+HWY_INLINE void RowForward(typename A::D d, const LinePlan& cols, typename A::T* work,
+                           const PlaneLayout& layout, int y) {
+  using T = typename A::T;
+  const size_t N = hn::Lanes(d);
+  const int m = cols.m, w = layout.width;
+  const std::ptrdiff_t S = layout.stride;
+  const T* L = A::lower(cols) + std::size_t(y) * m;
+  T* row = work + layout.index(0, y);
+  if (m == 2 && y >= 2) {
+    const T l1 = L[0], l2 = L[1];
+    for (int x = 0; x < w; x += int(N)) {
+      const auto v = A::NegMulAdd(d, l2, hn::LoadU(d, row + x - 2 * S), hn::LoadU(d, row + x));
+      hn::StoreU(A::NegMulAdd(d, l1, hn::LoadU(d, row + x - S), v), d, row + x);
+    }
+    return;
+  }
+  for (int x = 0; x < w; x += int(N)) {
+    auto v = hn::LoadU(d, row + x);
+    for (int l = 1; l <= m && l <= y; ++l) v = A::NegMulAdd(d, L[l - 1], hn::LoadU(d, row + x - l * S), v);
+    hn::StoreU(v, d, row + x);
+  }
+}
+
+// Vertical backward step of row y: row_y = inv_diag[y] row_y - sum_l upper[y][l] row_{y+l}.
+template <class A>
+HWY_INLINE void RowBackward(typename A::D d, const LinePlan& cols, typename A::T* work,
+                            const PlaneLayout& layout, int y) {
+  using T = typename A::T;
+  const size_t N = hn::Lanes(d);
+  const int m = cols.m, w = layout.width, h = layout.height;
+  const std::ptrdiff_t S = layout.stride;
+  const T* U = A::upper(cols) + std::size_t(y) * m;
+  const T g = A::inv_diag(cols)[y];
+  T* row = work + layout.index(0, y);
+  if (m == 2 && y + 2 < h) {
+    const T u1 = U[0], u2 = U[1];
+    for (int x = 0; x < w; x += int(N)) {
+      const auto c = A::NegMulAdd(d, u1, hn::LoadU(d, row + x + S), A::Mul(d, g, hn::LoadU(d, row + x)));
+      hn::StoreU(A::NegMulAdd(d, u2, hn::LoadU(d, row + x + 2 * S), c), d, row + x);
+    }
+    return;
+  }
+  for (int x = 0; x < w; x += int(N)) {
+    auto c = A::Mul(d, g, hn::LoadU(d, row + x));
+    for (int l = 1; l <= m && y + l < h; ++l) c = A::NegMulAdd(d, U[l - 1], hn::LoadU(d, row + x + l * S), c);
+    hn::StoreU(c, d, row + x);
+  }
+}
+
+// Rows, then columns, into work (T, layout-shaped). Each band of N rows is filtered along x in
+// transposed form, written back, and its rows immediately take the vertical forward step (their
+// predecessors are still in cache); then one bottom-up sweep does the vertical backward step and
+// hands every finished row to row_done(y) (conversion to the output type). A vertical FIR, when
+// the kernel has one, runs as its own pass between the two.
+template <class A, class RowDone>
 void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                     const PlaneLayout& layout, int input_shift, typename A::T* work,
-                    typename A::T* scratch) {
+                    typename A::T* scratch, RowDone&& row_done) {
   using T = typename A::T;
   const typename A::D d;
   const size_t N = hn::Lanes(d);
   const int w = layout.width, h = layout.height;
+  const bool vertical_fir = !cols.fir.empty();
   T* band = scratch;
   T* band2 = scratch + std::size_t(w) * N;
   for (int y0 = 0; y0 < h; y0 += int(N)) {
@@ -176,48 +232,45 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
     for (int l = 0; l < nr; ++l) {
       T* dst = work + layout.index(0, y0 + l);
       for (int x = 0; x < w; ++x) dst[x] = line[std::size_t(x) * N + l];
+      if (!vertical_fir && cols.m > 0) RowForward<A>(d, cols, work, layout, y0 + l);
     }
   }
-  // Columns, in strips of kFirStrip columns (whole vectors; the last one runs into the padding).
-  const int strip = detail::kFirStrip;
-  const std::ptrdiff_t S = layout.stride;
-  for (int x0 = 0; x0 < w; x0 += strip) {
-    const int vectors = int((std::min(strip, w - x0) + int(N) - 1) / int(N));
-    T* top = work + layout.index(x0, 0);
-    if (!cols.fir.empty()) {
-      // Copy the strip, then filter it back into the plane.
+  if (vertical_fir) {
+    // Strips of kFirStrip columns: copy, then filter back into the plane; then the forward step.
+    const int strip = detail::kFirStrip;
+    const std::ptrdiff_t S = layout.stride;
+    for (int x0 = 0; x0 < w; x0 += strip) {
+      const int vectors = int((std::min(strip, w - x0) + int(N) - 1) / int(N));
+      T* top = work + layout.index(x0, 0);
       const std::ptrdiff_t bs = std::ptrdiff_t(vectors) * std::ptrdiff_t(N);
       for (int y = 0; y < h; ++y) std::memcpy(band + y * bs, top + y * S, sizeof(T) * std::size_t(bs));
       LineFir<A>(d, cols, band, bs, top, S, h, vectors);
     }
-    if (cols.m > 0) {
-      for (int k = 0; k < vectors; ++k) {
-        LineForward<A>(d, cols, top + k * std::ptrdiff_t(N), S);
-      }
-      for (int k = 0; k < vectors; ++k) {
-        LineBackward<A>(d, cols, top + k * std::ptrdiff_t(N), S);
-      }
-    }
+    if (cols.m > 0)
+      for (int y = 0; y < h; ++y) RowForward<A>(d, cols, work, layout, y);
+  }
+  for (int y = h - 1; y >= 0; --y) {
+    if (cols.m > 0) RowBackward<A>(d, cols, work, layout, y);
+    row_done(y);
   }
 }
 
 void PrefilterF32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                   const PlaneLayout& layout, float* plane, float* scratch) {
-  PrefilterPlane<FloatArith>(in, rows, cols, layout, 0, plane, scratch);
+  PrefilterPlane<FloatArith>(in, rows, cols, layout, 0, plane, scratch, [](int) {});
   detail::fill_padding(plane, layout, rows.mode);
 }
 
 void PrefilterFixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                     const FixedFormat& q, const PlaneLayout& layout, int32_t* work,
                     int32_t* scratch, int16_t* plane) {
-  PrefilterPlane<FixedArith>(in, rows, cols, layout, q.work_bits, work, scratch);
-  // Q(work) int32 -> Q(coeff) int16, rounded and saturated.
+  // Q(work) int32 -> Q(coeff) int16, rounded and saturated, row by row as rows finish.
   const hn::ScalableTag<int32_t> d32;
   const hn::Rebind<int16_t, decltype(d32)> d16;
   const size_t N = hn::Lanes(d32);
   const int sh = q.work_bits - q.coeff_bits;
   const auto round = hn::Set(d32, sh ? 1 << (sh - 1) : 0);
-  for (int y = 0; y < layout.height; ++y) {
+  auto convert_row = [&](int y) {
     const int32_t* src = work + layout.index(0, y);
     int16_t* dst = plane + layout.index(0, y);
     int x = 0;
@@ -226,7 +279,8 @@ void PrefilterFixed(const ChannelSource& in, const LinePlan& rows, const LinePla
       hn::StoreU(hn::DemoteTo(d16, v), d16, dst + x);  // DemoteTo saturates
     }
     for (; x < layout.width; ++x) dst[x] = detail::saturate_i16(detail::round_shift(src[x], sh));
-  }
+  };
+  PrefilterPlane<FixedArith>(in, rows, cols, layout, q.work_bits, work, scratch, convert_row);
   detail::fill_padding(plane, layout, rows.mode);
 }
 

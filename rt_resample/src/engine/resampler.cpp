@@ -253,6 +253,7 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
     g.rows = LinePlan(kernel, s.in_w, options.border.mode);
     g.cols = LinePlan(kernel, s.in_h, options.border.mode);
     g.map = StaticMap(s.map, kernel.support, g.layout, options.border);
+    g.map.plan_tiles(vector_lanes32());
     g.places = s.places;
     if (m.arithmetic == Arithmetic::kFixed) g.q = fixed_format_for(g.rows, g.cols, m.gk.scale_bits);
     for (std::size_t c = 0; c < g.places.size(); ++c) {
@@ -419,9 +420,10 @@ std::size_t Resampler::buffer_bytes() const {
 std::string Resampler::describe() const {
   const Impl& m = *impl_;
   char buf[256];
-  std::snprintf(buf, sizeof(buf), "%s %s %dx%d->%dx%d %s %s %d thread%s, map %.2f B/px", m.kernel->name,
-                pixel_format_name(m.format), m.in_w, m.in_h, m.out_w, m.out_h, arithmetic_name(m.arithmetic),
-                active_simd_target().c_str(), threads(), threads() == 1 ? "" : "s", map_bytes_per_pixel());
+  std::snprintf(buf, sizeof(buf), "%s %s %dx%d->%dx%d %s %s %d thread%s, map %.2f B/px, %.0f%% tiles",
+                m.kernel->name, pixel_format_name(m.format), m.in_w, m.in_h, m.out_w, m.out_h,
+                arithmetic_name(m.arithmetic), active_simd_target().c_str(), threads(), threads() == 1 ? "" : "s",
+                map_bytes_per_pixel(), 100.0 * m.grids[0].map.tile_fraction());
   return buf;
 }
 

@@ -1,7 +1,9 @@
 #include "rt_resample/engine/static_map.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -17,7 +19,8 @@ PlaneLayout plane_layout_for(int width, int height, int support) {
   l.pad = support + 8;
   // Vector loops run up to one vector (<= 64 lanes on any target) past the last column; a stride
   // in whole cache lines of any element size keeps rows aligned alike.
-  const std::ptrdiff_t need = std::ptrdiff_t(width) + 2 * l.pad + 64;
+  // Tiles load two vectors from a window's first column: slack of 2 * 64 lanes past the padding.
+  const std::ptrdiff_t need = std::ptrdiff_t(width) + 2 * l.pad + 128;
   l.stride = (need + 63) / 64 * 64;
   return l;
 }
@@ -95,6 +98,48 @@ StaticMap::StaticMap(const CoordMap& map, int support, const PlaneLayout& layout
   row_first_[height_] = uint32_t(exceptions_.size());
 }
 
+void StaticMap::plan_tiles(int lanes) {
+  tile_lanes_ = lanes;
+  tile_base_.clear();
+  tile_rows_.clear();
+  if (lanes < 2) {
+    tile_lanes_ = 0;
+    return;
+  }
+  const int chunks = chunks_per_row();
+  tile_base_.assign(std::size_t(chunks) * height_, 0);
+  tile_rows_.assign(std::size_t(chunks) * height_, 0);
+  const std::ptrdiff_t S = layout_.stride;
+  for (int j = 0; j < height_; ++j) {
+    // Exception pixels of this row, to exclude their chunks.
+    std::vector<char> ex(std::size_t(width_), 0);
+    for (std::size_t e = row_first_[j]; e < row_first_[j + 1]; ++e)
+      for (int t = 0; t < exceptions_[e].count; ++t) ex[std::size_t(exceptions_[e].pixel - j * width_ + t)] = 1;
+    for (int c = 0; c < chunks; ++c) {
+      const int i0 = c * lanes;
+      if (i0 + lanes > width_) continue;  // the row's partial tail: gather path
+      int64_t xmin = INT64_MAX, xmax = INT64_MIN, ymin = INT64_MAX, ymax = INT64_MIN;
+      bool ok = true;
+      for (int i = i0; i < i0 + lanes && ok; ++i) {
+        if (ex[std::size_t(i)]) ok = false;
+        const int32_t o = offsets_[std::size_t(j) * width_ + i];
+        const int64_t y = o / S, x = o % S;
+        xmin = std::min(xmin, x), xmax = std::max(xmax, x), ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+      }
+      if (!ok || xmax - xmin + support_ > 2 * lanes || ymax - ymin + 1 > kMaxTileRows) continue;
+      tile_base_[std::size_t(j) * chunks + c] = int32_t(ymin * S + xmin);
+      tile_rows_[std::size_t(j) * chunks + c] = uint8_t(ymax - ymin + 1);
+    }
+  }
+}
+
+double StaticMap::tile_fraction() const {
+  if (tile_rows_.empty()) return 0.0;
+  std::size_t n = 0;
+  for (uint8_t r : tile_rows_) n += r != 0;
+  return double(n) / double(tile_rows_.size());
+}
+
 bool StaticMap::is_exception(std::size_t pixel) const {
   const int j = int(pixel / std::size_t(width_));
   for (std::size_t e = row_first_[j]; e < row_first_[j + 1]; ++e) {
@@ -106,7 +151,8 @@ bool StaticMap::is_exception(std::size_t pixel) const {
 
 std::size_t StaticMap::bytes() const {
   return offsets_.size() * sizeof(int32_t) + phases_.size() * sizeof(uint16_t) +
-         exceptions_.size() * sizeof(Exception) + row_first_.size() * sizeof(uint32_t);
+         exceptions_.size() * sizeof(Exception) + row_first_.size() * sizeof(uint32_t) +
+         tile_base_.size() * sizeof(int32_t) + tile_rows_.size();
 }
 
 double StaticMap::bytes_per_pixel() const {

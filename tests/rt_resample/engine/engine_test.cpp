@@ -221,7 +221,12 @@ TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double 
         const PlaneLayout L = plane_layout_for(w, h, k.support);
         CoordMap raw = warp_map(ow, oh, w, h, deg, deg == 33.0 ? 0.8 : 1.03);
         raw.x[5] = kOutsideCoordinate;  // far outside: border rule / fill
-        const StaticMap map(raw, k.support, L, border);
+        StaticMap untiled(raw, k.support, L, border);
+        StaticMap tiled = untiled;
+        tiled.plan_tiles(vector_lanes32());
+        if (deg == 7.0 && vector_lanes32() >= 2 * k.support) CHECK(tiled.tile_fraction() > 0.5);
+        for (const StaticMap* mp : {&untiled, &tiled}) {
+        const StaticMap& map = *mp;
         CHECK(map.bytes_per_pixel() <= 8.0);
         const CoordMap qmap = map.quantized_positions();
         const auto want = reference_output(img, w, h, 2, k, qmap, border);
@@ -267,6 +272,7 @@ TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double 
         }
         CHECK(worst_f <= 1e-4 * 255);  // relative to the 8-bit range
         CHECK(worst_q <= 1);           // |fixed - reference| <= 1 LSB after rounding
+        }
       }
     }
   }

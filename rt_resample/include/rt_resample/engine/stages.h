@@ -103,6 +103,10 @@ struct GatherKernel {
   int pairs() const { return (support + 1) / 2; }
 };
 
+// Lanes of a 32-bit vector on the target dispatch currently selects: the tile chunk size the
+// gather kernels use (StaticMap::plan_tiles(vector_lanes32()) enables their gather-free path).
+int vector_lanes32();
+
 // Output row j of a map, for every channel: float values (float path) ...
 void gather_row_f32(const float* const* planes, int channels, const StaticMap& map,
                     const GatherKernel& kernel, BorderSpec border, int row, float* const* out);

@@ -79,6 +79,21 @@ class StaticMap {
   // First exception index of output row j (row_first(height()) == exceptions().size()).
   std::size_t row_first(int j) const { return row_first_[std::size_t(j)]; }
 
+  // Gather-free tiles. A row is cut into chunks of `lanes` output pixels (one vector); a chunk
+  // whose first taps lie in a window of fewer than 2 * lanes - W + 1 columns and at most
+  // kMaxTileRows rows (and that has no exception) is a tile: the engine loads each of its W +
+  // rows - 1 input rows once as two vectors and picks every pixel's taps by in-register table
+  // lookups instead of per-tap gathers. Undistortion and rotation maps are locally near-affine,
+  // so almost every chunk is a tile. Per chunk: the window's first element (int32) and its row
+  // count (uint8, 0 = not a tile: the gather path). plan_tiles() (re)computes them.
+  static constexpr int kMaxTileRows = 8;
+  void plan_tiles(int lanes);
+  int tile_lanes() const { return tile_lanes_; }
+  int chunks_per_row() const { return tile_lanes_ ? (width_ + tile_lanes_ - 1) / tile_lanes_ : 0; }
+  const int32_t* tile_base() const { return tile_base_.data(); }
+  const uint8_t* tile_rows() const { return tile_rows_.data(); }
+  double tile_fraction() const;  // chunks that are tiles
+
   // Memory this map holds, in bytes, and per output pixel.
   std::size_t bytes() const;
   double bytes_per_pixel() const;
@@ -93,6 +108,9 @@ class StaticMap {
   std::vector<uint16_t> phases_;
   std::vector<Exception> exceptions_;
   std::vector<uint32_t> row_first_;
+  int tile_lanes_ = 0;
+  std::vector<int32_t> tile_base_;
+  std::vector<uint8_t> tile_rows_;
   int32_t max_offset_ = 0;
 };
 
