@@ -11,6 +11,7 @@ add_library(meshfix_vol_map STATIC
   src/exact_orientation.cpp
   src/tet_splitter.cpp
   src/split_boundary_only_elements.cpp
+  src/boundary_path.cpp
   src/map_to_input.cpp
   src/tetrahedralize_surface.cpp
   src/bent_bar.cpp

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "meshfix_vol_map/boundary_path.h"
 #include "meshfix_vol_map/exact_orientation.h"
 #include "meshfix_vol_map/split_boundary_only_elements.h"
 #include "tet_splitter.h"
@@ -290,51 +291,16 @@ std::string precheck(const MatrixXd& U, const MatrixXi& T, const MatrixXd& V0, c
   return "";
 }
 
-}  // namespace
-
-std::string invalid_output_path(const std::string& out_path) {
-  const size_t slash = out_path.find_last_of('/');
-  const size_t dot = out_path.find_last_of('.');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
-    return out_path + ".invalid";
-  return out_path.substr(0, dot) + ".invalid" + out_path.substr(dot);
-}
-
-MapToInputResult map_to_input(const MatrixXd& U_in, const MatrixXi& T_in, const MatrixXd& V0,
-                              const MatrixXi& F, const MapToInputOptions& opt) {
-  const auto t0 = Clock::now();
-  MapToInputResult res;
+// One homotopy along `path` from the state (U, T) (rest = current = U) until the boundary is at
+// V0 or a budget runs out; fills `res` (valid or the best attempt). `deadline`: seconds since t0.
+void run_homotopy(const MatrixXd& U, const MatrixXi& T, const MatrixXd& V0, int n,
+                  const BoundaryPath& path, const MapToInputOptions& opt, Clock::time_point t0,
+                  double deadline, MapToInputResult& res) {
   auto fail = [&](const std::string& why) {
     res.message = why;
     res.valid = false;
     res.seconds = since(t0);
-    return res;
   };
-  if (const std::string why = precheck(U_in, T_in, V0, F); !why.empty()) {
-    res.TV = U_in;
-    res.T = T_in;
-    return fail("map_to_input: " + why);
-  }
-  const int n = static_cast<int>(V0.rows());
-  MatrixXd U = U_in;
-  MatrixXi T = T_in;
-  const BoundarySplitStats split = split_boundary_only_elements(U, T, n, F);
-  res.boundary_only_tets = split.boundary_only_tets_before;
-  res.split_edges = split.split_edges;
-  res.split_faces = split.split_faces;
-  if (split.nonpositive_pieces) {
-    res.TV = U;
-    res.T = T;
-    return fail("map_to_input: splitting boundary-only tets made " +
-                std::to_string(split.nonpositive_pieces) +
-                " pieces flat in U_0 (near-degenerate input tets)");
-  }
-  const MatrixXd U0b = U.topRows(n);
-  auto boundary_at = [&](double s) -> MatrixXd {
-    if (s >= 1) return V0;
-    return U0b + s * (V0 - U0b);
-  };
-
   auto slim = std::make_unique<Slim>(U, U, T, n);
   double s = 0, ds = 0.05;
   auto last_report = t0;
@@ -423,7 +389,7 @@ MapToInputResult map_to_input(const MatrixXd& U_in, const MatrixXi& T_in, const 
   bool at_target = false;
   std::string why;
   while (!at_target) {
-    if (since(t0) > opt.max_seconds) {
+    if (since(t0) > deadline) {
       why = "time budget of " + std::to_string(opt.max_seconds) + " s exhausted";
       break;
     }
@@ -434,7 +400,7 @@ MapToInputResult map_to_input(const MatrixXd& U_in, const MatrixXi& T_in, const 
     ++res.steps;
     const double st = std::min(1.0, s + ds);
     MatrixXd D;
-    if (!slim->direction(boundary_at(st), D)) {
+    if (!slim->direction(path.at(st), D)) {
       why = "the SLIM system could not be factored";
       break;
     }
@@ -445,7 +411,7 @@ MapToInputResult map_to_input(const MatrixXd& U_in, const MatrixXi& T_in, const 
     double en = kInf;
     for (int ls = 0; ls < 40 && en == kInf; ++ls) {
       Xn = slim->X + t * D;
-      if (t == 1.0) Xn.topRows(n) = boundary_at(st);  // land exactly on the target boundary
+      if (t == 1.0) Xn.topRows(n) = path.at(st);  // land exactly on the target boundary
       en = slim->energy(Xn);
       if (en == kInf) t *= 0.5;
     }
@@ -495,15 +461,77 @@ MapToInputResult map_to_input(const MatrixXd& U_in, const MatrixXi& T_in, const 
       res.valid = true;
       res.seconds = since(t0);
       report("done", slim->energy(slim->X));
-      return res;
+      return;
     }
     why = std::to_string(res.inverted) + " tets are flat or inverted by exact orientation at V_0";
   }
   res.TV.topRows(n) = V0;
   res.inverted = count_nonpositive_tets(res.TV, res.T);
-  return fail("map_to_input: no locally injective map found: " + why + " (reached s = " +
+  fail("map_to_input: no locally injective map found: " + why + " (reached s = " +
               std::to_string(s) + ", " + std::to_string(res.inverted) +
               " tets inverted with the boundary at V_0)");
+}
+
+}  // namespace
+
+std::string invalid_output_path(const std::string& out_path) {
+  const size_t slash = out_path.find_last_of('/');
+  const size_t dot = out_path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+    return out_path + ".invalid";
+  return out_path.substr(0, dot) + ".invalid" + out_path.substr(dot);
+}
+
+MapToInputResult map_to_input(const MatrixXd& U_in, const MatrixXi& T_in, const MatrixXd& V0,
+                              const MatrixXi& F, const MapToInputOptions& opt) {
+  const auto t0 = Clock::now();
+  MapToInputResult res;
+  auto fail = [&](const std::string& why) {
+    res.message = why;
+    res.valid = false;
+    res.seconds = since(t0);
+    return res;
+  };
+  if (const std::string why = precheck(U_in, T_in, V0, F); !why.empty()) {
+    res.TV = U_in;
+    res.T = T_in;
+    return fail("map_to_input: " + why);
+  }
+  const int n = static_cast<int>(V0.rows());
+  MatrixXd U = U_in;
+  MatrixXi T = T_in;
+  const BoundarySplitStats split = split_boundary_only_elements(U, T, n, F);
+  res.boundary_only_tets = split.boundary_only_tets_before;
+  res.split_edges = split.split_edges;
+  res.split_faces = split.split_faces;
+  if (split.nonpositive_pieces) {
+    res.TV = U;
+    res.T = T;
+    return fail("map_to_input: splitting boundary-only tets made " +
+                std::to_string(split.nonpositive_pieces) +
+                " pieces flat in U_0 (near-degenerate input tets)");
+  }
+  // First the rotation-aware path; if it fails, the straight path with the time left. The better
+  // attempt (further along) is kept when both fail.
+  const MatrixXd U0b = U.topRows(n);
+  MapToInputResult best = res;
+  bool have_best = false;
+  for (const bool rotation_aware : {true, false}) {
+    if (opt.path == BoundaryPathKind::rotation_aware && !rotation_aware) break;
+    if (opt.path == BoundaryPathKind::straight && rotation_aware) continue;
+    const BoundaryPath path(U0b, V0, F, rotation_aware);
+    MapToInputResult attempt = res;
+    attempt.path = rotation_aware ? "rotation-aware" : "straight";
+    const double deadline =
+        rotation_aware && opt.path == BoundaryPathKind::automatic ? 0.6 * opt.max_seconds : opt.max_seconds;
+    run_homotopy(U, T, V0, n, path, opt, t0, deadline, attempt);
+    if (attempt.valid) return attempt;
+    if (opt.progress) opt.progress("Ω: " + attempt.path + " path failed: " + attempt.message);
+    if (!have_best || attempt.reached > best.reached) best = attempt, have_best = true;
+    if (since(t0) > opt.max_seconds) break;
+  }
+  best.seconds = since(t0);
+  return best;
 }
 
 }  // namespace meshfix_vol_map

@@ -25,7 +25,14 @@
 
 namespace meshfix_vol_map {
 
+enum class BoundaryPathKind {
+  automatic,       // rotation-aware first, the straight path with the time left if that fails
+  rotation_aware,  // only the rotation-aware path (boundary_path.h)
+  straight,        // only U_0 + s (V_0 - U_0)
+};
+
 struct MapToInputOptions {
+  BoundaryPathKind path = BoundaryPathKind::automatic;
   double max_seconds = 600;       // wall-clock budget for the whole map
   int max_steps = 5000;           // boundary steps (each followed by relaxation)
   int relax_iterations = 4;       // SLIM iterations with the boundary held, per boundary step
@@ -48,6 +55,7 @@ struct MapToInputResult {
   int steps = 0, slim_iterations = 0, refinements = 0;
   long long boundary_only_tets = 0, split_edges = 0, split_faces = 0, refined_edges = 0;
   double seconds = 0;
+  std::string path;           // boundary path of the reported attempt: "rotation-aware" or "straight"
   double energy = 0;          // symmetric Dirichlet energy / total rest volume (6 = isometry)
 };
 

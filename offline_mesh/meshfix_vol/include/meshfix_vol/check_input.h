@@ -1,0 +1,38 @@
+// Validity checks for meshfix-vol's input surface (thesis §5.3–5.4: a closed, orientable,
+// outward oriented triangle mesh, possibly self-intersecting, without negative winding regions).
+#pragma once
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace meshfix_vol {
+
+// Thrown by check_input; what() says which rule the input breaks, where, and what to do.
+struct InvalidInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct InputReport {
+  int vertices = 0;
+  int faces = 0;
+  int edges = 0;
+  int components = 0;
+  std::vector<int> genus;             // per connected component
+  std::vector<double> signed_volume;  // per component (= integral of its winding number)
+  int min_winding = 0;                // smallest winding number seen just outside the faces
+  int max_winding = 0;                // largest winding number seen just inside the faces
+};
+
+// Checks (V, F) and throws InvalidInput on the first violated rule:
+// finite coordinates; indices in range; every vertex used; no face repeating a vertex; no
+// zero-area face (exact collinearity); no duplicate face (same three vertices in any order);
+// every edge shared by exactly two faces (closed, edge-manifold); each vertex's faces form one
+// fan (vertex-manifold); neighbours traverse their common edge in opposite directions
+// (consistently oriented); no region of negative winding number (inward oriented components, or
+// a side pulled through another as in thesis Fig. 5.16: such a shape has no well-defined
+// interior). Returns the statistics above on success.
+InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+
+}  // namespace meshfix_vol

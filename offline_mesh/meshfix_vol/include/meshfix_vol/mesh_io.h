@@ -1,0 +1,29 @@
+// Triangle mesh files: OBJ, OFF, PLY (ascii, binary little/big endian), STL (ascii, binary).
+#pragma once
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+
+namespace meshfix_vol {
+
+// Thrown for unreadable, malformed or unsupported files; what() names the file and the problem.
+struct MeshIoError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Reads a triangle mesh; the format comes from the extension (.obj .off .ply .stl, any case).
+// V: #V x 3 positions in file order. F: #F x 3 zero-based vertex indices; polygons with more
+// than three corners are fan-triangulated (vertices are never added or reordered). STL stores
+// no connectivity: corners with bit-identical coordinates become one vertex, in first-seen order.
+void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F);
+
+// Writes a triangle mesh in the format of the extension. binary selects binary PLY (little
+// endian) or binary STL; OBJ and OFF are always text. Coordinates are written round-trip exact.
+void write_mesh(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                bool binary = false);
+
+// Lower-case extension without the dot ("" when there is none).
+std::string file_extension(const std::string& path);
+
+}  // namespace meshfix_vol

@@ -1,0 +1,100 @@
+// meshfix-vol as a pipeline of named stages over one shared state, with a report.
+// Stages today: check -> phi (forward cMCF) -> psi (reverse flow) -> measure -> tets (TetGen).
+// The volumetric map Ω (issue 7) plugs in as one more stage after "tets" that fills
+// report.omega_seconds and report.flipped (and moves TV onto V_0).
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "meshfix_vol/check_input.h"
+#include "meshfix_vol/cmcf_flow.h"
+#include "meshfix_vol/reverse_flow.h"
+#include "meshfix_vol/self_intersections.h"
+#include "meshfix_vol/tetrahedralize.h"
+
+namespace meshfix_vol {
+
+struct PipelineOptions {
+  CmcfOptions cmcf;
+  ReverseFlowOptions reverse;  // reverse.margin is overwritten from margin_edge_fraction
+  TetrahedralizeOptions tets;
+  // Separation margin of U_0 as a fraction of the input's mean edge length: touching faces are
+  // exactly intersection-free but fail TetGen's floating-point checks.
+  double margin_edge_fraction = 0.005;
+  std::string keep_intermediate;  // directory for V_t (every flow state), V_t*, U_0; "" = none
+};
+
+// Statistics of one run; JSON keys in report_json().
+struct PipelineReport {
+  InputReport input;
+  int faces = 0;
+  int intersecting_pairs = 0;  // of the input (CGAL self_intersections pairs)
+  int flow_steps = 0;          // t* / δ
+  double phi_seconds = 0, psi_seconds = 0;
+  std::optional<double> omega_seconds;  // null until the volumetric map exists
+  double detect_seconds = 0;            // all self-intersection queries in Φ
+  long long detect_calls = 0;
+  double pairs_per_second = 0;          // intersecting pairs reported per second of detection in Φ
+  int tets = 0, tet_vertices = 0;
+  // per-face |log(area / area of V_0)| of U_0 and of V_t* (both in the unit-area frame)
+  double area_log_ratio_median = 0, area_log_ratio_p99 = 0;
+  double vtstar_area_log_ratio_median = 0, vtstar_area_log_ratio_p99 = 0;
+  double hausdorff_u0 = 0, hausdorff_vtstar = 0;  // to V_0, input units
+  double bbox_diagonal = 0;                       // of V_0, input units
+  int flipped = 0;                                // non-positive tets of the output
+  int contact_rounds = 0, max_fixed_vertices = 0, near_pairs_u0 = 0;
+  double margin = 0, min_separation_u0 = 0;       // input units
+  std::vector<std::pair<std::string, double>> stage_seconds;
+};
+
+struct PipelineState {
+  Eigen::MatrixXd V0;  // input, input units
+  Eigen::MatrixXi F;
+  Normalization normalization;
+  std::unique_ptr<SelfIntersections> detector;
+  CmcfResult flow;
+  ReverseFlowResult reverse;
+  Eigen::MatrixXd U0;  // reverse flow result, input units
+  Eigen::MatrixXd TV;  // tet mesh of U0: rows 0..#V0-1 are U0
+  Eigen::MatrixXi TT;
+  PipelineReport report;
+};
+
+// Progress of long stages: fraction in [0, 1] and a short note ("step 12, 340 pairs").
+using ProgressFn = std::function<void(const std::string& stage, double fraction, const std::string& note)>;
+
+struct Stage {
+  std::string name;
+  std::function<void(PipelineState&, const ProgressFn&)> run;
+};
+
+class Pipeline {
+ public:
+  // The stages up to and including `last` ("surface" = through psi/measure, "tets").
+  static Pipeline standard(const PipelineOptions& options, const std::string& last);
+  void add(Stage stage) { stages_.push_back(std::move(stage)); }
+  const std::vector<Stage>& stages() const { return stages_; }
+  // Runs every stage in order; stage_done(name, seconds) after each one. Exceptions propagate
+  // (InvalidInput, TetGenError, std::runtime_error) with the stage's state left as it was.
+  void run(PipelineState& state, const ProgressFn& progress,
+           const std::function<void(const std::string&, double)>& stage_done = {}) const;
+
+ private:
+  std::vector<Stage> stages_;
+};
+
+// The report as a JSON object (keys: faces, intersecting_pairs, phi_seconds, psi_seconds,
+// omega_seconds, tets, area_log_ratio_median, area_log_ratio_p99, hausdorff_u0,
+// hausdorff_vtstar, flipped, then the extra statistics).
+std::string report_json(const PipelineReport& report);
+
+// Median and 99th percentile of |log(A / A0)| per face.
+std::pair<double, double> area_log_ratio_stats(const Eigen::MatrixXd& V, const Eigen::MatrixXd& V0,
+                                               const Eigen::MatrixXi& F);
+
+}  // namespace meshfix_vol

@@ -1,0 +1,42 @@
+// The path the boundary takes from U_0 to V_0 during Ω's homotopy.
+//
+// The straight path U_0 + s (V_0 - U_0) collapses parts that must turn by a large angle (a bar's
+// end turning by 4 radians passes near the bend's centre, its triangles shrink to nothing and
+// the tets on them cannot stay positive). The rotation-aware path interpolates each vertex's local
+// deformation instead: the best affine map of its one-ring (plus its normal) from U_0 to V_0 is
+// split into rotation and stretch (polar decomposition); rotations are unwrapped across the mesh
+// (so a bar bent past a full turn turns by more than π where it must) and interpolated along
+// their axis, stretches linearly; the positions at s are the least-squares fit of the edges to
+// the interpolated local maps (a graph-Laplacian solve), corrected so that the path starts at U_0
+// and ends at V_0 exactly (s = 0 and s = 1 return copies of U_0 and V_0).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <vector>
+
+namespace meshfix_vol_map {
+
+class BoundaryPath {
+ public:
+  // U0, V0: n x 3 (same surface F). rotation_aware = false gives the straight path.
+  BoundaryPath(const Eigen::MatrixXd& U0, const Eigen::MatrixXd& V0, const Eigen::MatrixXi& F,
+               bool rotation_aware);
+  Eigen::MatrixXd at(double s) const;
+  bool rotation_aware() const { return rotation_aware_; }
+  // Largest |angle| of the unwrapped local rotations, radians (0 for the straight path).
+  double max_rotation() const { return max_rotation_; }
+
+ private:
+  Eigen::MatrixXd raw(double s) const;  // the Laplacian fit before the endpoint correction
+
+  Eigen::MatrixXd U0_, V0_, R0_, R1_;  // R0_, R1_: U0 - raw(0), V0 - raw(1)
+  bool rotation_aware_;
+  double max_rotation_ = 0;
+  std::vector<Eigen::Vector3d> omega_;   // unwrapped axis-angle per vertex
+  std::vector<Eigen::Matrix3d> stretch_; // symmetric stretch per vertex
+  std::vector<std::pair<int, int>> edges_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> laplacian_;  // edge Laplacian + tiny pull
+};
+
+}  // namespace meshfix_vol_map

@@ -1,0 +1,200 @@
+#include <Eigen/Dense>
+#include "meshfix_vol/check_input.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <unordered_map>
+
+#include "meshfix_vol/exact_predicates.h"
+#include "meshfix_vol/massmatrix.h"
+#include "meshfix_vol/winding_number.h"
+
+namespace meshfix_vol {
+namespace {
+
+[[noreturn]] void reject(const std::string& why) { throw InvalidInput(why); }
+
+std::string face_str(const Eigen::MatrixXi& F, Eigen::Index f) {
+  std::ostringstream s;
+  s << "face " << f << " (" << F(f, 0) << ", " << F(f, 1) << ", " << F(f, 2) << ")";
+  return s.str();
+}
+
+int find_root(std::vector<int>& parent, int x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+}  // namespace
+
+InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  InputReport r;
+  r.vertices = static_cast<int>(V.rows());
+  r.faces = static_cast<int>(F.rows());
+  if (V.cols() != 3 || F.cols() != 3) reject("expected 3D vertices and triangular faces");
+  if (F.rows() < 4) reject("a closed triangle mesh needs at least 4 faces, this one has " +
+                           std::to_string(F.rows()));
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    if (!V.row(i).allFinite())
+      reject("vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or infinity)");
+  std::vector<int> uses(static_cast<size_t>(V.rows()), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) < 0 || F(f, k) >= V.rows()) reject(face_str(F, f) + " indexes a missing vertex");
+    if (F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 2) == F(f, 0))
+      reject(face_str(F, f) + " repeats a vertex (degenerate face)");
+    if (collinear(V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))))
+      reject(face_str(F, f) + " has zero area (its corners are exactly collinear): remove or "
+             "repair degenerate faces first");
+    for (int k = 0; k < 3; ++k) ++uses[static_cast<size_t>(F(f, k))];
+  }
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    if (uses[static_cast<size_t>(i)] == 0)
+      reject("vertex " + std::to_string(i) + " is used by no face (remove unreferenced vertices)");
+
+  // Duplicate faces: the same vertex set, whatever the order or orientation.
+  {
+    std::map<std::array<int, 3>, Eigen::Index> seen;
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      std::array<int, 3> key{F(f, 0), F(f, 1), F(f, 2)};
+      std::sort(key.begin(), key.end());
+      auto [it, fresh] = seen.emplace(key, f);
+      if (!fresh)
+        reject(face_str(F, f) + " duplicates face " + std::to_string(it->second) +
+               " (same three vertices)");
+    }
+  }
+
+  // Edges: each undirected edge must have exactly two faces using it in opposite directions.
+  struct EdgeUse {
+    int count = 0;
+    int forward = 0;  // uses as (min -> max)
+    Eigen::Index face = 0;
+  };
+  std::unordered_map<long long, EdgeUse> edges;
+  edges.reserve(static_cast<size_t>(3 * F.rows()));
+  const long long n = V.rows();
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      EdgeUse& e = edges[std::min(a, b) * n + std::max(a, b)];
+      ++e.count;
+      e.forward += a < b;
+      e.face = f;
+    }
+  for (const auto& [key, e] : edges) {
+    const long long a = key / n, b = key % n;
+    const std::string name = "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+    if (e.count == 1)
+      reject("the mesh is not closed: " + name + " of " + face_str(F, e.face) +
+             " has only one face (a hole or boundary); fill holes first");
+    if (e.count > 2)
+      reject("the mesh is not edge-manifold: " + name + " is shared by " + std::to_string(e.count) +
+             " faces");
+    if (e.forward != 1)
+      reject("the mesh is not consistently oriented: the two faces at " + name +
+             " traverse it in the same direction (one of them, e.g. " + face_str(F, e.face) +
+             ", is flipped)");
+  }
+  r.edges = static_cast<int>(edges.size());
+
+  // Vertex-manifold: walking around a vertex from face to face through its edges must visit all
+  // of its faces (one fan, not several cones touching at the vertex).
+  {
+    std::vector<std::vector<std::pair<int, int>>> star(static_cast<size_t>(V.rows()));
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k)
+        star[static_cast<size_t>(F(f, k))].emplace_back(F(f, (k + 1) % 3), F(f, (k + 2) % 3));
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+      const auto& s = star[static_cast<size_t>(i)];
+      std::unordered_map<int, int> next;  // outgoing link edge: from -> to
+      for (const auto& [a, b] : s) next[a] = b;
+      int v = s[0].first;
+      size_t steps = 0;
+      do {
+        v = next[v];
+        ++steps;
+      } while (v != s[0].first && steps <= s.size());
+      if (steps != s.size())
+        reject("the mesh is not vertex-manifold: the faces around vertex " + std::to_string(i) +
+               " form more than one fan (surfaces touching at a single vertex)");
+    }
+  }
+
+  // Components (faces connected through edges) and their genus from the Euler characteristic.
+  std::vector<int> parent(static_cast<size_t>(V.rows()));
+  std::iota(parent.begin(), parent.end(), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 1; k < 3; ++k)
+      parent[static_cast<size_t>(find_root(parent, F(f, k)))] = find_root(parent, F(f, 0));
+  std::map<int, int> component_of_root;
+  std::vector<int> comp(static_cast<size_t>(V.rows()));
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const int root = find_root(parent, static_cast<int>(i));
+    auto it = component_of_root.emplace(root, static_cast<int>(component_of_root.size())).first;
+    comp[static_cast<size_t>(i)] = it->second;
+  }
+  r.components = static_cast<int>(component_of_root.size());
+  std::vector<long long> nv(r.components, 0), ne(r.components, 0), nf(r.components, 0);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) ++nv[comp[static_cast<size_t>(i)]];
+  for (const auto& [key, e] : edges) ++ne[comp[static_cast<size_t>(key / n)]];
+  r.signed_volume.assign(static_cast<size_t>(r.components), 0.0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int c = comp[static_cast<size_t>(F(f, 0))];
+    ++nf[c];
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
+    r.signed_volume[static_cast<size_t>(c)] += a.dot(b.cross(d)) / 6.0;
+  }
+  for (int c = 0; c < r.components; ++c) r.genus.push_back(static_cast<int>((2 - (nv[c] - ne[c] + nf[c])) / 2));
+
+  // Winding numbers a hair outside and inside every face. Any region of negative winding number
+  // is bounded by faces, and the outside probe of each such face lies in a negative region.
+  const Eigen::VectorXd A = face_areas(V, F);
+  Eigen::MatrixXd probes(2 * F.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Eigen::Vector3d nrm = (b - a).cross(c - a).normalized();
+    const Eigen::Vector3d g = (a + b + c) / 3;
+    // A step far below the face's size, but far above double rounding at its coordinates.
+    const double step = std::max(1e-4 * std::sqrt(A[f]), 1e-9 * (g.norm() + 1));
+    probes.row(2 * f) = g + step * nrm;
+    probes.row(2 * f + 1) = g - step * nrm;
+  }
+  const Eigen::VectorXi W = winding_numbers(V, F, probes);
+  r.min_winding = 0;
+  r.max_winding = 0;
+  Eigen::Index worst = -1;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int out = W[2 * f], in = W[2 * f + 1];
+    if (out == std::numeric_limits<int>::max() || in == std::numeric_limits<int>::max()) continue;
+    r.max_winding = std::max(r.max_winding, in);
+    if (out < r.min_winding) {
+      r.min_winding = out;
+      worst = f;
+    }
+  }
+  if (r.min_winding < 0) {
+    const int c = comp[static_cast<size_t>(F(worst, 0))];
+    std::ostringstream s;
+    s << "the surface encloses a region of negative winding number (" << r.min_winding
+      << ", just outside " << face_str(F, worst) << "): ";
+    if (r.signed_volume[static_cast<size_t>(c)] < 0)
+      s << "component " << c << " is oriented inward (signed volume "
+        << r.signed_volume[static_cast<size_t>(c)] << " < 0); flip its faces if it is meant as a "
+        << "solid, or place it inside another component if it is meant as a cavity";
+    else
+      s << "part of the surface has been pulled through another part (like the flying saucer of "
+           "the thesis, Fig. 5.16, or a bar bent tighter than half its thickness), so inside and "
+           "outside are not defined there. Meshing such a region is ill-posed: no tetrahedral mesh "
+           "with positive tets can have this surface as its boundary";
+    reject(s.str());
+  }
+  return r;
+}
+
+}  // namespace meshfix_vol

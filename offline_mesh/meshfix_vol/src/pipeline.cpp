@@ -1,0 +1,188 @@
+#include <Eigen/Dense>
+#include "meshfix_vol/pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "meshfix_vol/massmatrix.h"
+#include "meshfix_vol/mesh_io.h"
+#include "meshfix_vol/winding_number.h"
+
+namespace meshfix_vol {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double mean_edge_length(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  double s = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) s += (V.row(F(f, k)) - V.row(F(f, (k + 1) % 3))).norm();
+  return s / (3.0 * static_cast<double>(F.rows()));
+}
+
+std::string intermediate_path(const PipelineOptions& o, const std::string& name) {
+  return (std::filesystem::path(o.keep_intermediate) / name).string();
+}
+
+}  // namespace
+
+std::pair<double, double> area_log_ratio_stats(const Eigen::MatrixXd& V, const Eigen::MatrixXd& V0,
+                                               const Eigen::MatrixXi& F) {
+  const Eigen::VectorXd A = face_areas(V, F), A0 = face_areas(V0, F);
+  std::vector<double> r(static_cast<size_t>(F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const double q = A[f] / A0[f];
+    r[static_cast<size_t>(f)] = q > 0 ? std::abs(std::log(q)) : std::numeric_limits<double>::infinity();
+  }
+  std::sort(r.begin(), r.end());
+  auto quantile = [&](double p) {
+    const double x = p * static_cast<double>(r.size() - 1);
+    const size_t i = static_cast<size_t>(std::floor(x));
+    const size_t j = std::min(i + 1, r.size() - 1);
+    return r[i] + (x - static_cast<double>(i)) * (r[j] - r[i]);
+  };
+  return {quantile(0.5), quantile(0.99)};
+}
+
+Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& last) {
+  Pipeline p;
+  p.add({"check", [](PipelineState& s, const ProgressFn&) {
+           s.report.input = check_input(s.V0, s.F);
+           s.report.faces = static_cast<int>(s.F.rows());
+           s.report.bbox_diagonal = (s.V0.colwise().maxCoeff() - s.V0.colwise().minCoeff()).norm();
+           s.normalization = unit_area_normalization(s.V0, s.F);
+           s.detector = std::make_unique<SelfIntersections>(s.F);
+         }});
+  p.add({"phi", [options](PipelineState& s, const ProgressFn& progress) {
+           const auto t0 = Clock::now();
+           const Eigen::MatrixXd V0n = s.normalization.apply(s.V0);
+           int first_pairs = -1;
+           s.flow = cmcf_flow(V0n, s.F, *s.detector, options.cmcf, [&](int k, int pairs) {
+             if (first_pairs < 0) first_pairs = pairs;
+             const double frac = first_pairs > 0 ? 1.0 - static_cast<double>(pairs) / first_pairs : 1.0;
+             if (progress) progress("phi", std::clamp(frac, 0.0, 1.0), "step " + std::to_string(k) + ", " + std::to_string(pairs) + " intersecting pairs");
+           });
+           s.report.phi_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+           s.report.intersecting_pairs = s.flow.pairs.front();
+           s.report.flow_steps = static_cast<int>(s.flow.states.size()) - 1;
+           s.report.detect_seconds = s.flow.detect_seconds;
+           s.report.detect_calls = static_cast<long long>(s.flow.states.size());
+           s.report.pairs_per_second =
+               s.flow.detect_seconds > 0 ? static_cast<double>(s.flow.detected_pairs) / s.flow.detect_seconds : 0;
+           if (!s.flow.intersection_free)
+             throw std::runtime_error("cMCF did not remove all self-intersections within " +
+                                      std::to_string(options.cmcf.max_steps) + " steps (" +
+                                      std::to_string(s.flow.pairs.back()) + " pairs remain); shapes of genus > 0 need not become intersection-free (thesis §5.5.1)");
+           if (!options.keep_intermediate.empty()) {
+             std::filesystem::create_directories(options.keep_intermediate);
+             for (size_t k = 0; k < s.flow.states.size(); ++k) {
+               char name[64];
+               std::snprintf(name, sizeof name, "phi_%04zu.obj", k);
+               write_mesh(intermediate_path(options, name), s.normalization.invert(s.flow.states[k]), s.F);
+             }
+             write_mesh(intermediate_path(options, "vtstar.obj"), s.normalization.invert(s.flow.states.back()), s.F);
+           }
+         }});
+  p.add({"psi", [options](PipelineState& s, const ProgressFn& progress) {
+           const auto t0 = Clock::now();
+           ReverseFlowOptions ro = options.reverse;
+           ro.margin = options.margin_edge_fraction * mean_edge_length(s.flow.states.front(), s.F);
+           s.reverse = reverse_flow(s.flow.states, s.F, *s.detector, ro, [&](int done, int total) {
+             if (progress) progress("psi", total > 0 ? static_cast<double>(done) / total : 1.0, "step " + std::to_string(done) + "/" + std::to_string(total));
+           });
+           s.report.psi_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+           if (!s.reverse.intersection_free) throw std::logic_error("reverse flow ended with intersections");
+           s.U0 = s.normalization.invert(s.reverse.U0);
+           s.report.contact_rounds = s.reverse.contact_rounds;
+           s.report.max_fixed_vertices = s.reverse.max_fixed_vertices;
+           s.report.near_pairs_u0 = s.reverse.near_pairs;
+           s.report.margin = ro.margin / s.normalization.scale;
+           s.report.min_separation_u0 = s.reverse.min_separation / s.normalization.scale;
+           if (!options.keep_intermediate.empty()) {
+             std::filesystem::create_directories(options.keep_intermediate);
+             write_mesh(intermediate_path(options, "u0.obj"), s.U0, s.F);
+           }
+         }});
+  p.add({"measure", [](PipelineState& s, const ProgressFn&) {
+           const Eigen::MatrixXd& V0n = s.flow.states.front();
+           std::tie(s.report.area_log_ratio_median, s.report.area_log_ratio_p99) =
+               area_log_ratio_stats(s.reverse.U0, V0n, s.F);
+           std::tie(s.report.vtstar_area_log_ratio_median, s.report.vtstar_area_log_ratio_p99) =
+               area_log_ratio_stats(s.flow.states.back(), V0n, s.F);
+           s.report.hausdorff_u0 = hausdorff_distance(s.U0, s.F, s.V0, s.F);
+           s.report.hausdorff_vtstar = hausdorff_distance(s.normalization.invert(s.flow.states.back()), s.F, s.V0, s.F);
+         }});
+  if (last == "surface") return p;
+  p.add({"tets", [options](PipelineState& s, const ProgressFn&) {
+           tetrahedralize(s.U0, s.F, options.tets, s.TV, s.TT);
+           s.report.tets = static_cast<int>(s.TT.rows());
+           s.report.tet_vertices = static_cast<int>(s.TV.rows());
+           s.report.flipped = check_tet_mesh(s.TV, s.TT, s.F).non_positive;
+         }});
+  return p;
+}
+
+void Pipeline::run(PipelineState& state, const ProgressFn& progress,
+                   const std::function<void(const std::string&, double)>& stage_done) const {
+  for (const Stage& stage : stages_) {
+    const auto t0 = Clock::now();
+    if (progress) progress(stage.name, 0.0, "");
+    stage.run(state, progress);
+    const double sec = std::chrono::duration<double>(Clock::now() - t0).count();
+    state.report.stage_seconds.emplace_back(stage.name, sec);
+    if (progress) progress(stage.name, 1.0, "");
+    if (stage_done) stage_done(stage.name, sec);
+  }
+}
+
+std::string report_json(const PipelineReport& r) {
+  std::ostringstream s;
+  s.precision(10);
+  auto num = [](double v) {
+    if (!std::isfinite(v)) return std::string("null");
+    char b[40];
+    std::snprintf(b, sizeof b, "%.10g", v);
+    return std::string(b);
+  };
+  s << "{\n";
+  s << "  \"faces\": " << r.faces << ",\n";
+  s << "  \"intersecting_pairs\": " << r.intersecting_pairs << ",\n";
+  s << "  \"phi_seconds\": " << num(r.phi_seconds) << ",\n";
+  s << "  \"psi_seconds\": " << num(r.psi_seconds) << ",\n";
+  s << "  \"omega_seconds\": " << (r.omega_seconds ? num(*r.omega_seconds) : "null") << ",\n";
+  s << "  \"tets\": " << r.tets << ",\n";
+  s << "  \"area_log_ratio_median\": " << num(r.area_log_ratio_median) << ",\n";
+  s << "  \"area_log_ratio_p99\": " << num(r.area_log_ratio_p99) << ",\n";
+  s << "  \"hausdorff_u0\": " << num(r.hausdorff_u0) << ",\n";
+  s << "  \"hausdorff_vtstar\": " << num(r.hausdorff_vtstar) << ",\n";
+  s << "  \"flipped\": " << r.flipped << ",\n";
+  s << "  \"vertices\": " << r.input.vertices << ",\n";
+  s << "  \"components\": " << r.input.components << ",\n";
+  s << "  \"genus\": [";
+  for (size_t i = 0; i < r.input.genus.size(); ++i) s << (i ? ", " : "") << r.input.genus[i];
+  s << "],\n";
+  s << "  \"flow_steps\": " << r.flow_steps << ",\n";
+  s << "  \"detect_seconds\": " << num(r.detect_seconds) << ",\n";
+  s << "  \"detect_calls\": " << r.detect_calls << ",\n";
+  s << "  \"pairs_per_second\": " << num(r.pairs_per_second) << ",\n";
+  s << "  \"vtstar_area_log_ratio_median\": " << num(r.vtstar_area_log_ratio_median) << ",\n";
+  s << "  \"vtstar_area_log_ratio_p99\": " << num(r.vtstar_area_log_ratio_p99) << ",\n";
+  s << "  \"bbox_diagonal\": " << num(r.bbox_diagonal) << ",\n";
+  s << "  \"tet_vertices\": " << r.tet_vertices << ",\n";
+  s << "  \"contact_rounds\": " << r.contact_rounds << ",\n";
+  s << "  \"max_fixed_vertices\": " << r.max_fixed_vertices << ",\n";
+  s << "  \"margin\": " << num(r.margin) << ",\n";
+  s << "  \"near_pairs_u0\": " << r.near_pairs_u0 << ",\n";
+  s << "  \"min_separation_u0\": " << num(r.min_separation_u0) << ",\n";
+  s << "  \"stage_seconds\": {";
+  for (size_t i = 0; i < r.stage_seconds.size(); ++i)
+    s << (i ? ", " : "") << "\"" << r.stage_seconds[i].first << "\": " << num(r.stage_seconds[i].second);
+  s << "}\n}\n";
+  return s.str();
+}
+
+}  // namespace meshfix_vol

@@ -1,0 +1,99 @@
+#include <Eigen/Dense>
+#include "meshfix_vol/tetrahedralize.h"
+
+#include <tetgen.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "meshfix_vol/exact_predicates.h"
+
+namespace meshfix_vol {
+
+TetMeshCheck check_tet_mesh(const Eigen::MatrixXd& TV, const Eigen::MatrixXi& TT, const Eigen::MatrixXi& F) {
+  TetMeshCheck c;
+  std::map<std::array<int, 3>, int> count;
+  static const int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+  for (Eigen::Index t = 0; t < TT.rows(); ++t) {
+    if (orient3d(TV.row(TT(t, 0)), TV.row(TT(t, 1)), TV.row(TT(t, 2)), TV.row(TT(t, 3))) <= 0) ++c.non_positive;
+    for (const auto& fc : kFace) {
+      std::array<int, 3> key{TT(t, fc[0]), TT(t, fc[1]), TT(t, fc[2])};
+      std::sort(key.begin(), key.end());
+      ++count[key];
+    }
+  }
+  std::map<std::array<int, 3>, bool> boundary;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    std::array<int, 3> key{F(f, 0), F(f, 1), F(f, 2)};
+    std::sort(key.begin(), key.end());
+    boundary[key] = true;
+    auto it = count.find(key);
+    if (it == count.end() || it->second != 1) ++c.missing_boundary_faces;
+  }
+  for (const auto& [key, n] : count) {
+    if (n > 2) ++c.overshared_faces;
+    if (n == 1 && !boundary.count(key)) ++c.extra_boundary_faces;
+  }
+  return c;
+}
+
+void tetrahedralize(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const TetrahedralizeOptions& options,
+                    Eigen::MatrixXd& TV, Eigen::MatrixXi& TT) {
+  tetgenio in, out;
+  in.firstnumber = 0;
+  in.numberofpoints = static_cast<int>(V.rows());
+  in.pointlist = new REAL[3 * V.rows()];
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    for (int c = 0; c < 3; ++c) in.pointlist[3 * i + c] = V(i, c);
+  in.numberoffacets = static_cast<int>(F.rows());
+  in.facetlist = new tetgenio::facet[F.rows()];
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    tetgenio::facet& fa = in.facetlist[f];
+    tetgenio::init(&fa);
+    fa.numberofpolygons = 1;
+    fa.polygonlist = new tetgenio::polygon[1];
+    tetgenio::init(&fa.polygonlist[0]);
+    fa.polygonlist[0].numberofvertices = 3;
+    fa.polygonlist[0].vertexlist = new int[3];
+    for (int k = 0; k < 3; ++k) fa.polygonlist[0].vertexlist[k] = F(f, k);
+  }
+  std::ostringstream sw;
+  sw << "pYQ";
+  if (options.radius_edge > 0) sw << "q" << options.radius_edge;
+  if (options.max_volume > 0) sw << "a" << options.max_volume;
+  std::string switches = sw.str();
+  try {
+    tetrahedralize(&switches[0], &in, &out);
+  } catch (int code) {
+    // TetGen's terminatetetgen codes: 1 out of memory, 2 internal error, 3 self-intersection,
+    // 4 a too small feature / input precision, 5 facet intersection, 10 input error.
+    const char* what = code == 3 || code == 5 ? "the surface self-intersects (or faces nearly touch)"
+                       : code == 4          ? "a feature is too small for the input precision"
+                       : code == 1          ? "out of memory"
+                                            : "internal or input error";
+    throw TetGenError("TetGen failed (code " + std::to_string(code) + "): " + what);
+  }
+  if (out.numberoftetrahedra <= 0) throw TetGenError("TetGen produced no tetrahedra");
+  if (out.numberofpoints < V.rows()) throw TetGenError("TetGen dropped input vertices (duplicates?)");
+  TV.resize(out.numberofpoints, 3);
+  for (int i = 0; i < out.numberofpoints; ++i)
+    for (int c = 0; c < 3; ++c) TV(i, c) = out.pointlist[3 * i + c];
+  if (TV.topRows(V.rows()) != V) throw TetGenError("TetGen moved or reordered input vertices");
+  TT.resize(out.numberoftetrahedra, 4);
+  const int corners = out.numberofcorners;
+  for (int t = 0; t < out.numberoftetrahedra; ++t)
+    for (int k = 0; k < 4; ++k) TT(t, k) = out.tetrahedronlist[corners * t + k] - out.firstnumber;
+  const TetMeshCheck c = check_tet_mesh(TV, TT, F);
+  if (!c.ok()) {
+    std::ostringstream s;
+    s << "TetGen output violates the mesh requirements: " << c.non_positive << " non-positive tets, "
+      << c.missing_boundary_faces << " input faces not on the boundary, " << c.overshared_faces
+      << " over-shared faces, " << c.extra_boundary_faces << " extra boundary faces";
+    throw TetGenError(s.str());
+  }
+}
+
+}  // namespace meshfix_vol

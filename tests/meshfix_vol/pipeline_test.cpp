@@ -1,0 +1,138 @@
+// The whole surface-to-tets pipeline on inputs the suite builds itself. Independent checks:
+// U_0 is intersection-free by a brute-force exact test, TetGen's mesh has positive tets (exact)
+// whose boundary is exactly F on U_0's vertices, the reverse flow restores face areas (median /
+// 99th percentile of |log(area ratio)| against the thesis-derived bounds 0.02 / 0.25) and the
+// tets' volume matches the input's winding-number volume.
+#include <doctest/doctest.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <Eigen/Dense>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "meshfix_vol/mesh_io.h"
+#include "meshfix_vol/pipeline.h"
+#include "meshfix_vol/shapes.h"
+#include "meshfix_vol/write_tet_mesh.h"
+
+using namespace meshfix_vol;
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+namespace {
+
+K::Point_3 P(const Eigen::MatrixXd& V, int i) { return K::Point_3(V(i, 0), V(i, 1), V(i, 2)); }
+
+// Brute force over all vertex-disjoint face pairs with overlapping bounding boxes, plus pairs
+// sharing one vertex (their opposite edges must miss the other triangle).
+int brute_force_intersections(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  std::vector<CGAL::Bbox_3> box(static_cast<size_t>(F.rows()));
+  std::vector<K::Triangle_3> t;
+  for (int f = 0; f < F.rows(); ++f) {
+    t.emplace_back(P(V, F(f, 0)), P(V, F(f, 1)), P(V, F(f, 2)));
+    box[static_cast<size_t>(f)] = t.back().bbox();
+  }
+  int count = 0;
+  for (int a = 0; a < F.rows(); ++a)
+    for (int b = a + 1; b < F.rows(); ++b) {
+      if (!CGAL::do_overlap(box[static_cast<size_t>(a)], box[static_cast<size_t>(b)])) continue;
+      int shared = 0, sa = -1, sb = -1;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          if (F(a, i) == F(b, j)) ++shared, sa = i, sb = j;
+      if (shared == 0) {
+        count += CGAL::do_intersect(t[static_cast<size_t>(a)], t[static_cast<size_t>(b)]);
+      } else if (shared == 1) {
+        const K::Segment_3 ea(P(V, F(a, (sa + 1) % 3)), P(V, F(a, (sa + 2) % 3)));
+        const K::Segment_3 eb(P(V, F(b, (sb + 1) % 3)), P(V, F(b, (sb + 2) % 3)));
+        count += CGAL::do_intersect(ea, t[static_cast<size_t>(b)]) || CGAL::do_intersect(eb, t[static_cast<size_t>(a)]);
+      }
+    }
+  return count;
+}
+
+double signed_volume(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  double v = 0;
+  for (int f = 0; f < F.rows(); ++f)
+    v += Eigen::Vector3d(V.row(F(f, 0))).dot(Eigen::Vector3d(V.row(F(f, 1))).cross(Eigen::Vector3d(V.row(F(f, 2))))) / 6;
+  return v;
+}
+
+void run_and_check(const std::string& name, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  PipelineState s;
+  s.V0 = V;
+  s.F = F;
+  PipelineOptions opt;
+  Pipeline::standard(opt, "tets").run(s, {});
+  const PipelineReport& r = s.report;
+  MESSAGE(name << ": " << r.faces << " faces, " << r.intersecting_pairs << " intersecting pairs, " << r.flow_steps
+                << " flow steps, phi " << r.phi_seconds << " s, psi " << r.psi_seconds << " s, " << r.tets << " tets\n"
+                << "  |log area ratio| median / p99: U_0 " << r.area_log_ratio_median << " / " << r.area_log_ratio_p99
+                << ", V_t* " << r.vtstar_area_log_ratio_median << " / " << r.vtstar_area_log_ratio_p99
+                << "\n  Hausdorff to V_0: U_0 " << r.hausdorff_u0 << ", V_t* " << r.hausdorff_vtstar
+                << " (bbox diagonal " << r.bbox_diagonal << ")");
+  CHECK(r.intersecting_pairs > 0);
+  CHECK(brute_force_intersections(s.U0, F) == 0);
+  // Reverse flow restores the intrinsic shape; V_t* alone is far worse.
+  CHECK(r.area_log_ratio_median <= 0.02);
+  CHECK(r.area_log_ratio_p99 <= 0.25);
+  CHECK(r.vtstar_area_log_ratio_p99 > 2 * r.area_log_ratio_p99);
+  CHECK(r.hausdorff_u0 < r.hausdorff_vtstar);
+  // TetGen: output vertices 0..n-1 are U_0 in order; every tet exactly positive; the boundary
+  // is exactly F (each face on one tet, no other boundary face, no face on three tets).
+  REQUIRE(s.TT.rows() > 0);
+  CHECK(s.TV.topRows(V.rows()) == s.U0);
+  int non_positive = 0;
+  double volume = 0;
+  for (int t = 0; t < s.TT.rows(); ++t) {
+    non_positive += CGAL::orientation(P(s.TV, s.TT(t, 0)), P(s.TV, s.TT(t, 1)), P(s.TV, s.TT(t, 2)),
+                                      P(s.TV, s.TT(t, 3))) != CGAL::POSITIVE;
+    volume += CGAL::to_double(CGAL::volume(P(s.TV, s.TT(t, 0)), P(s.TV, s.TT(t, 1)), P(s.TV, s.TT(t, 2)),
+                                           P(s.TV, s.TT(t, 3))));
+  }
+  CHECK(non_positive == 0);
+  CHECK(r.flipped == 0);
+  CHECK(check_tet_mesh(s.TV, s.TT, F).ok());
+  // The input's signed volume is the integral of its winding number: overlaps count twice, as
+  // they must in the consistently overlapping tet mesh. ARAP keeps areas, so volumes agree
+  // within a few percent.
+  const double v0 = signed_volume(V, F);
+  MESSAGE("  tet volume " << volume << ", input winding volume " << v0);
+  CHECK(volume == doctest::Approx(v0).epsilon(0.08));
+  CHECK(volume == doctest::Approx(signed_volume(s.U0, F)).epsilon(1e-9));
+}
+
+}  // namespace
+
+TEST_CASE("coiled capsule whose ends interpenetrate (3D elbow / U case)") {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  coiled_capsule(1.0, 0.3, 1.25, 0.35, 150, 10, V, F);
+  run_and_check("coiled capsule", V, F);
+}
+
+TEST_CASE("tet mesh writers: counts and 1-based indices") {
+  Eigen::MatrixXd TV(4, 3);
+  TV << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  Eigen::MatrixXi TT(1, 4);
+  TT << 0, 1, 2, 3;
+  Eigen::MatrixXi F(4, 3);
+  F << 0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2;
+  const auto dir = std::filesystem::temp_directory_path() / "meshfix_vol_tet_writer";
+  std::filesystem::create_directories(dir);
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  write_tet_mesh((dir / "t.mesh").string(), TV, TT, F);
+  CHECK(slurp((dir / "t.mesh").string()).find("Tetrahedra\n1\n1 2 3 4 1\n") != std::string::npos);
+  write_tet_mesh((dir / "t.msh").string(), TV, TT, F);
+  CHECK(slurp((dir / "t.msh").string()).find("5 4 2 2 1 1 2 3 4\n") != std::string::npos);
+  write_tet_mesh((dir / "t.vtk").string(), TV, TT, F);
+  CHECK(slurp((dir / "t.vtk").string()).find("CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n") != std::string::npos);
+  const auto written = write_tet_mesh((dir / "t.node").string(), TV, TT, F);
+  CHECK(written.size() == 3);
+  CHECK(slurp((dir / "t.ele").string()) == "1 4 0\n0 0 1 2 3\n");
+  CHECK_THROWS_AS(write_tet_mesh((dir / "t.xyz").string(), TV, TT, F), MeshIoError);
+}
