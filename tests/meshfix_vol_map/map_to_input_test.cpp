@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cstdio>
+#include <cmath>
 #include <cstring>
 
 #include "bar_fixture.h"
@@ -118,4 +119,53 @@ TEST_CASE("map_to_input refuses malformed calls with a reason") {
   CHECK(r.message.find("does not conform") != std::string::npos);
   r = map_to_input(c.TU.topRows(10), c.TT, c.V0, c.bar.F);
   CHECK_FALSE(r.valid);
+}
+
+TEST_CASE("a straight bar maps onto the ring: the far end turns by 2π + 0.5") {
+  BarCase c = make_bar_case();
+  c.U0 = c.bar.P;  // the unbent bar
+  std::string error;
+  REQUIRE(tetrahedralize_surface(c.U0, c.bar.F, "pq1.5Y", c.TU, c.TT, error));
+  MapToInputOptions opt;
+  opt.max_seconds = 60;
+  const MapToInputResult r = map_to_input(c.TU, c.TT, c.V0, c.bar.F, opt);
+  MESSAGE("rotation-aware path: steps " << r.steps << " seconds " << r.seconds);
+  REQUIRE_MESSAGE(r.valid, r.message);
+  CHECK(r.path == "rotation-aware");
+  CHECK(check_volume_mesh(r.TV, r.T, c.V0, c.bar.F).valid);
+  // The straight path collapses the turning bar and must fail, loudly.
+  opt.path = BoundaryPathKind::straight;
+  opt.max_seconds = 10;
+  opt.max_refinements = 3;
+  const MapToInputResult s = map_to_input(c.TU, c.TT, c.V0, c.bar.F, opt);
+  CHECK_FALSE(s.valid);
+  CHECK(s.path == "straight");
+  CHECK(s.message.find("no locally injective map") != std::string::npos);
+  CHECK(s.inverted > 0);
+}
+
+TEST_CASE("deformed and coarse (decimated-like) interpenetrating bars") {
+  SUBCASE("smooth displacement field on top of the bend") {
+    BarCase c = make_bar_case();
+    for (Eigen::Index i = 0; i < c.V0.rows(); ++i) {
+      const Eigen::RowVector3d p = c.V0.row(i);
+      c.V0.row(i) += 0.15 * Eigen::RowVector3d(std::sin(1.7 * p.y()), std::sin(1.3 * p.z() + 2.1 * p.x()),
+                                               std::sin(1.1 * p.x()));
+    }
+    const MapToInputResult r = map_to_input(c.TU, c.TT, c.V0, c.bar.F);
+    REQUIRE_MESSAGE(r.valid, r.message);
+    CHECK(check_volume_mesh(r.TV, r.T, c.V0, c.bar.F).valid);
+  }
+  SUBCASE("coarse bar: 24 segments for a full turn, long thin tets") {
+    BarCase p;
+    p.along = 24;
+    const BarCase c = make_bar_case(p, "pY");  // no quality refinement: many boundary-only tets
+    const MapToInputResult r = map_to_input(c.TU, c.TT, c.V0, c.bar.F);
+    MESSAGE("surface vertices " << c.V0.rows() << ", tets " << c.TT.rows() << ", boundary-only tets " << r.boundary_only_tets << ", refinements " << r.refinements);
+    REQUIRE_MESSAGE(r.valid, r.message);
+    CHECK(r.boundary_only_tets > 0);
+    const VolumeMeshCheck v = check_volume_mesh(r.TV, r.T, c.V0, c.bar.F);
+    CHECK(v.valid);
+    CHECK(bit_identical(r.TV.topRows(c.V0.rows()), c.V0));
+  }
 }
