@@ -4,9 +4,13 @@ add_library(qi_design STATIC
   src/baseline_kernels.cpp
   src/error_kernel.cpp
   src/fixed_point_weights.cpp
+  src/generator_space.cpp
+  src/kernel_plots.cpp
   src/kernel_record.cpp
   src/kernel_set.cpp
+  src/nelder_mead.cpp
   src/objective.cpp
+  src/optimize_quasi_interpolator.cpp
   src/polynomial.cpp
   src/quasi_interpolator.cpp
   src/shift_gain.cpp
@@ -14,7 +18,8 @@ add_library(qi_design STATIC
   src/write_kernel_files.cpp
 )
 target_include_directories(qi_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(qi_design PUBLIC Eigen3::Eigen)
+find_package(Threads REQUIRED)
+target_link_libraries(qi_design PUBLIC Eigen3::Eigen Threads::Threads)
 qiwarp_target_warnings(qi_design)
 
 add_executable(qi-design qi_design_main.cpp)
@@ -25,6 +30,7 @@ qiwarp_target_warnings(qi-design)
 # qi-kernels: the full search; rewrites the committed rt_resample/generated/qi_kernels.{h,json}
 # (atomically, only when the whole run succeeded) and docs/kernels/.
 add_custom_target(qi-kernels
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_SOURCE_DIR}/docs/kernels
   COMMAND qi-design --regenerate --plots ${PROJECT_SOURCE_DIR}/docs/kernels
   DEPENDS qi-design
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

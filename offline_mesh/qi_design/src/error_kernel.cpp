@@ -2,8 +2,13 @@
 
 #include <cmath>
 #include <complex>
+#include <stdexcept>
+
+#include <map>
+#include <mutex>
 
 #include "polynomial.h"
+#include "qi_design/objective.h"
 
 namespace qi_design {
 namespace {
@@ -44,6 +49,38 @@ Series inverse(const Series& a) {
   return r;
 }
 
+// T[n][j * (N+1) + i] = integral_0^1 u^i (u + x_j)^n du, x_j = j - W/2, by a Gauss-Legendre rule
+// that is exact for these polynomials (the binomial expansion would cancel badly for x_j < 0).
+struct MomentTable {
+  std::vector<long double> t;
+};
+
+const MomentTable& moment_table(int N, int W) {
+  static std::mutex mu;
+  static std::map<std::pair<int, int>, MomentTable> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache.find({N, W});
+  if (it != cache.end()) return it->second;
+  const int nmax = 2 * (ErrorKernel::kSeriesTerms + 1);
+  std::vector<long double> x, w;
+  gauss_legendre_unit((nmax + N) / 2 + 2, &x, &w);
+  MomentTable m;
+  m.t.assign((nmax + 1) * W * (N + 1), 0.0L);
+  for (int j = 0; j < W; ++j)
+    for (size_t q = 0; q < x.size(); ++q) {
+      long double p = w[q];  // w (u + x_j)^n
+      for (int n = 0; n <= nmax; ++n) {
+        long double ui = 1;
+        for (int i = 0; i <= N; ++i) {
+          m.t[n * W * (N + 1) + j * (N + 1) + i] += p * ui;
+          ui *= x[q];
+        }
+        p *= x[q] + j - 0.5L * W;
+      }
+    }
+  return cache.emplace(std::make_pair(N, W), std::move(m)).first->second;
+}
+
 }  // namespace
 
 std::vector<long double> cosine_sum_series(const std::vector<long double>& h, int terms) {
@@ -61,6 +98,9 @@ std::vector<long double> cosine_sum_series(const std::vector<long double>& h, in
 }
 
 ErrorKernel::ErrorKernel(const QuasiInterpolator& k) : N_(k.degree), W_(k.support) {
+  if (k.ifir.size() > 2 * kMaxCos + 1 || k.fir.size() > 2 * kMaxCos + 1 || W_ > kMaxCos + 1)
+    throw std::invalid_argument(k.name + ": filters are limited to 17 taps and W to 9");
+  pieces_.assign(k.pieces.data(), k.pieces.data() + k.pieces.size());
   std::vector<poly::Poly> p(W_);
   for (int j = 0; j < W_; ++j)
     for (int i = 0; i <= N_; ++i) p[j].push_back(k.pieces[j * (N_ + 1) + i]);
@@ -84,15 +124,10 @@ ErrorKernel::ErrorKernel(const QuasiInterpolator& k) : N_(k.degree), W_(k.suppor
     for (int j = s; j < W_; ++j) autocorr_[s] += poly::integrate_unit(poly::multiply(p[j], p[j - s]));
 
   const int terms = kSeriesTerms + 1;
+  const MomentTable& mt = moment_table(N_, W_);
   moments_.assign(2 * terms + 1, 0.0L);
-  for (int n = 0; n <= 2 * terms; ++n) {
-    poly::Poly mono(n + 1, 0.0L);
-    mono[n] = 1;
-    for (int j = 0; j < W_; ++j) {
-      const poly::Poly xn = poly::shift(mono, j - 0.5L * W_);  // (u + x_j)^n
-      moments_[n] += poly::integrate_unit(poly::multiply(p[j], xn));
-    }
-  }
+  for (int n = 0; n <= 2 * terms; ++n)
+    for (int c = 0; c < W_ * (N_ + 1); ++c) moments_[n] += mt.t[n * W_ * (N_ + 1) + c] * k.pieces[c];
 
   e_half_ = half_taps(k.ifir);
   d_half_ = half_taps(k.fir);
@@ -171,11 +206,32 @@ void ErrorKernel::brackets(long double w, long double* g1, long double* g2) cons
   *g2 = (a_hat(w) - ph * ph) / (w * w);
 }
 
+long double ErrorKernel::combine(long double w, long double g1, long double g2, long double e,
+                                 long double d) const {
+  return (w * w * g1 * g1 + d * d * g2) / (e * e);
+}
+
 long double ErrorKernel::E_over_w2(long double w) const {
   long double g1, g2;
   brackets(w, &g1, &g2);
-  const long double e = e_hat(w), d = d_hat(w);
-  return (w * w * g1 * g1 + d * d * g2) / (e * e);
+  return combine(w, g1, g2, e_hat(w), d_hat(w));
+}
+
+long double ErrorKernel::E_over_w2_given(long double w, long double phi_hat_w, const long double* cos_k) const {
+  auto sum = [&](const std::vector<long double>& h) {
+    long double v = h[0];
+    for (size_t k = 1; k < h.size(); ++k) v += 2 * h[k] * cos_k[k - 1];
+    return v;
+  };
+  const long double e = sum(e_half_), d = sum(d_half_);
+  long double g1, g2;
+  if (std::fabs(w) < kSeriesLimit) {
+    brackets(w, &g1, &g2);
+  } else {
+    g1 = (e - d * phi_hat_w) / (w * w);
+    g2 = (sum(autocorr_) - phi_hat_w * phi_hat_w) / (w * w);
+  }
+  return combine(w, g1, g2, e, d);
 }
 
 long double ErrorKernel::E(long double w) const { return E_over_w2(w) * w * w; }

@@ -54,6 +54,48 @@ long double objective_F(const ErrorKernel& ek, double d, int panels, int nodes) 
   return sum * h;
 }
 
+QuadratureBasis make_quadrature_basis(int degree, int support, double d, int panels, int nodes) {
+  const long double pi = 3.141592653589793238462643383279502884L;
+  QuadratureBasis b;
+  b.degree = degree;
+  b.support = support;
+  b.d = d;
+  const auto& rule = cached_rule(nodes);
+  const auto& fine = cached_rule(40);
+  const long double h = static_cast<long double>(d) / panels;
+  for (int p = 0; p < panels; ++p)
+    for (int i = 0; i < nodes; ++i) {
+      const long double w = h * (p + rule.first[i]);
+      b.nodes.push_back(w);
+      b.weights.push_back(h * rule.second[i]);
+      const long double th = 2 * pi * w;
+      for (int j = 0; j < support; ++j)
+        for (int l = 0; l <= degree; ++l) {
+          long double re = 0;  // Re integral_0^1 u^l exp(-i th (u + x_j)) du; phi is even, so the real part is phi^
+          for (size_t q = 0; q < fine.first.size(); ++q) {
+            const long double u = fine.first[q];
+            re += fine.second[q] * std::pow(u, l) * std::cos(th * (u + j - 0.5L * support));
+          }
+          b.phi_basis.push_back(re);
+        }
+      for (int k = 1; k <= ErrorKernel::kMaxCos; ++k) b.cos_k.push_back(std::cos(th * k));
+    }
+  return b;
+}
+
+long double objective_F(const ErrorKernel& ek, const QuadratureBasis& b) {
+  const auto& p = ek.pieces();
+  const size_t nc = p.size();
+  long double sum = 0;
+  for (size_t i = 0; i < b.nodes.size(); ++i) {
+    long double ph = 0;
+    const long double* row = &b.phi_basis[i * nc];
+    for (size_t c = 0; c < nc; ++c) ph += row[c] * p[c];
+    sum += b.weights[i] * ek.E_over_w2_given(b.nodes[i], ph, &b.cos_k[i * ErrorKernel::kMaxCos]);
+  }
+  return sum;
+}
+
 double objective_F(const QuasiInterpolator& k, double d) {
   return static_cast<double>(objective_F(ErrorKernel(k), d));
 }

@@ -37,6 +37,12 @@ class ErrorKernel {
   long double E(long double w) const;
   long double E_over_w2(long double w) const;   // E(w)/w^2, stable at 0 (value at 0 = limit)
 
+  // E(w)/w^2 from phi^(w) and cos(2 pi k w), k = 1..kMaxCos, supplied by the caller (the
+  // objective's precomputed quadrature nodes); below kSeriesLimit phi_hat_w is not used.
+  static constexpr int kMaxCos = 8;
+  long double E_over_w2_given(long double w, long double phi_hat_w, const long double* cos_k) const;
+  const std::vector<long double>& pieces() const { return pieces_; }
+
   // Taylor coefficients of E in powers of w^2: E(w) = sum_k E_series[k] w^(2k) (E_series[0] = 0
   // structurally and set so). E_series[L] is the squared asymptotic constant (2.70).
   const std::vector<long double>& E_series() const { return e_series_; }
@@ -50,7 +56,9 @@ class ErrorKernel {
   void brackets(long double w, long double* g1, long double* g2) const;
 
  private:
+  long double combine(long double w, long double g1, long double g2, long double e, long double d) const;
   int N_, W_;
+  std::vector<long double> pieces_;
   std::vector<long double> jumps_;  // (N+1) x (W+1): jumps_[k * (W+1) + j] at x_j = j - W/2
   std::vector<long double> jump_norms_;
   std::vector<long double> autocorr_;

@@ -14,6 +14,20 @@ namespace qi_design {
 void gauss_legendre_unit(int n, std::vector<long double>* nodes, std::vector<long double>* weights);
 
 long double objective_F(const ErrorKernel& ek, double d, int panels = 8, int nodes = 16);
+
+// The same rule with everything that does not depend on the coefficients precomputed for one
+// shape (N, W) and bandwidth d: the Fourier transforms of the piece monomials at the nodes (by
+// 40-point Gauss-Legendre in long double, an evaluation independent of ErrorKernel's closed form)
+// and cos(2 pi k w). Used by the optimizer, where F is evaluated ~10^6 times.
+struct QuadratureBasis {
+  int degree = 0, support = 0;
+  double d = 0;
+  std::vector<long double> nodes, weights;  // weights include the panel width
+  std::vector<long double> phi_basis;       // nodes x W(N+1): phi^(w_i) = sum_c basis * pieces[c]
+  std::vector<long double> cos_k;           // nodes x kMaxCos
+};
+QuadratureBasis make_quadrature_basis(int degree, int support, double d, int panels = 8, int nodes = 16);
+long double objective_F(const ErrorKernel& ek, const QuadratureBasis& basis);
 double objective_F(const QuasiInterpolator& k, double d);
 
 }  // namespace qi_design

@@ -1,0 +1,24 @@
+// docs/kernels/ material: SVG figures in the manner of the thesis's Figs. 3.7/3.8 (generator,
+// quasi-interpolator impulse response, frequency response against the ideal low-pass, error
+// kernel), one per degree, our kernel against the best baselines, and kernels.md, the table of
+// d, F(d), asymptotic constant and approximation order. SVG is written directly (no plotting
+// dependency).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "qi_design/kernel_record.h"
+
+namespace qi_design {
+
+// The taps q_{-kmax}..q_{kmax} of the whole prefilter q = FIR * IFIR^-1, from its DTFT (the
+// taps decay geometrically, so kmax = 40 is exact to rounding for every emitted kernel).
+std::vector<double> inverse_prefilter_taps(const QuasiInterpolator& k, int kmax);
+// The impulse response phi_qi(x) = sum_k q_k phi(x - k) of the quasi-interpolator.
+double quasi_interpolator_impulse(const QuasiInterpolator& k, const std::vector<double>& q, double x);
+
+// Writes kernels.md and {linear,quadratic,cubic}.svg (for the degrees present) into dir.
+void write_kernel_docs(const std::vector<KernelRecord>& records, const std::string& dir);
+
+}  // namespace qi_design

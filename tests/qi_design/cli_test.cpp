@@ -1,0 +1,73 @@
+// qi-design's command line: bad input is refused with exit status 2 and a message, a run writes
+// both files only on success, and a failed write leaves what was there untouched.
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int status;
+  std::string err;
+};
+
+Run run(const std::string& args) {
+  const fs::path errf = fs::temp_directory_path() / ("qi_cli_err_" + std::to_string(::getpid()));
+  const std::string cmd = std::string(QI_DESIGN_EXE) + " " + args + " >/dev/null 2>" + errf.string();
+  const int raw = std::system(cmd.c_str());
+  std::ifstream f(errf);
+  std::stringstream s;
+  s << f.rdbuf();
+  fs::remove(errf);
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, s.str()};
+}
+
+}  // namespace
+
+TEST_CASE("bad command lines exit 2 with a message") {
+  const char* bad[] = {"--bogus", "--d 0.7", "--d abc", "--starts 0", "--degrees 1,1", "--degrees 4",
+                       "--ifir-taps 4", "--out-dir /nonexistent/dir", "--regenerate --fast",
+                       "--regenerate --starts 3", "--regenerate --out-dir /tmp", "--starts"};
+  for (const char* a : bad) {
+    CAPTURE(a);
+    const Run r = run(a);
+    CHECK(r.status == 2);
+    CHECK(r.err.find("qi-design:") != std::string::npos);
+  }
+}
+
+TEST_CASE("--help exits 0") { CHECK(run("--help").status == 0); }
+
+TEST_CASE("a baseline-only run writes both files; a failing write keeps the old ones") {
+  const fs::path dir = fs::temp_directory_path() / ("qi_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  REQUIRE(run("--no-optimize --quiet --out-dir " + dir.string()).status == 0);
+  CHECK(fs::file_size(dir / "qi_kernels.h") > 1000);
+  CHECK(fs::file_size(dir / "qi_kernels.json") > 1000);
+  // make the JSON destination unreplaceable (a non-empty directory): the run must fail and the
+  // header written before must be left as it was
+  const auto before = fs::last_write_time(dir / "qi_kernels.h");
+  std::ifstream h0(dir / "qi_kernels.h");
+  std::stringstream s0;
+  s0 << h0.rdbuf();
+  fs::remove(dir / "qi_kernels.json");
+  fs::create_directories(dir / "qi_kernels.json" / "x");
+  const Run r = run("--no-optimize --quiet --out-dir " + dir.string());
+  CHECK(r.status == 1);
+  CHECK(r.err.find("cannot") != std::string::npos);
+  std::ifstream h1(dir / "qi_kernels.h");
+  std::stringstream s1;
+  s1 << h1.rdbuf();
+  CHECK(s0.str() == s1.str());
+  CHECK(fs::last_write_time(dir / "qi_kernels.h") == before);
+  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+  fs::remove_all(dir);
+}
