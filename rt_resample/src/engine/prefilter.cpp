@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 #include "rt_resample/engine/stages.h"
 #include "src/engine/plane_util.h"
@@ -135,6 +136,89 @@ HWY_INLINE void LineBackward(typename A::D d, const LinePlan& plan, typename A::
   }
 }
 
+// In-register transpose of N vectors of N lanes (sized targets): log2(N) rounds of the perfect
+// unshuffle (ConcatEven / ConcatOdd of row pairs), each of which rotates the element index's bits
+// by one; after log2(N) rounds row and column bits have swapped.
+#if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
+template <class D>
+HWY_INLINE void TransposeSquare(D d, hn::Vec<D>* v) {
+  constexpr size_t N = hn::MaxLanes(D());
+  hn::Vec<D> t[N];
+  for (size_t round = 1; round < N; round *= 2) {
+    for (size_t o = 0; o < N / 2; ++o) {
+      t[o] = hn::ConcatEven(d, v[2 * o + 1], v[2 * o]);
+      t[N / 2 + o] = hn::ConcatOdd(d, v[2 * o + 1], v[2 * o]);
+    }
+    for (size_t o = 0; o < N; ++o) v[o] = t[o];
+  }
+}
+#endif
+
+// Band rows y0..y0+nr-1 of a planar (step 1) source into transposed scratch, N x N blocks at a
+// time; returns the first column left to the caller (all of them when blocks do not apply).
+template <class A>
+HWY_INLINE int TransposeLoadBand(typename A::D d, const ChannelSource& in, int y0, int nr, int w,
+                                 int shift, typename A::T* band) {
+#if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
+  constexpr size_t N = hn::MaxLanes(typename A::D());
+  if (N < 2 || in.step != in.bytes) return 0;
+  const hn::RebindToSigned<typename A::D> di;
+  const hn::Rebind<uint8_t, decltype(di)> du8;
+  const hn::Rebind<uint16_t, decltype(di)> du16;
+  const hn::RebindToUnsigned<decltype(di)> du32;
+  const auto scale = hn::Set(d, typename A::T(1 << shift));
+  hn::Vec<typename A::D> v[N];
+  int x0 = 0;
+  for (; x0 + int(N) <= w; x0 += int(N)) {
+    for (size_t l = 0; l < N; ++l) {
+      if (int(l) >= nr) {
+        v[l] = hn::Zero(d);
+        continue;
+      }
+      const uint8_t* src = in.base + std::ptrdiff_t(y0 + int(l)) * in.row_stride;
+      hn::Vec<decltype(di)> iv;
+      if (in.bytes == 1) {
+        iv = hn::BitCast(di, hn::PromoteTo(du32, hn::LoadU(du8, src + x0)));
+      } else {
+        iv = hn::BitCast(di, hn::PromoteTo(du32, hn::LoadU(du16, reinterpret_cast<const uint16_t*>(src) + x0)));
+      }
+      if constexpr (std::is_same_v<typename A::T, float>) {
+        v[l] = hn::Mul(hn::ConvertTo(d, iv), scale);
+      } else {
+        v[l] = hn::Mul(iv, scale);
+      }
+    }
+    TransposeSquare(d, v);
+    for (size_t j = 0; j < N; ++j) hn::StoreU(v[j], d, band + (std::size_t(x0) + j) * N);
+  }
+  return x0;
+#else
+  (void)d, (void)in, (void)y0, (void)nr, (void)w, (void)shift, (void)band;
+  return 0;
+#endif
+}
+
+// The transposed band back into rows (nr of them, starting at dst, row stride S).
+template <class A>
+HWY_INLINE int TransposeStoreBand(typename A::D d, const typename A::T* band, int nr, int w,
+                                  typename A::T* dst, std::ptrdiff_t S) {
+#if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
+  constexpr size_t N = hn::MaxLanes(typename A::D());
+  if (N < 2) return 0;
+  hn::Vec<typename A::D> v[N];
+  int x0 = 0;
+  for (; x0 + int(N) <= w; x0 += int(N)) {
+    for (size_t j = 0; j < N; ++j) v[j] = hn::LoadU(d, band + (std::size_t(x0) + j) * N);
+    TransposeSquare(d, v);
+    for (int l = 0; l < nr; ++l) hn::StoreU(v[l], d, dst + l * S + x0);
+  }
+  return x0;
+#else
+  (void)d, (void)band, (void)nr, (void)w, (void)dst, (void)S;
+  return 0;
+#endif
+}
+
 // Vertical forward step of row y over the whole width: row_y -= sum_l lower[y][l] row_{y-l}.
 template <class A>
 HWY_INLINE void RowForward(typename A::D d, const LinePlan& cols, typename A::T* work,
@@ -204,16 +288,17 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
   T* band2 = scratch + std::size_t(w) * N;
   for (int y0 = 0; y0 < h; y0 += int(N)) {
     const int nr = std::min(int(N), h - y0);
+    const int blocked = TransposeLoadBand<A>(d, in, y0, nr, w, input_shift, band);
     for (int l = 0; l < int(N); ++l) {
       if (l >= nr) {
-        for (int x = 0; x < w; ++x) band[std::size_t(x) * N + l] = T(0);
+        for (int x = blocked; x < w; ++x) band[std::size_t(x) * N + l] = T(0);
         continue;
       }
       const uint8_t* src = in.base + std::ptrdiff_t(y0 + l) * in.row_stride;
       if (in.bytes == 1) {
-        for (int x = 0; x < w; ++x) band[std::size_t(x) * N + l] = T(src[x * in.step]) * T(1 << input_shift);
+        for (int x = blocked; x < w; ++x) band[std::size_t(x) * N + l] = T(src[x * in.step]) * T(1 << input_shift);
       } else {
-        for (int x = 0; x < w; ++x) {
+        for (int x = blocked; x < w; ++x) {
           uint16_t v;
           std::memcpy(&v, src + x * in.step, 2);
           band[std::size_t(x) * N + l] = T(v) * T(1 << input_shift);
@@ -229,11 +314,13 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
       LineForward<A>(d, rows, line, std::ptrdiff_t(N));
       LineBackward<A>(d, rows, line, std::ptrdiff_t(N));
     }
+    const int stored = TransposeStoreBand<A>(d, line, nr, w, work + layout.index(0, y0), layout.stride);
     for (int l = 0; l < nr; ++l) {
       T* dst = work + layout.index(0, y0 + l);
-      for (int x = 0; x < w; ++x) dst[x] = line[std::size_t(x) * N + l];
-      if (!vertical_fir && cols.m > 0) RowForward<A>(d, cols, work, layout, y0 + l);
+      for (int x = stored; x < w; ++x) dst[x] = line[std::size_t(x) * N + l];
     }
+    if (!vertical_fir && cols.m > 0)
+      for (int l = 0; l < nr; ++l) RowForward<A>(d, cols, work, layout, y0 + l);
   }
   if (vertical_fir) {
     // Strips of kFirStrip columns: copy, then filter back into the plane; then the forward step.

@@ -58,6 +58,13 @@ struct Grid {
   StaticMap map;
   FixedFormat q;
   std::vector<ChannelPlace> places;
+  // Planar 8-bit copies of interleaved channels (the unpack stage), empty when the frame's
+  // channel is already planar.
+  bool unpack = false;
+  std::vector<AlignedBuffer<uint8_t>> planar;
+  int plane_of_channels = 0, step = 1;
+  std::vector<int> offsets;
+  bool packs = false;  // output channels are exactly the interleaved samples of one plane
   std::vector<AlignedBuffer<float>> planes_f;
   std::vector<AlignedBuffer<int16_t>> planes_q;
 };
@@ -132,15 +139,37 @@ struct Resampler::Impl {
     Grid& g = grids[gi];
     const ChannelPlace& pl = g.places[c];
     ChannelSource src;
-    src.base = in.plane[pl.plane] + pl.offset;
-    src.row_stride = in.stride[pl.plane];
-    src.step = pl.step;
     src.bytes = sample_bytes(format);
+    if (g.unpack) {
+      src.base = g.planar[c].get();
+      src.row_stride = g.layout.width;
+      src.step = 1;
+    } else {
+      src.base = in.plane[pl.plane] + pl.offset;
+      src.row_stride = in.stride[pl.plane];
+      src.step = pl.step;
+    }
     Scratch& s = scratch[std::size_t(task) % scratch.size()];
     if (arithmetic == Arithmetic::kFloat) {
       prefilter_f32(src, g.rows, g.cols, g.layout, g.planes_f[c].get(), s.f.get());
     } else {
       prefilter_fixed(src, g.rows, g.cols, g.q, g.layout, s.work.get(), s.i.get(), g.planes_q[c].get());
+    }
+  }
+
+  // Unpack task t: a band of input rows of every grid with interleaved channels.
+  void unpack_band(int task, int tasks) {
+    for (Grid& g : grids) {
+      if (!g.unpack) continue;
+      const int H = g.layout.height, W = g.layout.width;
+      const int j0 = int(int64_t(H) * task / tasks), j1 = int(int64_t(H) * (task + 1) / tasks);
+      const int nc = int(g.places.size());
+      uint8_t* dst[8];
+      for (int j = j0; j < j1; ++j) {
+        for (int c = 0; c < nc; ++c) dst[c] = g.planar[c].get() + std::size_t(j) * W;
+        unpack_row(in.plane[g.plane_of_channels] + std::ptrdiff_t(j) * in.stride[g.plane_of_channels], g.step,
+                   g.offsets.data(), nc, W, dst);
+      }
     }
   }
 
@@ -179,6 +208,7 @@ struct Resampler::Impl {
             continue;
           }
           if (arithmetic == Arithmetic::kFloat) convert_f32_to_u8(rf[c], ru[c], std::size_t(W));
+          if (g.packs) continue;
           if (pl.step == 1) {
             std::memcpy(dst, ru[c], std::size_t(W));
           } else {
@@ -186,6 +216,8 @@ struct Resampler::Impl {
             for (int i = 0; i < W; ++i) dst[std::ptrdiff_t(i) * pl.step] = src[i];
           }
         }
+        if (g.packs)
+          pack_row(ru, nc, W, out.plane[g.plane_of_channels] + std::ptrdiff_t(j) * out.stride[g.plane_of_channels]);
       }
     }
   }
@@ -255,6 +287,15 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
     g.map = StaticMap(s.map, kernel.support, g.layout, options.border);
     g.map.plan_tiles(vector_lanes32());
     g.places = s.places;
+    g.plane_of_channels = s.places[0].plane;
+    g.step = s.places[0].step;
+    for (const ChannelPlace& p : s.places) g.offsets.push_back(p.offset);
+    g.unpack = g.step != sample_bytes(format);
+    g.packs = sample_bytes(format) == 1 && int(g.places.size()) == g.step;
+    for (std::size_t c = 0; g.unpack && c < g.places.size(); ++c) {
+      g.planar.emplace_back();
+      g.planar.back().resize(std::size_t(g.layout.width) * g.layout.height);
+    }
     if (m.arithmetic == Arithmetic::kFixed) g.q = fixed_format_for(g.rows, g.cols, m.gk.scale_bits);
     for (std::size_t c = 0; c < g.places.size(); ++c) {
       if (m.arithmetic == Arithmetic::kFloat) {
@@ -308,13 +349,17 @@ void Resampler::process(const ConstFrameView& in, const FrameView& out) {
   m.out = out;
   const auto t0 = Clock::now();
   const int channels = m.channels_total();
-  m.pool->run(channels, [](void* ctx, int t) { static_cast<Impl*>(ctx)->prefilter_channel(t); }, &m);
-  const auto t1 = Clock::now();
-  m.times.prefilter_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   struct BandCtx {
     Impl* impl;
     int tasks;
   } ctx{&m, m.pool->threads()};
+  m.pool->run(ctx.tasks, [](void* c, int t) {
+    auto* b = static_cast<BandCtx*>(c);
+    b->impl->unpack_band(t, b->tasks);
+  }, &ctx);
+  m.pool->run(channels, [](void* ctx, int t) { static_cast<Impl*>(ctx)->prefilter_channel(t); }, &m);
+  const auto t1 = Clock::now();
+  m.times.prefilter_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   m.pool->run(ctx.tasks, [](void* c, int t) {
     auto* b = static_cast<BandCtx*>(c);
     b->impl->gather_band(t, b->tasks);
@@ -411,6 +456,7 @@ std::size_t Resampler::buffer_bytes() const {
   for (const Grid& g : impl_->grids) {
     for (const auto& p : g.planes_f) b += p.size * sizeof(float);
     for (const auto& p : g.planes_q) b += p.size * sizeof(int16_t);
+    for (const auto& p : g.planar) b += p.size;
   }
   for (const auto& s : impl_->scratch)
     b += s.f.size * 4 + s.i.size * 4 + s.work.size * 4 + s.row_f.size * 4 + s.row_u8.size;

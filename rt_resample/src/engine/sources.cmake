@@ -5,6 +5,7 @@ target_sources(rt_resample PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/line_plan.cpp
   ${CMAKE_CURRENT_LIST_DIR}/prefilter.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gather.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pack.cpp
   ${CMAKE_CURRENT_LIST_DIR}/worker_pool.cpp
   ${CMAKE_CURRENT_LIST_DIR}/resampler.cpp
 )

@@ -494,3 +494,26 @@ TEST_CASE("Resampler rejects bad input with a message") {
   CHECK_THROWS_AS(r.process(interleaved_view<const uint8_t>(a.data(), 10, 10, 3), interleaved_view(b.data(), 10, 10, 1)),
                   std::invalid_argument);
 }
+
+TEST_CASE("unpack_row / pack_row equal their scalar definitions for every step and tail") {
+  for (int step = 1; step <= 4; ++step) {
+    for (int n : {1, 7, 64, 131}) {
+      std::vector<uint8_t> src(std::size_t(n) * step);
+      for (std::size_t i = 0; i < src.size(); ++i) src[i] = uint8_t(i * 37 + step);
+      std::vector<int> offsets;
+      for (int c = 0; c < step; ++c) offsets.push_back(step - 1 - c);  // any order
+      std::vector<std::vector<uint8_t>> a(step, std::vector<uint8_t>(n)), b = a;
+      std::vector<uint8_t*> pa, pb;
+      for (int c = 0; c < step; ++c) pa.push_back(a[c].data()), pb.push_back(b[c].data());
+      unpack_row(src.data(), step, offsets.data(), step, n, pa.data());
+      er::unpack_row(src.data(), step, offsets.data(), step, n, pb.data());
+      CHECK(a == b);
+      CHECK(a[0][n - 1] == src[std::size_t(n - 1) * step + step - 1]);
+      std::vector<uint8_t> o1(src.size()), o2(src.size());
+      std::vector<const uint8_t*> ca(pa.begin(), pa.end());
+      pack_row(ca.data(), step, n, o1.data());
+      er::pack_row(ca.data(), step, n, o2.data());
+      CHECK(o1 == o2);
+    }
+  }
+}

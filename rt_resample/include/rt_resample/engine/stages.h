@@ -115,7 +115,16 @@ void gather_row_fixed(const int16_t* const* planes, int channels, const StaticMa
                       const GatherKernel& kernel, const FixedFormat& q, BorderSpec border,
                       int row, uint8_t* const* out);
 
+// Interleaved <-> planar rows of 8-bit samples (the unpack stage before the prefilter and the
+// pack stage after the gather): dst[c][i] = src[i * step + offsets[c]] (step 1..4), and
+// dst[i * channels + c] = src[c][i] (channels 1..4).
+void unpack_row(const uint8_t* src, int step, const int* offsets, int channels, int n, uint8_t* const* dst);
+void pack_row(const uint8_t* const* src, int channels, int n, uint8_t* dst);
+
 namespace reference {
+void unpack_row(const uint8_t* src, int step, const int* offsets, int channels, int n, uint8_t* const* dst);
+void pack_row(const uint8_t* const* src, int channels, int n, uint8_t* dst);
+
 // The scalar definitions the kernels above are tested against (same signatures and results:
 // float to rounding, fixed point exactly).
 void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,

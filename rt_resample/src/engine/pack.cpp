@@ -1,0 +1,108 @@
+// Interleaved <-> planar 8-bit rows (the engine's unpack / pack stages), Highway kernels with
+// scalar references in namespace reference.
+#include <cstring>
+
+#include "rt_resample/engine/stages.h"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "src/engine/pack.cpp"  // relative to rt_resample/
+#include <hwy/foreach_target.h>                 // IWYU pragma: keep
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace rt_resample {
+namespace engine {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+void UnpackRow(const uint8_t* src, int step, const int* offsets, int channels, int n,
+               uint8_t* const* dst) {
+  const hn::ScalableTag<uint8_t> d;
+  const int N = int(hn::Lanes(d));
+  int i = 0;
+  if (step == 2) {
+    for (; i + N <= n; i += N) {
+      hn::Vec<decltype(d)> v[2];
+      hn::LoadInterleaved2(d, src + 2 * i, v[0], v[1]);
+      for (int c = 0; c < channels; ++c) hn::StoreU(offsets[c] ? v[1] : v[0], d, dst[c] + i);
+    }
+  } else if (step == 3) {
+    for (; i + N <= n; i += N) {
+      hn::Vec<decltype(d)> v0, v1, v2;
+      hn::LoadInterleaved3(d, src + 3 * i, v0, v1, v2);
+      for (int c = 0; c < channels; ++c) hn::StoreU(offsets[c] == 0 ? v0 : offsets[c] == 1 ? v1 : v2, d, dst[c] + i);
+    }
+  } else if (step == 4) {
+    for (; i + N <= n; i += N) {
+      hn::Vec<decltype(d)> v0, v1, v2, v3;
+      hn::LoadInterleaved4(d, src + 4 * i, v0, v1, v2, v3);
+      for (int c = 0; c < channels; ++c) {
+        const int o = offsets[c];
+        hn::StoreU(o == 0 ? v0 : o == 1 ? v1 : o == 2 ? v2 : v3, d, dst[c] + i);
+      }
+    }
+  }
+  for (; i < n; ++i)
+    for (int c = 0; c < channels; ++c) dst[c][i] = src[std::ptrdiff_t(i) * step + offsets[c]];
+}
+
+void PackRow(const uint8_t* const* src, int channels, int n, uint8_t* dst) {
+  const hn::ScalableTag<uint8_t> d;
+  const int N = int(hn::Lanes(d));
+  int i = 0;
+  if (channels == 2) {
+    for (; i + N <= n; i += N) hn::StoreInterleaved2(hn::LoadU(d, src[0] + i), hn::LoadU(d, src[1] + i), d, dst + 2 * i);
+  } else if (channels == 3) {
+    for (; i + N <= n; i += N)
+      hn::StoreInterleaved3(hn::LoadU(d, src[0] + i), hn::LoadU(d, src[1] + i), hn::LoadU(d, src[2] + i), d, dst + 3 * i);
+  } else if (channels == 4) {
+    for (; i + N <= n; i += N)
+      hn::StoreInterleaved4(hn::LoadU(d, src[0] + i), hn::LoadU(d, src[1] + i), hn::LoadU(d, src[2] + i),
+                            hn::LoadU(d, src[3] + i), d, dst + 4 * i);
+  }
+  for (; i < n; ++i)
+    for (int c = 0; c < channels; ++c) dst[std::ptrdiff_t(i) * channels + c] = src[c][i];
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace engine
+}  // namespace rt_resample
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace rt_resample {
+namespace engine {
+
+HWY_EXPORT(UnpackRow);
+HWY_EXPORT(PackRow);
+
+void unpack_row(const uint8_t* src, int step, const int* offsets, int channels, int n, uint8_t* const* dst) {
+  if (step == 1 && channels == 1 && offsets[0] == 0) {
+    std::memcpy(dst[0], src, std::size_t(n));
+    return;
+  }
+  HWY_DYNAMIC_DISPATCH(UnpackRow)(src, step, offsets, channels, n, dst);
+}
+
+void pack_row(const uint8_t* const* src, int channels, int n, uint8_t* dst) {
+  if (channels == 1) {
+    std::memcpy(dst, src[0], std::size_t(n));
+    return;
+  }
+  HWY_DYNAMIC_DISPATCH(PackRow)(src, channels, n, dst);
+}
+
+namespace reference {
+void unpack_row(const uint8_t* src, int step, const int* offsets, int channels, int n, uint8_t* const* dst) {
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < channels; ++c) dst[c][i] = src[std::ptrdiff_t(i) * step + offsets[c]];
+}
+void pack_row(const uint8_t* const* src, int channels, int n, uint8_t* dst) {
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < channels; ++c) dst[std::ptrdiff_t(i) * channels + c] = src[c][i];
+}
+}  // namespace reference
+
+}  // namespace engine
+}  // namespace rt_resample
+#endif  // HWY_ONCE
