@@ -179,15 +179,21 @@ DesignResult design_quasi_interpolator(const SearchOptions& o) {
   std::vector<Eigen::VectorXd> extra;
   bool have = false;
   auto try_d = [&](double d) {
+    const auto ts = std::chrono::steady_clock::now();
     std::vector<LocalOptimum> opt = minimize_F(o, d, extra);
+    int reached = 0;  // starts that reached the best value (a multimodality report)
+    for (const auto& l : opt) reached += l.F <= opt.front().F * (1 + 1e-7);
     for (const auto& l : opt) res.evaluations += l.evaluations;
     const Admissibility a = check_admissibility(opt.front().kernel);
     res.steps.push_back({d, opt.front().F, a.admissible, a.overshoot_margin, a.aliasing_margin});
     if (o.progress) {
-      char line[200];
-      std::snprintf(line, sizeof line, "%s d=%.5f: best F=%.9e, %s (overshoot margin %.3e, aliasing margin %.3e)",
-                    o.name.c_str(), d, opt.front().F, a.admissible ? "admissible" : "NOT admissible",
-                    a.overshoot_margin, a.aliasing_margin);
+      char line[300];
+      std::snprintf(line, sizeof line,
+                    "%s d=%.5f: best F=%.9e (reached by %d/%zu starts), %s (overshoot margin %.3e, aliasing "
+                    "margin %.3e), %.1f s",
+                    o.name.c_str(), d, opt.front().F, reached, opt.size(), a.admissible ? "admissible" : "NOT admissible",
+                    a.overshoot_margin, a.aliasing_margin,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count());
       o.progress(line);
     }
     extra.clear();
