@@ -54,7 +54,9 @@ struct PngErr {
 
 void png_error_fn(png_structp png, png_const_charp msg) {
   auto* e = static_cast<PngErr*>(png_get_error_ptr(png));
-  std::snprintf(e->message, sizeof e->message, "%s", msg);
+  // libpng says "Read Error" when the file ends early.
+  std::snprintf(e->message, sizeof e->message, "%s%s", msg,
+                std::strcmp(msg, "Read Error") == 0 ? " (file truncated?)" : "");
   std::longjmp(e->jump, 1);
 }
 void png_warning_fn(png_structp, png_const_charp) {}

@@ -1,4 +1,36 @@
+# Platform suites (host): pixel formats, the threaded pipeline, sources and sinks, the warp
+# processors, libcamera without a camera; rt-camera's command line. The real V4L2 driver test
+# boots a kernel under qemu: tests/vm.
 qiwarp_add_doctest(NAME platform_tests
-  SOURCES libcamera_smoke_test.cpp
+  SOURCES libcamera_smoke_test.cpp formats_test.cpp sources_sinks_test.cpp warp_processor_test.cpp
   LIBS rt_platform
   LABELS platform)
+# Its own executable: it replaces the global operator new to count allocations.
+qiwarp_add_doctest(NAME platform_pipeline_tests
+  SOURCES pipeline_test.cpp
+  LIBS rt_platform_core
+  LABELS platform)
+set_tests_properties(platform_tests platform_pipeline_tests PROPERTIES TIMEOUT 120)
+
+# rt-camera end to end: exit codes and messages of the command line.
+set(cam $<TARGET_FILE:rt-camera>)
+function(rt_camera_test name regex)
+  add_test(NAME rt_camera.${name} COMMAND ${ARGN})
+  set_tests_properties(rt_camera.${name} PROPERTIES LABELS "platform;cli" TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+# Runs the bundled undistortion for 20 frames and checks the summary and the stats line form.
+rt_camera_test(synthetic_frames "rt-camera: 20 frames in [0-9.]+ s: [0-9]+\\.[0-9] fps, latency p50 [0-9.]+ ms p99 [0-9.]+ ms, dropped 0"
+  ${cam} --source synthetic --frames 20 --sink null)
+rt_camera_test(no_such_device "cannot open /dev/video-qiwarp-none: No such file or directory"
+  ${cam} --source v4l2:/dev/video-qiwarp-none)
+rt_camera_test(calib_size_mismatch "calibration .* is for 1280x720 images but the stream is 640x480"
+  ${cam} --source synthetic --size 640x480 --frames 1)
+rt_camera_test(bad_option "unknown option '--bogus'" ${cam} --bogus)
+rt_camera_test(bad_kernel "unknown --kernel 'no-such-kernel'" ${cam} --kernel no-such-kernel)
+rt_camera_test(libcamera_no_camera "libcamera: no camera found" ${cam} --source libcamera)
+rt_camera_test(list_devices "libcamera" ${cam} --list-devices)
+add_test(NAME rt_camera.exit_codes COMMAND sh -c
+  "${cam} --bogus 2>/dev/null; a=$?; ${cam} --source v4l2:/dev/video-qiwarp-none 2>/dev/null; b=$?; \
+   ${cam} --source synthetic --size 640x480 --frames 1 2>/dev/null; c=$?; echo \"codes $a $b $c\"")
+set_tests_properties(rt_camera.exit_codes PROPERTIES LABELS "platform;cli" PASS_REGULAR_EXPRESSION "codes 2 1 2")

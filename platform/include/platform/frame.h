@@ -1,0 +1,32 @@
+// One captured frame as a source hands it out: a view of memory the source owns until the frame is
+// released back to it.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "platform/pixel_format.h"
+
+namespace platform {
+
+struct Frame {
+  PixelFormat format = PixelFormat::kRGB24;
+  int width = 0;
+  int height = 0;
+  // Up to three planes (YUV planar formats); unused planes are nullptr. Strides in bytes.
+  const uint8_t* plane[3] = {nullptr, nullptr, nullptr};
+  size_t stride[3] = {0, 0, 0};
+  size_t bytes_used = 0;     // payload bytes (what MJPEG decoding reads)
+  uint64_t sequence = 0;     // the source's frame counter (V4L2: the driver's sequence field)
+  int64_t capture_ns = 0;    // CLOCK_MONOTONIC time the frame was captured
+  int buffer_index = -1;     // the source's buffer slot, for release()
+};
+
+// Points frame.plane/stride at a tightly packed buffer of frame.format, width and height (planes one
+// after the other, as packed_frame_bytes() counts them).
+void set_packed_planes(Frame& frame, const uint8_t* data);
+
+// Nanoseconds on CLOCK_MONOTONIC (the clock V4L2 and libcamera timestamp frames with).
+int64_t monotonic_ns();
+
+}  // namespace platform

@@ -1,0 +1,56 @@
+// The bounded hand-over between capture and processing threads: a fixed pool of working images,
+// at most `depth` of them pending. When the consumer falls behind, the oldest pending frame is
+// recycled for the newest (latest frame wins) and counted as dropped. Nothing is allocated after
+// construction.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <vector>
+
+#include "platform/pixel_format.h"
+#include "rt_resample/image.h"
+
+namespace platform {
+
+struct Slot {
+  rt_resample::Image<uint8_t> image;
+  uint64_t sequence = 0;
+  int64_t capture_ns = 0;
+};
+
+class LatestFrameQueue {
+ public:
+  // depth pending frames + one being filled + one being processed.
+  LatestFrameQueue(const ImageFormat& format, int depth);
+
+  // Producer: a slot to fill (never blocks: recycles the oldest pending one when none is free).
+  Slot* begin_write();
+  // Producer of a pulled source: waits up to timeout_ms for a free slot (nullptr on timeout or
+  // once closed) instead of recycling a pending frame.
+  Slot* begin_write_wait(int timeout_ms);
+  void commit_write(Slot* slot);
+  void abort_write(Slot* slot);  // the slot goes back unused
+
+  // Consumer: the oldest pending slot, or nullptr after timeout_ms / once closed and drained.
+  Slot* begin_read(int timeout_ms);
+  void end_read(Slot* slot);
+
+  void close();  // wakes the consumer; begin_read returns nullptr once nothing is pending
+  uint64_t dropped() const;
+  int depth() const { return depth_; }
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable ready_;  // a frame is pending
+  std::condition_variable space_;  // a slot was freed
+  std::vector<Slot> slots_;
+  std::vector<Slot*> free_;     // capacity reserved: never reallocates
+  std::vector<Slot*> pending_;  // FIFO, oldest first
+  int depth_;
+  uint64_t dropped_ = 0;
+  bool closed_ = false;
+};
+
+}  // namespace platform

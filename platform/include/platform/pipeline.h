@@ -1,0 +1,92 @@
+// The live pipeline: a capture thread (source -> decode -> queue) and a processing thread
+// (queue -> processor -> sink), joined by a LatestFrameQueue. Everything is allocated in start();
+// the steady state allocates nothing.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "platform/frame_decoder.h"
+#include "platform/frame_processor.h"
+#include "platform/frame_sink.h"
+#include "platform/frame_source.h"
+#include "platform/latency_stats.h"
+#include "platform/latest_frame_queue.h"
+
+namespace platform {
+
+struct PipelineOptions {
+  uint64_t max_frames = 0;   // stop after this many frames reached the sink (0: until stopped)
+  int queue_depth = 1;       // pending frames between the threads
+  int processing_cpu = -1;   // pin the processing thread to this CPU (-1: not pinned)
+  int capture_cpu = -1;
+  int stall_timeout_ms = 3000;  // no frame for this long: the source is stuck (an error)
+  double sink_fps = 0;          // announced to the sink (Y4M header, V4L2 output)
+  YuvOptions yuv;
+};
+
+struct PipelineResult {
+  uint64_t captured = 0;       // frames the source delivered
+  uint64_t processed = 0;      // frames written to the sink
+  uint64_t queue_dropped = 0;  // replaced in the queue by newer frames
+  uint64_t sequence_gaps = 0;  // frames missing from the source's sequence numbers
+  uint64_t corrupt = 0;        // frames that failed to decode (dropped)
+  StatsSnapshot total;
+  bool failed = false;
+  std::string error;           // what failed, when failed
+  bool source_error = false;
+  SourceErrorKind source_error_kind = SourceErrorKind::kIo;
+};
+
+class Pipeline {
+ public:
+  Pipeline(FrameSource& source, FrameProcessor& processor, FrameSink& sink, PipelineOptions options);
+  ~Pipeline();
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  // Starts the source, prepares decoder, processor and sink, launches the threads. Throws what they
+  // throw (SourceError, SinkError, std::invalid_argument) before any thread runs.
+  void start();
+  // Asks both threads to finish (async-signal-safe: only stores an atomic).
+  void request_stop() { stop_.store(true); }
+  bool finished() const { return finished_.load(); }
+  // Waits for the threads, stops the source, closes the sink.
+  PipelineResult join();
+
+  // The window since the previous call (for the once-a-second line).
+  StatsSnapshot take_window();
+  const ImageFormat& output_format() const { return out_format_; }
+  const ImageFormat& working_format() const { return work_format_; }
+
+ private:
+  void capture_loop();
+  void process_loop();
+  void fail(const std::string& message, bool from_source, SourceErrorKind kind);
+
+  FrameSource& source_;
+  FrameProcessor& processor_;
+  FrameSink& sink_;
+  PipelineOptions options_;
+  FrameDecoder decoder_;
+  ImageFormat work_format_, out_format_;
+  std::unique_ptr<LatestFrameQueue> queue_;
+  rt_resample::Image<uint8_t> out_image_;
+  std::thread capture_thread_, process_thread_;
+  std::atomic<bool> stop_{false}, finished_{false}, capture_done_{false};
+  std::atomic<uint64_t> captured_{0}, processed_{0}, gaps_{0}, corrupt_{0};
+
+  std::mutex stats_mutex_;
+  LatencyHistogram window_, total_;
+  uint64_t window_frames_ = 0;
+  int64_t window_start_ns_ = 0, run_start_ns_ = 0;
+
+  std::mutex error_mutex_;
+  PipelineResult result_;
+  bool started_ = false;
+};
+
+}  // namespace platform

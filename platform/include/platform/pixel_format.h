@@ -1,0 +1,64 @@
+// Pixel formats the platform captures, converts and emits, and the working images the processing
+// stage sees.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace platform {
+
+// Capture / output formats. Memory layouts (V4L2 spelling in brackets):
+//   kRGB24 R,G,B bytes [RGB3]; kBGR24 B,G,R bytes [BGR3] (libcamera's formats::RGB888);
+//   kYUYV  Y0 U Y1 V, 4:2:2 [YUYV]; kNV12 Y plane then interleaved U,V 4:2:0 [NV12];
+//   kI420  Y, U, V planes 4:2:0 [YU12, Y4M 420]; kYUV444 Y, U, V planes [Y4M 444];
+//   kGREY  8-bit luma [GREY]; kMJPEG one JPEG image per frame [MJPG, JPEG].
+enum class PixelFormat { kRGB24, kBGR24, kYUYV, kNV12, kI420, kYUV444, kGREY, kMJPEG };
+
+// Lower-case name as the command line spells it ("rgb24", "yuyv", "nv12", "grey", "mjpeg", ...).
+const char* pixel_format_name(PixelFormat format);
+// Accepts the names above in any case (plus "gray", "mjpg", "yu12", "rgb3").
+std::optional<PixelFormat> parse_pixel_format(std::string_view name);
+
+// 1 for kGREY, 3 for everything else: the channel count of the working image a format decodes to.
+int working_channels(PixelFormat format);
+
+// Bytes of one tightly packed frame (0 for kMJPEG, whose size varies).
+size_t packed_frame_bytes(PixelFormat format, int width, int height);
+
+// Where the 4:2:0 chroma samples sit relative to luma (only 4:2:0 formats use it; 4:2:2 YUYV is
+// always co-sited horizontally, as V4L2 and BT.601 define it).
+enum class ChromaSiting {
+  kMpeg2,    // co-sited horizontally, centred vertically (MPEG-2, H.264 default; V4L2 NV12)
+  kCenter,   // centred both ways (JPEG / MPEG-1)
+  kTopLeft,  // co-sited both ways (BT.2020 / "DV")
+};
+const char* chroma_siting_name(ChromaSiting siting);
+std::optional<ChromaSiting> parse_chroma_siting(std::string_view name);
+
+// Y'CbCr quantisation: the matrix is BT.601 (what V4L2 uses for SDTV and webcams).
+enum class YuvRange { kLimited, kFull };
+
+// Width x height, parsed from "WxH".
+struct Size {
+  int width = 0;
+  int height = 0;
+  bool operator==(const Size& o) const { return width == o.width && height == o.height; }
+  bool operator!=(const Size& o) const { return !(*this == o); }
+};
+std::optional<Size> parse_size(std::string_view text);
+std::string to_string(Size size);
+
+// The interleaved 8-bit image the processing stage reads and writes: RGB (3 channels) or grey (1).
+struct ImageFormat {
+  int width = 0;
+  int height = 0;
+  int channels = 3;
+  bool operator==(const ImageFormat& o) const {
+    return width == o.width && height == o.height && channels == o.channels;
+  }
+};
+
+}  // namespace platform

@@ -1,0 +1,57 @@
+// V4L2 capture source: streaming I/O with mmap'ed driver buffers (exported as DMABUF file
+// descriptors when the driver supports VIDIOC_EXPBUF), format/size/rate negotiation, poll with a
+// timeout, EINTR/EAGAIN handled, ENODEV reported as the device vanishing.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "platform/frame_source.h"
+#include "platform/v4l2_device.h"
+
+namespace platform {
+
+class V4L2Capture : public FrameSource {
+ public:
+  V4L2Capture(std::string path, SourceRequest request);
+  ~V4L2Capture() override;
+
+  void start() override;
+  AcquireStatus acquire(Frame& frame, int timeout_ms) override;
+  void release(const Frame& frame) override;
+  void stop() override;
+  PixelFormat format() const override { return format_; }
+  Size size() const override { return size_; }
+  std::string describe() const override;
+  std::string notes() const override { return notes_; }
+
+  double fps() const { return fps_; }
+  // The DMABUF fd of buffer i (-1 when the driver does not export).
+  int dmabuf_fd(int index) const;
+  // The open device (valid after start()): e.g. for controls.
+  V4L2Device* device() { return device_.get(); }
+
+ private:
+  struct Buffer {
+    void* start = nullptr;
+    size_t length = 0;
+    int dmabuf_fd = -1;
+  };
+  void negotiate();
+  void map_buffers();
+  void unmap_buffers();
+
+  std::string path_;
+  SourceRequest request_;
+  std::unique_ptr<V4L2Device> device_;
+  std::vector<Buffer> buffers_;
+  PixelFormat format_ = PixelFormat::kRGB24;
+  Size size_;
+  size_t bytes_per_line_ = 0;
+  double fps_ = 0;
+  bool streaming_ = false;
+  std::string notes_;
+};
+
+}  // namespace platform

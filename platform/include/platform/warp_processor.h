@@ -1,0 +1,103 @@
+// The warp the live pipeline applies (undistortion from a calibration file by default, or a
+// projective warp / resize given on the command line) and the processors that apply it:
+// - EngineWarpProcessor: rt_resample's real-time engine (Highway SIMD, fixed point, static map),
+//   no allocation per frame. Built when the engine is part of this build.
+// - ReferenceWarpProcessor: rt_resample's double-precision reference path (prefilter q, then the
+//   tensor-product reconstruction with phi), rounded to 8 bits: the offline truth the engine is
+//   checked against; slow, allocates per frame.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "platform/frame_processor.h"
+#include "platform/pixel_format.h"
+#include "rt_resample/border.h"
+#include "rt_resample/coord_map.h"
+#include "rt_resample/kernel_def.h"
+
+namespace platform {
+
+// A warp as rt-camera's --warp spells it:
+//   undistort                  the calibration's undistortion (+ rectification when it has R/P)
+//   rotate:DEG                 about the image centre, counter-clockwise on screen
+//   translate:DX,DY
+//   affine:A,B,C,D,E,F         [x' y'] = [A B; D E] [x y] + [C F]
+//   homography:H1,...,H9       row-major, forward (input -> output)
+//   resize:WxH                 to another size
+struct WarpSpec {
+  enum class Kind { kUndistort, kProjective, kResize } kind = Kind::kUndistort;
+  std::string text = "undistort";
+  std::vector<double> params;  // the numbers after ':'
+  Size resize_to;
+  // Throws std::invalid_argument with what is wrong.
+  static WarpSpec parse(const std::string& text);
+};
+
+// The map for input frames of `input` size: output pixel -> input position, and its output size.
+// Undistortion needs `calibration` (a path, optionally ":left"/":right"); its image size must equal
+// `input`, otherwise std::invalid_argument says both sizes and what to change.
+rt_resample::CoordMap build_warp_map(const WarpSpec& warp, const std::string& calibration, Size input,
+                                     std::string* description);
+
+// The bundled calibration rt-camera uses when --calib is not given: 1280x720 pinhole with
+// 5-coefficient distortion (platform/data/synthetic-1280x720.yml). Empty when the build tree's
+// data directory is gone.
+std::string bundled_calibration_path();
+
+struct WarpProcessorOptions {
+  WarpSpec warp;
+  std::string calibration;   // path[:left|right]; empty: bundled_calibration_path()
+  rt_resample::BorderSpec border{rt_resample::Border::kConstant, 0.0};
+  int threads = 1;           // engine worker threads
+};
+
+class ReferenceWarpProcessor : public FrameProcessor {
+ public:
+  ReferenceWarpProcessor(const rt_resample::KernelDef& kernel, WarpProcessorOptions options);
+  // Uses a prepared map directly (tests, the vm check).
+  ReferenceWarpProcessor(const rt_resample::KernelDef& kernel, rt_resample::CoordMap map, Size input,
+                         rt_resample::BorderSpec border);
+  ImageFormat prepare(const ImageFormat& input) override;
+  void process(rt_resample::ImageView<const uint8_t> in, rt_resample::ImageView<uint8_t> out) override;
+  std::string describe() const override;
+
+ private:
+  const rt_resample::KernelDef& kernel_;
+  WarpProcessorOptions options_;
+  std::optional<Size> fixed_input_;
+  rt_resample::CoordMap map_;
+  std::string description_;
+  ImageFormat in_, out_;
+};
+
+// True when this build has rt_resample's real-time engine.
+bool have_engine();
+
+class EngineWarpProcessor : public FrameProcessor {
+ public:
+  EngineWarpProcessor(const rt_resample::KernelDef& kernel, WarpProcessorOptions options);
+  EngineWarpProcessor(const rt_resample::KernelDef& kernel, rt_resample::CoordMap map, Size input,
+                      rt_resample::BorderSpec border, int threads = 1);
+  ~EngineWarpProcessor() override;
+  ImageFormat prepare(const ImageFormat& input) override;
+  void process(rt_resample::ImageView<const uint8_t> in, rt_resample::ImageView<uint8_t> out) override;
+  std::string describe() const override;
+
+ private:
+  struct Impl;
+  const rt_resample::KernelDef& kernel_;
+  WarpProcessorOptions options_;
+  std::optional<Size> fixed_input_;
+  rt_resample::CoordMap map_;
+  std::string description_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The best processor this build has: the engine when present, else the reference path.
+std::unique_ptr<FrameProcessor> make_warp_processor(const rt_resample::KernelDef& kernel,
+                                                    WarpProcessorOptions options, bool force_reference = false);
+
+}  // namespace platform

@@ -1,0 +1,72 @@
+// YUV4MPEG2 (Y4M) streams: a reader (file source) and a writer (sink to stdout or a file, for
+// ffmpeg/ffplay). Writer: C444 for RGB, Cmono for grey, or C420mpeg2 on request.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "platform/frame_decoder.h"
+#include "platform/frame_sink.h"
+#include "platform/frame_source.h"
+
+namespace platform {
+
+struct Y4MHeader {
+  Size size;
+  double fps = 0;
+  PixelFormat format = PixelFormat::kI420;  // kI420, kYUV444 or kGREY
+  ChromaSiting siting = ChromaSiting::kCenter;
+  // Parses "YUV4MPEG2 W.. H.. F..:.. C..." (one line without '\n'). Throws std::runtime_error.
+  static Y4MHeader parse(const std::string& line);
+};
+
+// Reads a .y4m file ("-" = stdin); loops when `loop` is set, else ends.
+class Y4MSource : public FrameSource {
+ public:
+  Y4MSource(std::string path, SourceRequest request, bool loop = false);
+  ~Y4MSource() override;
+  void start() override;
+  AcquireStatus acquire(Frame& frame, int timeout_ms) override;
+  void release(const Frame&) override {}
+  void stop() override;
+  PixelFormat format() const override { return header_.format; }
+  Size size() const override { return header_.size; }
+  std::string describe() const override;
+  ChromaSiting siting() const { return header_.siting; }
+  bool live() const override { return request_.fps > 0; }
+
+ private:
+  std::string path_;
+  SourceRequest request_;
+  bool loop_;
+  std::FILE* file_ = nullptr;
+  long data_start_ = 0;
+  Y4MHeader header_;
+  std::vector<uint8_t> buffer_;
+  uint64_t next_ = 0;
+  int64_t next_due_ns_ = 0;
+};
+
+class Y4MSink : public FrameSink {
+ public:
+  // path "-" writes to stdout. chroma420: write C420mpeg2 instead of C444.
+  explicit Y4MSink(std::string path, bool chroma420 = false);
+  ~Y4MSink() override;
+  void open(const ImageFormat& format, double fps) override;
+  void write(rt_resample::ImageView<const uint8_t> image, uint64_t sequence) override;
+  void close() override;
+  std::string describe() const override;
+
+ private:
+  void write_all();  // buffer_ to fd_, retried on EINTR/short writes
+  std::string path_;
+  bool chroma420_;
+  int fd_ = -1;
+  bool own_fd_ = false;
+  FrameEncoder encoder_;
+  std::vector<uint8_t> buffer_;
+};
+
+}  // namespace platform

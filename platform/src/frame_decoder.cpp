@@ -1,0 +1,315 @@
+#include "platform/frame_decoder.h"
+
+#include <turbojpeg.h>
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace platform {
+
+namespace {
+inline uint8_t clamp8(int v) { return uint8_t(v < 0 ? 0 : v > 255 ? 255 : v); }
+}  // namespace
+
+// BT.601 in 16.16 fixed point, rounded: the coefficients are round(65536 * the matrix entries
+// (limited range: scaled by 255/219 for luma and 255/224 for chroma)).
+void yuv_to_rgb(int y, int u, int v, YuvRange range, uint8_t rgb[3]) {
+  const int d = u - 128, e = v - 128;
+  int r, g, b;
+  if (range == YuvRange::kLimited) {
+    const int c = 76284 * (y - 16);
+    r = c + 104595 * e;
+    g = c - 25624 * d - 53281 * e;
+    b = c + 132252 * d;
+  } else {
+    const int c = y << 16;
+    r = c + 91881 * e;
+    g = c - 22554 * d - 46802 * e;
+    b = c + 116130 * d;
+  }
+  rgb[0] = clamp8((r + 32768) >> 16);
+  rgb[1] = clamp8((g + 32768) >> 16);
+  rgb[2] = clamp8((b + 32768) >> 16);
+}
+
+void rgb_to_yuv(int r, int g, int b, YuvRange range, uint8_t yuv[3]) {
+  int y, u, v;
+  if (range == YuvRange::kLimited) {
+    y = 16829 * r + 33039 * g + 6416 * b + (16 << 16);
+    u = -9714 * r - 19071 * g + 28784 * b + (128 << 16);
+    v = 28784 * r - 24103 * g - 4681 * b + (128 << 16);
+  } else {
+    y = 19595 * r + 38470 * g + 7471 * b;
+    u = -11059 * r - 21709 * g + 32768 * b + (128 << 16);
+    v = 32768 * r - 27439 * g - 5329 * b + (128 << 16);
+  }
+  yuv[0] = clamp8((y + 32768) >> 16);
+  yuv[1] = clamp8((u + 32768) >> 16);
+  yuv[2] = clamp8((v + 32768) >> 16);
+}
+
+struct FrameDecoder::Jpeg {
+  tjhandle handle = nullptr;
+  Jpeg() : handle(tjInitDecompress()) {
+    if (!handle) throw std::runtime_error("libturbojpeg: cannot create a decompressor");
+  }
+  ~Jpeg() { tjDestroy(handle); }
+};
+
+FrameDecoder::FrameDecoder() = default;
+FrameDecoder::~FrameDecoder() = default;
+
+namespace {
+// Chroma sample pair and weight (in quarters) of the second for each luma coordinate, for chroma
+// subsampled by 2 with samples either co-sited with even luma samples or centred between pairs.
+void upsampling_table(int luma, int chroma, bool centred, std::vector<int>& c0,
+                      std::vector<int>& c1, std::vector<int>& w) {
+  c0.resize(luma);
+  c1.resize(luma);
+  w.resize(luma);
+  for (int x = 0; x < luma; ++x) {
+    const int i = x / 2;
+    int a, b, wt;
+    if (centred) {  // position i - 1/4 (even x) or i + 1/4 (odd x)
+      if (x % 2 == 0) { a = i - 1; b = i; wt = 3; } else { a = i; b = i + 1; wt = 1; }
+    } else {        // position i (even x) or i + 1/2 (odd x)
+      if (x % 2 == 0) { a = i; b = i; wt = 0; } else { a = i; b = i + 1; wt = 2; }
+    }
+    c0[x] = std::clamp(a, 0, chroma - 1);
+    c1[x] = std::clamp(b, 0, chroma - 1);
+    w[x] = wt;
+  }
+}
+}  // namespace
+
+void FrameDecoder::prepare(PixelFormat format, Size size, YuvOptions options) {
+  if (size.width <= 0 || size.height <= 0)
+    throw std::invalid_argument("frame size " + to_string(size) + " is empty");
+  format_ = format;
+  size_ = size;
+  options_ = options;
+  out_ = {size.width, size.height, working_channels(format)};
+  const int cw = (size.width + 1) / 2, ch = (size.height + 1) / 2;
+  const bool h_centred = options.siting == ChromaSiting::kCenter;
+  const bool v_centred = options.siting != ChromaSiting::kTopLeft;
+  switch (format) {
+    case PixelFormat::kYUYV:
+      if (size.width % 2) throw std::invalid_argument("YUYV needs an even width");
+      upsampling_table(size.width, cw, false, col0_, col1_, colw_);  // 4:2:2 is co-sited
+      break;
+    case PixelFormat::kNV12:
+    case PixelFormat::kI420:
+      upsampling_table(size.width, cw, h_centred, col0_, col1_, colw_);
+      upsampling_table(size.height, ch, v_centred, row0_, row1_, roww_);
+      break;
+    case PixelFormat::kMJPEG:
+      if (!jpeg_) jpeg_ = std::make_unique<Jpeg>();
+      break;
+    default: break;
+  }
+}
+
+void FrameDecoder::decode_420(const uint8_t* y, size_t y_stride, const uint8_t* u, const uint8_t* v,
+                              size_t c_stride, int c_step, rt_resample::ImageView<uint8_t> out) {
+  for (int r = 0; r < size_.height; ++r) {
+    const uint8_t* yr = y + r * y_stride;
+    const uint8_t* u0 = u + row0_[r] * c_stride;
+    const uint8_t* u1 = u + row1_[r] * c_stride;
+    const uint8_t* v0 = v + row0_[r] * c_stride;
+    const uint8_t* v1 = v + row1_[r] * c_stride;
+    const int wy = roww_[r];
+    uint8_t* o = &out.at(0, r);
+    for (int x = 0; x < size_.width; ++x) {
+      const int a = col0_[x] * c_step, b = col1_[x] * c_step, wx = colw_[x];
+      const int w00 = (4 - wx) * (4 - wy), w01 = wx * (4 - wy), w10 = (4 - wx) * wy, w11 = wx * wy;
+      const int uu = (w00 * u0[a] + w01 * u0[b] + w10 * u1[a] + w11 * u1[b] + 8) >> 4;
+      const int vv = (w00 * v0[a] + w01 * v0[b] + w10 * v1[a] + w11 * v1[b] + 8) >> 4;
+      yuv_to_rgb(yr[x], uu, vv, options_.range, o + x * out.pixel_stride);
+    }
+  }
+}
+
+void FrameDecoder::decode(const Frame& f, rt_resample::ImageView<uint8_t> out) {
+  const int w = size_.width, h = size_.height;
+  if (f.width != w || f.height != h || f.format != format_)
+    throw std::invalid_argument("frame does not match the prepared format");
+  if (out.width != w || out.height != h || out.channels != out_.channels || out.channel_stride != 1)
+    throw std::invalid_argument("decode target does not match the working format");
+  switch (format_) {
+    case PixelFormat::kRGB24:
+    case PixelFormat::kGREY:
+      for (int r = 0; r < h; ++r)
+        std::memcpy(&out.at(0, r), f.plane[0] + r * f.stride[0], size_t(w) * out_.channels);
+      break;
+    case PixelFormat::kBGR24:
+      for (int r = 0; r < h; ++r) {
+        const uint8_t* s = f.plane[0] + r * f.stride[0];
+        uint8_t* o = &out.at(0, r);
+        for (int x = 0; x < w; ++x) {
+          o[3 * x] = s[3 * x + 2];
+          o[3 * x + 1] = s[3 * x + 1];
+          o[3 * x + 2] = s[3 * x];
+        }
+      }
+      break;
+    case PixelFormat::kYUYV:
+      for (int r = 0; r < h; ++r) {
+        const uint8_t* s = f.plane[0] + r * f.stride[0];
+        uint8_t* o = &out.at(0, r);
+        for (int x = 0; x < w; ++x) {
+          const int a = 4 * col0_[x], b = 4 * col1_[x], wx = colw_[x];
+          const int uu = ((4 - wx) * s[a + 1] + wx * s[b + 1] + 2) >> 2;
+          const int vv = ((4 - wx) * s[a + 3] + wx * s[b + 3] + 2) >> 2;
+          yuv_to_rgb(s[2 * x], uu, vv, options_.range, o + 3 * x);
+        }
+      }
+      break;
+    case PixelFormat::kNV12:
+      decode_420(f.plane[0], f.stride[0], f.plane[1], f.plane[1] + 1, f.stride[1], 2, out);
+      break;
+    case PixelFormat::kI420:
+      decode_420(f.plane[0], f.stride[0], f.plane[1], f.plane[2], f.stride[1], 1, out);
+      break;
+    case PixelFormat::kYUV444:
+      for (int r = 0; r < h; ++r) {
+        uint8_t* o = &out.at(0, r);
+        for (int x = 0; x < w; ++x)
+          yuv_to_rgb(f.plane[0][r * f.stride[0] + x], f.plane[1][r * f.stride[1] + x],
+                     f.plane[2][r * f.stride[2] + x], options_.range, o + 3 * x);
+      }
+      break;
+    case PixelFormat::kMJPEG: {
+      int jw = 0, jh = 0, sub = 0, cs = 0;
+      auto* src = const_cast<unsigned char*>(f.plane[0]);
+      if (tjDecompressHeader3(jpeg_->handle, src, f.bytes_used, &jw, &jh, &sub, &cs) != 0)
+        throw std::runtime_error(std::string("corrupt MJPEG frame: ") + tjGetErrorStr2(jpeg_->handle));
+      if (jw != w || jh != h)
+        throw std::runtime_error("MJPEG frame is " + std::to_string(jw) + "x" + std::to_string(jh) +
+                                 ", the stream was negotiated at " + to_string(size_));
+      if (tjDecompress2(jpeg_->handle, src, f.bytes_used, &out.at(0, 0), w,
+                        int(out.row_stride), h, TJPF_RGB, TJFLAG_FASTDCT) != 0 &&
+          tjGetErrorCode(jpeg_->handle) == TJERR_FATAL)
+        throw std::runtime_error(std::string("corrupt MJPEG frame: ") + tjGetErrorStr2(jpeg_->handle));
+      break;
+    }
+  }
+}
+
+void FrameEncoder::prepare(const ImageFormat& input, PixelFormat format, YuvOptions options) {
+  if (format == PixelFormat::kMJPEG)
+    throw std::invalid_argument(std::string("cannot write ") + pixel_format_name(format));
+  if (format == PixelFormat::kYUYV && input.width % 2)
+    throw std::invalid_argument(std::string(pixel_format_name(format)) + " needs an even width");
+  if ((format == PixelFormat::kI420 || format == PixelFormat::kNV12) && (input.width % 2 || input.height % 2))
+    throw std::invalid_argument(std::string(pixel_format_name(format)) + " needs an even size");
+  in_ = input;
+  format_ = format;
+  options_ = options;
+  bytes_ = packed_frame_bytes(format, input.width, input.height);
+}
+
+void FrameEncoder::encode(rt_resample::ImageView<const uint8_t> in, uint8_t* dst) const {
+  const int w = in_.width, h = in_.height;
+  const bool grey = in_.channels == 1;
+  const YuvRange range = options_.range;
+  // Pixel (x, y) as R, G, B whatever the working image holds.
+  auto rgb = [&](int x, int y, int c) { return int(in.at(x, y, grey ? 0 : c)); };
+  auto yuv = [&](int x, int y, uint8_t out[3]) {
+    if (grey) {
+      const int v = in.at(x, y);
+      out[0] = range == YuvRange::kFull ? uint8_t(v) : uint8_t((v * 219 + 127) / 255 + 16);
+      out[1] = out[2] = 128;
+    } else {
+      rgb_to_yuv(rgb(x, y, 0), rgb(x, y, 1), rgb(x, y, 2), range, out);
+    }
+  };
+  switch (format_) {
+    case PixelFormat::kRGB24:
+    case PixelFormat::kBGR24:
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          for (int c = 0; c < 3; ++c)
+            *dst++ = uint8_t(rgb(x, y, format_ == PixelFormat::kRGB24 ? c : 2 - c));
+      break;
+    case PixelFormat::kGREY:
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          if (grey) { *dst++ = in.at(x, y); continue; }
+          uint8_t p[3];
+          rgb_to_yuv(rgb(x, y, 0), rgb(x, y, 1), rgb(x, y, 2), YuvRange::kFull, p);
+          *dst++ = p[0];
+        }
+      break;
+    case PixelFormat::kYUV444: {
+      uint8_t* py = dst;
+      uint8_t* pu = dst + size_t(w) * h;
+      uint8_t* pv = pu + size_t(w) * h;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          uint8_t p[3];
+          yuv(x, y, p);
+          *py++ = p[0];
+          *pu++ = p[1];
+          *pv++ = p[2];
+        }
+      break;
+    }
+    case PixelFormat::kYUYV:
+      // Chroma co-sited with even pixels: a [1 2 1]/4 filter centred on them.
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; x += 2) {
+          uint8_t l[3], c[3], r[3];
+          yuv(std::max(x - 1, 0), y, l);
+          yuv(x, y, c);
+          yuv(x + 1, y, r);
+          *dst++ = c[0];
+          *dst++ = uint8_t((l[1] + 2 * c[1] + r[1] + 2) >> 2);
+          *dst++ = r[0];
+          *dst++ = uint8_t((l[2] + 2 * c[2] + r[2] + 2) >> 2);
+        }
+      break;
+    case PixelFormat::kNV12:
+    case PixelFormat::kI420: {
+      const bool nv12 = format_ == PixelFormat::kNV12;
+      const int step = nv12 ? 2 : 1;
+      uint8_t* py = dst;
+      uint8_t* pu = dst + size_t(w) * h;
+      uint8_t* pv = nv12 ? pu + 1 : pu + size_t(w / 2) * (h / 2);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          uint8_t p[3];
+          yuv(x, y, p);
+          *py++ = p[0];
+        }
+      // Siting: MPEG-2 (co-sited horizontally: [1 2 1] on even columns; centred vertically: the
+      // mean of the two rows) or centred (2x2 mean).
+      const bool h_centred = options_.siting == ChromaSiting::kCenter;
+      for (int y = 0; y < h; y += 2)
+        for (int x = 0; x < w; x += 2) {
+          int su = 0, sv = 0, n = 0;
+          for (int dy = 0; dy < 2; ++dy) {
+            const int taps = h_centred ? 2 : 3;
+            for (int t = 0; t < taps; ++t) {
+              const int xx = h_centred ? x + t : std::clamp(x - 1 + t, 0, w - 1);
+              const int wt = h_centred ? 1 : (t == 1 ? 2 : 1);
+              uint8_t p[3];
+              yuv(xx, y + dy, p);
+              su += wt * p[1];
+              sv += wt * p[2];
+              n += wt;
+            }
+          }
+          *pu = uint8_t((su + n / 2) / n);
+          *pv = uint8_t((sv + n / 2) / n);
+          pu += step;
+          pv += step;
+        }
+      break;
+    }
+    default: break;
+  }
+}
+
+}  // namespace platform

@@ -1,0 +1,248 @@
+#include "platform/pipeline.h"
+
+#include <pthread.h>
+#include <sched.h>
+#include <signal.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+namespace platform {
+
+namespace {
+// Pins the calling thread; throws with the reason when the CPU does not exist or is not allowed.
+void pin_current_thread(int cpu) {
+  if (cpu < 0) return;
+  if (cpu >= CPU_SETSIZE) throw std::invalid_argument("--cpu " + std::to_string(cpu) + " is out of range");
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  if (int err = pthread_setaffinity_np(pthread_self(), sizeof set, &set); err != 0)
+    throw std::invalid_argument("cannot pin to CPU " + std::to_string(cpu) + ": " + std::strerror(err));
+}
+
+// Signals go to the thread that waits for them (rt-camera's main thread), never to the workers,
+// whose blocking calls are bounded by timeouts instead.
+void block_stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+}  // namespace
+
+Pipeline::Pipeline(FrameSource& source, FrameProcessor& processor, FrameSink& sink,
+                   PipelineOptions options)
+    : source_(source), processor_(processor), sink_(sink), options_(options) {}
+
+Pipeline::~Pipeline() {
+  if (started_) {
+    request_stop();
+    join();
+  }
+}
+
+void Pipeline::start() {
+  if (options_.processing_cpu >= 0 || options_.capture_cpu >= 0) {
+    // Validate the CPUs now, so that a bad --cpu is an error before anything streams.
+    cpu_set_t allowed;
+    if (sched_getaffinity(0, sizeof allowed, &allowed) == 0) {
+      for (int cpu : {options_.processing_cpu, options_.capture_cpu})
+        if (cpu >= 0 && (cpu >= CPU_SETSIZE || !CPU_ISSET(cpu, &allowed)))
+          throw std::invalid_argument("CPU " + std::to_string(cpu) +
+                                      " is not available to this process");
+    }
+  }
+  source_.start();
+  try {
+    const Size size = source_.size();
+    decoder_.prepare(source_.format(), size, options_.yuv);
+    work_format_ = decoder_.output_format();
+    out_format_ = processor_.prepare(work_format_);
+    out_image_ = rt_resample::Image<uint8_t>(out_format_.width, out_format_.height, out_format_.channels);
+    queue_ = std::make_unique<LatestFrameQueue>(work_format_, options_.queue_depth);
+    sink_.open(out_format_, options_.sink_fps);
+  } catch (...) {
+    source_.stop();
+    throw;
+  }
+  run_start_ns_ = window_start_ns_ = monotonic_ns();
+  started_ = true;
+  capture_thread_ = std::thread([this] { capture_loop(); });
+  process_thread_ = std::thread([this] { process_loop(); });
+}
+
+void Pipeline::fail(const std::string& message, bool from_source, SourceErrorKind kind) {
+  {
+    std::lock_guard<std::mutex> lock(error_mutex_);
+    if (!result_.failed) {
+      result_.failed = true;
+      result_.error = message;
+      result_.source_error = from_source;
+      result_.source_error_kind = kind;
+    }
+  }
+  stop_.store(true);
+}
+
+void Pipeline::capture_loop() {
+  block_stop_signals();
+  try {
+    pin_current_thread(options_.capture_cpu);
+  } catch (const std::exception& e) {
+    fail(e.what(), false, SourceErrorKind::kIo);
+  }
+  uint64_t last_sequence = 0;
+  bool have_last = false;
+  int64_t last_frame_ns = monotonic_ns();
+  // Time spent waiting for the source alone (not for queue space): what "stuck" is measured on.
+  int64_t idle_ns = 0;
+  constexpr int kPollMs = 100;  // how quickly a stop request is noticed
+  const bool live = source_.live();
+  while (!stop_.load()) {
+    // A pulled source produces only when there is room: nothing is generated just to be dropped.
+    Slot* slot = nullptr;
+    if (!live) {
+      slot = queue_->begin_write_wait(kPollMs);
+      if (!slot) continue;
+    }
+    Frame frame;
+    try {
+      const int64_t asked_ns = monotonic_ns();
+      const AcquireStatus status = source_.acquire(frame, kPollMs);
+      if (status != AcquireStatus::kFrame && slot) {
+        queue_->abort_write(slot);
+        slot = nullptr;
+      }
+      if (status == AcquireStatus::kEnd) break;
+      if (status == AcquireStatus::kTimeout) {
+        idle_ns += monotonic_ns() - asked_ns;
+        const int64_t idle_ms = idle_ns / 1000000;
+        if (idle_ms >= options_.stall_timeout_ms)
+          throw SourceError(SourceErrorKind::kStuck,
+                            "no frame from the source for " + std::to_string(idle_ms) +
+                                " ms: the device is stuck (timeout " +
+                                std::to_string(options_.stall_timeout_ms) + " ms)");
+        continue;
+      }
+    } catch (const SourceError& e) {
+      if (slot) queue_->abort_write(slot);
+      fail(e.what(), true, e.kind());
+      break;
+    } catch (const std::exception& e) {
+      if (slot) queue_->abort_write(slot);
+      fail(e.what(), true, SourceErrorKind::kIo);
+      break;
+    }
+    last_frame_ns = monotonic_ns();
+    idle_ns = 0;
+    if (have_last && frame.sequence > last_sequence + 1) gaps_ += frame.sequence - last_sequence - 1;
+    last_sequence = frame.sequence;
+    have_last = true;
+    if (!slot) slot = queue_->begin_write();
+    try {
+      decoder_.decode(frame, slot->image.view());
+    } catch (const std::exception&) {
+      // A corrupt compressed frame is dropped, not fatal (webcams emit them on USB hiccups).
+      queue_->abort_write(slot);
+      source_.release(frame);
+      ++corrupt_;
+      continue;
+    }
+    slot->sequence = frame.sequence;
+    slot->capture_ns = frame.capture_ns ? frame.capture_ns : last_frame_ns;
+    source_.release(frame);
+    queue_->commit_write(slot);
+    ++captured_;
+  }
+  capture_done_.store(true);
+  queue_->close();
+}
+
+void Pipeline::process_loop() {
+  block_stop_signals();
+  try {
+    pin_current_thread(options_.processing_cpu);
+  } catch (const std::exception& e) {
+    fail(e.what(), false, SourceErrorKind::kIo);
+  }
+  while (true) {
+    Slot* slot = queue_->begin_read(100);
+    if (!slot) {
+      if (capture_done_.load()) break;
+      continue;
+    }
+    if (stop_.load()) {  // stopping: what is still pending is not processed
+      queue_->end_read(slot);
+      continue;
+    }
+    try {
+      processor_.process(slot->image.view(), out_image_.view());
+      sink_.write(out_image_.view(), slot->sequence);
+    } catch (const SinkClosed&) {
+      queue_->end_read(slot);
+      stop_.store(true);  // the consumer went away: a clean end
+      continue;
+    } catch (const std::exception& e) {
+      queue_->end_read(slot);
+      fail(e.what(), false, SourceErrorKind::kIo);
+      continue;
+    }
+    const int64_t latency = monotonic_ns() - slot->capture_ns;
+    queue_->end_read(slot);
+    {
+      std::lock_guard<std::mutex> lock(stats_mutex_);
+      window_.add(latency);
+      total_.add(latency);
+      ++window_frames_;
+    }
+    const uint64_t n = ++processed_;
+    if (options_.max_frames && n >= options_.max_frames) stop_.store(true);
+  }
+  finished_.store(true);
+}
+
+StatsSnapshot Pipeline::take_window() {
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  const int64_t now = monotonic_ns();
+  StatsSnapshot s;
+  s.seconds = (now - window_start_ns_) * 1e-9;
+  s.frames = window_frames_;
+  s.dropped = (queue_ ? queue_->dropped() : 0) + gaps_.load() + corrupt_.load();
+  s.p50_ms = window_.quantile_ms(0.5);
+  s.p99_ms = window_.quantile_ms(0.99);
+  window_.clear();
+  window_frames_ = 0;
+  window_start_ns_ = now;
+  return s;
+}
+
+PipelineResult Pipeline::join() {
+  if (!started_) return result_;
+  if (capture_thread_.joinable()) capture_thread_.join();
+  if (process_thread_.joinable()) process_thread_.join();
+  started_ = false;
+  source_.stop();
+  try {
+    sink_.close();
+  } catch (const std::exception& e) {
+    fail(e.what(), false, SourceErrorKind::kIo);
+  }
+  std::lock_guard<std::mutex> lock(error_mutex_);
+  result_.captured = captured_.load();
+  result_.processed = processed_.load();
+  result_.queue_dropped = queue_ ? queue_->dropped() : 0;
+  result_.sequence_gaps = gaps_.load();
+  result_.corrupt = corrupt_.load();
+  result_.total.seconds = (monotonic_ns() - run_start_ns_) * 1e-9;
+  result_.total.frames = result_.processed;
+  result_.total.dropped = result_.queue_dropped + result_.sequence_gaps + result_.corrupt;
+  result_.total.p50_ms = total_.quantile_ms(0.5);
+  result_.total.p99_ms = total_.quantile_ms(0.99);
+  return result_;
+}
+
+}  // namespace platform

@@ -1,0 +1,134 @@
+#include "platform/pixel_format.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <ctime>
+
+#include "platform/frame.h"
+
+namespace platform {
+
+namespace {
+std::string lower(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return std::tolower(c); });
+  return out;
+}
+}  // namespace
+
+const char* pixel_format_name(PixelFormat format) {
+  switch (format) {
+    case PixelFormat::kRGB24: return "rgb24";
+    case PixelFormat::kBGR24: return "bgr24";
+    case PixelFormat::kYUYV: return "yuyv";
+    case PixelFormat::kNV12: return "nv12";
+    case PixelFormat::kI420: return "i420";
+    case PixelFormat::kYUV444: return "yuv444";
+    case PixelFormat::kGREY: return "grey";
+    case PixelFormat::kMJPEG: return "mjpeg";
+  }
+  return "?";
+}
+
+std::optional<PixelFormat> parse_pixel_format(std::string_view name) {
+  const std::string n = lower(name);
+  if (n == "rgb24" || n == "rgb3" || n == "rgb") return PixelFormat::kRGB24;
+  if (n == "bgr24" || n == "bgr3" || n == "bgr") return PixelFormat::kBGR24;
+  if (n == "yuyv" || n == "yuy2") return PixelFormat::kYUYV;
+  if (n == "nv12") return PixelFormat::kNV12;
+  if (n == "i420" || n == "yu12" || n == "yuv420") return PixelFormat::kI420;
+  if (n == "yuv444") return PixelFormat::kYUV444;
+  if (n == "grey" || n == "gray" || n == "y8") return PixelFormat::kGREY;
+  if (n == "mjpeg" || n == "mjpg" || n == "jpeg") return PixelFormat::kMJPEG;
+  return std::nullopt;
+}
+
+int working_channels(PixelFormat format) { return format == PixelFormat::kGREY ? 1 : 3; }
+
+size_t packed_frame_bytes(PixelFormat format, int width, int height) {
+  const size_t n = size_t(width) * size_t(height);
+  switch (format) {
+    case PixelFormat::kRGB24:
+    case PixelFormat::kBGR24:
+    case PixelFormat::kYUV444: return 3 * n;
+    case PixelFormat::kYUYV: return 2 * n;
+    case PixelFormat::kNV12:
+    case PixelFormat::kI420: return n + 2 * (size_t((width + 1) / 2) * size_t((height + 1) / 2));
+    case PixelFormat::kGREY: return n;
+    case PixelFormat::kMJPEG: return 0;
+  }
+  return 0;
+}
+
+const char* chroma_siting_name(ChromaSiting siting) {
+  switch (siting) {
+    case ChromaSiting::kMpeg2: return "mpeg2";
+    case ChromaSiting::kCenter: return "center";
+    case ChromaSiting::kTopLeft: return "topleft";
+  }
+  return "?";
+}
+
+std::optional<ChromaSiting> parse_chroma_siting(std::string_view name) {
+  const std::string n = lower(name);
+  if (n == "mpeg2" || n == "left") return ChromaSiting::kMpeg2;
+  if (n == "center" || n == "jpeg" || n == "mpeg1") return ChromaSiting::kCenter;
+  if (n == "topleft" || n == "cosited") return ChromaSiting::kTopLeft;
+  return std::nullopt;
+}
+
+std::optional<Size> parse_size(std::string_view text) {
+  const auto x = text.find_first_of("xX");
+  if (x == std::string_view::npos) return std::nullopt;
+  Size s;
+  auto a = std::from_chars(text.data(), text.data() + x, s.width);
+  auto b = std::from_chars(text.data() + x + 1, text.data() + text.size(), s.height);
+  if (a.ec != std::errc() || a.ptr != text.data() + x || b.ec != std::errc() ||
+      b.ptr != text.data() + text.size() || s.width <= 0 || s.height <= 0 || s.width > 16384 ||
+      s.height > 16384)
+    return std::nullopt;
+  return s;
+}
+
+std::string to_string(Size size) {
+  return std::to_string(size.width) + "x" + std::to_string(size.height);
+}
+
+void set_packed_planes(Frame& f, const uint8_t* data) {
+  const size_t w = size_t(f.width), h = size_t(f.height), cw = (w + 1) / 2, ch = (h + 1) / 2;
+  f.plane[0] = data;
+  f.plane[1] = f.plane[2] = nullptr;
+  f.stride[1] = f.stride[2] = 0;
+  switch (f.format) {
+    case PixelFormat::kRGB24:
+    case PixelFormat::kBGR24: f.stride[0] = 3 * w; break;
+    case PixelFormat::kYUYV: f.stride[0] = 2 * w; break;
+    case PixelFormat::kGREY: f.stride[0] = w; break;
+    case PixelFormat::kMJPEG: f.stride[0] = 0; break;
+    case PixelFormat::kNV12:
+      f.stride[0] = w;
+      f.plane[1] = data + w * h;
+      f.stride[1] = 2 * cw;
+      break;
+    case PixelFormat::kI420:
+      f.stride[0] = w;
+      f.plane[1] = data + w * h;
+      f.plane[2] = f.plane[1] + cw * ch;
+      f.stride[1] = f.stride[2] = cw;
+      break;
+    case PixelFormat::kYUV444:
+      f.stride[0] = f.stride[1] = f.stride[2] = w;
+      f.plane[1] = data + w * h;
+      f.plane[2] = f.plane[1] + w * h;
+      break;
+  }
+}
+
+int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+}  // namespace platform

@@ -1,0 +1,268 @@
+#include "platform/v4l2_capture.h"
+
+#include <fcntl.h>
+#include <linux/videodev2.h>
+#include <poll.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+namespace platform {
+
+namespace {
+// Which format to use when the one asked for is not offered: the closest in kind first (colour
+// before grey, uncompressed before MJPEG), so the working image stays what the user expects.
+std::vector<PixelFormat> substitutes(PixelFormat wanted) {
+  if (wanted == PixelFormat::kGREY)
+    return {PixelFormat::kGREY, PixelFormat::kYUYV, PixelFormat::kNV12, PixelFormat::kI420,
+            PixelFormat::kRGB24, PixelFormat::kBGR24, PixelFormat::kMJPEG};
+  return {wanted, PixelFormat::kRGB24, PixelFormat::kBGR24, PixelFormat::kYUYV, PixelFormat::kNV12,
+          PixelFormat::kI420, PixelFormat::kMJPEG, PixelFormat::kGREY};
+}
+
+std::string fps_text(double fps) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f", fps);
+  return b;
+}
+}  // namespace
+
+V4L2Capture::V4L2Capture(std::string path, SourceRequest request)
+    : path_(std::move(path)), request_(request) {}
+
+V4L2Capture::~V4L2Capture() { stop(); }
+
+void V4L2Capture::negotiate() {
+  V4L2Device& dev = *device_;
+  if (!dev.can_capture())
+    throw SourceError(SourceErrorKind::kUnsupported,
+                      path_ + " (" + dev.card() + ") cannot stream video capture");
+  if (dev.multiplanar() && !(dev.capabilities() & V4L2_CAP_VIDEO_CAPTURE))
+    throw SourceError(SourceErrorKind::kUnsupported,
+                      path_ + " only speaks the multi-planar API, which this source does not support");
+  const auto offered = dev.enumerate_formats(V4L2_BUF_TYPE_VIDEO_CAPTURE);
+  const PixelFormat wanted = request_.format.value_or(PixelFormat::kRGB24);
+  std::optional<PixelFormat> chosen;
+  for (PixelFormat f : substitutes(wanted)) {
+    for (const auto& o : offered)
+      if (from_v4l2_fourcc(o.fourcc) == f) {
+        chosen = f;
+        break;
+      }
+    if (chosen) break;
+  }
+  if (!chosen) {
+    std::string have;
+    for (const auto& o : offered) have += " " + fourcc_string(o.fourcc);
+    throw SourceError(SourceErrorKind::kUnsupported,
+                      path_ + " offers none of the formats rt-camera reads (it has:" + have +
+                          "; supported: RGB3 BGR3 YUYV NV12 YU12 GREY MJPG)");
+  }
+  if (*chosen != wanted)
+    notes_ += std::string("requested ") + pixel_format_name(wanted) + ", which " + path_ +
+              " does not offer: using " + pixel_format_name(*chosen) + "; ";
+
+  v4l2_format fmt{};
+  fmt.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  if (dev.xioctl(VIDIOC_G_FMT, &fmt) < 0) dev.fail("VIDIOC_G_FMT");
+  if (request_.size.width > 0) {
+    fmt.fmt.pix.width = uint32_t(request_.size.width);
+    fmt.fmt.pix.height = uint32_t(request_.size.height);
+  }
+  fmt.fmt.pix.pixelformat = fourcc_of(*chosen);
+  fmt.fmt.pix.field = V4L2_FIELD_NONE;
+  if (dev.xioctl(VIDIOC_S_FMT, &fmt) < 0) dev.fail("VIDIOC_S_FMT");
+  const auto got = from_v4l2_fourcc(fmt.fmt.pix.pixelformat);
+  if (!got)
+    throw SourceError(SourceErrorKind::kUnsupported,
+                      path_ + " answered the format request with " + fourcc_string(fmt.fmt.pix.pixelformat) +
+                          ", which rt-camera cannot read");
+  if (*got != *chosen)
+    notes_ += std::string("the driver switched ") + pixel_format_name(*chosen) + " to " + pixel_format_name(*got) + "; ";
+  if (fmt.fmt.pix.field != V4L2_FIELD_NONE && fmt.fmt.pix.field != V4L2_FIELD_ANY)
+    throw SourceError(SourceErrorKind::kUnsupported, path_ + " delivers interlaced fields, which are not supported");
+  format_ = *got;
+  size_ = {int(fmt.fmt.pix.width), int(fmt.fmt.pix.height)};
+  bytes_per_line_ = fmt.fmt.pix.bytesperline;
+  if (request_.size.width > 0 && size_ != request_.size)
+    notes_ += "requested " + to_string(request_.size) + ", the device gives the nearest it has: " + to_string(size_) + "; ";
+  if (bytes_per_line_ == 0) bytes_per_line_ = packed_frame_bytes(format_, size_.width, 1);
+
+  v4l2_streamparm parm{};
+  parm.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  if (request_.fps > 0) {
+    parm.parm.capture.timeperframe.numerator = 1000;
+    parm.parm.capture.timeperframe.denominator = uint32_t(std::lround(request_.fps * 1000));
+    if (dev.xioctl(VIDIOC_S_PARM, &parm) < 0 && errno != ENOTTY && errno != EINVAL) dev.fail("VIDIOC_S_PARM");
+  }
+  parm = {};
+  parm.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  if (dev.xioctl(VIDIOC_G_PARM, &parm) == 0 && parm.parm.capture.timeperframe.numerator)
+    fps_ = double(parm.parm.capture.timeperframe.denominator) / parm.parm.capture.timeperframe.numerator;
+  if (request_.fps > 0 && fps_ > 0 && std::fabs(fps_ - request_.fps) > 0.05)
+    notes_ += "requested " + fps_text(request_.fps) + " fps, the device runs at " + fps_text(fps_) + " fps; ";
+  if (!notes_.empty()) notes_.resize(notes_.size() - 2);
+}
+
+void V4L2Capture::map_buffers() {
+  V4L2Device& dev = *device_;
+  v4l2_requestbuffers req{};
+  req.count = uint32_t(std::max(2, request_.buffers));
+  req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  req.memory = V4L2_MEMORY_MMAP;
+  if (dev.xioctl(VIDIOC_REQBUFS, &req) < 0) dev.fail("VIDIOC_REQBUFS (mmap buffers)");
+  if (req.count < 2)
+    throw SourceError(SourceErrorKind::kIo, path_ + ": the driver granted only " + std::to_string(req.count) + " buffer(s)");
+  buffers_.resize(req.count);
+  for (uint32_t i = 0; i < req.count; ++i) {
+    v4l2_buffer b{};
+    b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    b.memory = V4L2_MEMORY_MMAP;
+    b.index = i;
+    if (dev.xioctl(VIDIOC_QUERYBUF, &b) < 0) dev.fail("VIDIOC_QUERYBUF");
+    void* p = mmap(nullptr, b.length, PROT_READ | PROT_WRITE, MAP_SHARED, dev.fd(), b.m.offset);
+    if (p == MAP_FAILED) dev.fail("mmap of buffer " + std::to_string(i));
+    buffers_[i].start = p;
+    buffers_[i].length = b.length;
+    // DMABUF export lets a consumer (GPU, encoder, another V4L2 device) import the frame without
+    // a copy; drivers without vb2 dma-buf support answer ENOTTY/EINVAL and that is fine.
+    v4l2_exportbuffer e{};
+    e.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    e.index = i;
+    e.flags = O_CLOEXEC | O_RDONLY;
+    if (dev.xioctl(VIDIOC_EXPBUF, &e) == 0) buffers_[i].dmabuf_fd = e.fd;
+  }
+  for (uint32_t i = 0; i < req.count; ++i) {
+    v4l2_buffer b{};
+    b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    b.memory = V4L2_MEMORY_MMAP;
+    b.index = i;
+    if (dev.xioctl(VIDIOC_QBUF, &b) < 0) dev.fail("VIDIOC_QBUF");
+  }
+}
+
+void V4L2Capture::unmap_buffers() {
+  for (auto& b : buffers_) {
+    if (b.dmabuf_fd >= 0) ::close(b.dmabuf_fd);
+    if (b.start) munmap(b.start, b.length);
+  }
+  buffers_.clear();
+  if (device_) {
+    v4l2_requestbuffers req{};
+    req.count = 0;
+    req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    req.memory = V4L2_MEMORY_MMAP;
+    device_->xioctl(VIDIOC_REQBUFS, &req);  // may fail after ENODEV: nothing left to free then
+  }
+}
+
+void V4L2Capture::start() {
+  notes_.clear();
+  device_ = std::make_unique<V4L2Device>(path_);
+  try {
+    negotiate();
+    map_buffers();
+    int type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    if (device_->xioctl(VIDIOC_STREAMON, &type) < 0) device_->fail("VIDIOC_STREAMON");
+    streaming_ = true;
+  } catch (...) {
+    stop();
+    throw;
+  }
+}
+
+AcquireStatus V4L2Capture::acquire(Frame& frame, int timeout_ms) {
+  if (!streaming_) throw SourceError(SourceErrorKind::kIo, path_ + ": not streaming");
+  V4L2Device& dev = *device_;
+  pollfd p{dev.fd(), POLLIN, 0};
+  const int r = ::poll(&p, 1, timeout_ms);
+  if (r < 0) {
+    if (errno == EINTR) return AcquireStatus::kTimeout;  // the caller re-checks its deadline
+    dev.fail("poll");
+  }
+  if (r == 0) return AcquireStatus::kTimeout;
+  v4l2_buffer b{};
+  b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  b.memory = V4L2_MEMORY_MMAP;
+  if (dev.xioctl(VIDIOC_DQBUF, &b) < 0) {
+    if (errno == EAGAIN) return AcquireStatus::kTimeout;  // woken without a filled buffer
+    const int err = errno;
+    if (err != ENODEV && (p.revents & (POLLERR | POLLHUP))) {
+      // Tell a vanished device from a driver error: a gone node fails every ioctl with ENODEV.
+      v4l2_capability cap{};
+      if (dev.xioctl(VIDIOC_QUERYCAP, &cap) < 0 && errno == ENODEV) dev.fail("VIDIOC_DQBUF");
+    }
+    errno = err;
+    dev.fail("VIDIOC_DQBUF");
+  }
+  if (b.index >= buffers_.size()) throw SourceError(SourceErrorKind::kIo, path_ + ": driver returned a bad buffer index");
+  frame = Frame{};
+  frame.format = format_;
+  frame.width = size_.width;
+  frame.height = size_.height;
+  const uint8_t* base = static_cast<const uint8_t*>(buffers_[b.index].start);
+  frame.plane[0] = base;
+  frame.stride[0] = bytes_per_line_;
+  if (format_ == PixelFormat::kNV12) {
+    frame.plane[1] = base + bytes_per_line_ * size_t(size_.height);
+    frame.stride[1] = bytes_per_line_;
+  } else if (format_ == PixelFormat::kI420) {
+    frame.plane[1] = base + bytes_per_line_ * size_t(size_.height);
+    frame.stride[1] = frame.stride[2] = bytes_per_line_ / 2;
+    frame.plane[2] = frame.plane[1] + frame.stride[1] * size_t((size_.height + 1) / 2);
+  }
+  frame.bytes_used = b.bytesused ? b.bytesused : buffers_[b.index].length;
+  frame.sequence = b.sequence;
+  frame.buffer_index = int(b.index);
+  const bool monotonic = (b.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
+  frame.capture_ns = monotonic ? int64_t(b.timestamp.tv_sec) * 1000000000 + int64_t(b.timestamp.tv_usec) * 1000
+                               : monotonic_ns();
+  if (frame.format != PixelFormat::kMJPEG &&
+      frame.bytes_used < packed_frame_bytes(format_, size_.width, size_.height) &&
+      frame.bytes_used < bytes_per_line_ * size_t(size_.height)) {
+    release(frame);  // a short (corrupt) frame: give it back and wait for the next
+    return AcquireStatus::kTimeout;
+  }
+  return AcquireStatus::kFrame;
+}
+
+void V4L2Capture::release(const Frame& frame) {
+  if (!streaming_ || frame.buffer_index < 0) return;
+  v4l2_buffer b{};
+  b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  b.memory = V4L2_MEMORY_MMAP;
+  b.index = uint32_t(frame.buffer_index);
+  // A failure here (ENODEV) surfaces at the next acquire(), which polls the same fd.
+  device_->xioctl(VIDIOC_QBUF, &b);
+}
+
+void V4L2Capture::stop() {
+  if (!device_) return;
+  if (streaming_) {
+    int type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    device_->xioctl(VIDIOC_STREAMOFF, &type);  // returns every buffer to us
+    streaming_ = false;
+  }
+  unmap_buffers();
+  device_.reset();
+}
+
+int V4L2Capture::dmabuf_fd(int index) const {
+  return index >= 0 && size_t(index) < buffers_.size() ? buffers_[size_t(index)].dmabuf_fd : -1;
+}
+
+std::string V4L2Capture::describe() const {
+  std::string s = "v4l2:" + path_;
+  if (device_) s += " (" + device_->card() + ")";
+  s += " " + to_string(size_) + " " + pixel_format_name(format_);
+  if (fps_ > 0) s += " " + fps_text(fps_) + " fps";
+  s += ", " + std::to_string(buffers_.size()) + " mmap buffers";
+  if (!buffers_.empty() && buffers_[0].dmabuf_fd >= 0) s += ", DMABUF exported";
+  return s;
+}
+
+}  // namespace platform

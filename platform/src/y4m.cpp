@@ -1,0 +1,193 @@
+#include "platform/y4m.h"
+
+#include <fcntl.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+namespace platform {
+
+Y4MHeader Y4MHeader::parse(const std::string& line) {
+  std::istringstream in(line);
+  std::string magic;
+  in >> magic;
+  if (magic != "YUV4MPEG2") throw std::runtime_error("not a Y4M stream (no YUV4MPEG2 signature)");
+  Y4MHeader h;
+  std::string colour = "420jpeg";
+  for (std::string tok; in >> tok;) {
+    const char tag = tok[0];
+    const std::string v = tok.substr(1);
+    if (tag == 'W') h.size.width = std::atoi(v.c_str());
+    else if (tag == 'H') h.size.height = std::atoi(v.c_str());
+    else if (tag == 'F') {
+      const auto colon = v.find(':');
+      const double num = std::atof(v.substr(0, colon).c_str());
+      const double den = colon == std::string::npos ? 1 : std::atof(v.substr(colon + 1).c_str());
+      h.fps = den > 0 ? num / den : 0;
+    } else if (tag == 'C') colour = v;
+    else if (tag == 'I' && v != "p" && v != "?")
+      throw std::runtime_error("Y4M: interlaced streams (I" + v + ") are not supported");
+  }
+  if (h.size.width <= 0 || h.size.height <= 0 || h.size.width > 16384 || h.size.height > 16384)
+    throw std::runtime_error("Y4M: missing or invalid W/H in the header");
+  if (colour == "420jpeg" || colour == "420") { h.format = PixelFormat::kI420; h.siting = ChromaSiting::kCenter; }
+  else if (colour == "420mpeg2") { h.format = PixelFormat::kI420; h.siting = ChromaSiting::kMpeg2; }
+  else if (colour == "420paldv") { h.format = PixelFormat::kI420; h.siting = ChromaSiting::kTopLeft; }
+  else if (colour == "444") h.format = PixelFormat::kYUV444;
+  else if (colour == "mono") h.format = PixelFormat::kGREY;
+  else throw std::runtime_error("Y4M: colour space C" + colour + " is not supported (420jpeg, 420mpeg2, 420paldv, 444, mono are)");
+  return h;
+}
+
+Y4MSource::Y4MSource(std::string path, SourceRequest request, bool loop)
+    : path_(std::move(path)), request_(request), loop_(loop) {}
+
+Y4MSource::~Y4MSource() { stop(); }
+
+void Y4MSource::start() {
+  file_ = path_ == "-" ? stdin : std::fopen(path_.c_str(), "rb");
+  if (!file_)
+    throw SourceError(errno == ENOENT ? SourceErrorKind::kNoDevice : SourceErrorKind::kIo,
+                      "cannot open " + path_ + ": " + std::strerror(errno));
+  char line[1024];
+  if (!std::fgets(line, sizeof line, file_))
+    throw SourceError(SourceErrorKind::kIo, path_ + ": empty file, not a Y4M stream");
+  std::string l(line);
+  if (l.empty() || l.back() != '\n') throw SourceError(SourceErrorKind::kIo, path_ + ": Y4M header too long");
+  l.pop_back();
+  try {
+    header_ = Y4MHeader::parse(l);
+  } catch (const std::exception& e) {
+    throw SourceError(SourceErrorKind::kUnsupported, path_ + ": " + e.what());
+  }
+  if (header_.format == PixelFormat::kI420 && (header_.size.width % 2 || header_.size.height % 2))
+    throw SourceError(SourceErrorKind::kUnsupported, path_ + ": odd-sized 4:2:0 Y4M is not supported");
+  if (request_.size.width > 0 && request_.size != header_.size)
+    throw SourceError(SourceErrorKind::kUnsupported, path_ + " is " + to_string(header_.size) +
+                                                         ", not the requested " + to_string(request_.size));
+  buffer_.assign(packed_frame_bytes(header_.format, header_.size.width, header_.size.height), 0);
+  data_start_ = path_ == "-" ? -1 : std::ftell(file_);
+  next_due_ns_ = monotonic_ns();
+}
+
+AcquireStatus Y4MSource::acquire(Frame& frame, int timeout_ms) {
+  const double fps = request_.fps;  // paced only when asked
+  if (fps > 0) {
+    const int64_t now = monotonic_ns();
+    if (next_due_ns_ - now > int64_t(timeout_ms) * 1000000) return AcquireStatus::kTimeout;
+    if (next_due_ns_ > now) {
+      timespec due{time_t(next_due_ns_ / 1000000000), long(next_due_ns_ % 1000000000)};
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &due, nullptr);
+    }
+    next_due_ns_ += int64_t(1e9 / fps);
+  }
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    char line[256];
+    if (std::fgets(line, sizeof line, file_)) {
+      if (std::strncmp(line, "FRAME", 5) != 0)
+        throw SourceError(SourceErrorKind::kIo, path_ + ": corrupt stream (no FRAME marker at frame " +
+                                                    std::to_string(next_) + ")");
+      if (std::fread(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) return AcquireStatus::kEnd;  // truncated last frame
+      frame = Frame{};
+      frame.format = header_.format;
+      frame.width = header_.size.width;
+      frame.height = header_.size.height;
+      set_packed_planes(frame, buffer_.data());
+      frame.bytes_used = buffer_.size();
+      frame.sequence = next_++;
+      frame.capture_ns = monotonic_ns();
+      return AcquireStatus::kFrame;
+    }
+    if (!loop_ || data_start_ < 0 || next_ == 0) return AcquireStatus::kEnd;
+    std::clearerr(file_);
+    std::fseek(file_, data_start_, SEEK_SET);
+  }
+  return AcquireStatus::kEnd;
+}
+
+void Y4MSource::stop() {
+  if (file_ && file_ != stdin) std::fclose(file_);
+  file_ = nullptr;
+}
+
+std::string Y4MSource::describe() const {
+  return "y4m:" + path_ + " " + to_string(header_.size) + " " + pixel_format_name(header_.format) +
+         (header_.format == PixelFormat::kI420 ? std::string(" (chroma ") + chroma_siting_name(header_.siting) + ")" : "");
+}
+
+Y4MSink::Y4MSink(std::string path, bool chroma420) : path_(std::move(path)), chroma420_(chroma420) {}
+
+Y4MSink::~Y4MSink() { close(); }
+
+void Y4MSink::open(const ImageFormat& format, double fps) {
+  if (path_ == "-") {
+    fd_ = STDOUT_FILENO;
+  } else {
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd_ < 0)
+      throw SinkError("cannot create " + path_ + ": " + std::strerror(errno) +
+                      (errno == EEXIST ? " (refusing to overwrite)" : ""));
+    own_fd_ = true;
+  }
+  const PixelFormat pf = format.channels == 1 ? PixelFormat::kGREY
+                         : chroma420_          ? PixelFormat::kI420
+                                               : PixelFormat::kYUV444;
+  YuvOptions yuv;
+  yuv.siting = ChromaSiting::kMpeg2;
+  try {
+    encoder_.prepare(format, pf, yuv);
+  } catch (const std::exception& e) {
+    throw SinkError(std::string("y4m: ") + e.what());
+  }
+  // Rate as a fraction with 1/1000 resolution (Y4M wants integers).
+  const long num = fps > 0 ? long(fps * 1000 + 0.5) : 30000, den = 1000;
+  std::string header = "YUV4MPEG2 W" + std::to_string(format.width) + " H" + std::to_string(format.height) +
+                       " F" + std::to_string(num) + ":" + std::to_string(den) + " Ip A1:1 C" +
+                       (pf == PixelFormat::kGREY ? "mono" : pf == PixelFormat::kI420 ? "420mpeg2" : "444") + "\n";
+  const std::string marker = "FRAME\n";
+  buffer_.assign(marker.size() + encoder_.frame_bytes(), 0);
+  std::memcpy(buffer_.data(), marker.data(), marker.size());
+  auto* p = reinterpret_cast<const uint8_t*>(header.data());
+  std::vector<uint8_t> h(p, p + header.size());
+  // Write the header through the same loop as frames.
+  std::swap(h, buffer_);
+  try {
+    write_all();
+  } catch (...) {
+    std::swap(h, buffer_);
+    throw;
+  }
+  std::swap(h, buffer_);
+}
+
+void Y4MSink::write_all() {
+  size_t done = 0;
+  while (done < buffer_.size()) {
+    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
+    if (n < 0) {
+      if (errno == EINTR || errno == EAGAIN) continue;
+      if (errno == EPIPE) throw SinkClosed("y4m: the reader closed the pipe");
+      throw SinkError("y4m: write to " + path_ + " failed: " + std::strerror(errno));
+    }
+    done += size_t(n);
+  }
+}
+
+void Y4MSink::write(rt_resample::ImageView<const uint8_t> image, uint64_t) {
+  encoder_.encode(image, buffer_.data() + 6);
+  write_all();
+}
+
+void Y4MSink::close() {
+  if (own_fd_ && fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  own_fd_ = false;
+}
+
+std::string Y4MSink::describe() const { return "y4m:" + path_; }
+
+}  // namespace platform
