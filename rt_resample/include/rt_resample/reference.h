@@ -44,6 +44,8 @@ class IfirLineSolver {
   IfirLineSolver(const KernelDef& kernel, int n, Border mode);
   // Replaces g (n samples, stride in elements) by c.
   void solve(double* g, std::ptrdiff_t stride) const;
+  // The same for `lanes` lines at once: line k's sample i is g[i * stride + k * lane_stride].
+  void solve_lines(double* g, std::ptrdiff_t stride, std::ptrdiff_t lane_stride, int lanes) const;
   int exact_head_rows() const { return head_; }  // rows computed before the steady state
   int length() const { return n_; }
 

@@ -37,12 +37,35 @@ void filter_line(const double* taps, int n_taps, Border mode, const double* in, 
   }
 }
 
-// Calls fn(line pointer, stride, length) for every row, then every column, of every channel.
+// The rows of every channel: fn(first sample, sample stride, length).
 template <typename Fn>
-void for_each_line(ImageView<double> image, Fn&& fn) {
-  for (int c = 0; c < image.channels; ++c) {
-    for (int y = 0; y < image.height; ++y) fn(&image.at(0, y, c), image.pixel_stride, image.width, 0);
-    for (int x = 0; x < image.width; ++x) fn(&image.at(x, 0, c), image.row_stride, image.height, 1);
+void for_each_row(ImageView<double> image, Fn&& fn) {
+  for (int c = 0; c < image.channels; ++c)
+    for (int y = 0; y < image.height; ++y) fn(&image.at(0, y, c), image.pixel_stride, image.width);
+}
+
+// The columns of each channel as one batch (fn(first sample, sample stride, lane stride, lanes)),
+// so the vertical pass walks memory row by row instead of column by column.
+template <typename Fn>
+void for_each_column_batch(ImageView<double> image, Fn&& fn) {
+  for (int c = 0; c < image.channels; ++c) fn(&image.at(0, 0, c), image.row_stride, image.pixel_stride, image.width);
+}
+
+// out = taps * in along the sample axis for `lanes` lines at once.
+void convolve_lines(double* g, std::ptrdiff_t stride, std::ptrdiff_t lane_stride, int lanes, int n,
+                    const double* taps, int n_taps, Border mode, std::vector<double>& tmp) {
+  tmp.resize(std::size_t(n) * lanes);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < lanes; ++k) tmp[std::size_t(i) * lanes + k] = g[i * stride + k * lane_stride];
+  const int r = n_taps / 2;
+  for (int i = 0; i < n; ++i) {
+    double* out = g + i * stride;
+    for (int k = 0; k < lanes; ++k) out[k * lane_stride] = 0;
+    for (int j = -r; j <= r; ++j) {
+      const double w = taps[r + j];
+      const double* src = &tmp[std::size_t(extend_index(i + j, n, mode)) * lanes];
+      for (int k = 0; k < lanes; ++k) out[k * lane_stride] += w * src[k];
+    }
   }
 }
 
@@ -73,7 +96,6 @@ IfirLineSolver::IfirLineSolver(const KernelDef& kernel, int n, Border mode) : n_
 
   // Steady state from the kernel, when it carries one.
   std::vector<double> steady_l(m), steady_u(m + 1);
-  bool have_steady = false;
   if (kernel.ifir_causal) {
     steady_u[0] = kernel.ifir_gain;
     for (int l = 1; l <= m; ++l) {
@@ -138,14 +160,36 @@ IfirLineSolver::IfirLineSolver(const KernelDef& kernel, int n, Border mode) : n_
       for (int l = 1; l <= m; ++l) pl[l - 1] = L(i - 1, i - 1 - l);
       for (int l = 0; l <= m; ++l) pu[l] = U(i - 1, i - 1 + l);
       if (distance(i, pl, pu) <= 2e-16) {
-        steady = have_steady = true;
+        steady = true;
         for (int l = 1; l <= m; ++l) steady_l[l - 1] = L(i, i - l);
         for (int l = 0; l <= m; ++l) steady_u[l] = U(i, i + l);
       }
     }
     if (steady) head_ = i + 1;
   }
-  (void)have_steady;
+}
+
+void IfirLineSolver::solve_lines(double* g, std::ptrdiff_t stride, std::ptrdiff_t lane_stride,
+                                 int lanes) const {
+  const int n = n_, m = m_;
+  for (int i = 1; i < n; ++i) {
+    double* row = g + i * stride;
+    for (int l = 1; l <= std::min(m, i); ++l) {
+      const double a = lower_[std::size_t(i) * m + l - 1];
+      const double* prev = g + (i - l) * stride;
+      for (int k = 0; k < lanes; ++k) row[k * lane_stride] -= a * prev[k * lane_stride];
+    }
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const double* u = &upper_[std::size_t(i) * (m + 1)];
+    double* row = g + i * stride;
+    for (int l = 1; l <= m && i + l < n; ++l) {
+      const double* next = g + (i + l) * stride;
+      for (int k = 0; k < lanes; ++k) row[k * lane_stride] -= u[l] * next[k * lane_stride];
+    }
+    const double inv = 1.0 / u[0];
+    for (int k = 0; k < lanes; ++k) row[k * lane_stride] *= inv;
+  }
 }
 
 void IfirLineSolver::solve(double* g, std::ptrdiff_t stride) const {
@@ -168,8 +212,11 @@ void convolve_separable(ImageView<double> image, const double* taps, int n_taps,
   if (n_taps < 1 || n_taps % 2 == 0) throw std::invalid_argument("convolve_separable: odd tap count");
   if (image.empty()) return;
   std::vector<double> a, b;
-  for_each_line(image, [&](double* line, std::ptrdiff_t stride, int n, int) {
+  for_each_row(image, [&](double* line, std::ptrdiff_t stride, int n) {
     convolve_line(line, stride, n, taps, n_taps, border.mode, a, b);
+  });
+  for_each_column_batch(image, [&](double* g, std::ptrdiff_t stride, std::ptrdiff_t lane, int lanes) {
+    convolve_lines(g, stride, lane, lanes, image.height, taps, n_taps, border.mode, a);
   });
 }
 
@@ -180,16 +227,21 @@ void prefilter(ImageView<double> image, const KernelDef& kernel, BorderSpec bord
   const bool has_fir = !(kernel.fir_taps == 1 && kernel.fir[0] == 1.0);
   const bool has_ifir = kernel.ifir_taps > 0;
   if (!has_fir && !has_ifir) return;
-  std::vector<IfirLineSolver> solvers;  // [0]: rows (width), [1]: columns (height)
-  if (has_ifir) {
-    solvers.emplace_back(kernel, image.width, mode);
-    solvers.emplace_back(kernel, image.height, mode);
-  }
   std::vector<double> a, b;
-  for_each_line(image, [&](double* line, std::ptrdiff_t stride, int n, int axis) {
-    if (has_fir) convolve_line(line, stride, n, kernel.fir, kernel.fir_taps, mode, a, b);
-    if (has_ifir) solvers[axis].solve(line, stride);
-  });
+  if (has_ifir) {
+    const IfirLineSolver rows(kernel, image.width, mode);
+    for_each_row(image, [&](double* line, std::ptrdiff_t stride, int n) {
+      if (has_fir) convolve_line(line, stride, n, kernel.fir, kernel.fir_taps, mode, a, b);
+      rows.solve(line, stride);
+    });
+    const IfirLineSolver cols(kernel, image.height, mode);
+    for_each_column_batch(image, [&](double* g, std::ptrdiff_t stride, std::ptrdiff_t lane, int lanes) {
+      if (has_fir) convolve_lines(g, stride, lane, lanes, image.height, kernel.fir, kernel.fir_taps, mode, a);
+      cols.solve_lines(g, stride, lane, lanes);
+    });
+  } else {
+    convolve_separable(image, kernel.fir, kernel.fir_taps, {mode, 0});
+  }
 }
 
 }  // namespace reference
