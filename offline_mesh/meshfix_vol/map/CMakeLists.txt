@@ -27,3 +27,8 @@ qiwarp_target_warnings(meshfix_vol_map)
 add_executable(meshfix-check tools/meshfix_check_main.cpp)
 target_link_libraries(meshfix-check PRIVATE meshfix_vol_map)
 qiwarp_target_warnings(meshfix-check)
+
+# The applications of §5.5 as a tool (heat-method geodesics, biharmonic weights, --demo).
+add_executable(meshfix-vol-apps tools/meshfix_vol_apps_main.cpp)
+target_link_libraries(meshfix-vol-apps PRIVATE meshfix_vol_map)
+qiwarp_target_warnings(meshfix-vol-apps)

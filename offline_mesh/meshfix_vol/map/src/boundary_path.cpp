@@ -29,26 +29,15 @@ Matrix3d exp_rotation(const Vector3d& w) {
   return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
 }
 
-// Representation of the same rotation as w (angle + 2πk along its axis) closest to `near`.
-Vector3d unwrap(const Vector3d& w, const Vector3d& near) {
-  const double a = w.norm();
-  if (a < 1e-12) {
-    // identity: candidates are 2πk along near's axis
-    const double b = near.norm();
-    if (b < 1e-12) return w;
-    const double k = std::round(b / (2 * M_PI));
-    return near / b * (2 * M_PI * k);
-  }
-  const Vector3d axis = w / a;
-  Vector3d best = w;
-  double best_d = (w - near).norm();
-  const double kc = std::round((axis.dot(near) - a) / (2 * M_PI));
-  for (double k = kc - 1; k <= kc + 1; k += 1) {
-    const Vector3d c = axis * (a + 2 * M_PI * k);
-    const double d = (c - near).norm();
-    if (d < best_d) best = c, best_d = d;
-  }
-  return best;
+// Twist angle of R about the unit axis n (swing-twist decomposition), in (-π, π].
+double twist_angle(const Matrix3d& R, const Vector3d& n) {
+  const Eigen::Quaterniond q(R);
+  return 2 * std::atan2(q.vec().dot(n), q.w());
+}
+
+// theta + 2πk closest to `near`.
+double unwrap_angle(double theta, double near) {
+  return theta + 2 * M_PI * std::round((near - theta) / (2 * M_PI));
 }
 
 }  // namespace
@@ -74,7 +63,7 @@ BoundaryPath::BoundaryPath(const MatrixXd& U0, const MatrixXd& V0, const Eigen::
     const Vector3d au = area_normal(U0), av = area_normal(V0);
     for (int k = 0; k < 3; ++k) nu[F(f, k)] += au, nv[F(f, k)] += av;
   }
-  std::vector<Vector3d> omega(n, Vector3d::Zero());
+  std::vector<Matrix3d> rot(n, Matrix3d::Identity());
   stretch_.assign(n, Matrix3d::Identity());
   for (int i = 0; i < n; ++i) {
     if (ring[i].empty()) continue;
@@ -100,12 +89,25 @@ BoundaryPath::BoundaryPath(const MatrixXd& U0, const MatrixXd& V0, const Eigen::
     Matrix3d Us = svd.matrixU(), Vs = svd.matrixV();
     Vector3d sv = svd.singularValues();
     if ((Us * Vs.transpose()).determinant() < 0) Us.col(2) *= -1, sv(2) *= -1;
-    omega[i] = log_rotation(Us * Vs.transpose());
+    rot[i] = Us * Vs.transpose();
     stretch_[i] = Vs * sv.asDiagonal() * Vs.transpose();
   }
-  // Unwrap rotations breadth-first, each against the mean of its already unwrapped neighbours.
+  // Angles beyond π (a bar bent past a full turn) exist only as a winding around an axis, and
+  // the axis-angle logarithm is singular near 2π, so each rotation is split into a twist about
+  // the dominant axis (an unwrapped scalar angle) and a small remaining rotation (its log).
+  Matrix3d C = Matrix3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    const Vector3d w = log_rotation(rot[i]);
+    C += w * w.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Matrix3d> eig(C);
+  axis_ = eig.eigenvectors().col(2).normalized();
+  if (!axis_.allFinite()) axis_ = Vector3d::UnitZ();
+  twist_.assign(n, 0.0);
+  swing_.assign(n, Vector3d::Zero());
+  for (int i = 0; i < n; ++i) twist_[i] = twist_angle(rot[i], axis_);
   std::vector<char> done(n, 0);
-  for (int root = 0; root < n; ++root) {
+  for (int root = 0; root < n; ++root) {  // breadth-first, against the mean of unwrapped neighbours
     if (done[root]) continue;
     std::queue<int> q;
     q.push(root);
@@ -115,18 +117,20 @@ BoundaryPath::BoundaryPath(const MatrixXd& U0, const MatrixXd& V0, const Eigen::
       q.pop();
       for (int j : ring[i]) {
         if (done[j]) continue;
-        Vector3d near = Vector3d::Zero();
+        double near = 0;
         int cnt = 0;
         for (int k : ring[j])
-          if (done[k]) near += omega[k], ++cnt;
-        omega[j] = unwrap(omega[j], near / std::max(cnt, 1));
+          if (done[k]) near += twist_[k], ++cnt;
+        twist_[j] = unwrap_angle(twist_[j], near / std::max(cnt, 1));
         done[j] = 1;
         q.push(j);
       }
     }
   }
-  omega_ = omega;
-  for (const auto& w : omega_) max_rotation_ = std::max(max_rotation_, w.norm());
+  for (int i = 0; i < n; ++i) {
+    swing_[i] = log_rotation(Eigen::AngleAxisd(-twist_[i], axis_).toRotationMatrix() * rot[i]);
+    max_rotation_ = std::max(max_rotation_, std::abs(twist_[i]) + swing_[i].norm());
+  }
   for (int i = 0; i < n; ++i)
     for (int j : ring[i])
       if (i < j) edges_.push_back({i, j});
@@ -155,7 +159,8 @@ MatrixXd BoundaryPath::raw(double s) const {
   const int n = static_cast<int>(U0_.rows());
   std::vector<Matrix3d> M(n);
   for (int i = 0; i < n; ++i)
-    M[i] = exp_rotation(s * omega_[i]) * ((1 - s) * Matrix3d::Identity() + s * stretch_[i]);
+    M[i] = Eigen::AngleAxisd(s * twist_[i], axis_).toRotationMatrix() * exp_rotation(s * swing_[i]) *
+           ((1 - s) * Matrix3d::Identity() + s * stretch_[i]);
   MatrixXd b = MatrixXd::Zero(n, 3);
   for (const auto& [i, j] : edges_) {
     // edge (i -> j) wants x_j - x_i = ½ (M_i + M_j)(u_j - u_i)
@@ -166,6 +171,13 @@ MatrixXd BoundaryPath::raw(double s) const {
   b += kPull * ((1 - s) * U0_ + s * V0_);
   const MatrixXd x = laplacian_.solve(b);
   return x;
+}
+
+double BoundaryPath::max_edge_rotation_jump() const {
+  double m = 0;
+  for (const auto& [i, j] : edges_)
+    m = std::max(m, std::abs(twist_[i] - twist_[j]) + (swing_[i] - swing_[j]).norm());
+  return m;
 }
 
 MatrixXd BoundaryPath::at(double s) const {
