@@ -101,6 +101,21 @@ LinePlan::LinePlan(const KernelDef& kernel, int length, Border border_mode)
         upper[std::size_t(i) * m + l - 1] = U[std::size_t(i) * (m + 1) + l] * inv_diag[i];
     }
   }
+  if (m > 4) throw std::invalid_argument(std::string("kernel '") + kernel.name + "': IFIRs up to 9 taps are supported");
+  if (m > 0) {
+    // Impulse response of the backward recursion with the middle row's (steady) coefficients.
+    const double* u = &upper[std::size_t(n / 2) * m];
+    std::vector<double> x(400, 0.0);
+    x[0] = 1;
+    int last = 0;
+    for (int k = 1; k < int(x.size()); ++k) {
+      for (int l = 1; l <= m && l <= k; ++l) x[k] -= u[l - 1] * x[k - l];
+      if (std::fabs(x[k]) >= 1e-10) last = k;
+    }
+    if (last >= int(x.size()) - 1)
+      throw std::invalid_argument(std::string("kernel '") + kernel.name + "': its IFIR inverse decays too slowly");
+    settle_rows = last + 1;
+  }
   auto to_f = [](const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); };
   auto to_q = [](const std::vector<double>& v) {
     std::vector<int32_t> q(v.size());

@@ -52,8 +52,25 @@ inline int32_t round_shift(int32_t v, int bits) {
   return bits == 0 ? v : (v + (1 << (bits - 1))) >> bits;
 }
 
-constexpr int kFirStrip = 64;  // columns per strip of the vertical FIR's scratch
-constexpr int kMaxLanes = 64;  // the widest vector of 32-bit lanes on any Highway target
+constexpr int kMaxLanes = 64;      // the widest vector of 32-bit lanes on any Highway target
+constexpr int kVerticalBand = 64;  // output rows per backward sweep of the streaming prefilter
+constexpr int kMaxIfirHalf = 4;    // IFIR half-length m the engine supports (9 taps)
+
+// Row rings of the streaming prefilter for vectors of n lanes.
+struct RingSizes {
+  int settle = 0;        // backward look-ahead rows
+  int forward_rows = 0;  // ring of FIR'd + forward-filtered rows
+  int fir_rows = 0;      // ring of horizontally filtered rows awaiting the vertical FIR
+  std::ptrdiff_t stride(int width) const { return (std::ptrdiff_t(width) + 64 + 63) / 64 * 64; }
+};
+inline RingSizes ring_sizes(const LinePlan& cols, int n) {
+  auto up = [n](int v) { return (v + n - 1) / n * n; };
+  RingSizes r;
+  r.settle = cols.settle_rows;
+  r.forward_rows = up(kVerticalBand + r.settle + 2 * n + cols.m);
+  r.fir_rows = cols.fir.empty() ? 0 : up(int(cols.fir.size()) + 2 * n);
+  return r;
+}
 
 }  // namespace detail
 }  // namespace engine

@@ -219,75 +219,98 @@ HWY_INLINE int TransposeStoreBand(typename A::D d, const typename A::T* band, in
 #endif
 }
 
-// Vertical forward step of row y over the whole width: row_y -= sum_l lower[y][l] row_{y-l}.
+// Vertical forward step of row y over the whole width: row -= sum_l lower[y][l] prev[l-1] (prev:
+// the rows y-1, y-2, ...; only min(m, y) of them exist).
 template <class A>
-HWY_INLINE void RowForward(typename A::D d, const LinePlan& cols, typename A::T* work,
-                           const PlaneLayout& layout, int y) {
+HWY_INLINE void RowForward(typename A::D d, const LinePlan& cols, int w, int y, typename A::T* row,
+                           typename A::T* const* prev) {
   using T = typename A::T;
   const size_t N = hn::Lanes(d);
-  const int m = cols.m, w = layout.width;
-  const std::ptrdiff_t S = layout.stride;
+  const int m = cols.m;
   const T* L = A::lower(cols) + std::size_t(y) * m;
-  T* row = work + layout.index(0, y);
   if (m == 2 && y >= 2) {
     const T l1 = L[0], l2 = L[1];
+    const T* p1 = prev[0];
+    const T* p2 = prev[1];
     for (int x = 0; x < w; x += int(N)) {
-      const auto v = A::NegMulAdd(d, l2, hn::LoadU(d, row + x - 2 * S), hn::LoadU(d, row + x));
-      hn::StoreU(A::NegMulAdd(d, l1, hn::LoadU(d, row + x - S), v), d, row + x);
+      const auto v = A::NegMulAdd(d, l2, hn::LoadU(d, p2 + x), hn::LoadU(d, row + x));
+      hn::StoreU(A::NegMulAdd(d, l1, hn::LoadU(d, p1 + x), v), d, row + x);
     }
     return;
   }
   for (int x = 0; x < w; x += int(N)) {
     auto v = hn::LoadU(d, row + x);
-    for (int l = 1; l <= m && l <= y; ++l) v = A::NegMulAdd(d, L[l - 1], hn::LoadU(d, row + x - l * S), v);
+    for (int l = 1; l <= m && l <= y; ++l) v = A::NegMulAdd(d, L[l - 1], hn::LoadU(d, prev[l - 1] + x), v);
     hn::StoreU(v, d, row + x);
   }
 }
 
-// Vertical backward step of row y: row_y = inv_diag[y] row_y - sum_l upper[y][l] row_{y+l}.
+// Vertical backward step of row y: out = inv_diag[y] f - sum_l upper[y][l] next[l-1], where a null
+// next row (beyond the end, or beyond the band's look-ahead) counts as zero.
 template <class A>
-HWY_INLINE void RowBackward(typename A::D d, const LinePlan& cols, typename A::T* work,
-                            const PlaneLayout& layout, int y) {
+HWY_INLINE void RowBackward(typename A::D d, const LinePlan& cols, int w, int y, const typename A::T* f,
+                            const typename A::T* const* next, typename A::T* out) {
   using T = typename A::T;
   const size_t N = hn::Lanes(d);
-  const int m = cols.m, w = layout.width, h = layout.height;
-  const std::ptrdiff_t S = layout.stride;
+  const int m = cols.m;
   const T* U = A::upper(cols) + std::size_t(y) * m;
   const T g = A::inv_diag(cols)[y];
-  T* row = work + layout.index(0, y);
-  if (m == 2 && y + 2 < h) {
+  if (m == 2 && next[0] && next[1]) {
     const T u1 = U[0], u2 = U[1];
+    const T* n1 = next[0];
+    const T* n2 = next[1];
     for (int x = 0; x < w; x += int(N)) {
-      const auto c = A::NegMulAdd(d, u1, hn::LoadU(d, row + x + S), A::Mul(d, g, hn::LoadU(d, row + x)));
-      hn::StoreU(A::NegMulAdd(d, u2, hn::LoadU(d, row + x + 2 * S), c), d, row + x);
+      const auto c = A::NegMulAdd(d, u1, hn::LoadU(d, n1 + x), A::Mul(d, g, hn::LoadU(d, f + x)));
+      hn::StoreU(A::NegMulAdd(d, u2, hn::LoadU(d, n2 + x), c), d, out + x);
     }
     return;
   }
   for (int x = 0; x < w; x += int(N)) {
-    auto c = A::Mul(d, g, hn::LoadU(d, row + x));
-    for (int l = 1; l <= m && y + l < h; ++l) c = A::NegMulAdd(d, U[l - 1], hn::LoadU(d, row + x + l * S), c);
-    hn::StoreU(c, d, row + x);
+    auto c = A::Mul(d, g, hn::LoadU(d, f + x));
+    for (int l = 1; l <= m; ++l)
+      if (next[l - 1]) c = A::NegMulAdd(d, U[l - 1], hn::LoadU(d, next[l - 1] + x), c);
+    hn::StoreU(c, d, out + x);
   }
 }
 
-// Rows, then columns, into work (T, layout-shaped). Each band of N rows is filtered along x in
-// transposed form, written back, and its rows immediately take the vertical forward step (their
-// predecessors are still in cache); then one bottom-up sweep does the vertical backward step and
-// hands every finished row to row_done(y) (conversion to the output type). A vertical FIR, when
-// the kernel has one, runs as its own pass between the two.
+// Rows of a ring buffer: row y at base + (y mod rows) * stride.
+template <typename T>
+struct RowRing {
+  T* base;
+  int rows;
+  std::ptrdiff_t stride;
+  T* row(int y) const { return base + std::ptrdiff_t(y % rows) * stride; }
+};
+
+// Rows, then columns, streaming: bands of N rows are filtered along x in transposed form and
+// written into a ring of rows, where they take the vertical FIR (if any) and the forward
+// recursion; every kVerticalBand output rows, the backward recursion runs from `settle` rows
+// below the band (from the true last row near the end: exact there) up through the band, and
+// hands each finished row to row_done(y, row). The look-ahead makes the truncated backward
+// recursion agree with the exact one to 1e-10 relative (LinePlan::settle_rows), and the working
+// set stays a few hundred rows instead of whole planes.
 template <class A, class RowDone>
 void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
-                    const PlaneLayout& layout, int input_shift, typename A::T* work,
-                    typename A::T* scratch, RowDone&& row_done) {
+                    const PlaneLayout& layout, int input_shift, typename A::T* scratch,
+                    RowDone&& row_done) {
   using T = typename A::T;
   const typename A::D d;
   const size_t N = hn::Lanes(d);
-  const int w = layout.width, h = layout.height;
-  const bool vertical_fir = !cols.fir.empty();
+  const int w = layout.width, h = layout.height, m = cols.m;
+  const detail::RingSizes rs = detail::ring_sizes(cols, int(N));
+  const std::ptrdiff_t S = rs.stride(w);
   T* band = scratch;
-  T* band2 = scratch + std::size_t(w) * N;
-  for (int y0 = 0; y0 < h; y0 += int(N)) {
-    const int nr = std::min(int(N), h - y0);
+  T* band2 = band + std::size_t(w) * N;
+  const RowRing<T> fring{band2 + std::size_t(w) * N, rs.forward_rows, S};
+  const RowRing<T> hring{fring.base + std::size_t(rs.forward_rows) * S, rs.fir_rows, S};
+  const RowRing<T> cring{hring.base + std::size_t(rs.fir_rows) * S, m + 1, S};
+  const bool vertical_fir = !cols.fir.empty();
+  const int r = int(cols.fir.size()) / 2;
+  const RowRing<T>& hdst = vertical_fir ? hring : fring;
+  int h_done = 0, f_done = 0;
+
+  auto produce_band = [&]() {
+    const int y0 = h_done, nr = std::min(int(N), h - y0);
     const int blocked = TransposeLoadBand<A>(d, in, y0, nr, w, input_shift, band);
     for (int l = 0; l < int(N); ++l) {
       if (l >= nr) {
@@ -295,14 +318,16 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
         continue;
       }
       const uint8_t* src = in.base + std::ptrdiff_t(y0 + l) * in.row_stride;
-      if (in.bytes == 1) {
-        for (int x = blocked; x < w; ++x) band[std::size_t(x) * N + l] = T(src[x * in.step]) * T(1 << input_shift);
-      } else {
-        for (int x = blocked; x < w; ++x) {
-          uint16_t v;
-          std::memcpy(&v, src + x * in.step, 2);
-          band[std::size_t(x) * N + l] = T(v) * T(1 << input_shift);
+      for (int x = blocked; x < w; ++x) {
+        uint32_t v;
+        if (in.bytes == 1) {
+          v = src[x * in.step];
+        } else {
+          uint16_t u;
+          std::memcpy(&u, src + x * in.step, 2);
+          v = u;
         }
+        band[std::size_t(x) * N + l] = T(v) * T(1 << input_shift);
       }
     }
     T* line = band;
@@ -314,51 +339,77 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
       LineForward<A>(d, rows, line, std::ptrdiff_t(N));
       LineBackward<A>(d, rows, line, std::ptrdiff_t(N));
     }
-    const int stored = TransposeStoreBand<A>(d, line, nr, w, work + layout.index(0, y0), layout.stride);
+    const int stored = TransposeStoreBand<A>(d, line, nr, w, hdst.row(y0), S);
     for (int l = 0; l < nr; ++l) {
-      T* dst = work + layout.index(0, y0 + l);
+      T* dst = hdst.row(y0 + l);
       for (int x = stored; x < w; ++x) dst[x] = line[std::size_t(x) * N + l];
     }
-    if (!vertical_fir && cols.m > 0)
-      for (int l = 0; l < nr; ++l) RowForward<A>(d, cols, work, layout, y0 + l);
-  }
-  if (vertical_fir) {
-    // Strips of kFirStrip columns: copy, then filter back into the plane; then the forward step.
-    const int strip = detail::kFirStrip;
-    const std::ptrdiff_t S = layout.stride;
-    for (int x0 = 0; x0 < w; x0 += strip) {
-      const int vectors = int((std::min(strip, w - x0) + int(N) - 1) / int(N));
-      T* top = work + layout.index(x0, 0);
-      const std::ptrdiff_t bs = std::ptrdiff_t(vectors) * std::ptrdiff_t(N);
-      for (int y = 0; y < h; ++y) std::memcpy(band + y * bs, top + y * S, sizeof(T) * std::size_t(bs));
-      LineFir<A>(d, cols, band, bs, top, S, h, vectors);
+    h_done += nr;
+  };
+
+  auto forward_row = [&](int y) {
+    T* row = fring.row(y);
+    if (vertical_fir) {
+      // F row y = sum_j fir[r + j] H row extend(y + j).
+      const T* f = A::fir(cols);
+      for (int x = 0; x < w; x += int(N)) {
+        auto acc = hn::Zero(d);
+        for (int j = -r; j <= r; ++j)
+          acc = A::MulAdd(d, f[r + j], hn::LoadU(d, hring.row(int(extend_index(y + j, h, cols.mode))) + x), acc);
+        hn::StoreU(acc, d, row + x);
+      }
     }
-    if (cols.m > 0)
-      for (int y = 0; y < h; ++y) RowForward<A>(d, cols, work, layout, y);
-  }
-  for (int y = h - 1; y >= 0; --y) {
-    if (cols.m > 0) RowBackward<A>(d, cols, work, layout, y);
-    row_done(y);
+    if (m > 0) {
+      T* prev[detail::kMaxIfirHalf];
+      for (int l = 1; l <= m; ++l) prev[l - 1] = y - l >= 0 ? fring.row(y - l) : nullptr;
+      RowForward<A>(d, cols, w, y, row, prev);
+    }
+  };
+
+  auto produce_forward = [&](int upto) {
+    while (f_done < upto) {
+      const int need = vertical_fir ? std::min(h, f_done + r + 1) : f_done + 1;
+      while (h_done < need) produce_band();
+      forward_row(f_done++);
+    }
+  };
+
+  const int B = detail::kVerticalBand;
+  for (int y0 = 0; y0 < h; y0 += B) {
+    const int yb = std::min(h, y0 + B);
+    const int y_end = yb + rs.settle >= h ? h : yb + rs.settle;
+    produce_forward(y_end);
+    for (int y = y_end - 1; y >= y0; --y) {
+      T* out = cring.row(y);
+      if (m > 0) {
+        const T* next[detail::kMaxIfirHalf];
+        for (int l = 1; l <= m; ++l) next[l - 1] = y + l < y_end ? cring.row(y + l) : nullptr;
+        RowBackward<A>(d, cols, w, y, fring.row(y), next, out);
+      } else {
+        std::memcpy(out, fring.row(y), sizeof(T) * std::size_t(w));
+      }
+      if (y < yb) row_done(y, out);
+    }
   }
 }
 
 void PrefilterF32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                   const PlaneLayout& layout, float* plane, float* scratch) {
-  PrefilterPlane<FloatArith>(in, rows, cols, layout, 0, plane, scratch, [](int) {});
+  PrefilterPlane<FloatArith>(in, rows, cols, layout, 0, scratch, [&](int y, const float* row) {
+    std::memcpy(plane + layout.index(0, y), row, sizeof(float) * std::size_t(layout.width));
+  });
   detail::fill_padding(plane, layout, rows.mode);
 }
 
 void PrefilterFixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
-                    const FixedFormat& q, const PlaneLayout& layout, int32_t* work,
-                    int32_t* scratch, int16_t* plane) {
+                    const FixedFormat& q, const PlaneLayout& layout, int32_t* scratch, int16_t* plane) {
   // Q(work) int32 -> Q(coeff) int16, rounded and saturated, row by row as rows finish.
   const hn::ScalableTag<int32_t> d32;
   const hn::Rebind<int16_t, decltype(d32)> d16;
   const size_t N = hn::Lanes(d32);
   const int sh = q.work_bits - q.coeff_bits;
   const auto round = hn::Set(d32, sh ? 1 << (sh - 1) : 0);
-  auto convert_row = [&](int y) {
-    const int32_t* src = work + layout.index(0, y);
+  PrefilterPlane<FixedArith>(in, rows, cols, layout, q.work_bits, scratch, [&](int y, const int32_t* src) {
     int16_t* dst = plane + layout.index(0, y);
     int x = 0;
     for (; x + int(N) <= layout.width; x += int(N)) {
@@ -366,8 +417,7 @@ void PrefilterFixed(const ChannelSource& in, const LinePlan& rows, const LinePla
       hn::StoreU(hn::DemoteTo(d16, v), d16, dst + x);  // DemoteTo saturates
     }
     for (; x < layout.width; ++x) dst[x] = detail::saturate_i16(detail::round_shift(src[x], sh));
-  };
-  PrefilterPlane<FixedArith>(in, rows, cols, layout, q.work_bits, work, scratch, convert_row);
+  });
   detail::fill_padding(plane, layout, rows.mode);
 }
 
@@ -390,9 +440,11 @@ void check_plans(const LinePlan& rows, const LinePlan& cols, const PlaneLayout& 
 }
 }  // namespace
 
-std::size_t prefilter_scratch_elements(const PlaneLayout& layout) {
-  return std::max(2 * std::size_t(layout.width) * detail::kMaxLanes,
-                  std::size_t(layout.height) * (detail::kFirStrip + detail::kMaxLanes));
+std::size_t prefilter_scratch_elements(const PlaneLayout& layout, const LinePlan& cols) {
+  // Two transposed bands of the widest vector, then the rings (sized for that vector too).
+  const detail::RingSizes rs = detail::ring_sizes(cols, detail::kMaxLanes);
+  return 2 * std::size_t(layout.width) * detail::kMaxLanes +
+         std::size_t(rs.forward_rows + rs.fir_rows + cols.m + 1) * std::size_t(rs.stride(layout.width));
 }
 
 void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
@@ -402,19 +454,20 @@ void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan
 }
 
 void prefilter_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
-                     const FixedFormat& q, const PlaneLayout& layout, int32_t* work,
-                     int32_t* scratch, int16_t* plane) {
+                     const FixedFormat& q, const PlaneLayout& layout, int32_t* scratch, int16_t* plane) {
   check_plans(rows, cols, layout);
-  HWY_DYNAMIC_DISPATCH(PrefilterFixed)(in, rows, cols, q, layout, work, scratch, plane);
+  HWY_DYNAMIC_DISPATCH(PrefilterFixed)(in, rows, cols, q, layout, scratch, plane);
 }
 
 namespace reference {
 
 namespace {
-// One line, in place, scalar: FIR, forward, backward. Mul/NegMulAdd as the SIMD policies.
+// One line, in place, scalar: FIR, forward, backward. `band` > 0: the backward recursion in
+// sweeps of `band` samples, each started `settle` samples further on from zero (the streaming
+// kernel's order of work); 0: one exact sweep.
 template <typename T, typename MulFn>
 void filter_line(const LinePlan& p, const T* fir, const T* lower, const T* upper, const T* inv,
-                 std::vector<T>& v, std::vector<T>& tmp, MulFn mul) {
+                 std::vector<T>& v, std::vector<T>& tmp, MulFn mul, int band, int settle) {
   const int n = p.n, m = p.m;
   if (!p.fir.empty()) {
     const int r = int(p.fir.size()) / 2;
@@ -429,28 +482,38 @@ void filter_line(const LinePlan& p, const T* fir, const T* lower, const T* upper
   for (int i = 1; i < n; ++i) {
     for (int l = 1; l <= m && l <= i; ++l) v[i] = v[i] - mul(lower[i * m + l - 1], v[i - l]);
   }
-  for (int i = n - 1; i >= 0; --i) {
-    T c = mul(inv[i], v[i]);
-    for (int l = 1; l <= m && i + l < n; ++l) c = c - mul(upper[i * m + l - 1], v[i + l]);
-    v[i] = c;
+  if (band <= 0) band = n;
+  tmp.assign(std::size_t(n), T(0));
+  std::vector<T> c(static_cast<std::size_t>(n));
+  for (int i0 = 0; i0 < n; i0 += band) {
+    const int ib = std::min(n, i0 + band);
+    const int end = ib + settle >= n || band == n ? n : ib + settle;
+    for (int i = end - 1; i >= i0; --i) {
+      T s = mul(inv[i], v[i]);
+      for (int l = 1; l <= m && i + l < end; ++l) s = s - mul(upper[i * m + l - 1], c[i + l]);
+      c[i] = s;
+    }
+    for (int i = i0; i < ib; ++i) tmp[i] = c[i];
   }
+  v = tmp;
 }
 
 template <typename T, typename MulFn>
 void prefilter_plane(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                      const PlaneLayout& layout, int shift, const T* const* rc, const T* const* cc,
-                     T* work, MulFn mul) {
+                     T* work, MulFn mul, bool banded_columns) {
   std::vector<T> v, tmp;
   v.resize(layout.width);
   for (int y = 0; y < layout.height; ++y) {
     for (int x = 0; x < layout.width; ++x) v[x] = T(detail::read_sample(in, x, y)) * T(1 << shift);
-    filter_line(rows, rc[0], rc[1], rc[2], rc[3], v, tmp, mul);
+    filter_line(rows, rc[0], rc[1], rc[2], rc[3], v, tmp, mul, 0, 0);
     for (int x = 0; x < layout.width; ++x) work[layout.index(x, y)] = v[x];
   }
   v.resize(layout.height);
   for (int x = 0; x < layout.width; ++x) {
     for (int y = 0; y < layout.height; ++y) v[y] = work[layout.index(x, y)];
-    filter_line(cols, cc[0], cc[1], cc[2], cc[3], v, tmp, mul);
+    filter_line(cols, cc[0], cc[1], cc[2], cc[3], v, tmp, mul, banded_columns ? detail::kVerticalBand : 0,
+                cols.settle_rows);
     for (int y = 0; y < layout.height; ++y) work[layout.index(x, y)] = v[y];
   }
 }
@@ -461,17 +524,17 @@ void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan
   check_plans(rows, cols, layout);
   const float* rc[4] = {rows.fir_f.data(), rows.lower_f.data(), rows.upper_f.data(), rows.inv_diag_f.data()};
   const float* cc[4] = {cols.fir_f.data(), cols.lower_f.data(), cols.upper_f.data(), cols.inv_diag_f.data()};
-  prefilter_plane<float>(in, rows, cols, layout, 0, rc, cc, plane, [](float c, float v) { return c * v; });
+  prefilter_plane<float>(in, rows, cols, layout, 0, rc, cc, plane, [](float c, float v) { return c * v; }, false);
   detail::fill_padding(plane, layout, rows.mode);
 }
 
 void prefilter_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
-                     const FixedFormat& q, const PlaneLayout& layout, int32_t* work,
-                     int32_t* /*scratch*/, int16_t* plane) {
+                     const FixedFormat& q, const PlaneLayout& layout, int32_t* /*scratch*/, int16_t* plane) {
   check_plans(rows, cols, layout);
   const int32_t* rc[4] = {rows.fir_q.data(), rows.lower_q.data(), rows.upper_q.data(), rows.inv_diag_q.data()};
   const int32_t* cc[4] = {cols.fir_q.data(), cols.lower_q.data(), cols.upper_q.data(), cols.inv_diag_q.data()};
-  prefilter_plane<int32_t>(in, rows, cols, layout, q.work_bits, rc, cc, work, detail::mul_q15);
+  std::vector<int32_t> work(layout.elements());
+  prefilter_plane<int32_t>(in, rows, cols, layout, q.work_bits, rc, cc, work.data(), detail::mul_q15, true);
   const int sh = q.work_bits - q.coeff_bits;
   for (int y = 0; y < layout.height; ++y)
     for (int x = 0; x < layout.width; ++x)

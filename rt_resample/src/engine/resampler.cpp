@@ -113,7 +113,7 @@ struct Resampler::Impl {
   // Per task: prefilter scratch (+ fixed work plane), gather row buffers.
   struct Scratch {
     AlignedBuffer<float> f;
-    AlignedBuffer<int32_t> i, work;
+    AlignedBuffer<int32_t> i;
     AlignedBuffer<float> row_f;
     AlignedBuffer<uint8_t> row_u8;
   };
@@ -153,7 +153,7 @@ struct Resampler::Impl {
     if (arithmetic == Arithmetic::kFloat) {
       prefilter_f32(src, g.rows, g.cols, g.layout, g.planes_f[c].get(), s.f.get());
     } else {
-      prefilter_fixed(src, g.rows, g.cols, g.q, g.layout, s.work.get(), s.i.get(), g.planes_q[c].get());
+      prefilter_fixed(src, g.rows, g.cols, g.q, g.layout, s.i.get(), g.planes_q[c].get());
     }
   }
 
@@ -278,7 +278,7 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
                        chroma_map(map, map.width / 2, map.height / 2, 2, 0.5), {{1, 0, 2}, {1, 1, 2}}});
       break;
   }
-  std::size_t max_scratch = 0, max_work = 0;
+  std::size_t max_scratch = 0;
   for (GridSpec& s : specs) {
     Grid g;
     g.layout = plane_layout_for(s.in_w, s.in_h, kernel.support);
@@ -306,8 +306,7 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
         g.planes_q.back().resize(g.layout.elements());
       }
     }
-    max_scratch = std::max(max_scratch, prefilter_scratch_elements(g.layout));
-    max_work = std::max(max_work, g.layout.elements());
+    max_scratch = std::max(max_scratch, prefilter_scratch_elements(g.layout, g.cols));
     m.row_capacity = std::max(m.row_capacity, std::size_t(g.map.width()) + 64);
     m.grids.push_back(std::move(g));
   }
@@ -319,7 +318,6 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
       s.row_f.resize(m.row_capacity * 4);
     } else {
       s.i.resize(max_scratch);
-      s.work.resize(max_work);
     }
     s.row_u8.resize(m.row_capacity * 4);
   }
@@ -459,7 +457,7 @@ std::size_t Resampler::buffer_bytes() const {
     for (const auto& p : g.planar) b += p.size;
   }
   for (const auto& s : impl_->scratch)
-    b += s.f.size * 4 + s.i.size * 4 + s.work.size * 4 + s.row_f.size * 4 + s.row_u8.size;
+    b += s.f.size * 4 + s.i.size * 4 + s.row_f.size * 4 + s.row_u8.size;
   return b;
 }
 

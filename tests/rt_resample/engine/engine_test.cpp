@@ -155,7 +155,7 @@ TEST_CASE("float prefilter: SIMD equals its scalar definition and the double ref
       CAPTURE(int(b));
       const PlaneLayout L = plane_layout_for(w, h, k.support);
       const LinePlan rows(k, w, b), cols(k, h, b);
-      std::vector<float> simd(L.elements()), ref(L.elements()), scratch(prefilter_scratch_elements(L));
+      std::vector<float> simd(L.elements()), ref(L.elements()), scratch(prefilter_scratch_elements(L, cols));
       const ChannelSource src{bytes.data(), w, 1, 1};
       prefilter_f32(src, rows, cols, L, simd.data(), scratch.data());
       er::prefilter_f32(src, rows, cols, L, ref.data(), scratch.data());
@@ -187,10 +187,10 @@ TEST_CASE("fixed-point prefilter: SIMD equals its scalar definition bit for bit,
       const FixedFormat q = fixed_format_for(rows, cols, 14);
       CHECK(q.coeff_bound * (1 << q.coeff_bits) <= 32767);
       std::vector<int16_t> simd(L.elements()), ref(L.elements());
-      std::vector<int32_t> work(L.elements()), scratch(prefilter_scratch_elements(L));
+      std::vector<int32_t> scratch(prefilter_scratch_elements(L, cols));
       const ChannelSource src{bytes.data(), w, 1, 1};
-      prefilter_fixed(src, rows, cols, q, L, work.data(), scratch.data(), simd.data());
-      er::prefilter_fixed(src, rows, cols, q, L, work.data(), scratch.data(), ref.data());
+      prefilter_fixed(src, rows, cols, q, L, scratch.data(), simd.data());
+      er::prefilter_fixed(src, rows, cols, q, L, scratch.data(), ref.data());
       REQUIRE(simd == ref);
       std::vector<double> exact = img;
       rr::prefilter(interleaved_view(exact.data(), w, h, 1), k, {b, 0.0});
@@ -233,15 +233,15 @@ TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double 
         const LinePlan rows(k, w, b), cols(k, h, b);
         const GatherKernel gk(k);
         const FixedFormat q = fixed_format_for(rows, cols, gk.scale_bits);
-        std::vector<float> pf[2], scratch(prefilter_scratch_elements(L));
+        std::vector<float> pf[2], scratch(prefilter_scratch_elements(L, cols));
         std::vector<int16_t> pq[2];
-        std::vector<int32_t> work(L.elements()), iscratch(prefilter_scratch_elements(L));
+        std::vector<int32_t> iscratch(prefilter_scratch_elements(L, cols));
         for (int c = 0; c < 2; ++c) {
           pf[c].resize(L.elements());
           pq[c].resize(L.elements());
           const ChannelSource src{bytes.data() + c, 2 * w, 2, 1};
           prefilter_f32(src, rows, cols, L, pf[c].data(), scratch.data());
-          prefilter_fixed(src, rows, cols, q, L, work.data(), iscratch.data(), pq[c].data());
+          prefilter_fixed(src, rows, cols, q, L, iscratch.data(), pq[c].data());
         }
         const float* planes_f[2] = {pf[0].data(), pf[1].data()};
         const int16_t* planes_q[2] = {pq[0].data(), pq[1].data()};
@@ -458,7 +458,7 @@ TEST_CASE("FIR part of a prefilter: float and fixed agree with the reference") {
   const auto bytes = to_u8(img);
   const PlaneLayout L = plane_layout_for(w, h, 4);
   const LinePlan rows(k, w, Border::kHalfSymmetric), cols(k, h, Border::kHalfSymmetric);
-  std::vector<float> pf(L.elements()), scratch(prefilter_scratch_elements(L));
+  std::vector<float> pf(L.elements()), scratch(prefilter_scratch_elements(L, cols));
   const ChannelSource src{bytes.data(), w, 1, 1};
   prefilter_f32(src, rows, cols, L, pf.data(), scratch.data());
   std::vector<double> exact = img;
@@ -467,9 +467,9 @@ TEST_CASE("FIR part of a prefilter: float and fixed agree with the reference") {
     for (int x = 0; x < w; ++x) REQUIRE(pf[L.index(x, y)] == doctest::Approx(exact[y * w + x]).epsilon(1e-5).scale(255));
   const FixedFormat q = fixed_format_for(rows, cols, 14);
   std::vector<int16_t> simd(L.elements()), ref(L.elements());
-  std::vector<int32_t> work(L.elements()), iscratch(prefilter_scratch_elements(L));
-  prefilter_fixed(src, rows, cols, q, L, work.data(), iscratch.data(), simd.data());
-  er::prefilter_fixed(src, rows, cols, q, L, work.data(), iscratch.data(), ref.data());
+  std::vector<int32_t> iscratch(prefilter_scratch_elements(L, cols));
+  prefilter_fixed(src, rows, cols, q, L, iscratch.data(), simd.data());
+  er::prefilter_fixed(src, rows, cols, q, L, iscratch.data(), ref.data());
   CHECK(simd == ref);
 }
 
@@ -515,5 +515,41 @@ TEST_CASE("unpack_row / pack_row equal their scalar definitions for every step a
       er::pack_row(ca.data(), step, n, o2.data());
       CHECK(o1 == o2);
     }
+  }
+}
+
+TEST_CASE("streaming prefilter: several vertical bands agree with the exact whole-column solve") {
+  // Tall enough for several kVerticalBand sweeps with their look-ahead.
+  const int w = 21, h = 300;
+  const auto img = test_image(w, h, 1, 255, 61);
+  const auto bytes = to_u8(img);
+  for (const char* name : {"sacht-cubic", "sacht-quadratic", "bspline3"}) {
+    const KernelDef& k = kernel(name);
+    CAPTURE(std::string(name));
+    const PlaneLayout L = plane_layout_for(w, h, k.support);
+    const LinePlan rows(k, w, Border::kHalfSymmetric), cols(k, h, Border::kHalfSymmetric);
+    CHECK(cols.settle_rows > 5);
+    CHECK(cols.settle_rows < 80);
+    std::vector<float> pf(L.elements()), scratch(prefilter_scratch_elements(L, cols));
+    const ChannelSource src{bytes.data(), w, 1, 1};
+    prefilter_f32(src, rows, cols, L, pf.data(), scratch.data());
+    std::vector<double> exact = img;
+    rr::prefilter(interleaved_view(exact.data(), w, h, 1), k, {});
+    double peak = 0, worst = 0;
+    for (double v : exact) peak = std::max(peak, std::fabs(v));
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) worst = std::max(worst, std::fabs(pf[L.index(x, y)] - exact[y * w + x]));
+    CHECK(worst <= 1e-5 * peak);
+    const FixedFormat q = fixed_format_for(rows, cols, 14);
+    std::vector<int16_t> simd(L.elements()), ref(L.elements());
+    std::vector<int32_t> iscratch(prefilter_scratch_elements(L, cols));
+    prefilter_fixed(src, rows, cols, q, L, iscratch.data(), simd.data());
+    er::prefilter_fixed(src, rows, cols, q, L, iscratch.data(), ref.data());
+    CHECK(simd == ref);
+    double worst_q = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        worst_q = std::max(worst_q, std::fabs(simd[L.index(x, y)] / double(1 << q.coeff_bits) - exact[y * w + x]));
+    CHECK(worst_q <= 0.5 / (1 << q.coeff_bits) + 0.03);
   }
 }

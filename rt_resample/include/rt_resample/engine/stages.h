@@ -63,6 +63,10 @@ struct LinePlan {
   // forward recursion after the FIR, and of the whole line filter q.
   double forward_gain = 1.0;
   double line_gain = 1.0;
+  // Rows after which the backward recursion's impulse response stays below 1e-10: the streaming
+  // prefilter starts each backward sweep this far below its band (from zero), so the truncated
+  // sweep agrees with the exact one to that relative precision (exactly at the image's end).
+  int settle_rows = 0;
 };
 
 // Q formats of the fixed-point path for 8-bit input (all chosen from the kernel's gains so that
@@ -81,16 +85,16 @@ struct FixedFormat {
 };
 FixedFormat fixed_format_for(const LinePlan& rows, const LinePlan& cols, int scale_bits);
 
-// Scratch the prefilters need (elements of their type), for a plane layout and the current target.
-std::size_t prefilter_scratch_elements(const PlaneLayout& layout);
+// Scratch the prefilters need (elements of their type, any target), for a plane layout and the
+// column plan: two transposed row bands and rings of a few hundred rows, never whole planes.
+std::size_t prefilter_scratch_elements(const PlaneLayout& layout, const LinePlan& cols);
 
 // Prefilters one channel into `plane` (layout.elements() values), padding included.
 void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                    const PlaneLayout& layout, float* plane, float* scratch);
-// Fixed point: the int32 work plane (layout.elements()) and scratch, the int16 result plane.
+// Fixed point: int32 scratch, the int16 result plane.
 void prefilter_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
-                     const FixedFormat& q, const PlaneLayout& layout, int32_t* work,
-                     int32_t* scratch, int16_t* plane);
+                     const FixedFormat& q, const PlaneLayout& layout, int32_t* scratch, int16_t* plane);
 
 // Per-kernel weight data for the gather: float pieces for Horner (float path) and the Q tables
 // (fixed path) built from KernelDef::weights_q (from the pieces when the kernel has none).
@@ -126,12 +130,12 @@ void unpack_row(const uint8_t* src, int step, const int* offsets, int channels, 
 void pack_row(const uint8_t* const* src, int channels, int n, uint8_t* dst);
 
 // The scalar definitions the kernels above are tested against (same signatures and results:
-// float to rounding, fixed point exactly).
+// fixed point exactly, including the streaming prefilter's banded backward sweeps; the float
+// prefilter here is the exact whole-column solve, which the kernel matches to float rounding).
 void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                    const PlaneLayout& layout, float* plane, float* scratch);
 void prefilter_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
-                     const FixedFormat& q, const PlaneLayout& layout, int32_t* work,
-                     int32_t* scratch, int16_t* plane);
+                     const FixedFormat& q, const PlaneLayout& layout, int32_t* scratch, int16_t* plane);
 void gather_row_f32(const float* const* planes, int channels, const StaticMap& map,
                     const GatherKernel& kernel, BorderSpec border, int row, float* const* out);
 void gather_row_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
