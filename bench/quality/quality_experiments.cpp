@@ -14,10 +14,7 @@ using namespace rt_resample;
 namespace {
 
 Image<double> warp_once(const Image<double>& in, const KernelDef& k, const CoordMap& map) {
-  Image<double> c = in, out(in.width(), in.height(), in.channels());
-  reference::prefilter(c.view(), k, {});
-  reference::resample(c.view(), map, k, {}, out.view());
-  return out;
+  return reference::warp(in.view(), map, k, {});
 }
 
 CoordMap projective(const Image<double>& img, const Projective& t) {

@@ -45,6 +45,9 @@ const char kHelp[] =
     "  --resize WxH          output size WxH (pixel areas aligned); downscaling averages the\n"
     "                        reconstruction over each output pixel (antialiasing)\n"
     "  --no-antialias        point-sample when downscaling\n"
+    "  --remap MAP.pfm      a per-pixel map like OpenCV remap: a 3-channel PFM whose channels 0 and\n"
+    "                        1 hold the input x and y of each output pixel (channel 2 is ignored);\n"
+    "                        the output has the map's size; not combinable with other warps\n"
     "  --undistort CALIB     undistort / rectify with a calibration: OpenCV FileStorage YAML or\n"
     "                        JSON, ROS camera_info YAML; stereo files: CALIB as FILE:left|right\n"
     "  --model pinhole|fisheye  lens model when the file does not say (decides 4 coefficients)\n"
@@ -130,7 +133,7 @@ void parse_size(const std::string& s, int* w, int* h) {
 
 // One warp step of the chain.
 struct Op {
-  enum Kind { kProjective, kRotate, kResize, kUndistort } kind;
+  enum Kind { kProjective, kRotate, kResize, kUndistort, kRemap } kind;
   Projective forward;          // kProjective
   double degrees = 0;          // kRotate (centre depends on the current size)
   int width = 0, height = 0;   // kResize
@@ -139,6 +142,7 @@ struct Op {
 
 struct Plan {
   std::vector<Op> ops;
+  CoordMap remap;  // --remap (then the only op)
   // For an output size, the map to the input of a w x h image, plus the box for antialiasing.
   PointMap build(int in_w, int in_h, int* out_w, int* out_h, double* box_x, double* box_y,
                  bool antialias) const {
@@ -162,6 +166,14 @@ struct Plan {
           }
           w = op.width;
           h = op.height;
+          break;
+        case Op::kRemap:
+          stages.push_back([this](Point2 p) -> Point2 {
+            const std::size_t i = std::size_t(p.y) * remap.width + std::size_t(p.x);
+            return {remap.x[i], remap.y[i]};
+          });
+          w = remap.width;
+          h = remap.height;
           break;
         case Op::kUndistort:
           if (op.camera.width && op.camera.height && (op.camera.width != w || op.camera.height != h))
@@ -239,6 +251,19 @@ int run(int argc, char** argv) {
       Op op{Op::kResize, {}, 0, 0, 0, {}};
       parse_size(value(), &op.width, &op.height);
       plan.ops.push_back(op);
+    } else if (a == "--remap") {
+      const platform::ImageFile m = platform::read_image(value());
+      if (m.format != platform::SampleFormat::kF32 || m.channels() != 3)
+        throw std::runtime_error("--remap: " + args[i] + " must be a 3-channel PFM (x, y, unused)");
+      plan.remap.width = m.width();
+      plan.remap.height = m.height();
+      for (int y = 0; y < m.height(); ++y)
+        for (int x = 0; x < m.width(); ++x) {
+          plan.remap.x.push_back(m.f32.view().at(x, y, 0));
+          plan.remap.y.push_back(m.f32.view().at(x, y, 1));
+        }
+      validate_map(plan.remap);  // non-finite coordinates are refused here
+      plan.ops.push_back({Op::kRemap, {}, 0, 0, 0, {}});
     } else if (a == "--undistort") {
       if (!calib_arg.empty()) throw UsageError("--undistort given twice");
       calib_arg = value();
@@ -275,6 +300,9 @@ int run(int argc, char** argv) {
   if (files.size() != 2) throw UsageError("expected IN and OUT, got " + std::to_string(files.size()) + " file argument(s)");
   if (fill_given && border.mode != Border::kConstant) throw UsageError("--fill only applies with --border constant");
   if (model && calib_arg.empty()) throw UsageError("--model only applies with --undistort");
+  for (const Op& op : plan.ops)
+    if (op.kind == Op::kRemap && plan.ops.size() > 1)
+      throw UsageError("--remap cannot be combined with other warps (apply them in separate runs)");
   const std::string &in_path = files[0], &out_path = files[1];
   platform::file_format_for(out_path);  // fail before any work on an unknown output extension
   if (same_file(in_path, out_path)) throw UsageError("OUT is the same file as IN: refusing to overwrite the input");

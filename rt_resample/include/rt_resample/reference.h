@@ -31,6 +31,11 @@ void resample(ImageView<const double> coeffs, const CoordMap& map, const KernelD
 void resample_box(ImageView<const double> coeffs, const CoordMap& map, double box_x, double box_y,
                   const KernelDef& kernel, BorderSpec border, ImageView<double> out);
 
+// The whole pipeline on a copy: prefilter(image), then resample (or resample_box when a box size is
+// > 0) at every map position. Returns a map.width x map.height image with image's channels.
+Image<double> warp(ImageView<const double> image, const CoordMap& map, const KernelDef& kernel,
+                   BorderSpec border, double box_x = 0, double box_y = 0);
+
 // image <- taps * image along x, then along y (taps: n_taps symmetric, centred, n_taps odd), the
 // signal extended by `border` (kConstant as half-symmetric). Applying the kernel's ifir this way to
 // prefilter()'s output gives back its fir applied this way to the input.

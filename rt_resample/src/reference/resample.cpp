@@ -89,5 +89,22 @@ void resample_box(ImageView<const double> coeffs, const CoordMap& map, double bo
   reconstruct(coeffs, map, box_x, box_y, kernel, border, out);
 }
 
+Image<double> warp(ImageView<const double> image, const CoordMap& map, const KernelDef& kernel,
+                   BorderSpec border, double box_x, double box_y) {
+  if (image.empty()) throw std::invalid_argument("warp: empty input image");
+  Image<double> coeffs(image.width, image.height, image.channels);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x)
+      for (int c = 0; c < image.channels; ++c) coeffs.view().at(x, y, c) = image.at(x, y, c);
+  prefilter(coeffs.view(), kernel, border);
+  Image<double> out(map.width, map.height, image.channels);
+  if (box_x > 0 || box_y > 0) {
+    resample_box(coeffs.view(), map, box_x, box_y, kernel, border, out.view());
+  } else {
+    resample(coeffs.view(), map, kernel, border, out.view());
+  }
+  return out;
+}
+
 }  // namespace reference
 }  // namespace rt_resample

@@ -168,6 +168,16 @@ TEST_CASE("rt-warp: exact results for simple warps, unclipped repeats, kernel li
   const Run fe = rt_warp("--undistort " + kData + "/calib/ros_equidistant_512.yaml " + kDir + "/big.png " + kDir + "/fe.png");
   CHECK(fe.status == 0);
   CHECK(fe.err.find("fisheye") != std::string::npos);
+  // --remap with a PFM map: a horizontal flip of a 5x3 crop.
+  Image<float> flip(5, 3, 3);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 5; ++x) flip.view().at(x, y, 0) = float(4 - x), flip.view().at(x, y, 1) = float(y + 2);
+  platform::write_image(kDir + "/flip.pfm", flip.view());
+  REQUIRE(rt_warp("--quiet --kernel bspline3 --remap " + kDir + "/flip.pfm " + in + " " + kDir + "/flip.pgm").status == 0);
+  const auto fl = platform::read_image(kDir + "/flip.pgm");
+  REQUIRE(fl.width() == 5);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 5; ++x) CHECK(fl.u8.view().at(x, y) == img.view().at(4 - x, y + 2));
   const Run list = rt_warp("--list-kernels >&2");
   CHECK(list.status == 0);
 }
@@ -213,6 +223,17 @@ TEST_CASE("rt-warp: bad input gives a clear message and a non-zero exit") {
     CHECK(r.err.find("rt-warp") != std::string::npos);
   }
   CHECK(platform::read_image(in).u8.samples() == test_u8(8, 8, 1).samples());  // never touched
+  // Non-finite coordinates in a --remap map.
+  Image<float> bad(2, 2, 3);
+  bad.view().at(1, 1, 0) = NAN;
+  platform::write_image(kDir + "/nan.pfm", bad.view());
+  const Run nan_map = rt_warp("--remap " + kDir + "/nan.pfm " + in + " " + out);
+  CHECK(nan_map.status == 1);
+  CHECK(nan_map.err.find("output pixel (1, 1) is not finite") != std::string::npos);
+  platform::write_image(kDir + "/zero.pfm", Image<float>(2, 2, 3).view());
+  const Run combo = rt_warp("--remap " + kDir + "/zero.pfm --rotate 3 " + in + " " + out);
+  CHECK(combo.status == 2);
+  CHECK(combo.err.find("cannot be combined") != std::string::npos);
   // A truncated input image.
   const std::string png = kDir + "/cut.png";
   platform::write_image(kDir + "/whole.png", test_u8(64, 64, 3).view());
