@@ -13,7 +13,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
+#include <functional>
+#include <utility>
 #include <exception>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -119,28 +123,67 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// CPU time of the calling thread: on a shared machine it leaves out the time other processes
+// hold the core, so single-thread medians stay comparable between runs (wall time is reported
+// too).
+double thread_cpu_ms() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+struct Timing {
+  double wall_ms = 0, cpu_ms = 0;
+};
+
+// Median wall and thread-CPU time of fn over `frames` runs after one warm-up run.
 template <typename Fn>
-double time_median_ms(int frames, Fn&& fn, std::vector<double>* extra = nullptr) {
+Timing time_median(int frames, Fn&& fn) {
   fn();  // warm-up: caches, page faults, lazily chosen dispatch
-  std::vector<double> t;
+  std::vector<double> wall, cpu;
   for (int i = 0; i < frames; ++i) {
+    const double c0 = thread_cpu_ms();
     const auto t0 = Clock::now();
     fn();
-    t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-    if (extra) extra->push_back(t.back());
+    wall.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    cpu.push_back(thread_cpu_ms() - c0);
   }
-  return median(t);
+  return {median(wall), median(cpu)};
+}
+
+// The same for two functions run alternately (a, b, a, b, ...), so that both see the same
+// machine state: the pair the speed targets compare.
+template <typename A, typename B>
+std::pair<Timing, Timing> time_alternating(int frames, A&& a, B&& b) {
+  a();
+  b();
+  std::vector<double> wa, ca, wb, cb;
+  for (int i = 0; i < frames; ++i) {
+    double c0 = thread_cpu_ms();
+    auto t0 = Clock::now();
+    a();
+    wa.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    ca.push_back(thread_cpu_ms() - c0);
+    c0 = thread_cpu_ms();
+    t0 = Clock::now();
+    b();
+    wb.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    cb.push_back(thread_cpu_ms() - c0);
+  }
+  return {{median(wa), median(ca)}, {median(wb), median(cb)}};
 }
 
 struct OpenCvPeers {
   bool have = false;
-  double linear = 0, cubic = 0, lanczos4 = 0;
+  Timing linear, cubic, lanczos4;
+  std::function<void(int)> run;  // one remap with the given interpolation
 };
 
 #if QIWARP_HAVE_OPENCV
 OpenCvPeers time_opencv(PixelFormat f, const std::vector<uint8_t>& frame, int w, int h,
                         const CoordMap& map, int frames) {
   OpenCvPeers p;
+  p.run = nullptr;
   int type = 0;
   switch (f) {
     case PixelFormat::kGray8: type = CV_8UC1; break;
@@ -158,15 +201,13 @@ OpenCvPeers time_opencv(PixelFormat f, const std::vector<uint8_t>& frame, int w,
       mx.at<float>(j, i) = float(map.x[std::size_t(j) * map.width + i]);
       my.at<float>(j, i) = float(map.y[std::size_t(j) * map.width + i]);
     }
-  cv::Mat m1, m2, dst;
-  cv::convertMaps(mx, my, m1, m2, CV_16SC2);
-  auto run = [&](int interp) {
-    return time_median_ms(frames, [&] { cv::remap(src, dst, m1, m2, interp, cv::BORDER_REFLECT); });
-  };
+  auto m1 = std::make_shared<cv::Mat>(), m2 = std::make_shared<cv::Mat>(), dst = std::make_shared<cv::Mat>();
+  cv::convertMaps(mx, my, *m1, *m2, CV_16SC2);
+  p.run = [src, m1, m2, dst](int interp) { cv::remap(src, *dst, *m1, *m2, interp, cv::BORDER_REFLECT); };
   p.have = true;
-  p.linear = run(cv::INTER_LINEAR);
-  p.cubic = run(cv::INTER_CUBIC);
-  p.lanczos4 = run(cv::INTER_LANCZOS4);
+  p.linear = time_median(frames, [&] { p.run(cv::INTER_LINEAR); });
+  p.cubic = time_median(frames, [&] { p.run(cv::INTER_CUBIC); });
+  p.lanczos4 = time_median(frames, [&] { p.run(cv::INTER_LANCZOS4); });
   return p;
 }
 #endif
@@ -246,8 +287,9 @@ int main(int argc, char** argv) {
   opencv = false;
 #endif
   if (!json)
-    std::printf("rt-bench %dx%d, %d frames (median), engine threads %d, OpenCV %s\n", w, h, frames, threads,
-                opencv ? "remap 1 thread, CV_16SC2 maps" : "not measured");
+    std::printf("rt-bench %dx%d, %d frames (median), engine threads %d, OpenCV %s; times are %s\n", w, h, frames,
+                threads, opencv ? "remap 1 thread, CV_16SC2 maps" : "not measured",
+                threads == 1 ? "thread CPU time (wall in brackets)" : "wall time");
 
   int failures = 0;
   for (const std::string& map_name : maps) {
@@ -260,8 +302,9 @@ int main(int argc, char** argv) {
       if (opencv) cv = time_opencv(f, frame, w, h, map, frames);
 #endif
       if (!json && cv.have)
-        std::printf("\n%s %s: OpenCV remap linear %.2f ms, cubic %.2f ms, lanczos4 %.2f ms\n", map_name.c_str(),
-                    engine::pixel_format_name(f), cv.linear, cv.cubic, cv.lanczos4);
+        std::printf("\n%s %s: OpenCV remap cpu (wall) ms: linear %.2f (%.2f), cubic %.2f (%.2f), lanczos4 %.2f (%.2f)\n",
+                    map_name.c_str(), engine::pixel_format_name(f), cv.linear.cpu_ms, cv.linear.wall_ms,
+                    cv.cubic.cpu_ms, cv.cubic.wall_ms, cv.lanczos4.cpu_ms, cv.lanczos4.wall_ms);
       for (const std::string& kname : kernels) {
         const KernelDef& k = *find_kernel(kname);
         for (const std::string& a : arith) {
@@ -277,43 +320,60 @@ int main(int argc, char** argv) {
               const auto in = engine::packed_frame(f, w, h, static_cast<const uint8_t*>(frame.data()));
               const auto dst = engine::packed_frame(f, map.width, map.height, out.data());
               std::vector<double> pre, gat;
-              const double ms = time_median_ms(frames, [&] {
+              auto ours = [&] {
                 r.process(in, dst);
                 pre.push_back(r.last_times().prefilter_ms);
                 gat.push_back(r.last_times().gather_ms);
-              });
-              const double mpix = double(map.width) * map.height / (ms * 1e3);
+              };
               const char* peer = nullptr;
               double allowed = 0;
               const bool has_target = target_for(kname, &peer, &allowed);
-              const double peer_ms = !cv.have ? 0 : (peer && std::string(peer) == "cubic" ? cv.cubic : cv.linear);
+              Timing me, peer_t;
+              if (cv.have && has_target) {
+#if QIWARP_HAVE_OPENCV
+                const int interp = std::string(peer) == "cubic" ? cv::INTER_CUBIC : cv::INTER_LINEAR;
+                std::tie(me, peer_t) = time_alternating(frames, ours, [&] { cv.run(interp); });
+#endif
+              } else {
+                me = time_median(frames, ours);
+              }
+              // Single-thread comparisons use thread CPU time (robust on a shared machine).
+              const bool use_cpu = threads == 1;
+              const double ms = use_cpu ? me.cpu_ms : me.wall_ms;
+              const double mpix = double(map.width) * map.height / (ms * 1e3);
+              const double peer_ms = use_cpu ? peer_t.cpu_ms : peer_t.wall_ms;
               const double ratio = cv.have && has_target ? ms / peer_ms : 0;
+              const double lin = use_cpu ? cv.linear.cpu_ms : cv.linear.wall_ms;
+              const double cub = use_cpu ? cv.cubic.cpu_ms : cv.cubic.wall_ms;
+              const double lan = use_cpu ? cv.lanczos4.cpu_ms : cv.lanczos4.wall_ms;
               if (json) {
                 std::printf("{\"kernel\":\"%s\",\"format\":\"%s\",\"map\":\"%s\",\"target\":\"%s\","
                             "\"arithmetic\":\"%s\",\"threads\":%d,\"width\":%d,\"height\":%d,\"frames\":%d,"
-                            "\"ms_median\":%.4f,\"mpix_per_s\":%.2f,\"prefilter_ms_median\":%.4f,"
-                            "\"gather_ms_median\":%.4f,\"map_bytes\":%zu,\"map_bytes_per_pixel\":%.3f,"
+                            "\"time\":\"%s\",\"ms_median\":%.4f,\"wall_ms_median\":%.4f,\"cpu_ms_median\":%.4f,"
+                            "\"mpix_per_s\":%.2f,\"prefilter_wall_ms_median\":%.4f,"
+                            "\"gather_wall_ms_median\":%.4f,\"map_bytes\":%zu,\"map_bytes_per_pixel\":%.3f,"
                             "\"buffer_bytes\":%zu",
                             kname.c_str(), engine::pixel_format_name(f), map_name.c_str(), t.c_str(), a.c_str(),
-                            threads, w, h, frames, ms, mpix, median(pre), median(gat), r.map_bytes(),
-                            r.map_bytes_per_pixel(), r.buffer_bytes());
+                            threads, w, h, frames, use_cpu ? "thread_cpu" : "wall", ms, me.wall_ms, me.cpu_ms, mpix,
+                            median(pre), median(gat), r.map_bytes(), r.map_bytes_per_pixel(), r.buffer_bytes());
                 if (cv.have) {
                   std::printf(",\"opencv_linear_ms_median\":%.4f,\"opencv_cubic_ms_median\":%.4f,"
                               "\"opencv_lanczos4_ms_median\":%.4f,\"ratio_vs_opencv_linear\":%.4f,"
                               "\"ratio_vs_opencv_cubic\":%.4f,\"ratio_vs_opencv_lanczos4\":%.4f",
-                              cv.linear, cv.cubic, cv.lanczos4, ms / cv.linear, ms / cv.cubic, ms / cv.lanczos4);
+                              lin, cub, lan, ms / lin, ms / cub, ms / lan);
                   if (has_target)
-                    std::printf(",\"target_peer\":\"opencv_%s\",\"target_ratio\":%.2f,\"ratio\":%.4f,\"meets_target\":%s",
-                                peer, allowed, ratio, ratio <= allowed ? "true" : "false");
+                    std::printf(",\"target_peer\":\"opencv_%s\",\"target_peer_ms_median_alternated\":%.4f,"
+                                "\"target_ratio\":%.2f,\"ratio\":%.4f,\"meets_target\":%s",
+                                peer, peer_ms, allowed, ratio, ratio <= allowed ? "true" : "false");
                 }
                 std::printf("}\n");
               } else {
-                std::printf("  %-26s %-5s %-5s %7.2f ms (prefilter %6.2f, gather %6.2f) %7.1f Mpix/s  map %.2f B/px",
-                            kname.c_str(), a.c_str(), t.c_str(), ms, median(pre), median(gat), mpix,
+                std::printf("  %-24s %-5s %-5s %7.2f ms (wall %6.2f: prefilter %5.2f, gather %5.2f) %6.1f Mpix/s map %.2f B/px",
+                            kname.c_str(), a.c_str(), t.c_str(), ms, me.wall_ms, median(pre), median(gat), mpix,
                             r.map_bytes_per_pixel());
-                if (cv.have) std::printf("  x%.2f linear x%.2f cubic", ms / cv.linear, ms / cv.cubic);
                 if (cv.have && has_target)
-                  std::printf("  [target <= %.1f x %s: %s]", allowed, peer, ratio <= allowed ? "met" : "MISSED");
+                  std::printf("  vs OpenCV %s %.2f ms: x%.2f [target <= %.1f: %s]", peer, peer_ms, ratio, allowed,
+                              ratio <= allowed ? "met" : "MISSED");
                 std::printf("\n");
               }
               std::fflush(stdout);

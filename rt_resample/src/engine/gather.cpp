@@ -138,6 +138,7 @@ void exceptions_fixed(const int16_t* const* planes, int channels, const StaticMa
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "src/engine/gather.cpp"  // relative to rt_resample/
 #include <hwy/foreach_target.h>                   // IWYU pragma: keep
+#include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
 HWY_BEFORE_NAMESPACE();
@@ -251,16 +252,22 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
       const int32_t tb = map.tile_base()[chunk];
       hn::Vec<decltype(di)> dx, dy;
       TileCoords(di, hn::Sub(hn::LoadU(di, off), hn::Set(di, tb)), S, dx, dy);
-      for (int rr = 0; rr < R; ++rr) hn::Store(RowWeight(d, wy, N, W, rows, rr, dy), d, wv + rr * N);
+      // One window row per tap row (rows == 1, the common case): the weights are wy as they are.
+      const float* wrow = wy;
+      if (rows > 1) {
+        for (int rr = 0; rr < R; ++rr) hn::Store(RowWeight(d, wy, N, W, rows, rr, dy), d, wv + rr * N);
+        wrow = wv;
+      }
       for (int c = 0; c < channels; ++c) {
         auto acc = hn::Zero(d);
         for (int rr = 0; rr < R; ++rr) {
           const float* src = planes[c] + tb + rr * S;
+          hwy::Prefetch(src + 4 * N);  // rows stream left to right: a few chunks ahead
           const auto lo = hn::LoadU(d, src), hi = hn::LoadU(d, src + N);
           auto h = hn::Mul(hn::Load(d, wx), Lookup2(d, lo, hi, dx));
           for (int tx = 1; tx < W; ++tx)
             h = hn::MulAdd(hn::Load(d, wx + tx * N), Lookup2(d, lo, hi, hn::Add(dx, hn::Set(di, tx))), h);
-          acc = hn::MulAdd(hn::Load(d, wv + rr * N), h, acc);
+          acc = hn::MulAdd(hn::Load(d, wrow + rr * N), h, acc);
         }
         hn::StoreU(acc, d, out[c] + i);  // tiles are whole vectors
       }
@@ -341,17 +348,22 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
       const int32_t tb = map.tile_base()[chunk];
       hn::Vec<decltype(d32)> dx, dy;
       TileCoords(d32, hn::Sub(hn::LoadU(d32, off), hn::Set(d32, tb)), S, dx, dy);
-      for (int rr = 0; rr < R; ++rr) hn::Store(RowWeight(d32, wy, N, W, rows, rr, dy), d32, wv + rr * N);
+      const int32_t* wrow = wy;
+      if (rows > 1) {
+        for (int rr = 0; rr < R; ++rr) hn::Store(RowWeight(d32, wy, N, W, rows, rr, dy), d32, wv + rr * N);
+        wrow = wv;
+      }
       for (int c = 0; c < channels; ++c) {
         auto acc = zero;
         for (int rr = 0; rr < R; ++rr) {
           const int16_t* src = planes[c] + tb + rr * S;
+          hwy::Prefetch(src + 4 * N);
           const auto lo = hn::PromoteTo(d32, hn::LoadU(d16h, src)), hi = hn::PromoteTo(d32, hn::LoadU(d16h, src + N));
           auto h = hn::Mul(hn::Load(d32, wxs), Lookup2(d32, lo, hi, dx));
           for (int tx = 1; tx < W; ++tx)
             h = hn::Add(h, hn::Mul(hn::Load(d32, wxs + tx * N), Lookup2(d32, lo, hi, hn::Add(dx, hn::Set(d32, tx)))));
           h = hn::ShiftRightSame(hn::Add(h, row_round), sb);
-          acc = hn::Add(acc, hn::Mul(h, hn::Load(d32, wv + rr * N)));
+          acc = hn::Add(acc, hn::Mul(h, hn::Load(d32, wrow + rr * N)));
         }
         auto v = hn::ShiftRightSame(hn::Add(acc, out_round), out_shift);
         v = hn::Min(hn::Max(v, zero), max8);
