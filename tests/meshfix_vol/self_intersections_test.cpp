@@ -51,6 +51,7 @@ TEST_CASE("intersecting pairs of the coiled capsule equal the brute force") {
   }
   CHECK(got == expect);
   CHECK(det.any(V));
+  CHECK(det.contacts(V).intersecting == pairs);  // the fast path agrees with PMP
 
   // Uncoiled (one turn less): no pair at all.
   coiled_capsule(1.0, 0.3, 0.8, 0.35, 60, 8, V, F);
@@ -93,4 +94,29 @@ TEST_CASE("near pairs: vertex-disjoint faces closer than the margin") {
   CHECK(triangle_distance(T1, T2) == doctest::Approx(0.3));
   T2 << 0.2, 0.2, -0.3, 0.3, 0.2, 0.3, 0.2, 0.3, 0.3;  // pierces
   CHECK(triangle_distance(T1, T2) == 0.0);
+}
+
+TEST_CASE("the single-pass contacts() equals PMP self_intersections and near_pairs()") {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  meshfix_vol_test::octahedron(1.0, Eigen::RowVector3d::Zero(), V, F);
+  V.row(4) << 1.5, 1.5, -0.3;
+  SelfIntersections oct(F);
+  CHECK(oct.contacts(V).intersecting == oct.intersecting_pairs(V));
+  // Coils with random vertex jitter: many adjacent-face folds and near misses.
+  coiled_capsule(1.0, 0.3, 1.3, 0.35, 80, 8, V, F);
+  SelfIntersections det(F);
+  srand(7);
+  for (int round = 0; round < 4; ++round) {
+    Eigen::MatrixXd W = V + 0.02 * round * Eigen::MatrixXd::Random(V.rows(), 3);
+    const Contacts c = det.contacts(W, 0.02);
+    CHECK(c.intersecting == det.intersecting_pairs(W));
+    const auto near = det.near_pairs(W, 0.02);
+    REQUIRE(c.near.size() == near.size());
+    for (size_t i = 0; i < near.size(); ++i) {
+      CHECK(c.near[i].first == near[i].first);
+      CHECK(c.near[i].second == near[i].second);
+    }
+    MESSAGE("jitter " << 0.02 * round << ": " << c.intersecting.size() << " pairs, " << c.near.size() << " near pairs");
+  }
 }

@@ -47,8 +47,9 @@ CmcfResult cmcf_flow(const Eigen::MatrixXd& V0n, const Eigen::MatrixXi& F,
   CmcfResult r;
   r.states.push_back(V0n);
   auto t0 = std::chrono::steady_clock::now();
-  int pairs = static_cast<int>(detector.intersecting_pairs(V0n).size());
+  int pairs = static_cast<int>(detector.contacts(V0n).intersecting.size());
   r.detect_seconds += seconds_since(t0);
+  r.counted_seconds += seconds_since(t0);
   r.detected_pairs += pairs;
   r.pairs.push_back(pairs);
   if (progress) progress(0, pairs);
@@ -78,9 +79,18 @@ CmcfResult cmcf_flow(const Eigen::MatrixXd& V0n, const Eigen::MatrixXi& F,
     V = std::move(next);
     r.solve_seconds += seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
-    pairs = static_cast<int>(detector.intersecting_pairs(V).size());
+    // Between the first and the last state only "any intersection left?" matters: CGAL's
+    // early-exit test answers it; the full list is made for the final, intersection-free state
+    // (empty) and every tenth step (progress, pairs/s).
+    const bool count = k % 10 == 0;
+    if (count) {
+      pairs = static_cast<int>(detector.contacts(V).intersecting.size());
+      r.detected_pairs += pairs;
+      r.counted_seconds += seconds_since(t0);
+    } else {
+      pairs = detector.any(V) ? -1 : 0;
+    }
     r.detect_seconds += seconds_since(t0);
-    r.detected_pairs += pairs;
     r.states.push_back(V);
     r.pairs.push_back(pairs);
     if (progress) progress(k, pairs);

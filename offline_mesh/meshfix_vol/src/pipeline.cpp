@@ -60,19 +60,22 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
   p.add({"phi", [options](PipelineState& s, const ProgressFn& progress) {
            const auto t0 = Clock::now();
            const Eigen::MatrixXd V0n = s.normalization.apply(s.V0);
-           int first_pairs = -1;
+           int first_pairs = -1, last_counted = 0;
            s.flow = cmcf_flow(V0n, s.F, *s.detector, options.cmcf, [&](int k, int pairs) {
              if (first_pairs < 0) first_pairs = pairs;
-             const double frac = first_pairs > 0 ? 1.0 - static_cast<double>(pairs) / first_pairs : 1.0;
-             if (progress) progress("phi", std::clamp(frac, 0.0, 1.0), "step " + std::to_string(k) + ", " + std::to_string(pairs) + " intersecting pairs");
+             if (pairs >= 0) last_counted = pairs;
+             const double frac = first_pairs > 0 ? 1.0 - static_cast<double>(last_counted) / first_pairs : 1.0;
+             if (progress)
+               progress("phi", std::clamp(frac, 0.0, 1.0),
+                        "step " + std::to_string(k) + (pairs >= 0 ? ", " + std::to_string(pairs) + " intersecting pairs" : ", still intersecting"));
            });
            s.report.phi_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-           s.report.intersecting_pairs = s.flow.pairs.front();
+           s.report.intersecting_pairs = static_cast<int>(s.detector->intersecting_pairs(V0n).size());  // PMP's count
            s.report.flow_steps = static_cast<int>(s.flow.states.size()) - 1;
            s.report.detect_seconds = s.flow.detect_seconds;
            s.report.detect_calls = static_cast<long long>(s.flow.states.size());
            s.report.pairs_per_second =
-               s.flow.detect_seconds > 0 ? static_cast<double>(s.flow.detected_pairs) / s.flow.detect_seconds : 0;
+               s.flow.counted_seconds > 0 ? static_cast<double>(s.flow.detected_pairs) / s.flow.counted_seconds : 0;
            if (!s.flow.intersection_free)
              throw std::runtime_error("cMCF did not remove all self-intersections within " +
                                       std::to_string(options.cmcf.max_steps) + " steps (" +
@@ -96,7 +99,8 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
            });
            s.report.psi_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
            if (!s.reverse.intersection_free) throw std::logic_error("reverse flow ended with intersections");
-           s.U0 = s.normalization.invert(s.reverse.U0);
+           // Nothing to undo when the input was intersection-free: keep its coordinates bit-exact.
+           s.U0 = s.flow.states.size() == 1 ? s.V0 : s.normalization.invert(s.reverse.U0);
            s.report.contact_rounds = s.reverse.contact_rounds;
            s.report.max_fixed_vertices = s.reverse.max_fixed_vertices;
            s.report.near_pairs_u0 = s.reverse.near_pairs;

@@ -181,19 +181,20 @@ class ArapStep {
   Eigen::LLT<Eigen::MatrixXd> schur_llt_;
 };
 
-struct Contacts {
+struct Violations {
   std::vector<std::pair<int, int>> pairs;  // violating pairs (intersecting or closing in)
   std::vector<std::pair<int, int>> repel;  // all pairs that push each other away next step
 };
 
-Contacts find_contacts(const Eigen::MatrixXd& U, const Eigen::MatrixXd& Uprev, const Eigen::MatrixXi& F,
+Violations find_contacts(const Eigen::MatrixXd& U, const Eigen::MatrixXd& Uprev, const Eigen::MatrixXi& F,
                        const SelfIntersections& detector, double margin, ReverseFlowResult& stats) {
   auto t0 = Clock::now();
-  Contacts c;
-  c.pairs = detector.intersecting_pairs(U);
+  Violations c;
+  const Contacts found = detector.contacts(U, margin);
+  c.pairs = found.intersecting;
   c.repel = c.pairs;
   if (margin > 0) {
-    for (const NearPair& p : detector.near_pairs(U, margin)) {
+    for (const NearPair& p : found.near) {
       c.repel.emplace_back(p.first, p.second);
       const double before = triangle_distance(face_triangle(Uprev, F, p.first), face_triangle(Uprev, F, p.second));
       if (p.distance < before) c.pairs.emplace_back(p.first, p.second);
@@ -226,7 +227,7 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
   ReverseFlowResult r;
   const int K = static_cast<int>(states.size()) - 1;
   Eigen::MatrixXd U = states.back();
-  if (detector.any(U)) throw std::invalid_argument("reverse flow: the last flow state still self-intersects");
+  if (!detector.contacts(U).intersecting.empty()) throw std::invalid_argument("reverse flow: the last flow state still self-intersects");
   Eigen::MatrixXd f_ext = Eigen::MatrixXd::Zero(U.rows(), 3);
   const int total = K + options.relaxation_steps;
 
@@ -239,7 +240,7 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
     Eigen::MatrixXd Unew = Uprev;
     arap.solve(Unew, options.iterations);
     for (;;) {
-      const Contacts c = find_contacts(Unew, Uprev, F, detector, options.margin, r);
+      const Violations c = find_contacts(Unew, Uprev, F, detector, options.margin, r);
       add_repulsion(Unew, F, c.repel, mass, options.repulsion, next_force);
       if (c.pairs.empty()) break;
       std::vector<int> verts;
@@ -263,7 +264,7 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
     Eigen::MatrixXd registered = rigid_register(Unew, P, mass);
     r.register_seconds += since(t0);
     t0 = Clock::now();
-    const bool clean = !detector.any(registered);
+    const bool clean = detector.contacts(registered).intersecting.empty();
     r.detect_seconds += since(t0);
     U = clean ? std::move(registered) : std::move(Unew);
     ++r.steps;
@@ -276,7 +277,7 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
   // Relaxation at t = 0 while faces are closer than the margin: the repulsion pushes them apart.
   if (options.margin > 0) {
     for (int i = 0; i < options.relaxation_steps; ++i) {
-      if (detector.near_pairs(U, options.margin).empty()) break;
+      if (detector.contacts(U, options.margin).near.empty()) break;
       step(states.front());
       ++r.relaxation_steps;
       if (progress) progress(K + i + 1, total);
@@ -284,7 +285,7 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
   }
   if (progress) progress(total, total);
   r.U0 = U;
-  r.intersection_free = detector.intersecting_pairs(U).empty();
+  r.intersection_free = detector.intersecting_pairs(U).empty();  // CGAL PMP's own answer
   r.min_separation = options.margin;
   if (options.margin > 0) {
     const auto near = detector.near_pairs(U, options.margin);

@@ -15,6 +15,12 @@ struct NearPair {
   double distance = 0;
 };
 
+// Everything the flows need to know about one state, from one box-intersection pass.
+struct Contacts {
+  std::vector<std::pair<int, int>> intersecting;  // as intersecting_pairs()
+  std::vector<NearPair> near;                     // as near_pairs(), empty when margin = 0
+};
+
 class SelfIntersections {
  public:
   // F: #F x 3 faces of a closed, edge-manifold, consistently oriented mesh (check_input's
@@ -28,6 +34,11 @@ class SelfIntersections {
   // intersection + exact predicates; faces sharing an edge or vertex count only when they overlap
   // beyond it; a zero-area face is reported as (f, f)). Sorted, first <= second.
   std::vector<std::pair<int, int>> intersecting_pairs(const Eigen::MatrixXd& V) const;
+
+  // Same pairs as intersecting_pairs() (and near_pairs() for margin > 0) from a single pass of
+  // CGAL's box intersection over arrays with cheap bounding-box rejections before the exact
+  // predicates: the fast path used at every flow step. Tests compare it with PMP's answer.
+  Contacts contacts(const Eigen::MatrixXd& V, double margin = 0) const;
 
   // True as soon as one intersecting pair exists (cheaper than listing them all).
   bool any(const Eigen::MatrixXd& V) const;
