@@ -3,3 +3,22 @@ qiwarp_add_doctest(NAME meshfix_vol_map_tests
   SOURCES bar_fixture.cpp map_to_input_test.cpp check_volume_mesh_test.cpp applications_test.cpp
   LIBS meshfix_vol_map
   LABELS meshfix_vol)
+
+# The tools end to end: the demo writes an Ω mesh and its input, the validator accepts it (0),
+# answers 2 for a missing file, and both tools refuse bad usage (2).
+set(demo_dir ${CMAKE_CURRENT_BINARY_DIR}/apps_demo)
+add_test(NAME meshfix_vol_apps_demo COMMAND meshfix-vol-apps --demo ${demo_dir})
+set_tests_properties(meshfix_vol_apps_demo PROPERTIES FIXTURES_SETUP meshfix_vol_apps_demo
+                     LABELS meshfix_vol PASS_REGULAR_EXPRESSION "\"omega_valid\": true")
+add_test(NAME meshfix_check_cli_valid COMMAND meshfix-check ${demo_dir}/omega.mesh --against ${demo_dir}/bar.off)
+set_tests_properties(meshfix_check_cli_valid PROPERTIES FIXTURES_REQUIRED meshfix_vol_apps_demo
+                     LABELS meshfix_vol PASS_REGULAR_EXPRESSION "\"valid\": true")
+add_test(NAME meshfix_check_cli_unreadable
+         COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:meshfix-check> -DEXPECT=2
+                 "-DARGS=${demo_dir}/missing.mesh;--against;${demo_dir}/bar.off"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+add_test(NAME meshfix_vol_apps_usage
+         COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:meshfix-vol-apps> -DEXPECT=2 "-DARGS=--handle;x"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+set_tests_properties(meshfix_check_cli_unreadable meshfix_vol_apps_usage PROPERTIES
+                     FIXTURES_REQUIRED meshfix_vol_apps_demo LABELS meshfix_vol)

@@ -1,0 +1,6 @@
+# Runs CMD with ARGS and fails unless its exit status is EXPECT (ctest's WILL_FAIL cannot tell
+# "unreadable" (2) from "invalid" (1)).
+execute_process(COMMAND ${CMD} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL EXPECT)
+  message(FATAL_ERROR "exit status ${rc}, expected ${EXPECT}\nstdout: ${out}\nstderr: ${err}")
+endif()
