@@ -54,7 +54,9 @@ const char kHelp[] =
     "  --repeat N            apply the warp N times, unclipped and unquantized in between\n"
     "  --border MODE         half-symmetric (default) | whole-symmetric | clamp | constant\n"
     "  --fill V              value outside the image with --border constant (default 0)\n"
-    "  --depth 8|16          sample depth of PNG/PGM/PPM output (default: the input's; PFM is float)\n"
+    "  --depth 8|16          sample depth of PNG/PGM/PPM output (default: 16 for 16-bit input, else\n"
+    "                        8); an integer input's range is scaled onto it; PFM output is float\n"
+    "                        in the input's units\n"
     "  --quiet               no progress on stderr\n"
     "  --list-kernels        the kernels of this build\n"
     "  --simd-targets        the build architecture and the Highway SIMD targets this CPU runs\n"
@@ -379,8 +381,20 @@ int run(int argc, char** argv) {
 
   t0 = std::chrono::steady_clock::now();
   const int out_depth = depth ? depth : in.format == platform::SampleFormat::kU16 ? 16 : 8;
-  if (platform::file_format_for(out_path) == platform::FileFormat::kPfm) {
+  const bool pfm = platform::file_format_for(out_path) == platform::FileFormat::kPfm;
+  if (pfm) {
     platform::write_image(out_path, convert_image<float>(ImageView<const double>(img.view())).view());
+  } else {
+    // Integer output: an integer input's range (its maxval) maps onto the output's; float input is
+    // taken as already in the output's units.
+    const double out_max = out_depth == 16 ? 65535.0 : 255.0;
+    if (in.format != platform::SampleFormat::kF32 && in.max_value != out_max) {
+      const double scale = out_max / in.max_value;
+      for (double& v : img.samples()) v *= scale;
+      log("rt-warp: samples scaled by %g (input range 0..%d, output 0..%g)\n", scale, in.max_value, out_max);
+    }
+  }
+  if (pfm) {
   } else if (out_depth == 16) {
     platform::write_image(out_path, convert_image<uint16_t>(ImageView<const double>(img.view())).view());
   } else {

@@ -168,6 +168,19 @@ TEST_CASE("rt-warp: exact results for simple warps, unclipped repeats, kernel li
   const Run fe = rt_warp("--undistort " + kData + "/calib/ros_equidistant_512.yaml " + kDir + "/big.png " + kDir + "/fe.png");
   CHECK(fe.status == 0);
   CHECK(fe.err.find("fisheye") != std::string::npos);
+  // 16-bit in, 16-bit out by default; --depth 8 scales the range down.
+  Image<uint16_t> deep(12, 4, 1);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 12; ++x) deep.view().at(x, y) = uint16_t(x * 5000 + y * 7);
+  platform::write_image(kDir + "/deep.png", deep.view());
+  REQUIRE(rt_warp("--quiet --kernel bspline1 --translate 1,0 " + kDir + "/deep.png " + kDir + "/deep2.png").status == 0);
+  const auto d2 = platform::read_image(kDir + "/deep2.png");
+  REQUIRE(d2.format == platform::SampleFormat::kU16);
+  for (int x = 1; x < 12; ++x) CHECK(d2.u16.view().at(x, 2) == deep.view().at(x - 1, 2));
+  REQUIRE(rt_warp("--quiet --depth 8 " + kDir + "/deep.png " + kDir + "/shallow.pgm").status == 0);
+  const auto sh = platform::read_image(kDir + "/shallow.pgm");
+  REQUIRE(sh.format == platform::SampleFormat::kU8);
+  CHECK(sh.u8.view().at(11, 0) == 214);  // 55000 * 255 / 65535 = 214.0
   // --remap with a PFM map: a horizontal flip of a 5x3 crop.
   Image<float> flip(5, 3, 3);
   for (int y = 0; y < 3; ++y)
