@@ -212,6 +212,15 @@ OpenCvPeers time_opencv(PixelFormat f, const std::vector<uint8_t>& frame, int w,
 }
 #endif
 
+// Single-thread streaming bandwidth (bytes read + written per second) of memcpy over buffers far
+// larger than the caches: the denominator of the memory floor.
+double copy_bandwidth_bytes_per_s() {
+  const std::size_t n = std::size_t(64) << 20;
+  std::vector<uint8_t> a(n, 1), b(n, 2);
+  const Timing t = time_median(5, [&] { std::memcpy(b.data(), a.data(), n); });
+  return 2.0 * double(n) / (t.cpu_ms * 1e-3);
+}
+
 // The kernels the targets name, falling back to the published ones when qi-design has not written
 // the optimized ones yet.
 std::vector<std::string> default_kernels() {
@@ -291,6 +300,8 @@ int main(int argc, char** argv) {
                 threads, opencv ? "remap 1 thread, CV_16SC2 maps" : "not measured",
                 threads == 1 ? "thread CPU time (wall in brackets)" : "wall time");
 
+  const double bandwidth = copy_bandwidth_bytes_per_s();
+  if (!json) std::printf("single-thread copy bandwidth %.1f GB/s (read + write)\n", bandwidth * 1e-9);
   int failures = 0;
   for (const std::string& map_name : maps) {
     const CoordMap map = make_map(map_name, w, h);
@@ -322,8 +333,8 @@ int main(int argc, char** argv) {
               std::vector<double> pre, gat;
               auto ours = [&] {
                 r.process(in, dst);
-                pre.push_back(r.last_times().prefilter_ms);
-                gat.push_back(r.last_times().gather_ms);
+                pre.push_back(threads == 1 ? r.last_times().prefilter_cpu_ms : r.last_times().prefilter_ms);
+                gat.push_back(threads == 1 ? r.last_times().gather_cpu_ms : r.last_times().gather_ms);
               };
               const char* peer = nullptr;
               double allowed = 0;
@@ -343,6 +354,11 @@ int main(int argc, char** argv) {
               const double mpix = double(map.width) * map.height / (ms * 1e3);
               const double peer_ms = use_cpu ? peer_t.cpu_ms : peer_t.wall_ms;
               const double ratio = cv.have && has_target ? ms / peer_ms : 0;
+              // Floor: the frame read and written once, the map read once, and every coefficient
+              // plane written by the prefilter and read back by the gather.
+              const double coeff_bytes = double(r.plane_bytes());
+              const double floor_bytes = double(frame.size() + out.size() + r.map_bytes()) + 2.0 * coeff_bytes;
+              const double floor_ms = floor_bytes / bandwidth * 1e3;
               const double lin = use_cpu ? cv.linear.cpu_ms : cv.linear.wall_ms;
               const double cub = use_cpu ? cv.cubic.cpu_ms : cv.cubic.wall_ms;
               const double lan = use_cpu ? cv.lanczos4.cpu_ms : cv.lanczos4.wall_ms;
@@ -350,12 +366,12 @@ int main(int argc, char** argv) {
                 std::printf("{\"kernel\":\"%s\",\"format\":\"%s\",\"map\":\"%s\",\"target\":\"%s\","
                             "\"arithmetic\":\"%s\",\"threads\":%d,\"width\":%d,\"height\":%d,\"frames\":%d,"
                             "\"time\":\"%s\",\"ms_median\":%.4f,\"wall_ms_median\":%.4f,\"cpu_ms_median\":%.4f,"
-                            "\"mpix_per_s\":%.2f,\"prefilter_wall_ms_median\":%.4f,"
-                            "\"gather_wall_ms_median\":%.4f,\"map_bytes\":%zu,\"map_bytes_per_pixel\":%.3f,"
-                            "\"buffer_bytes\":%zu",
+                            "\"mpix_per_s\":%.2f,\"prefilter_ms_median\":%.4f,"
+                            "\"gather_ms_median\":%.4f,\"map_bytes\":%zu,\"map_bytes_per_pixel\":%.3f,"
+                            "\"buffer_bytes\":%zu,\"memory_floor_ms\":%.4f",
                             kname.c_str(), engine::pixel_format_name(f), map_name.c_str(), t.c_str(), a.c_str(),
                             threads, w, h, frames, use_cpu ? "thread_cpu" : "wall", ms, me.wall_ms, me.cpu_ms, mpix,
-                            median(pre), median(gat), r.map_bytes(), r.map_bytes_per_pixel(), r.buffer_bytes());
+                            median(pre), median(gat), r.map_bytes(), r.map_bytes_per_pixel(), r.buffer_bytes(), floor_ms);
                 if (cv.have) {
                   std::printf(",\"opencv_linear_ms_median\":%.4f,\"opencv_cubic_ms_median\":%.4f,"
                               "\"opencv_lanczos4_ms_median\":%.4f,\"ratio_vs_opencv_linear\":%.4f,"
@@ -368,8 +384,8 @@ int main(int argc, char** argv) {
                 }
                 std::printf("}\n");
               } else {
-                std::printf("  %-24s %-5s %-5s %7.2f ms (wall %6.2f: prefilter %5.2f, gather %5.2f) %6.1f Mpix/s map %.2f B/px",
-                            kname.c_str(), a.c_str(), t.c_str(), ms, me.wall_ms, median(pre), median(gat), mpix,
+                std::printf("  %-24s %-5s %-5s %7.2f ms (prefilter %5.2f, gather %5.2f; wall %6.2f) %6.1f Mpix/s map %.2f B/px",
+                            kname.c_str(), a.c_str(), t.c_str(), ms, median(pre), median(gat), me.wall_ms, mpix,
                             r.map_bytes_per_pixel());
                 if (cv.have && has_target)
                   std::printf("  vs OpenCV %s %.2f ms: x%.2f [target <= %.1f: %s]", peer, peer_ms, ratio, allowed,

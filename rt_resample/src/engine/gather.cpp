@@ -228,6 +228,9 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
   HWY_ALIGN float tail[detail::kMaxLanes];
   HWY_ALIGN float wv[(StaticMap::kMaxTileRows + 16) * detail::kMaxLanes];
   const bool tiles = map.tile_lanes() == int(N);
+  const std::size_t chunk0 = tiles ? std::size_t(row) * std::size_t(map.chunks_per_row()) : 0;
+  const uint8_t* const tile_rows = map.tile_rows();
+  const int32_t* const tile_base = map.tile_base();
   const auto inv_phases = hn::Set(d, 1.0f / 256);
   const auto max_off = hn::Set(di, map.max_offset());
   ForEachChunk(map, row, N, [&](int i, const int32_t* off, const uint16_t* ph, int n) {
@@ -246,10 +249,10 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
       hn::Store(a, d, wx + t * N);
       hn::Store(b, d, wy + t * N);
     }
-    const std::size_t chunk = std::size_t(row) * map.chunks_per_row() + std::size_t(i) / N;
-    if (tiles && map.tile_rows()[chunk]) {
-      const int rows = map.tile_rows()[chunk], R = rows + W - 1;
-      const int32_t tb = map.tile_base()[chunk];
+    const std::size_t chunk = chunk0 + std::size_t(i) / N;
+    if (tiles && tile_rows[chunk]) {
+      const int rows = tile_rows[chunk], R = rows + W - 1;
+      const int32_t tb = tile_base[chunk];
       hn::Vec<decltype(di)> dx, dy;
       TileCoords(di, hn::Sub(hn::LoadU(di, off), hn::Set(di, tb)), S, dx, dy);
       // One window row per tap row (rows == 1, the common case): the weights are wy as they are.
@@ -332,6 +335,9 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
   HWY_ALIGN int32_t wxs[16 * detail::kMaxLanes];
   HWY_ALIGN int32_t wv[(StaticMap::kMaxTileRows + 16) * detail::kMaxLanes];
   const bool tiles = map.tile_lanes() == int(N);
+  const std::size_t chunk0 = tiles ? std::size_t(row) * std::size_t(map.chunks_per_row()) : 0;
+  const uint8_t* const tile_rows = map.tile_rows();
+  const int32_t* const tile_base = map.tile_base();
   ForEachChunk(map, row, N, [&](int i, const int32_t* off, const uint16_t* ph, int n) {
     const auto o = hn::Min(hn::Max(hn::LoadU(d32, off), zero), max_off);
     const auto p = hn::BitCast(d32, hn::PromoteTo(hn::RebindToUnsigned<decltype(d32)>(), hn::LoadU(du16, ph)));
@@ -340,12 +346,12 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
     const auto pxK = hn::Mul(px, hn::Set(d32, K));
     const auto pyW = hn::Mul(py, hn::Set(d32, W));
     for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, pyW), d32, wy + t * N);
-    const std::size_t chunk = std::size_t(row) * map.chunks_per_row() + std::size_t(i) / N;
-    if (tiles && map.tile_rows()[chunk]) {
+    const std::size_t chunk = chunk0 + std::size_t(i) / N;
+    if (tiles && tile_rows[chunk]) {
       // Gather-free: single weights (x from the table of singles), window rows promoted to int32.
       for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, hn::Mul(px, hn::Set(d32, W))), d32, wxs + t * N);
-      const int rows = map.tile_rows()[chunk], R = rows + W - 1;
-      const int32_t tb = map.tile_base()[chunk];
+      const int rows = tile_rows[chunk], R = rows + W - 1;
+      const int32_t tb = tile_base[chunk];
       hn::Vec<decltype(d32)> dx, dy;
       TileCoords(d32, hn::Sub(hn::LoadU(d32, off), hn::Set(d32, tb)), S, dx, dy);
       const int32_t* wrow = wy;

@@ -20,13 +20,20 @@ inline uint32_t read_sample(const ChannelSource& in, int x, int y) {
 }
 
 // Fills the plane's padding from its interior by the border rule: the columns of every interior
-// row, then whole padded rows.
+// row (source columns computed once, the rule is the same for every row), then whole padded rows.
 template <typename T>
 void fill_padding(T* plane, const PlaneLayout& l, Border mode) {
+  constexpr int kMaxPad = 64;
+  int left[kMaxPad], right[kMaxPad];
+  const int pad = l.pad < kMaxPad ? l.pad : kMaxPad;
+  for (int k = 0; k < pad; ++k) {
+    left[k] = int(extend_index(-pad + k, l.width, mode));
+    right[k] = int(extend_index(l.width + k, l.width, mode));
+  }
   for (int y = 0; y < l.height; ++y) {
     T* row = plane + l.index(0, y);
-    for (int x = -l.pad; x < 0; ++x) row[x] = row[extend_index(x, l.width, mode)];
-    for (int x = l.width; x < l.width + l.pad; ++x) row[x] = row[extend_index(x, l.width, mode)];
+    for (int k = 0; k < pad; ++k) row[-pad + k] = row[left[k]];
+    for (int k = 0; k < pad; ++k) row[l.width + k] = row[right[k]];
   }
   const std::size_t row_bytes = sizeof(T) * std::size_t(l.width + 2 * l.pad);
   for (int y = -l.pad; y < 0; ++y)

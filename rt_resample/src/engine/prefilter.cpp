@@ -289,10 +289,12 @@ struct RowRing {
 // hands each finished row to row_done(y, row). The look-ahead makes the truncated backward
 // recursion agree with the exact one to 1e-10 relative (LinePlan::settle_rows), and the working
 // set stays a few hundred rows instead of whole planes.
+// direct_out: when non-null, finished rows are written straight into this plane (layout
+// indexing) and row_done is not called (the float path: same type, no conversion).
 template <class A, class RowDone>
 void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                     const PlaneLayout& layout, int input_shift, typename A::T* scratch,
-                    RowDone&& row_done) {
+                    typename A::T* direct_out, RowDone&& row_done) {
   using T = typename A::T;
   const typename A::D d;
   const size_t N = hn::Lanes(d);
@@ -379,25 +381,26 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
     const int yb = std::min(h, y0 + B);
     const int y_end = yb + rs.settle >= h ? h : yb + rs.settle;
     produce_forward(y_end);
+    // Rows of the band go to the output directly when it has the work type; the look-ahead rows
+    // (and, otherwise, every row) live in the small state ring.
+    auto state_row = [&](int y) { return direct_out && y < yb ? direct_out + layout.index(0, y) : cring.row(y); };
     for (int y = y_end - 1; y >= y0; --y) {
-      T* out = cring.row(y);
+      T* out = state_row(y);
       if (m > 0) {
         const T* next[detail::kMaxIfirHalf];
-        for (int l = 1; l <= m; ++l) next[l - 1] = y + l < y_end ? cring.row(y + l) : nullptr;
+        for (int l = 1; l <= m; ++l) next[l - 1] = y + l < y_end ? state_row(y + l) : nullptr;
         RowBackward<A>(d, cols, w, y, fring.row(y), next, out);
       } else {
         std::memcpy(out, fring.row(y), sizeof(T) * std::size_t(w));
       }
-      if (y < yb) row_done(y, out);
+      if (y < yb && !direct_out) row_done(y, out);
     }
   }
 }
 
 void PrefilterF32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                   const PlaneLayout& layout, float* plane, float* scratch) {
-  PrefilterPlane<FloatArith>(in, rows, cols, layout, 0, scratch, [&](int y, const float* row) {
-    std::memcpy(plane + layout.index(0, y), row, sizeof(float) * std::size_t(layout.width));
-  });
+  PrefilterPlane<FloatArith>(in, rows, cols, layout, 0, scratch, plane, [](int, const float*) {});
   detail::fill_padding(plane, layout, rows.mode);
 }
 
@@ -409,7 +412,7 @@ void PrefilterFixed(const ChannelSource& in, const LinePlan& rows, const LinePla
   const size_t N = hn::Lanes(d32);
   const int sh = q.work_bits - q.coeff_bits;
   const auto round = hn::Set(d32, sh ? 1 << (sh - 1) : 0);
-  PrefilterPlane<FixedArith>(in, rows, cols, layout, q.work_bits, scratch, [&](int y, const int32_t* src) {
+  PrefilterPlane<FixedArith>(in, rows, cols, layout, q.work_bits, scratch, nullptr, [&](int y, const int32_t* src) {
     int16_t* dst = plane + layout.index(0, y);
     int x = 0;
     for (; x + int(N) <= layout.width; x += int(N)) {

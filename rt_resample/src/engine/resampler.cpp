@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -95,6 +96,11 @@ CoordMap chroma_map(const CoordMap& luma, int cw, int ch, int sy, double oy) {
 }
 
 using Clock = std::chrono::steady_clock;
+double thread_cpu_ms() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -346,6 +352,7 @@ void Resampler::process(const ConstFrameView& in, const FrameView& out) {
   m.in = in;
   m.out = out;
   const auto t0 = Clock::now();
+  const double c0 = thread_cpu_ms();
   const int channels = m.channels_total();
   struct BandCtx {
     Impl* impl;
@@ -358,11 +365,14 @@ void Resampler::process(const ConstFrameView& in, const FrameView& out) {
   m.pool->run(channels, [](void* ctx, int t) { static_cast<Impl*>(ctx)->prefilter_channel(t); }, &m);
   const auto t1 = Clock::now();
   m.times.prefilter_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  const double c1 = thread_cpu_ms();
+  m.times.prefilter_cpu_ms = c1 - c0;
   m.pool->run(ctx.tasks, [](void* c, int t) {
     auto* b = static_cast<BandCtx*>(c);
     b->impl->gather_band(t, b->tasks);
   }, &ctx);
   m.times.gather_ms = ms_since(t1);
+  m.times.gather_cpu_ms = thread_cpu_ms() - c1;
 }
 
 namespace {
@@ -458,6 +468,15 @@ std::size_t Resampler::buffer_bytes() const {
   }
   for (const auto& s : impl_->scratch)
     b += s.f.size * 4 + s.i.size * 4 + s.row_f.size * 4 + s.row_u8.size;
+  return b;
+}
+
+std::size_t Resampler::plane_bytes() const {
+  std::size_t b = 0;
+  for (const Grid& g : impl_->grids) {
+    for (const auto& p : g.planes_f) b += p.size * sizeof(float);
+    for (const auto& p : g.planes_q) b += p.size * sizeof(int16_t);
+  }
   return b;
 }
 

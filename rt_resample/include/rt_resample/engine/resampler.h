@@ -44,6 +44,10 @@ struct ResamplerOptions {
 struct StageTimes {
   double prefilter_ms = 0;  // unpack + prefilter of every channel
   double gather_ms = 0;     // gather-and-weight + pack of every channel
+  // CPU time of the calling thread in the same stages: with threads == 1 the stage cost without
+  // the time other processes held the core (what rt-bench reports on a shared machine).
+  double prefilter_cpu_ms = 0;
+  double gather_cpu_ms = 0;
 };
 
 class Resampler {
@@ -75,7 +79,8 @@ class Resampler {
   const KernelDef& kernel() const;
 
   std::size_t map_bytes() const;     // the static maps (luma and chroma grids)
-  std::size_t buffer_bytes() const;  // coefficient planes and scratch
+  std::size_t buffer_bytes() const;  // coefficient planes, planar copies and scratch
+  std::size_t plane_bytes() const;   // the coefficient planes alone (written and read per frame)
   double map_bytes_per_pixel() const;
   const StageTimes& last_times() const;
   // e.g. "sacht-quadratic rgb24 1920x1080->1920x1080 fixed AVX3 1 thread, map 6.0 B/px".
