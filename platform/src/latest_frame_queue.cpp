@@ -4,10 +4,10 @@
 
 namespace platform {
 
-LatestFrameQueue::LatestFrameQueue(const ImageFormat& format, int depth) : depth_(depth) {
+LatestFrameQueue::LatestFrameQueue(size_t raw_bytes, int depth) : depth_(depth) {
   if (depth < 1) throw std::invalid_argument("queue depth must be at least 1");
   slots_.resize(size_t(depth) + 2);
-  for (auto& s : slots_) s.image = rt_resample::Image<uint8_t>(format.width, format.height, format.channels);
+  for (auto& s : slots_) s.raw.assign(raw_bytes, 0);
   free_.reserve(slots_.size());
   pending_.reserve(slots_.size());
   for (auto& s : slots_) free_.push_back(&s);

@@ -63,7 +63,12 @@ void Pipeline::start() {
     work_format_ = decoder_.output_format();
     out_format_ = processor_.prepare(work_format_);
     out_image_ = rt_resample::Image<uint8_t>(out_format_.width, out_format_.height, out_format_.channels);
-    queue_ = std::make_unique<LatestFrameQueue>(work_format_, options_.queue_depth);
+    // MJPEG frames vary; a JPEG larger than the RGB image it decodes to is not a camera's.
+    const size_t raw = source_.format() == PixelFormat::kMJPEG
+                           ? size_t(size.width) * size.height * 3
+                           : packed_frame_bytes(source_.format(), size.width, size.height);
+    queue_ = std::make_unique<LatestFrameQueue>(raw, options_.queue_depth);
+    work_image_ = rt_resample::Image<uint8_t>(work_format_.width, work_format_.height, work_format_.channels);
     sink_.open(out_format_, options_.sink_fps);
   } catch (...) {
     source_.stop();
@@ -102,6 +107,13 @@ void Pipeline::capture_loop() {
   int64_t idle_ns = 0;
   constexpr int kPollMs = 100;  // how quickly a stop request is noticed
   const bool live = source_.live();
+  if (live && options_.realtime_capture) {
+    // The capture thread mostly sleeps in poll(); a low real-time priority lets it take its
+    // buffer back and requeue it the moment the driver is done. Refused without privileges: fine.
+    sched_param sp{};
+    sp.sched_priority = sched_get_priority_min(SCHED_FIFO) + 1;
+    capture_realtime_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+  }
   while (!stop_.load()) {
     // A pulled source produces only when there is room: nothing is generated just to be dropped.
     Slot* slot = nullptr;
@@ -143,18 +155,14 @@ void Pipeline::capture_loop() {
     last_sequence = frame.sequence;
     have_last = true;
     if (!slot) slot = queue_->begin_write();
-    try {
-      decoder_.decode(frame, slot->image.view());
-    } catch (const std::exception&) {
-      // A corrupt compressed frame is dropped, not fatal (webcams emit them on USB hiccups).
+    const bool copied = copy_frame_packed(frame, slot->raw.data(), slot->raw.size(), &slot->frame);
+    if (!slot->frame.capture_ns) slot->frame.capture_ns = last_frame_ns;
+    source_.release(frame);
+    if (!copied) {  // an oversized compressed frame
       queue_->abort_write(slot);
-      source_.release(frame);
       ++corrupt_;
       continue;
     }
-    slot->sequence = frame.sequence;
-    slot->capture_ns = frame.capture_ns ? frame.capture_ns : last_frame_ns;
-    source_.release(frame);
     queue_->commit_write(slot);
     ++captured_;
   }
@@ -180,8 +188,24 @@ void Pipeline::process_loop() {
       continue;
     }
     try {
-      processor_.process(slot->image.view(), out_image_.view());
-      sink_.write(out_image_.view(), slot->sequence);
+      // Packed RGB24 / grey is the working image itself; the rest is decoded here, off the
+      // capture thread, so driver buffers are never held for long.
+      const Frame& f = slot->frame;
+      rt_resample::ImageView<uint8_t> work = work_image_.view();
+      if (f.format == PixelFormat::kRGB24 || f.format == PixelFormat::kGREY) {
+        work = rt_resample::interleaved_view(slot->raw.data(), f.width, f.height, work_format_.channels);
+      } else {
+        try {
+          decoder_.decode(f, work);
+        } catch (const std::runtime_error&) {
+          // A corrupt compressed frame is dropped, not fatal (webcams emit them on USB hiccups).
+          queue_->end_read(slot);
+          ++corrupt_;
+          continue;
+        }
+      }
+      processor_.process(work, out_image_.view());
+      sink_.write(out_image_.view(), f.sequence);
     } catch (const SinkClosed&) {
       queue_->end_read(slot);
       stop_.store(true);  // the consumer went away: a clean end
@@ -191,7 +215,7 @@ void Pipeline::process_loop() {
       fail(e.what(), false, SourceErrorKind::kIo);
       continue;
     }
-    const int64_t latency = monotonic_ns() - slot->capture_ns;
+    const int64_t latency = monotonic_ns() - slot->frame.capture_ns;
     queue_->end_read(slot);
     {
       std::lock_guard<std::mutex> lock(stats_mutex_);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cstring>
 #include <ctime>
 
 #include "platform/frame.h"
@@ -123,6 +124,34 @@ void set_packed_planes(Frame& f, const uint8_t* data) {
       f.plane[2] = f.plane[1] + w * h;
       break;
   }
+}
+
+bool copy_frame_packed(const Frame& f, uint8_t* dst, size_t capacity, Frame* out) {
+  *out = f;
+  out->buffer_index = -1;
+  if (f.format == PixelFormat::kMJPEG) {
+    if (f.bytes_used > capacity) return false;
+    std::memcpy(dst, f.plane[0], f.bytes_used);
+    out->plane[0] = dst;
+    return true;
+  }
+  const size_t need = packed_frame_bytes(f.format, f.width, f.height);
+  if (need > capacity) return false;
+  out->bytes_used = need;
+  set_packed_planes(*out, dst);
+  const size_t cw = size_t(f.width + 1) / 2, ch = size_t(f.height + 1) / 2;
+  for (int p = 0; p < 3 && out->plane[p]; ++p) {
+    size_t row = out->stride[p], rows = size_t(f.height);
+    if (p > 0 && (f.format == PixelFormat::kNV12 || f.format == PixelFormat::kI420)) rows = ch;
+    if (p > 0 && f.format == PixelFormat::kI420) row = cw;
+    uint8_t* d = const_cast<uint8_t*>(out->plane[p]);
+    if (f.stride[p] == row) {
+      std::memcpy(d, f.plane[p], row * rows);
+    } else {
+      for (size_t y = 0; y < rows; ++y) std::memcpy(d + y * row, f.plane[p] + y * f.stride[p], row);
+    }
+  }
+  return true;
 }
 
 int64_t monotonic_ns() {

@@ -118,6 +118,7 @@ void V4L2Capture::map_buffers() {
   if (req.count < 2)
     throw SourceError(SourceErrorKind::kIo, path_ + ": the driver granted only " + std::to_string(req.count) + " buffer(s)");
   buffers_.resize(req.count);
+  buffer_count_ = req.count;
   for (uint32_t i = 0; i < req.count; ++i) {
     v4l2_buffer b{};
     b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
@@ -135,6 +136,7 @@ void V4L2Capture::map_buffers() {
     e.index = i;
     e.flags = O_CLOEXEC | O_RDONLY;
     if (dev.xioctl(VIDIOC_EXPBUF, &e) == 0) buffers_[i].dmabuf_fd = e.fd;
+    dmabuf_exported_ = buffers_[0].dmabuf_fd >= 0;
   }
   for (uint32_t i = 0; i < req.count; ++i) {
     v4l2_buffer b{};
@@ -260,8 +262,8 @@ std::string V4L2Capture::describe() const {
   if (device_) s += " (" + device_->card() + ")";
   s += " " + to_string(size_) + " " + pixel_format_name(format_);
   if (fps_ > 0) s += " " + fps_text(fps_) + " fps";
-  s += ", " + std::to_string(buffers_.size()) + " mmap buffers";
-  if (!buffers_.empty() && buffers_[0].dmabuf_fd >= 0) s += ", DMABUF exported";
+  s += ", " + std::to_string(buffer_count_) + " mmap buffers";
+  if (dmabuf_exported_) s += ", DMABUF exported";
   return s;
 }
 

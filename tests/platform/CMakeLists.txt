@@ -34,3 +34,6 @@ add_test(NAME rt_camera.exit_codes COMMAND sh -c
   "${cam} --bogus 2>/dev/null; a=$?; ${cam} --source v4l2:/dev/video-qiwarp-none 2>/dev/null; b=$?; \
    ${cam} --source synthetic --size 640x480 --frames 1 2>/dev/null; c=$?; echo \"codes $a $b $c\"")
 set_tests_properties(rt_camera.exit_codes PROPERTIES LABELS "platform;cli" PASS_REGULAR_EXPRESSION "codes 2 1 2")
+
+# The real-driver test under qemu lives in tests/vm (its own folder: initramfs, kernel, guest code).
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../vm ${CMAKE_CURRENT_BINARY_DIR}/../vm)

@@ -129,16 +129,16 @@ TEST_CASE("synthetic source: content is the documented pattern, scrolling 3 px p
 }
 
 TEST_CASE("latest-frame-wins queue: the newest frame survives, drops are counted") {
-  LatestFrameQueue q({8, 2, 1}, 1);
+  LatestFrameQueue q(16, 1);
   for (uint64_t s = 0; s < 3; ++s) {
     Slot* w = q.begin_write();
-    w->sequence = s;
+    w->frame.sequence = s;
     q.commit_write(w);
   }
   CHECK(q.dropped() == 2);
   Slot* r = q.begin_read(10);
   REQUIRE(r);
-  CHECK(r->sequence == 2);
+  CHECK(r->frame.sequence == 2);
   q.end_read(r);
   CHECK(q.begin_read(10) == nullptr);
   // Pulled mode: with one pending frame, there is no room for a second.

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <string>
 #include <unistd.h>
 
 #include "platform/synthetic_source.h"
@@ -14,7 +15,7 @@
 using namespace platform;
 
 namespace {
-int max_difference(FrameProcessor& a, FrameProcessor& b, Size size, int channels) {
+int max_difference(FrameProcessor& a, FrameProcessor& b, Size size, int channels, long* beyond) {
   rt_resample::Image<uint8_t> in(size.width, size.height, channels);
   for (int y = 0; y < size.height; ++y)
     for (int x = 0; x < size.width; ++x)
@@ -31,15 +32,23 @@ int max_difference(FrameProcessor& a, FrameProcessor& b, Size size, int channels
     const int d = std::abs(int(oa.samples()[i]) - int(ob.samples()[i]));
     worst = std::max(worst, d);
     differing += d != 0;
+    *beyond += d > 1;
   }
-  MESSAGE(a.describe() << ": max |engine - reference| = " << worst << " LSB, " << differing << " samples differ");
+  MESSAGE(a.describe() << ": max |engine - reference| = " << worst << " LSB, " << differing << " samples differ, "
+                       << *beyond << " by more than 1");
   return worst;
 }
 }  // namespace
 
+// For a continuous generator the engine matches the reference to 1 LSB. A discontinuous one
+// (sacht-quadratic: phi jumps by 0.04 at +-1/2) differs by much more wherever a map position lies
+// within 1/512 px of a jump, because the engine stores positions on a 1/256 px grid: that is
+// bounded to a small fraction of samples here and reported.
 TEST_CASE("engine and reference processors agree to 1 LSB") {
-  const rt_resample::KernelDef* kernel = rt_resample::default_kernel();
+  for (const char* name : {"omoms3", "keys", "sacht-quadratic"}) {
+  const rt_resample::KernelDef* kernel = rt_resample::find_kernel(name);
   REQUIRE(kernel);
+  const bool continuous = std::string(name) != "sacht-quadratic";
   if (!have_engine()) {
     MESSAGE("this build has no real-time engine: only the reference path is available");
     return;
@@ -63,7 +72,10 @@ TEST_CASE("engine and reference processors agree to 1 LSB") {
       opt.calibration = path;
       EngineWarpProcessor engine(*kernel, opt);
       ReferenceWarpProcessor reference(*kernel, opt);
-      CHECK(max_difference(engine, reference, {320, 240}, channels) <= 1);
+      long beyond = 0;
+      const int worst = max_difference(engine, reference, {320, 240}, channels, &beyond);
+      if (continuous) CHECK(worst <= 1);
+      else CHECK(beyond < 320 * 240 * channels / 100);
     }
   // A calibration for another size is refused by prepare(), with both sizes in the message.
   WarpProcessorOptions opt;
@@ -71,4 +83,5 @@ TEST_CASE("engine and reference processors agree to 1 LSB") {
   EngineWarpProcessor engine(*kernel, opt);
   CHECK_THROWS_WITH_AS(engine.prepare({640, 480, 3}), doctest::Contains("320x240"), std::invalid_argument);
   std::remove(path);
+  }
 }

@@ -26,6 +26,11 @@ struct Frame {
 // after the other, as packed_frame_bytes() counts them).
 void set_packed_planes(Frame& frame, const uint8_t* data);
 
+// Copies a frame's planes tightly packed into dst (capacity bytes) and describes the copy in *out
+// (same format, size, sequence, time; planes into dst). MJPEG copies bytes_used. Returns false when
+// the frame does not fit.
+bool copy_frame_packed(const Frame& frame, uint8_t* dst, size_t capacity, Frame* out);
+
 // Nanoseconds on CLOCK_MONOTONIC (the clock V4L2 and libcamera timestamp frames with).
 int64_t monotonic_ns();
 

@@ -9,21 +9,21 @@
 #include <mutex>
 #include <vector>
 
-#include "platform/pixel_format.h"
-#include "rt_resample/image.h"
+#include "platform/frame.h"
 
 namespace platform {
 
+// One captured frame, copied out of the driver's buffer (so that buffer goes straight back to
+// the driver) in its capture format; decoding happens on the processing thread.
 struct Slot {
-  rt_resample::Image<uint8_t> image;
-  uint64_t sequence = 0;
-  int64_t capture_ns = 0;
+  std::vector<uint8_t> raw;
+  Frame frame;  // planes point into raw
 };
 
 class LatestFrameQueue {
  public:
-  // depth pending frames + one being filled + one being processed.
-  LatestFrameQueue(const ImageFormat& format, int depth);
+  // depth pending frames + one being filled + one being processed, each of raw_bytes.
+  LatestFrameQueue(size_t raw_bytes, int depth);
 
   // Producer: a slot to fill (never blocks: recycles the oldest pending one when none is free).
   Slot* begin_write();

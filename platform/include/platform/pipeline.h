@@ -24,6 +24,9 @@ struct PipelineOptions {
   int processing_cpu = -1;   // pin the processing thread to this CPU (-1: not pinned)
   int capture_cpu = -1;
   int stall_timeout_ms = 3000;  // no frame for this long: the source is stuck (an error)
+  // Live sources: run the capture thread SCHED_FIFO when the system allows it (root or
+  // CAP_SYS_NICE), so a busy processing thread never delays returning buffers to the driver.
+  bool realtime_capture = true;
   double sink_fps = 0;          // announced to the sink (Y4M header, V4L2 output)
   YuvOptions yuv;
 };
@@ -74,7 +77,7 @@ class Pipeline {
   FrameDecoder decoder_;
   ImageFormat work_format_, out_format_;
   std::unique_ptr<LatestFrameQueue> queue_;
-  rt_resample::Image<uint8_t> out_image_;
+  rt_resample::Image<uint8_t> work_image_, out_image_;
   std::thread capture_thread_, process_thread_;
   std::atomic<bool> stop_{false}, finished_{false}, capture_done_{false};
   std::atomic<uint64_t> captured_{0}, processed_{0}, gaps_{0}, corrupt_{0};
@@ -87,6 +90,11 @@ class Pipeline {
   std::mutex error_mutex_;
   PipelineResult result_;
   bool started_ = false;
+  std::atomic<bool> capture_realtime_{false};
+
+ public:
+  // Whether the capture thread got SCHED_FIFO (valid once frames flow).
+  bool capture_is_realtime() const { return capture_realtime_.load(); }
 };
 
 }  // namespace platform

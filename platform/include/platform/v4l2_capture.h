@@ -50,7 +50,9 @@ class V4L2Capture : public FrameSource {
   Size size_;
   size_t bytes_per_line_ = 0;
   double fps_ = 0;
+  size_t buffer_count_ = 0;  // what the driver granted (kept for describe() after stop())
   bool streaming_ = false;
+  bool dmabuf_exported_ = false;
   std::string notes_;
 };
 

@@ -1,0 +1,373 @@
+// Runs inside the qemu guest the vm test boots (tests/vm/CMakeLists.txt, scripts/vm/): real V4L2
+// capture from the vivid driver through the real pipeline, and the failure paths a real driver
+// produces. Nothing of the kernel interface is mocked.
+//
+// Working directory /data holds vivid-640x480.yml (the calibration the pipeline undistorts with).
+#include <doctest/doctest.h>
+
+#include <linux/videodev2.h>
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <thread>
+
+#include "platform/frame_decoder.h"
+#include "platform/pipeline.h"
+#include "platform/v4l2_capture.h"
+#include "platform/v4l2_device.h"
+#include "platform/v4l2_output.h"
+#include "platform/warp_processor.h"
+#include "rt_resample/kernels.h"
+
+using namespace platform;
+
+namespace {
+
+const char* kCalibration = "vivid-640x480.yml";
+constexpr Size k640x480{640, 480};
+
+// vivid's capture and output nodes (the guest loads vivid with one capture and one output node).
+std::string vivid_node(bool capture) {
+  for (const auto& path : find_v4l2_nodes(capture)) {
+    V4L2Device d(path);
+    if (d.driver() == "vivid") return path;
+  }
+  return {};
+}
+
+const rt_resample::KernelDef& kernel() {
+  const rt_resample::KernelDef* k = rt_resample::default_kernel();
+  REQUIRE(k);
+  return *k;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Sets a vivid control by name on the capture node (its test controls live on every node).
+void set_vivid_control(const std::string& node, const std::string& name, int64_t value) {
+  V4L2Device d(node);
+  const auto id = d.find_control(name);
+  REQUIRE_MESSAGE(id.has_value(), "vivid has no control '" << name << "'");
+  d.set_control(*id, value);
+}
+
+bool realtime = false;  // whether the last run_pipeline's capture thread ran SCHED_FIFO
+
+PipelineResult run_pipeline(FrameSource& src, FrameProcessor& proc, FrameSink& sink, PipelineOptions opt,
+                            double limit_s, const std::function<void(Pipeline&)>& during = {}) {
+  Pipeline p(src, proc, sink, opt);
+  p.start();
+  const auto t0 = std::chrono::steady_clock::now();
+  bool acted = false;
+  while (!p.finished() && seconds_since(t0) < limit_s) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (during && !acted && seconds_since(t0) > 1.0) {
+      during(p);
+      acted = true;
+    }
+  }
+  const bool timed_out = !p.finished();
+  realtime = p.capture_is_realtime();
+  p.request_stop();
+  PipelineResult r = p.join();
+  CHECK_MESSAGE(!timed_out, "the pipeline did not finish within " << limit_s << " s");
+  return r;
+}
+
+class CountingSink : public FrameSink {
+ public:
+  void open(const ImageFormat& f, double) override { format = f; }
+  void write(rt_resample::ImageView<const uint8_t>, uint64_t) override { ++frames; }
+  std::string describe() const override { return "count"; }
+  ImageFormat format;
+  uint64_t frames = 0;
+};
+
+}  // namespace
+
+TEST_CASE("vivid: devices are there and enumerate") {
+  const std::string cap = vivid_node(true), out = vivid_node(false);
+  REQUIRE_MESSAGE(!cap.empty(), describe_v4l2_devices());
+  REQUIRE(!out.empty());
+  std::printf("%s", describe_v4l2_devices().c_str());
+  V4L2Device d(cap);
+  bool has_yuyv = false;
+  for (const auto& f : d.enumerate_formats(V4L2_BUF_TYPE_VIDEO_CAPTURE)) has_yuyv |= f.fourcc == V4L2_PIX_FMT_YUYV;
+  CHECK(has_yuyv);
+}
+
+TEST_CASE("vivid: 640x480 YUYV through the pipeline (undistortion) into vivid's output device") {
+  const std::string cap = vivid_node(true), out = vivid_node(false);
+  SourceRequest req;
+  req.size = k640x480;
+  req.format = PixelFormat::kYUYV;
+  req.fps = 5;      // what vivid sustains at 640x480 under software emulation on a busy host
+  req.buffers = 8;
+  V4L2Capture src(cap, req);
+  WarpProcessorOptions wopt;
+  wopt.calibration = kCalibration;
+  auto proc = make_warp_processor(kernel(), wopt);
+  V4L2Output sink(out);
+  PipelineOptions opt;
+  opt.max_frames = 20;
+  opt.queue_depth = 2;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PipelineResult r = run_pipeline(src, *proc, sink, opt, 60);
+  const double s = seconds_since(t0);
+  std::printf("vivid pipeline: %s; %s\n  %llu frames captured, %llu processed, %llu queue drops, %llu sequence gaps in %.2f s: %s\n",
+              src.describe().c_str(), proc->describe().c_str(), (unsigned long long)r.captured,
+              (unsigned long long)r.processed, (unsigned long long)r.queue_dropped,
+              (unsigned long long)r.sequence_gaps, s, format_stats(r.total).c_str());
+  CHECK_MESSAGE(!r.failed, r.error);
+  std::printf("capture thread SCHED_FIFO: %s\n", realtime ? "yes" : "no");
+  CHECK(src.format() == PixelFormat::kYUYV);
+  CHECK(src.size() == k640x480);
+  CHECK(r.processed == 20);
+  CHECK(sink.frames_written() == 20);
+  CHECK(r.captured >= 20);
+  CHECK(r.sequence_gaps == 0);  // the driver's sequence numbers are contiguous
+  // Capture sustains vivid's rate: at least 90 % of the requested rate over the run (processing is
+  // slower under emulation: the queue drops frames, latest wins, but the driver loses none).
+  const double capture_fps = double(r.captured) / r.total.seconds;
+  std::printf("vivid capture rate: %.2f fps (requested %.1f, device says %.1f)\n", capture_fps, req.fps, src.fps());
+  CHECK(src.fps() == doctest::Approx(req.fps).epsilon(0.01));
+  CHECK(capture_fps >= 0.9 * req.fps);
+}
+
+TEST_CASE("vivid: a captured YUYV frame rectified by the pipeline matches the offline reference") {
+  const std::string cap = vivid_node(true);
+  SourceRequest req;
+  req.size = k640x480;
+  req.format = PixelFormat::kYUYV;
+  V4L2Capture src(cap, req);
+  src.start();
+  Frame f;
+  const auto t0 = std::chrono::steady_clock::now();
+  AcquireStatus st = AcquireStatus::kTimeout;
+  for (int i = 0; i < 5;) {  // skip the first frames, take the fifth
+    st = src.acquire(f, 2000);
+    REQUIRE(seconds_since(t0) < 10);
+    if (st != AcquireStatus::kFrame) continue;
+    if (++i < 5) src.release(f);
+  }
+  // The same pixel-format path the pipeline takes: YUYV -> RGB (FrameDecoder), then warp.
+  std::vector<uint8_t> yuyv(f.plane[0], f.plane[0] + f.stride[0] * size_t(f.height));
+  const size_t stride = f.stride[0];
+  src.release(f);
+  src.stop();
+  Frame saved = f;
+  saved.plane[0] = yuyv.data();
+  saved.stride[0] = stride;
+  FrameDecoder dec;
+  dec.prepare(PixelFormat::kYUYV, k640x480);
+  rt_resample::Image<uint8_t> rgb(640, 480, 3);
+  dec.decode(saved, rgb.view());
+
+  // The frame is not flat (vivid's colour bars and text), so the comparison means something.
+  int lo = 255, hi = 0;
+  for (uint8_t v : rgb.samples()) lo = std::min<int>(lo, v), hi = std::max<int>(hi, v);
+  CHECK(hi - lo > 100);
+
+  // The pipeline's processor (the real-time engine) against rt_resample's double reference path
+  // (what rt-warp runs offline) on the same decoded frame. For a continuous generator phi the two
+  // agree to 1 LSB everywhere. A discontinuous phi (sacht-quadratic jumps by 0.04 at +-1/2) turns
+  // the engine's 1/256-pixel position grid into large errors where a position lies within 1/512
+  // px of a jump: that is measured and reported, and must stay rare.
+  struct Case {
+    const char* kernel;
+    bool continuous;
+  };
+  for (Case c : {Case{"omoms3", true}, Case{"bspline3", true}, Case{nullptr, false}}) {
+    const rt_resample::KernelDef* k = c.kernel ? rt_resample::find_kernel(c.kernel) : &kernel();
+    REQUIRE(k);
+    CAPTURE(k->name);
+    WarpProcessorOptions wopt;
+    wopt.calibration = kCalibration;
+    auto live = make_warp_processor(*k, wopt);     // what rt-camera runs
+    ReferenceWarpProcessor offline(*k, wopt);      // rt_resample's double reference (rt-warp)
+    const ImageFormat lf = live->prepare({640, 480, 3});
+    const ImageFormat of = offline.prepare({640, 480, 3});
+    REQUIRE(lf == of);
+    rt_resample::Image<uint8_t> a(lf.width, lf.height, 3), b(of.width, of.height, 3);
+    live->process(rgb.view(), a.view());
+    offline.process(rgb.view(), b.view());
+    int worst = 0;
+    long differ = 0, beyond = 0;
+    for (size_t i = 0; i < a.samples().size(); ++i) {
+      const int d = std::abs(int(a.samples()[i]) - int(b.samples()[i]));
+      worst = std::max(worst, d);
+      differ += d != 0;
+      beyond += d > 1;
+    }
+    std::printf("offline check %s: %s vs reference: max difference %d LSB, %ld of %zu samples differ, %ld by more than 1\n",
+                k->name, live->describe().c_str(), worst, differ, a.samples().size(), beyond);
+    if (c.continuous) CHECK(worst <= 1);
+    else CHECK(double(beyond) / double(a.samples().size()) < 0.01);
+  }
+}
+
+TEST_CASE("vivid: failures a real driver produces are reported, never a hang") {
+  const std::string cap = vivid_node(true);
+  SourceRequest req;
+  req.size = k640x480;
+  req.format = PixelFormat::kYUYV;
+
+  SUBCASE("no such device") {
+    V4L2Capture none("/dev/video63", req);
+    CHECK_THROWS_AS(none.start(), SourceError);
+    try {
+      none.start();
+    } catch (const SourceError& e) {
+      CHECK(e.kind() == SourceErrorKind::kNoDevice);
+      std::printf("no such device: %s\n", e.what());
+    }
+  }
+  SUBCASE("device busy: a second stream on the same node") {
+    V4L2Capture first(cap, req);
+    first.start();
+    V4L2Capture second(cap, req);
+    try {
+      second.start();
+      FAIL("a second capture started on a busy device");
+    } catch (const SourceError& e) {
+      std::printf("busy: %s\n", e.what());
+      CHECK(e.kind() == SourceErrorKind::kBusy);
+    }
+    first.stop();
+    V4L2Capture third(cap, req);  // stopping returned the buffers: the node is free again
+    CHECK_NOTHROW(third.start());
+  }
+  SUBCASE("unsupported format and size: the nearest is negotiated and said") {
+    SourceRequest odd = req;
+    odd.format = PixelFormat::kMJPEG;  // vivid has no compressed formats
+    odd.size = {643, 479};
+    V4L2Capture c(cap, odd);
+    c.start();
+    std::printf("negotiated: %s; notes: %s\n", c.describe().c_str(), c.notes().c_str());
+    CHECK(c.format() != PixelFormat::kMJPEG);
+    CHECK(c.notes().find("mjpeg") != std::string::npos);
+    CHECK(c.notes().find("643x479") != std::string::npos);
+    Frame f;
+    AcquireStatus st;
+    const auto t0 = std::chrono::steady_clock::now();
+    while ((st = c.acquire(f, 500)) != AcquireStatus::kFrame && seconds_since(t0) < 10) {
+    }
+    CHECK(st == AcquireStatus::kFrame);
+  }
+  SUBCASE("calibration size differs from the stream size") {
+    SourceRequest small = req;
+    small.size = {320, 240};
+    V4L2Capture c(cap, small);
+    WarpProcessorOptions wopt;
+    wopt.calibration = kCalibration;
+    auto proc = make_warp_processor(kernel(), wopt);
+    CountingSink sink;
+    Pipeline p(c, *proc, sink, PipelineOptions{});
+    try {
+      p.start();
+      FAIL("a 640x480 calibration was used on a 320x240 stream");
+    } catch (const std::invalid_argument& e) {
+      std::printf("calibration size: %s\n", e.what());
+      CHECK(std::string(e.what()).find("is for 640x480 images but the stream is " + to_string(c.size())) != std::string::npos);
+    }
+    V4L2Capture again(cap, req);  // the failed start stopped the stream and closed the node
+    CHECK_NOTHROW(again.start());
+  }
+  SUBCASE("VIDIOC_STREAMON error injected") {
+    set_vivid_control(cap, "Inject VIDIOC_STREAMON Error", 1);
+    V4L2Capture c(cap, req);
+    try {
+      c.start();
+      FAIL("STREAMON did not fail");
+    } catch (const SourceError& e) {
+      std::printf("streamon: %s\n", e.what());
+      CHECK(std::string(e.what()).find("VIDIOC_STREAMON") != std::string::npos);
+    }
+    V4L2Capture again(cap, req);
+    CHECK_NOTHROW(again.start());
+  }
+  SUBCASE("EINTR: signals hitting the capture thread") {
+    static std::atomic<int> hits{0};
+    struct sigaction sa {};
+    sa.sa_handler = [](int) { ++hits; };
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;  // no SA_RESTART: poll/ioctl really return EINTR
+    sigaction(SIGUSR1, &sa, nullptr);
+    V4L2Capture c(cap, req);
+    c.start();
+    std::atomic<bool> done{false};
+    const pthread_t me = pthread_self();
+    std::thread storm([&] {
+      while (!done) {
+        pthread_kill(me, SIGUSR1);
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    });
+    uint64_t frames = 0, last = 0, gaps = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (frames < 30 && seconds_since(t0) < 20) {
+      Frame f;
+      if (c.acquire(f, 1000) != AcquireStatus::kFrame) continue;
+      if (frames && f.sequence != last + 1) gaps += f.sequence - last - 1;
+      last = f.sequence;
+      ++frames;
+      c.release(f);
+    }
+    done = true;
+    storm.join();
+    std::printf("EINTR: %llu frames, %d signals, %llu sequence gaps\n", (unsigned long long)frames, hits.load(),
+                (unsigned long long)gaps);
+    CHECK(frames == 30);  // every interrupted poll/ioctl was retried: no error, no lost buffer
+    CHECK(hits.load() > 100);
+    signal(SIGUSR1, SIG_IGN);
+  }
+  SUBCASE("stuck device: every buffer dropped -> timeout error") {
+    set_vivid_control(cap, "Percentage of Dropped Buffers", 100);
+    V4L2Capture c(cap, req);
+    WarpProcessorOptions wopt;
+    wopt.calibration = kCalibration;
+    auto proc = make_warp_processor(kernel(), wopt);
+    CountingSink sink;
+    PipelineOptions opt;
+    opt.stall_timeout_ms = 1500;
+    const auto t0 = std::chrono::steady_clock::now();
+    const PipelineResult r = run_pipeline(c, *proc, sink, opt, 20);
+    const double s = seconds_since(t0);
+    set_vivid_control(cap, "Percentage of Dropped Buffers", 0);
+    std::printf("stuck: after %.2f s: %s\n", s, r.error.c_str());
+    CHECK(r.failed);
+    CHECK(r.source_error_kind == SourceErrorKind::kStuck);
+    CHECK(s < 6);
+  }
+}
+
+// Last: vivid's disconnect removes the nodes for good.
+TEST_CASE("vivid: the device vanishing mid-stream (ENODEV) ends the run with that reason") {
+  const std::string cap = vivid_node(true);
+  SourceRequest req;
+  req.size = k640x480;
+  req.format = PixelFormat::kYUYV;
+  V4L2Capture src(cap, req);
+  WarpProcessorOptions wopt;
+  wopt.calibration = kCalibration;
+  auto proc = make_warp_processor(kernel(), wopt);
+  CountingSink sink;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PipelineResult r = run_pipeline(src, *proc, sink, PipelineOptions{}, 30, [&](Pipeline&) {
+    set_vivid_control(cap, "Disconnect", 1);
+  });
+  std::printf("disconnect: after %.2f s, %llu frames: %s\n", seconds_since(t0), (unsigned long long)sink.frames,
+              r.error.c_str());
+  CHECK(sink.frames > 0);
+  CHECK(r.failed);
+  CHECK(r.source_error_kind == SourceErrorKind::kVanished);
+  CHECK(seconds_since(t0) < 10);
+}
