@@ -27,6 +27,13 @@
 #include "rt_resample/simd_targets.h"
 #include "rt_resample/warps.h"
 
+#include "rt_resample/engine/static_map.h"
+#include "rt_resample/reference.h"
+
+#if QIWARP_HAVE_PLATFORM
+#include "platform/image_file.h"
+#endif
+
 #if QIWARP_HAVE_OPENCV
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -56,6 +63,10 @@ const char kHelp[] =
     "  --threads N          engine threads (default 1; OpenCV is always run with 1)\n"
     "  --size WxH           frame size (default 1920x1080; the maps scale with it)\n"
     "  --no-opencv          skip the OpenCV peers\n"
+    "  --quality [A.png,..] instead of timing: on each image (default: python3-skimage's astronaut\n"
+    "                       and camera) and map, the PSNR of 1/256-pixel phases against exact\n"
+    "                       phases (double reference), and the largest difference of the fixed and\n"
+    "                       float engine from the double reference at the quantized phases\n"
     "  -h, --help           this text\n"
     "\n"
     "Numbers measured under qemu (aarch64 cross builds) are emulation, not timings.\n";
@@ -241,6 +252,64 @@ bool target_for(const std::string& kernel, const char** peer, double* ratio) {
   return false;
 }
 
+#if QIWARP_HAVE_PLATFORM
+// Double reference at a map: prefilter, then reconstruction (interleaved channels).
+std::vector<double> reference_at(const std::vector<double>& img, int w, int h, int ch, const KernelDef& k,
+                                 const CoordMap& map) {
+  std::vector<double> c = img;
+  reference::prefilter(interleaved_view(c.data(), w, h, ch), k, {});
+  std::vector<double> out(std::size_t(map.width) * map.height * ch);
+  reference::resample(interleaved_view<const double>(c.data(), w, h, ch), map, k, {},
+                      interleaved_view(out.data(), map.width, map.height, ch));
+  return out;
+}
+
+int run_quality(const std::vector<std::string>& images, const std::vector<std::string>& kernels,
+                const std::vector<std::string>& maps, bool json) {
+  for (const std::string& path : images) {
+    const platform::ImageFile f = platform::read_image(path);
+    if (f.format != platform::SampleFormat::kU8 || (f.channels() != 1 && f.channels() != 3))
+      throw std::runtime_error(path + ": --quality takes 8-bit gray or RGB images");
+    const int w = f.width(), h = f.height(), ch = f.channels();
+    const std::vector<uint8_t>& bytes = f.u8.samples();
+    const std::vector<double> img(bytes.begin(), bytes.end());
+    const PixelFormat fmt = ch == 1 ? PixelFormat::kGray8 : PixelFormat::kRgb24;
+    for (const std::string& map_name : maps) {
+      const CoordMap map = make_map(map_name, w, h);
+      for (const std::string& kname : kernels) {
+        const KernelDef& k = *find_kernel(kname);
+        const engine::PlaneLayout L = engine::plane_layout_for(w, h, k.support);
+        const CoordMap qmap = engine::StaticMap(map, k.support, L, {}).quantized_positions();
+        const auto exact = reference_at(img, w, h, ch, k, map);
+        const auto quant = reference_at(img, w, h, ch, k, qmap);
+        double se = 0;
+        for (std::size_t i = 0; i < exact.size(); ++i) se += (exact[i] - quant[i]) * (exact[i] - quant[i]);
+        const double psnr = 10 * std::log10(255.0 * 255.0 * double(exact.size()) / se);
+        double worst[2] = {0, 0};
+        for (int a = 0; a < 2; ++a) {
+          engine::ResamplerOptions o;
+          o.arithmetic = a == 0 ? Arithmetic::kFixed : Arithmetic::kFloat;
+          engine::Resampler r(k, fmt, w, h, map, o);
+          std::vector<uint8_t> out(bytes.size());
+          r.process(interleaved_view<const uint8_t>(bytes.data(), w, h, ch), interleaved_view(out.data(), w, h, ch));
+          for (std::size_t i = 0; i < out.size(); ++i)
+            worst[a] = std::max(worst[a], std::fabs(out[i] - std::min(255.0, std::max(0.0, quant[i]))));
+        }
+        if (json)
+          std::printf("{\"image\":\"%s\",\"map\":\"%s\",\"kernel\":\"%s\",\"phases\":256,"
+                      "\"phase_psnr_db\":%.3f,\"fixed_max_abs_diff\":%.3f,\"float_max_abs_diff\":%.3f}\n",
+                      path.c_str(), map_name.c_str(), kname.c_str(), psnr, worst[0], worst[1]);
+        else
+          std::printf("%-50s %-9s %-18s phase PSNR %6.2f dB  fixed max |d| %.3f  float(u8) max |d| %.3f\n",
+                      path.c_str(), map_name.c_str(), kname.c_str(), psnr, worst[0], worst[1]);
+        std::fflush(stdout);
+      }
+    }
+  }
+  return 0;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -248,6 +317,9 @@ int main(int argc, char** argv) {
   int frames = 25, threads = 1, w = 1920, h = 1080;
   std::vector<std::string> kernels, formats = {"gray8", "rgb24"}, maps = {"undistort", "rotate7"};
   std::vector<std::string> targets = available_simd_targets(), arith = {"fixed", "float"};
+  bool quality = false;
+  std::vector<std::string> quality_images = {"/usr/lib/python3/dist-packages/skimage/data/astronaut.png",
+                                             "/usr/lib/python3/dist-packages/skimage/data/camera.png"};
   targets.erase(std::remove_if(targets.begin(), targets.end(),
                                [](const std::string& t) { return t == "SCALAR" || t == "EMU128" || t == "SSSE3"; }),
                 targets.end());
@@ -262,6 +334,10 @@ int main(int argc, char** argv) {
       return 0;
     } else if (a == "--json") json = true;
     else if (a == "--no-opencv") opencv = false;
+    else if (a == "--quality") {
+      quality = true;
+      if (i + 1 < argc && argv[i + 1][0] != '-') quality_images = split(argv[++i]);
+    }
     else if (a == "--frames") frames = parse_int(value(), "--frames", 1, 100000);
     else if (a == "--threads") threads = parse_int(value(), "--threads", 1, 256);
     else if (a == "--kernels") kernels = split(value());
@@ -284,6 +360,18 @@ int main(int argc, char** argv) {
     PixelFormat pf;
     if (!engine::parse_pixel_format(f, &pf)) usage_error("unknown format '" + f + "'");
     fmts.push_back(pf);
+  }
+  if (quality) {
+#if QIWARP_HAVE_PLATFORM
+    try {
+      return run_quality(quality_images, kernels, maps, json);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rt-bench: %s\n", e.what());
+      return 1;
+    }
+#else
+    usage_error("--quality needs PNG input (rt_platform), absent from this build");
+#endif
   }
   for (const std::string& a : arith)
     if (a != "fixed" && a != "float") usage_error("unknown arithmetic '" + a + "' (fixed, float)");
