@@ -15,6 +15,7 @@
 #include "quality_experiments.h"
 #include "rt_resample/image_convert.h"
 #include "rt_resample/kernels.h"
+#include "rt_resample/quality.h"
 
 namespace {
 
@@ -22,6 +23,7 @@ using namespace rt_resample;
 
 const char kHelp[] =
     "usage: rt-quality [--images A.png,B.png] [--kernels all|k1,k2] [--out DIR] [--fast]\n"
+    "       rt-quality --compare REFERENCE IMAGE   (prints PSNR and SSIM of IMAGE over the disc)\n"
     "\n"
     "Experiments per kernel and image (PSNR over the central disc of radius 0.4 min(W,H), MSE pooled\n"
     "over channels, peak 255, unclipped float result; SSIM over the same disc):\n"
@@ -125,6 +127,14 @@ int run(int argc, char** argv) {
     else if (a == "--kernels") kernels = value();
     else if (a == "--out") out_dir = value();
     else if (a == "--fast") fast = true;
+    else if (a == "--compare") {
+      const std::string ref = value(), img = value();
+      const Image<double> r = load(ref), t = load(img);
+      if (r.width() != t.width() || r.height() != t.height() || r.channels() != t.channels())
+        throw std::runtime_error("--compare: " + ref + " and " + img + " differ in size or channels");
+      std::printf("psnr_db %.6f\nssim %.6f\n", psnr_disc(r.view(), t.view()), ssim_disc(r.view(), t.view()));
+      return 0;
+    }
     else throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
   }
   std::vector<const KernelDef*> ks;

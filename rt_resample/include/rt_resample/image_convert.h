@@ -34,4 +34,10 @@ Image<D> convert_image(ImageView<const S> in) {
   return out;
 }
 
+// The same from a mutable view.
+template <typename D, typename S>
+Image<D> convert_image(ImageView<S> in) {
+  return convert_image<D>(ImageView<const S>(in));
+}
+
 }  // namespace rt_resample

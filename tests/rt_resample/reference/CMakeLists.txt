@@ -38,3 +38,10 @@ else()
   message(WARNING "OpenCV not found: the camera-map comparison with OpenCV is not built "
                   "(scripts/install-deps.sh installs libopencv-dev)")
 endif()
+
+# The bench's PSNR / SSIM against scikit-image's (python3-skimage, installed by install-deps.sh).
+if(TARGET rt-quality)
+  add_test(NAME rt_resample_metrics_vs_skimage
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/metrics_vs_skimage.sh $<TARGET_FILE:rt-warp> $<TARGET_FILE:rt-quality>)
+  set_tests_properties(rt_resample_metrics_vs_skimage PROPERTIES LABELS rt_resample)
+endif()
