@@ -20,17 +20,25 @@ void UnpackRow(const uint8_t* src, int step, const int* offsets, int channels, i
   const hn::ScalableTag<uint8_t> d;
   const int N = int(hn::Lanes(d));
   int i = 0;
+  // (Sizeless SVE vectors allow no arrays and no ?: between them: plain branches.)
   if (step == 2) {
     for (; i + N <= n; i += N) {
-      hn::Vec<decltype(d)> v[2];
-      hn::LoadInterleaved2(d, src + 2 * i, v[0], v[1]);
-      for (int c = 0; c < channels; ++c) hn::StoreU(offsets[c] ? v[1] : v[0], d, dst[c] + i);
+      hn::Vec<decltype(d)> v0, v1;
+      hn::LoadInterleaved2(d, src + 2 * i, v0, v1);
+      for (int c = 0; c < channels; ++c) {
+        if (offsets[c] == 0) hn::StoreU(v0, d, dst[c] + i);
+        else hn::StoreU(v1, d, dst[c] + i);
+      }
     }
   } else if (step == 3) {
     for (; i + N <= n; i += N) {
       hn::Vec<decltype(d)> v0, v1, v2;
       hn::LoadInterleaved3(d, src + 3 * i, v0, v1, v2);
-      for (int c = 0; c < channels; ++c) hn::StoreU(offsets[c] == 0 ? v0 : offsets[c] == 1 ? v1 : v2, d, dst[c] + i);
+      for (int c = 0; c < channels; ++c) {
+        if (offsets[c] == 0) hn::StoreU(v0, d, dst[c] + i);
+        else if (offsets[c] == 1) hn::StoreU(v1, d, dst[c] + i);
+        else hn::StoreU(v2, d, dst[c] + i);
+      }
     }
   } else if (step == 4) {
     for (; i + N <= n; i += N) {
@@ -38,7 +46,10 @@ void UnpackRow(const uint8_t* src, int step, const int* offsets, int channels, i
       hn::LoadInterleaved4(d, src + 4 * i, v0, v1, v2, v3);
       for (int c = 0; c < channels; ++c) {
         const int o = offsets[c];
-        hn::StoreU(o == 0 ? v0 : o == 1 ? v1 : o == 2 ? v2 : v3, d, dst[c] + i);
+        if (o == 0) hn::StoreU(v0, d, dst[c] + i);
+        else if (o == 1) hn::StoreU(v1, d, dst[c] + i);
+        else if (o == 2) hn::StoreU(v2, d, dst[c] + i);
+        else hn::StoreU(v3, d, dst[c] + i);
       }
     }
   }

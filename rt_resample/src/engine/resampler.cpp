@@ -139,7 +139,13 @@ struct Resampler::Impl {
     return c;
   }
 
-  void prefilter_channel(int task) {
+  // Prefilter task t of `tasks` (one per pool thread): channels t, t + tasks, ... with scratch t,
+  // so no two running tasks share scratch.
+  void prefilter_task(int task, int tasks) {
+    for (int ch = task; ch < channels_total(); ch += tasks) prefilter_channel(ch, scratch[std::size_t(task)]);
+  }
+
+  void prefilter_channel(int task, Scratch& s) {
     int gi = 0, c = task;
     while (c >= int(grids[gi].places.size())) c -= int(grids[gi++].places.size());
     Grid& g = grids[gi];
@@ -155,7 +161,6 @@ struct Resampler::Impl {
       src.row_stride = in.stride[pl.plane];
       src.step = pl.step;
     }
-    Scratch& s = scratch[std::size_t(task) % scratch.size()];
     if (arithmetic == Arithmetic::kFloat) {
       prefilter_f32(src, g.rows, g.cols, g.layout, g.planes_f[c].get(), s.f.get());
     } else {
@@ -362,7 +367,10 @@ void Resampler::process(const ConstFrameView& in, const FrameView& out) {
     auto* b = static_cast<BandCtx*>(c);
     b->impl->unpack_band(t, b->tasks);
   }, &ctx);
-  m.pool->run(channels, [](void* ctx, int t) { static_cast<Impl*>(ctx)->prefilter_channel(t); }, &m);
+  m.pool->run(std::min(channels, ctx.tasks), [](void* c, int t) {
+    auto* b = static_cast<BandCtx*>(c);
+    b->impl->prefilter_task(t, std::min(b->impl->channels_total(), b->tasks));
+  }, &ctx);
   const auto t1 = Clock::now();
   m.times.prefilter_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   const double c1 = thread_cpu_ms();

@@ -300,8 +300,8 @@ void check_format(PixelFormat f, int channels, Arithmetic a, const KernelDef& k,
   double worst = 0;
   for (std::size_t i = 0; i < out.size(); ++i)
     worst = std::max(worst, std::fabs(out[i] - std::min(peak, std::max(0.0, want[i]))));
-  CAPTURE(pixel_format_name(f));
-  CAPTURE(arithmetic_name(r.arithmetic()));
+  CAPTURE(std::string(pixel_format_name(f)));
+  CAPTURE(std::string(arithmetic_name(r.arithmetic())));
   CHECK(worst <= 1.0);  // 8-bit: 1 LSB; 16-bit: float rounding of 65535-scale values
 }
 
@@ -375,8 +375,8 @@ TEST_CASE("Resampler: YUYV and NV12 chroma is warped on its own grid with the fo
     if (f == PixelFormat::kNv12)
       for (std::size_t i = 0; i < uv_img.size(); ++i) in[std::size_t(w) * h + i] = uint8_t(uv_img[i]);
     for (Arithmetic a : {Arithmetic::kFixed, Arithmetic::kFloat}) {
-      CAPTURE(pixel_format_name(f));
-      CAPTURE(arithmetic_name(a));
+      CAPTURE(std::string(pixel_format_name(f)));
+      CAPTURE(std::string(arithmetic_name(a)));
       ResamplerOptions o;
       o.arithmetic = a;
       Resampler r(k, f, w, h, map, o);
