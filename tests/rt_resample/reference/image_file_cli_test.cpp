@@ -168,6 +168,15 @@ TEST_CASE("rt-warp: exact results for simple warps, unclipped repeats, kernel li
   const Run fe = rt_warp("--undistort " + kData + "/calib/ros_equidistant_512.yaml " + kDir + "/big.png " + kDir + "/fe.png");
   CHECK(fe.status == 0);
   CHECK(fe.err.find("fisheye") != std::string::npos);
+  // The projective options agree: H = 2 I is the identity, --affine with a pure shift is --translate,
+  // and a rotation by 30 then -30 degrees composes to (nearly) the identity.
+  REQUIRE(rt_warp("--quiet --kernel bspline3 --homography 2,0,0,0,2,0,0,0,2 " + in + " " + kDir + "/h.pgm").status == 0);
+  CHECK(platform::read_image(kDir + "/h.pgm").u8.samples() == img.samples());
+  REQUIRE(rt_warp("--quiet --affine 1,0,2.5,0,1,-1.25 " + in + " " + kDir + "/a.pfm").status == 0);
+  REQUIRE(rt_warp("--quiet --translate 2.5,-1.25 " + in + " " + kDir + "/b.pfm").status == 0);
+  CHECK(platform::read_image(kDir + "/a.pfm").f32.samples() == platform::read_image(kDir + "/b.pfm").f32.samples());
+  REQUIRE(rt_warp("--quiet --kernel bspline3 --rotate 30 --rotate -30 " + in + " " + kDir + "/rr.pgm").status == 0);
+  CHECK(platform::read_image(kDir + "/rr.pgm").u8.samples() == img.samples());  // one resampling, composed map
   // 16-bit in, 16-bit out by default; --depth 8 scales the range down.
   Image<uint16_t> deep(12, 4, 1);
   for (int y = 0; y < 4; ++y)

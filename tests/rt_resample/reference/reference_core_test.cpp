@@ -323,3 +323,33 @@ TEST_CASE("bad input: non-finite coordinates, wrong shapes, broken kernels") {
   CHECK(!validate_kernel(bad->def).empty());
   CHECK_THROWS_AS(reference::prefilter(c.view(), bad->def, {}), std::invalid_argument);
 }
+
+TEST_CASE("antialiased downscaling removes what point sampling aliases") {
+  // Vertical stripes of period 2 (the Nyquist frequency) downscaled 4x: the box-averaged
+  // reconstruction is the mean everywhere; point sampling lands on one phase of the stripes.
+  auto k = testk::cardinal_bspline(3);
+  const int w = 64, h = 8;
+  Image<double> img(w, h, 1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) img.view().at(x, y) = (x % 2) ? 200.0 : 40.0;
+  Image<double> c = img;
+  reference::prefilter(c.view(), k->def, {});
+  CoordMap m{w / 4, h / 4, {}, {}};
+  for (int j = 0; j < h / 4; ++j)
+    for (int i = 0; i < w / 4; ++i) {
+      m.x.push_back(4.0 * i);  // point samples land on the stripes
+      m.y.push_back(4.0 * j);
+    }
+  Image<double> box(w / 4, h / 4, 1), point(w / 4, h / 4, 1);
+  reference::resample_box(c.view(), m, 4.0, 4.0, k->def, {}, box.view());
+  reference::resample(c.view(), m, k->def, {}, point.view());
+  double worst_box = 0, worst_point = 0;
+  // Away from the ends (the mirrored extension breaks the alternation there; the IFIR carries that
+  // inwards with a decay of 0.27 per pixel).
+  for (int i = 4; i < w / 4 - 4; ++i) {
+    worst_box = std::fmax(worst_box, std::fabs(box.view().at(i, 1) - 120.0));
+    worst_point = std::fmax(worst_point, std::fabs(point.view().at(i, 1) - 120.0));
+  }
+  CHECK(worst_box < 1e-4);
+  CHECK(worst_point == doctest::Approx(80.0).epsilon(1e-9));  // every sample hits a 40 stripe
+}
