@@ -45,6 +45,13 @@ struct File {
   File& operator=(const File&) = delete;
 };
 
+bool host_little_endian() {
+  const uint16_t one = 1;
+  unsigned char b;
+  std::memcpy(&b, &one, 1);
+  return b == 1;
+}
+
 // ---- PNG (classic libpng API; errors longjmp back into the function that set the jump) ----
 
 struct PngErr {
@@ -81,7 +88,7 @@ ImageFile read_png(const std::string& path, std::FILE* f) {
   if (color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
   if (color == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
   if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
-  if (depth == 16) png_set_swap(png);  // to host order (little-endian hosts)
+  if (depth == 16 && host_little_endian()) png_set_swap(png);  // PNG is big-endian
   png_read_update_info(png, info);
   const int channels = png_get_channels(png, info);
   const int out_depth = png_get_bit_depth(png, info);
@@ -124,7 +131,7 @@ void write_png(const std::string& path, std::FILE* f, const void* samples, int w
   png_set_IHDR(png, info, w, h, depth, kColor[c], PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
-  if (depth == 16) png_set_swap(png);
+  if (depth == 16 && host_little_endian()) png_set_swap(png);
   const std::size_t row_bytes = std::size_t(w) * c * (depth / 8);
   for (int y = 0; y < h; ++y)
     rows[y] = const_cast<png_bytep>(static_cast<const png_byte*>(samples) + y * row_bytes);
@@ -186,13 +193,6 @@ ImageFile read_pnm(const std::string& path, std::FILE* f, int channels) {
     for (std::size_t i = 0; i < n; ++i) out.u16.samples()[i] = uint16_t(raw[2 * i] << 8 | raw[2 * i + 1]);
   }
   return out;
-}
-
-bool host_little_endian() {
-  const uint16_t one = 1;
-  unsigned char b;
-  std::memcpy(&b, &one, 1);
-  return b == 1;
 }
 
 ImageFile read_pfm(const std::string& path, std::FILE* f, int channels) {

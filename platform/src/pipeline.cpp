@@ -152,6 +152,11 @@ void Pipeline::capture_loop() {
     last_frame_ns = monotonic_ns();
     idle_ns = 0;
     if (have_last && frame.sequence > last_sequence + 1) gaps_ += frame.sequence - last_sequence - 1;
+    if (!have_last) {
+      first_capture_ns_ = frame.capture_ns;
+      first_sequence_ = frame.sequence;
+    }
+    last_capture_ns_ = frame.capture_ns;
     last_sequence = frame.sequence;
     have_last = true;
     if (!slot) slot = queue_->begin_write();
@@ -166,6 +171,7 @@ void Pipeline::capture_loop() {
     queue_->commit_write(slot);
     ++captured_;
   }
+  last_sequence_ = last_sequence;
   capture_done_.store(true);
   queue_->close();
 }
@@ -261,6 +267,10 @@ PipelineResult Pipeline::join() {
   result_.queue_dropped = queue_ ? queue_->dropped() : 0;
   result_.sequence_gaps = gaps_.load();
   result_.corrupt = corrupt_.load();
+  result_.first_capture_ns = first_capture_ns_;
+  result_.last_capture_ns = last_capture_ns_;
+  result_.first_sequence = first_sequence_;
+  result_.last_sequence = last_sequence_;
   result_.total.seconds = (monotonic_ns() - run_start_ns_) * 1e-9;
   result_.total.frames = result_.processed;
   result_.total.dropped = result_.queue_dropped + result_.sequence_gaps + result_.corrupt;

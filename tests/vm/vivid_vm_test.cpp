@@ -119,6 +119,10 @@ TEST_CASE("vivid: 640x480 YUYV through the pipeline (undistortion) into vivid's 
   PipelineOptions opt;
   opt.max_frames = 20;
   opt.queue_depth = 2;
+  // The guest has 2 CPUs: processing (the busy thread) on the second leaves the first to vivid's
+  // frame generator thread and the capture thread. vivid numbers frames by wall time, so a
+  // generator starved for a frame period skips sequence numbers.
+  opt.processing_cpu = 1;
   const auto t0 = std::chrono::steady_clock::now();
   const PipelineResult r = run_pipeline(src, *proc, sink, opt, 60);
   const double s = seconds_since(t0);
@@ -136,10 +140,14 @@ TEST_CASE("vivid: 640x480 YUYV through the pipeline (undistortion) into vivid's 
   CHECK(r.sequence_gaps == 0);  // the driver's sequence numbers are contiguous
   // Capture sustains vivid's rate: at least 90 % of the requested rate over the run (processing is
   // slower under emulation: the queue drops frames, latest wins, but the driver loses none).
-  const double capture_fps = double(r.captured) / r.total.seconds;
-  std::printf("vivid capture rate: %.2f fps (requested %.1f, device says %.1f)\n", capture_fps, req.fps, src.fps());
+  // Measured on the driver's timestamps over the whole run, sequence numbers first to last.
+  const double capture_fps = r.source_fps();
+  std::printf("vivid capture rate: %.2f fps over sequences %llu..%llu (requested %.1f, device says %.1f)\n",
+              capture_fps, (unsigned long long)r.first_sequence, (unsigned long long)r.last_sequence, req.fps,
+              src.fps());
   CHECK(src.fps() == doctest::Approx(req.fps).epsilon(0.01));
-  CHECK(capture_fps >= 0.9 * req.fps);
+  CHECK(r.last_sequence - r.first_sequence + 1 == r.captured);  // every frame of the range arrived
+  CHECK(capture_fps == doctest::Approx(req.fps).epsilon(0.05));
 }
 
 TEST_CASE("vivid: a captured YUYV frame rectified by the pipeline matches the offline reference") {

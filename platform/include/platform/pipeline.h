@@ -37,6 +37,15 @@ struct PipelineResult {
   uint64_t queue_dropped = 0;  // replaced in the queue by newer frames
   uint64_t sequence_gaps = 0;  // frames missing from the source's sequence numbers
   uint64_t corrupt = 0;        // frames that failed to decode (dropped)
+  // The source's own clock over the run: capture times and sequence numbers of the first and last
+  // frame, so the source's sustained rate is (last_sequence - first_sequence) / (last - first).
+  int64_t first_capture_ns = 0, last_capture_ns = 0;
+  uint64_t first_sequence = 0, last_sequence = 0;
+  double source_fps() const {
+    return last_capture_ns > first_capture_ns
+               ? double(last_sequence - first_sequence) * 1e9 / double(last_capture_ns - first_capture_ns)
+               : 0.0;
+  }
   StatsSnapshot total;
   bool failed = false;
   std::string error;           // what failed, when failed
@@ -91,6 +100,8 @@ class Pipeline {
   PipelineResult result_;
   bool started_ = false;
   std::atomic<bool> capture_realtime_{false};
+  int64_t first_capture_ns_ = 0, last_capture_ns_ = 0;  // written by the capture thread, read after join
+  uint64_t first_sequence_ = 0, last_sequence_ = 0;
 
  public:
   // Whether the capture thread got SCHED_FIFO (valid once frames flow).
