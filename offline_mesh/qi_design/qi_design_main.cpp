@@ -45,6 +45,7 @@ const char kHelp[] =
     "  --bisection K     binary-search steps (default 9: d to 0.5/2^9)\n"
     "  --ifir-taps K     IFIR width, odd, 0 for none (default 5, the thesis's choice)\n"
     "  --fir-taps K      FIR width, odd (default 1: no FIR part); with --ifir-taps 0 a pure FIR\n"
+    "  --continuous      require a continuous generator (regularity R = 0 instead of -1)\n"
     "  --fast            8 starts, 5 bisection steps, looser Nelder-Mead tolerances (tests)\n"
     "  -h, --help        this text\n"
     "\n"
@@ -52,7 +53,7 @@ const char kHelp[] =
 
 struct Options {
   std::string out_dir, plots_dir;
-  bool regenerate = false, optimize = true, quiet = false, fast = false;
+  bool regenerate = false, optimize = true, quiet = false, fast = false, continuous = false;
   std::vector<int> degrees = {1, 2, 3};
   int starts = 40, threads = 2, bisection = 9, ifir_taps = 5, fir_taps = 1;
   unsigned long long seed = 20150601;
@@ -102,6 +103,9 @@ Options parse(int argc, char** argv) {
       o.quiet = true;
     } else if (a == "--fast") {
       o.fast = true;
+    } else if (a == "--continuous") {
+      o.continuous = true;
+      o.nondefault_search = true;
     } else if (a == "--degrees") {
       o.degrees.clear();
       std::string v = value(), item;
@@ -183,7 +187,9 @@ int main(int argc, char** argv) {
         s.name = std::string("sacht-") + degree_name(n);
         if (opt.ifir_taps != 5 || opt.fir_taps != 1)
           s.name += "-ifir" + std::to_string(opt.ifir_taps) + "-fir" + std::to_string(opt.fir_taps);
+        if (opt.continuous) s.name += "-c0";
         s.degree = n;
+        s.continuous = opt.continuous;
         s.ifir_half = opt.ifir_taps / 2;
         s.fir_half = opt.fir_taps / 2;
         s.starts = opt.fast ? std::min(opt.starts, 8) : opt.starts;

@@ -148,3 +148,16 @@ TEST_CASE("bad search parameters are rejected with a message") {
   CHECK_THROWS_AS(minimize_F(o, 0.7), std::invalid_argument);
   CHECK_THROWS_AS(make_generator_space(2, 2), std::invalid_argument);
 }
+
+TEST_CASE("a continuous (R = 0) search keeps phi continuous and pays for it in F") {
+  SearchOptions o;
+  o.degree = 2;
+  o.starts = 3;
+  SearchOptions c = o;
+  c.continuous = true;
+  const LocalOptimum free = minimize_F(o, 0.34).front();
+  const LocalOptimum cont = minimize_F(c, 0.34).front();
+  CHECK(generator_constraint_residual(2, 3, cont.kernel.pieces, true) < 1e-12);
+  CHECK(generator_constraint_residual(2, 3, free.kernel.pieces, true) > 1e-4);  // the optimum is discontinuous
+  CHECK(cont.F > free.F);
+}

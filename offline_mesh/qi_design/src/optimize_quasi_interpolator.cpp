@@ -215,7 +215,13 @@ DesignResult design_quasi_interpolator(const SearchOptions& o) {
       else hi = mid;
     }
   }
-  if (!have) throw std::runtime_error(o.name + ": no admissible optimum found for any tested d");
+  if (!have) {
+    const DesignStep& last = res.steps.back();
+    char why[200];
+    std::snprintf(why, sizeof why, " (at the smallest tested d = %.5f: overshoot margin %.3e, aliasing margin %.3e)",
+                  last.d, last.overshoot_margin, last.aliasing_margin);
+    throw std::runtime_error(o.name + ": no admissible optimum found for any tested d" + why);
+  }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
