@@ -50,6 +50,7 @@ const char kHelp[] =
     "                        the output has the map's size; not combinable with other warps\n"
     "  --undistort CALIB     undistort / rectify with a calibration: OpenCV FileStorage YAML or\n"
     "                        JSON, ROS camera_info YAML; stereo files: CALIB as FILE:left|right\n"
+    "  --calib CALIB         the same as --undistort\n"
     "  --model pinhole|fisheye  lens model when the file does not say (decides 4 coefficients)\n"
     "  --repeat N            apply the warp N times, unclipped and unquantized in between\n"
     "  --border MODE         half-symmetric (default) | whole-symmetric | clamp | constant\n"
@@ -266,8 +267,8 @@ int run(int argc, char** argv) {
         }
       validate_map(plan.remap);  // non-finite coordinates are refused here
       plan.ops.push_back({Op::kRemap, {}, 0, 0, 0, {}});
-    } else if (a == "--undistort") {
-      if (!calib_arg.empty()) throw UsageError("--undistort given twice");
+    } else if (a == "--undistort" || a == "--calib") {
+      if (!calib_arg.empty()) throw UsageError("--undistort / --calib given twice");
       calib_arg = value();
       plan.ops.push_back({Op::kUndistort, {}, 0, 0, 0, {}});
     } else if (a == "--model") {

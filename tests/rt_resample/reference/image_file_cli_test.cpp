@@ -236,6 +236,7 @@ TEST_CASE("rt-warp: bad input gives a clear message and a non-zero exit") {
       {"--undistort " + kData + "/calib/pinhole5_512.yml:left " + in + " " + out, 1, "no stereo entries"},
       {"--undistort " + kData + "/calib/ros_equidistant_512.yaml --model pinhole " + in + " " + out, 1, "contradicts"},
       {"--model fisheye " + in + " " + out, 2, "--undistort"},
+      {"--calib " + kData + "/calib/pinhole5_512.yml:right " + in + " " + out, 1, "no stereo entries"},
   };
   for (const Case& c : cases) {
     CAPTURE(c.args);
