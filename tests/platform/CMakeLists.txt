@@ -1,9 +1,11 @@
 # Platform suites (host): pixel formats, the threaded pipeline, sources and sinks, the warp
 # processors, libcamera without a camera; rt-camera's command line. The real V4L2 driver test
 # boots a kernel under qemu: tests/vm.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TURBOJPEG_TEST REQUIRED IMPORTED_TARGET libturbojpeg)  # encodes MJPEG test frames
 qiwarp_add_doctest(NAME platform_tests
   SOURCES libcamera_smoke_test.cpp formats_test.cpp sources_sinks_test.cpp warp_processor_test.cpp
-  LIBS rt_platform
+  LIBS rt_platform PkgConfig::TURBOJPEG_TEST
   LABELS platform)
 # Its own executable: it replaces the global operator new to count allocations.
 qiwarp_add_doctest(NAME platform_pipeline_tests
@@ -37,3 +39,13 @@ set_tests_properties(rt_camera.exit_codes PROPERTIES LABELS "platform;cli" PASS_
 
 # The real-driver test under qemu lives in tests/vm (its own folder: initramfs, kernel, guest code).
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../vm ${CMAKE_CURRENT_BINARY_DIR}/../vm)
+# SIGINT mid-run: a clean stop (exit 0, the summary printed) within the test's timeout.
+add_test(NAME rt_camera.sigint COMMAND sh -c
+  "${cam} --source synthetic --size 640x360 --warp rotate:3 --fps 30 --sink null & pid=$!; sleep 1.5; kill -INT $pid; wait $pid; echo \"exit $?\"")
+set_tests_properties(rt_camera.sigint PROPERTIES LABELS "platform;cli" TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "SIGINT, stopping.*rt-camera: [0-9]+ frames in .*exit 0")
+# Y4M to a pipe whose reader leaves early: EPIPE ends the run cleanly.
+add_test(NAME rt_camera.y4m_pipe COMMAND sh -c
+  "{ ${cam} --source synthetic --size 320x240 --warp rotate:3 --sink y4m:- --quiet; echo \"rt-camera exit $?\" >&2; } | head -c 100000 | wc -c")
+set_tests_properties(rt_camera.y4m_pipe PROPERTIES LABELS "platform;cli" TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "rt-camera exit 0")

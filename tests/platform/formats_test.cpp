@@ -178,3 +178,45 @@ TEST_CASE("odd sizes are refused where the format needs even ones") {
   FrameEncoder enc;
   CHECK_THROWS_AS(enc.prepare({33, 10, 3}, PixelFormat::kNV12), std::invalid_argument);
 }
+
+#include <turbojpeg.h>
+
+TEST_CASE("MJPEG frames decode through libturbojpeg; a corrupt frame is an error, not a crash") {
+  const int w = 64, h = 48;
+  rt_resample::Image<uint8_t> img(w, h, 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      img.view().at(x, y, 0) = uint8_t(4 * x);
+      img.view().at(x, y, 1) = uint8_t(5 * y);
+      img.view().at(x, y, 2) = 128;
+    }
+  tjhandle enc = tjInitCompress();
+  unsigned char* jpeg = nullptr;
+  unsigned long size = 0;
+  REQUIRE(tjCompress2(enc, img.samples().data(), w, 0, h, TJPF_RGB, &jpeg, &size, TJSAMP_444, 98, 0) == 0);
+  FrameDecoder dec;
+  dec.prepare(PixelFormat::kMJPEG, {w, h});
+  Frame f;
+  f.format = PixelFormat::kMJPEG;
+  f.width = w;
+  f.height = h;
+  f.plane[0] = jpeg;
+  f.bytes_used = size;
+  rt_resample::Image<uint8_t> out(w, h, 3);
+  dec.decode(f, out.view());
+  int worst = 0;
+  for (size_t i = 0; i < out.samples().size(); ++i) worst = std::max(worst, std::abs(out.samples()[i] - img.samples()[i]));
+  CHECK(worst <= 6);  // quality 98 on smooth content
+  std::vector<uint8_t> broken(jpeg, jpeg + size / 3);
+  f.plane[0] = broken.data();
+  f.bytes_used = broken.size() > 20 ? 20 : broken.size();
+  CHECK_THROWS_AS(dec.decode(f, out.view()), std::runtime_error);
+  FrameDecoder other;
+  other.prepare(PixelFormat::kMJPEG, {32, 32});  // the stream says 32x32, the frame is 64x48
+  f.plane[0] = jpeg;
+  f.bytes_used = size;
+  f.width = f.height = 32;
+  CHECK_THROWS_AS(other.decode(f, out.view()), std::exception);
+  tjFree(jpeg);
+  tjDestroy(enc);
+}
