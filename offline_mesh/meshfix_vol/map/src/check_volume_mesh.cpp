@@ -329,7 +329,7 @@ std::string json_number(double v) {
 
 std::string volume_mesh_check_json(const VolumeMeshCheck& c, const std::string& mesh_path,
                                    const std::string& input_path) {
-  std::string j = "{\n  \"valid\": " + std::string(c.valid ? "true" : "false");
+  std::string j = "{\n  \"valid\": " + std::string(c.valid ? "true" : "false") + ",\n  \"readable\": true";
   auto add = [&](const char* k, const std::string& v) { j += ",\n  \"" + std::string(k) + "\": " + v; };
   auto num = [&](const char* k, long long v) { add(k, std::to_string(v)); };
   if (!mesh_path.empty()) add("mesh", json_string(mesh_path));

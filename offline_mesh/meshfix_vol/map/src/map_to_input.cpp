@@ -448,6 +448,13 @@ void run_homotopy(const MatrixXd& U, const MatrixXi& T, const MatrixXd& V0, int 
   res.TV = slim->X;
   res.energy = energy / slim->total_volume();
   if (at_target) {
+    // Polish: more flip-free, energy-decreasing iterations at V0 lower the distortion where the
+    // homotopy left it high (the worst tets are what the minimum dihedral angle sees).
+    if (opt.polish_iterations > 0 && since(t0) < deadline) {
+      energy = relax(opt.polish_iterations);
+      res.energy = energy / slim->total_volume();
+      res.TV = slim->X;
+    }
     // The boundary is V0 by copy; confirm it and decide positivity exactly.
     res.TV.topRows(n) = V0;
     res.inverted = count_nonpositive_tets(res.TV, res.T);

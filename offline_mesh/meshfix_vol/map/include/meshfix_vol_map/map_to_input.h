@@ -36,6 +36,7 @@ struct MapToInputOptions {
   double max_seconds = 600;       // wall-clock budget for the whole map
   int max_steps = 5000;           // boundary steps (each followed by relaxation)
   int relax_iterations = 4;       // SLIM iterations with the boundary held, per boundary step
+  int polish_iterations = 30;     // at most this many more at V_0 (stop when the energy settles)
   int max_refinements = 30;       // stall-triggered refinement rounds
   double refine_fraction = 0.02;  // fraction of tets (the worst) refined per round
   // Progress lines ("Ω: s=0.42 ..."), at most about one per second; null = silent.
