@@ -66,6 +66,14 @@ QuasiInterpolator from_even(std::string name, int N, int W, const std::vector<do
   return from_pieces(std::move(name), N, W, pieces);
 }
 
+// The symmetric taps [e2 e1 e0 e1 e2] rescaled to sum exactly 1 (the printed 8 digits do not).
+Eigen::VectorXd unit_sum_taps(double e0, double e1, double e2) {
+  const double es = e0 + 2 * e1 + 2 * e2;
+  Eigen::VectorXd t(5);
+  t << e2 / es, e1 / es, e0 / es, e1 / es, e2 / es;
+  return t;
+}
+
 }  // namespace
 
 Eigen::VectorXd sampled_generator(const QuasiInterpolator& k) {
@@ -137,9 +145,7 @@ QuasiInterpolator sacht_published_linear() {
   const long double s = P::b00 + P::c00 + P::c10;  // integral of phi
   std::vector<Poly> pieces = {Poly{P::c00 / s, P::b00 / s}, Poly{(P::b00 + P::c10) / s, -P::b00 / s}};
   QuasiInterpolator k = from_pieces("sacht-published-linear", 1, 2, pieces);
-  const double es = P::e0 + 2 * P::e1 + 2 * P::e2;
-  k.ifir.resize(5);
-  k.ifir << P::e2 / es, P::e1 / es, P::e0 / es, P::e1 / es, P::e2 / es;
+  k.ifir = unit_sum_taps(P::e0, P::e1, P::e2);
   k.d = 0.5;
   return k;
 }
@@ -162,9 +168,7 @@ QuasiInterpolator sacht_published_quadratic() {
   for (Poly& p : pieces)
     for (auto& c : p) c /= s;
   QuasiInterpolator k = from_pieces("sacht-published-quadratic", 2, 3, pieces);
-  const double es = P::e0 + 2 * P::e1 + 2 * P::e2;
-  k.ifir.resize(5);
-  k.ifir << P::e2 / es, P::e1 / es, P::e0 / es, P::e1 / es, P::e2 / es;
+  k.ifir = unit_sum_taps(P::e0, P::e1, P::e2);
   k.d = 0.34;
   return k;
 }
