@@ -42,9 +42,10 @@ const char kHelp[] =
     "  --binary                 binary PLY/STL surface output\n"
     "  --time-step X            cMCF time step in unit-area units (default 1e-4)\n"
     "  --max-steps N            give up the forward flow after N steps (default 5000)\n"
-    "  --iterations N           local-global iterations per reverse solve (default 3)\n"
+    "  --iterations N           most local-global iterations per reverse solve (default 10)\n"
+    "  --tolerance X            ... until no vertex moves more than X mean edges (default 1e-3)\n"
     "  --inertia X              dynamics mass, fraction of the ARAP stiffness diagonal (default 0.001)\n"
-    "  --relaxation-steps N     extra reverse steps at t = 0 (default 50)\n"
+    "  --relaxation-steps N     extra reverse steps at t = 0 (default 10)\n"
     "  --repulsion W            repulsion force weight (default 1000)\n"
     "  --margin F               separation margin of U_0, fraction of the mean edge length (default 0.005)\n"
     "  --fixed-solve MODE       refactor | schur: solving with fixed vertices (default refactor)\n"
@@ -117,6 +118,7 @@ int main(int argc, char** argv) {
       else if (a == "--time-step") opt.cmcf.time_step = std::stod(value("--time-step"));
       else if (a == "--max-steps") opt.cmcf.max_steps = std::stoi(value("--max-steps"));
       else if (a == "--iterations") opt.reverse.iterations = std::stoi(value("--iterations"));
+      else if (a == "--tolerance") opt.reverse.tolerance = std::stod(value("--tolerance"));
       else if (a == "--inertia") opt.reverse.inertia = std::stod(value("--inertia"));
       else if (a == "--relaxation-steps") opt.reverse.relaxation_steps = std::stoi(value("--relaxation-steps"));
       else if (a == "--repulsion") opt.reverse.repulsion = std::stod(value("--repulsion"));

@@ -26,3 +26,15 @@ add_test(NAME meshfix_vol_cli_tets
           --stop-after tets --report ${_mf_data}/coil.json -q)
 set_tests_properties(meshfix_vol_cli_tets PROPERTIES LABELS meshfix_vol
   PASS_REGULAR_EXPRESSION "tets, [0-9]+ vertices, 0 flipped")
+
+# Public closed meshes from the Debian package libcgal-demo (CGAL's data archive): the bull as
+# shipped (it self-intersects) and the elephant, decimated by the test until it does.
+set(_mf_tar /usr/share/doc/libcgal-dev/data.tar.gz)
+set(_mf_pkg ${CMAKE_CURRENT_BINARY_DIR}/cgal_data)
+if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/bull.off)
+  file(MAKE_DIRECTORY ${_mf_pkg})
+  execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf ${_mf_tar} data/meshes/elephant.off data/meshes/bull.off
+                  WORKING_DIRECTORY ${_mf_pkg} RESULT_VARIABLE _mf_rc)
+endif()
+target_compile_definitions(meshfix_vol_pipeline_tests PRIVATE
+  MESHFIX_PACKAGED_MESHES="${_mf_pkg}/data/meshes")

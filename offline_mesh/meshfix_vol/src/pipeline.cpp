@@ -103,6 +103,8 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
            s.U0 = s.flow.states.size() == 1 ? s.V0 : s.normalization.invert(s.reverse.U0);
            s.report.contact_rounds = s.reverse.contact_rounds;
            s.report.max_fixed_vertices = s.reverse.max_fixed_vertices;
+           s.report.relaxation_steps = s.reverse.relaxation_steps;
+           s.report.arap_iterations = s.reverse.iterations;
            s.report.near_pairs_u0 = s.reverse.near_pairs;
            s.report.margin = ro.margin / s.normalization.scale;
            s.report.min_separation_u0 = s.reverse.min_separation / s.normalization.scale;
@@ -179,6 +181,8 @@ std::string report_json(const PipelineReport& r) {
   s << "  \"tet_vertices\": " << r.tet_vertices << ",\n";
   s << "  \"contact_rounds\": " << r.contact_rounds << ",\n";
   s << "  \"max_fixed_vertices\": " << r.max_fixed_vertices << ",\n";
+  s << "  \"relaxation_steps\": " << r.relaxation_steps << ",\n";
+  s << "  \"arap_iterations\": " << r.arap_iterations << ",\n";
   s << "  \"margin\": " << num(r.margin) << ",\n";
   s << "  \"near_pairs_u0\": " << r.near_pairs_u0 << ",\n";
   s << "  \"min_separation_u0\": " << num(r.min_separation_u0) << ",\n";

@@ -57,17 +57,25 @@ class ArapStep {
   }
   int fixed_count() const { return static_cast<int>(fixed_.size()); }
 
-  // Local-global iterations from U (in/out).
-  void solve(Eigen::MatrixXd& U, int iterations) {
+  // Local-global iterations from U (in/out) until no vertex moves more than tol in an iteration
+  // (or max_iterations). Returns the iterations done.
+  int solve(Eigen::MatrixXd& U, int max_iterations, double tol) {
     for (int v : fixed_) U.row(v) = Y_.row(v);
-    for (int it = 0; it < iterations; ++it) {
+    int it = 0;
+    while (it < max_iterations) {
       auto t0 = Clock::now();
       const Eigen::MatrixXd B = rhs(U);
       stats_.local_seconds += since(t0);
       t0 = Clock::now();
-      U = global(B);
+      Eigen::MatrixXd next = global(B);
       stats_.solve_seconds += since(t0);
+      ++it;
+      const double moved = (next - U).rowwise().norm().maxCoeff();
+      U = std::move(next);
+      if (moved < tol) break;
     }
+    stats_.iterations += it;
+    return it;
   }
 
  private:
@@ -230,6 +238,10 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
   if (!detector.contacts(U).intersecting.empty()) throw std::invalid_argument("reverse flow: the last flow state still self-intersects");
   Eigen::MatrixXd f_ext = Eigen::MatrixXd::Zero(U.rows(), 3);
   const int total = K + options.relaxation_steps;
+  double mean_edge = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) mean_edge += (states.front().row(F(f, k)) - states.front().row(F(f, (k + 1) % 3))).norm();
+  mean_edge /= 3.0 * static_cast<double>(F.rows());
 
   // One reverse step towards rest state P, returning whether any margin violation remains.
   auto step = [&](const Eigen::MatrixXd& P) {
@@ -238,7 +250,8 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
     ArapStep arap(P, F, Uprev, f_ext, options.inertia, options.fixed_solve, r);
     Eigen::MatrixXd next_force = Eigen::MatrixXd::Zero(U.rows(), 3);
     Eigen::MatrixXd Unew = Uprev;
-    arap.solve(Unew, options.iterations);
+    const double tol = options.tolerance * mean_edge;
+    arap.solve(Unew, options.iterations, tol);
     for (;;) {
       const Violations c = find_contacts(Unew, Uprev, F, detector, options.margin, r);
       add_repulsion(Unew, F, c.repel, mass, options.repulsion, next_force);
@@ -254,7 +267,7 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
       if (arap.fixed_count() == before)
         throw std::logic_error("reverse flow: a contact between fully fixed faces (previous state not clean)");
       ++r.contact_rounds;
-      arap.solve(Unew, options.iterations);
+      arap.solve(Unew, options.iterations, tol);
     }
     r.max_fixed_vertices = std::max(r.max_fixed_vertices, arap.fixed_count());
     f_ext = next_force;
@@ -266,22 +279,26 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
     t0 = Clock::now();
     const bool clean = detector.contacts(registered).intersecting.empty();
     r.detect_seconds += since(t0);
+    const double moved = (Unew - Uprev).rowwise().norm().maxCoeff();
     U = clean ? std::move(registered) : std::move(Unew);
     ++r.steps;
+    return moved;
   };
 
+  double last_moved = 0;
   for (int k = K; k >= 1; --k) {
-    step(states[static_cast<size_t>(k - 1)]);
+    last_moved = step(states[static_cast<size_t>(k - 1)]);
     if (progress) progress(K - k + 1, total);
   }
-  // Relaxation at t = 0 while faces are closer than the margin: the repulsion pushes them apart.
-  if (options.margin > 0) {
-    for (int i = 0; i < options.relaxation_steps; ++i) {
-      if (detector.contacts(U, options.margin).near.empty()) break;
-      step(states.front());
-      ++r.relaxation_steps;
-      if (progress) progress(K + i + 1, total);
-    }
+  // Relaxation at t = 0 (only after a flow): more steps with V_0 as rest state while the surface
+  // still moves (the dynamics' drag leaves each step short of the optimum) or faces are closer
+  // than the margin (the repulsion pushes them apart).
+  for (int i = 0; K > 0 && i < options.relaxation_steps; ++i) {
+    const bool near = options.margin > 0 && !detector.contacts(U, options.margin).near.empty();
+    if (!near && last_moved < options.tolerance * mean_edge) break;
+    last_moved = step(states.front());
+    ++r.relaxation_steps;
+    if (progress) progress(K + i + 1, total);
   }
   if (progress) progress(total, total);
   r.U0 = U;

@@ -47,7 +47,8 @@ struct PipelineReport {
   double hausdorff_u0 = 0, hausdorff_vtstar = 0;  // to V_0, input units
   double bbox_diagonal = 0;                       // of V_0, input units
   int flipped = 0;                                // non-positive tets of the output
-  int contact_rounds = 0, max_fixed_vertices = 0, near_pairs_u0 = 0;
+  int contact_rounds = 0, max_fixed_vertices = 0, near_pairs_u0 = 0, relaxation_steps = 0;
+  long long arap_iterations = 0;
   double margin = 0, min_separation_u0 = 0;       // input units
   std::vector<std::pair<std::string, double>> stage_seconds;
 };

@@ -17,11 +17,12 @@ namespace meshfix_vol {
 enum class FixedSolve { kRefactor, kSchur };
 
 struct ReverseFlowOptions {
-  int iterations = 3;         // local-global iterations per solve
+  int iterations = 10;        // most local-global iterations per solve
+  double tolerance = 1e-3;    // ... stopping when no vertex moves more than this x mean edge
   double repulsion = 1000;    // weight of the repulsion forces between contacting faces
   double inertia = 0.001;      // dynamics: lumped masses scaled to this fraction of the ARAP diagonal
   double margin = 0;          // separation margin (normalized units); 0: exact intersection only
-  int relaxation_steps = 50;  // extra steps at t = 0 while faces are closer than the margin
+  int relaxation_steps = 10;  // most extra steps at t = 0 (while moving or closer than the margin)
   FixedSolve fixed_solve = FixedSolve::kRefactor;
 };
 
@@ -31,6 +32,7 @@ struct ReverseFlowResult {
   int steps = 0;                   // flow steps reversed (+ relaxation steps)
   int relaxation_steps = 0;
   int contact_rounds = 0;          // re-solves caused by contacts, over all steps
+  long long iterations = 0;        // local-global iterations, over all solves
   int max_fixed_vertices = 0;      // most vertices fixed in one step
   int near_pairs = 0;              // face pairs of U0 still closer than the margin
   double min_separation = 0;       // smallest distance between vertex-disjoint faces of U0 that
