@@ -10,6 +10,7 @@
 #include <libcamera/version.h>
 #include <sys/mman.h>
 
+#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <map>
@@ -129,9 +130,14 @@ void LibcameraSource::start() {
     if (s.camera->acquire() < 0)
       throw SourceError(SourceErrorKind::kBusy, "libcamera: camera " + s.camera->id() + " is in use by another program");
     s.acquired = true;
-    // Viewfinder: the ISP's processed output (RGB/YUV), never raw Bayer. 0.0.3 takes a StreamRoles
-    // vector; newer releases take a Span, which a braced list also converts to.
-    s.config = s.camera->generateConfiguration({lc::StreamRole::Viewfinder});
+    // Viewfinder: the ISP's processed output (RGB/YUV), never raw Bayer. 0.0.x takes a StreamRoles
+    // vector; later releases take a Span<const StreamRole>.
+#if LIBCAMERA_VERSION_MAJOR == 0 && LIBCAMERA_VERSION_MINOR == 0
+    const lc::StreamRoles roles{lc::StreamRole::Viewfinder};
+#else
+    const std::array<lc::StreamRole, 1> roles{lc::StreamRole::Viewfinder};
+#endif
+    s.config = s.camera->generateConfiguration(roles);
     if (!s.config || s.config->empty())
       throw SourceError(SourceErrorKind::kUnsupported, "libcamera: the camera has no viewfinder configuration");
     lc::StreamConfiguration& cfg = s.config->at(0);

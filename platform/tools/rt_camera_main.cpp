@@ -287,7 +287,7 @@ int main(int argc, char** argv) {
     timespec ts{time_t(wait_ns / 1000000000), long(wait_ns % 1000000000)};
     const int sig = sigtimedwait(&stop_set, nullptr, &ts);
     if (sig == SIGINT || sig == SIGTERM) {
-      if (signal_seen) break;  // second signal: stop waiting for the pipeline to drain
+      if (signal_seen) continue;  // already stopping
       signal_seen = sig;
       std::fprintf(stderr, "rt-camera: %s, stopping\n", sig == SIGINT ? "SIGINT" : "SIGTERM");
       pipeline.request_stop();
