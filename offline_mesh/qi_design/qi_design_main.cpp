@@ -198,6 +198,10 @@ int main(int argc, char** argv) {
         s.bisection_steps = opt.fast ? std::min(opt.bisection, 5) : opt.bisection;
         if (opt.fast) s.nelder_mead.f_tolerance = 1e-10, s.nelder_mead.max_evaluations = 6000;
         s.progress = log;
+        // The random starts never come near the thesis's published optimum: it is reached, not
+        // used (the published cubic is truncated, so there is nothing to exclude for N = 3).
+        if (n == 1) s.excluded = {sacht_published_linear()};
+        if (n == 2) s.excluded = {sacht_published_quadratic()};
         QuasiInterpolator k;
         if (opt.fixed_d > 0) {
           const std::vector<LocalOptimum> r = minimize_F(s, opt.fixed_d);
