@@ -24,6 +24,26 @@ namespace rt_resample {
 namespace engine {
 namespace detail {
 
+// extend_index for the taps of an exception, whose first tap the map stored reduced by the rule's
+// period: the taps then lie within one period of the image, where mirroring is a subtraction
+// (extend_index's general form needs a division).
+inline int extend_tap(long i, long n, Border mode) {
+  if (i >= 0 && i < n) return int(i);
+  switch (mode) {
+    case Border::kClamp:
+      return i < 0 ? 0 : int(n - 1);
+    case Border::kWholeSymmetric:
+      if (n > 1 && i < 0 && i > -n) return int(-i);
+      if (n > 1 && i >= n && i < 2 * n - 1) return int(2 * n - 2 - i);
+      break;
+    default:  // half-symmetric (and kConstant's inside)
+      if (i < 0 && i >= -n) return int(-1 - i);
+      if (i >= n && i < 2 * n) return int(2 * n - 1 - i);
+      break;
+  }
+  return int(extend_index(i, n, mode));
+}
+
 // Float weights of the W taps at phase s (Horner, the SIMD kernels' order of operations).
 inline void weights_f32(const GatherKernel& k, float s, float* w) {
   const int W = k.support, N = k.degree;
@@ -54,9 +74,9 @@ inline void pixel_f32(const float* const* planes, int channels, const StaticMap&
   for (int c = 0; c < channels; ++c) {
     float acc = 0;
     for (int ty = 0; ty < W; ++ty) {
-      const int y = int(extend_index(ky + ty, l.height, mode));
+      const int y = extend_tap(ky + ty, l.height, mode);
       float r = 0;
-      for (int tx = 0; tx < W; ++tx) r += wx[tx] * planes[c][l.index(int(extend_index(kx + tx, l.width, mode)), y)];
+      for (int tx = 0; tx < W; ++tx) r += wx[tx] * planes[c][l.index(extend_tap(kx + tx, l.width, mode), y)];
       acc += wy[ty] * r;
     }
     value[c] = acc;
@@ -75,9 +95,9 @@ inline void pixel_fixed(const int16_t* const* planes, int channels, const Static
   for (int c = 0; c < channels; ++c) {
     int32_t acc = 0;
     for (int ty = 0; ty < W; ++ty) {
-      const int y = int(extend_index(ky + ty, l.height, mode));
+      const int y = extend_tap(ky + ty, l.height, mode);
       int32_t h = 0;
-      for (int tx = 0; tx < W; ++tx) h += wx[tx] * planes[c][l.index(int(extend_index(kx + tx, l.width, mode)), y)];
+      for (int tx = 0; tx < W; ++tx) h += wx[tx] * planes[c][l.index(extend_tap(kx + tx, l.width, mode), y)];
       acc += round_shift(h, sb) * wy[ty];
     }
     const int32_t v = round_shift(acc, out_shift);
