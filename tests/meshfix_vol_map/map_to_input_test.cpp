@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "bar_fixture.h"
+#include "meshfix_vol_map/boundary_path.h"
 #include "meshfix_vol_map/check_volume_mesh.h"
 #include "meshfix_vol_map/exact_orientation.h"
 #include "meshfix_vol_map/map_to_input.h"
@@ -126,6 +127,17 @@ TEST_CASE("a straight bar maps onto the ring: the far end turns by 2π + 0.5") {
   c.U0 = c.bar.P;  // the unbent bar
   std::string error;
   REQUIRE(tetrahedralize_surface(c.U0, c.bar.F, "pq1.5Y", c.TU, c.TT, error));
+  // The straight path crushes boundary triangles on the way; the rotation-aware one keeps them.
+  const BoundaryPath rot(c.U0, c.V0, c.bar.F, true), straight(c.U0, c.V0, c.bar.F, false);
+  MESSAGE("worst area ratio: rotation-aware " << rot.worst_area_ratio(c.bar.F) << ", straight "
+                                              << straight.worst_area_ratio(c.bar.F));
+  CHECK(rot.worst_area_ratio(c.bar.F) > 0.7);
+  CHECK(straight.worst_area_ratio(c.bar.F) < 0.1);
+  CHECK(rot.max_rotation() > 2 * M_PI);  // unwrapped past a full turn
+  CHECK(rot.max_edge_rotation_jump() < 0.5);
+  // Endpoints are copies.
+  CHECK(bit_identical(rot.at(0), c.U0));
+  CHECK(bit_identical(rot.at(1), c.V0));
   MapToInputOptions opt;
   opt.max_seconds = 60;
   const MapToInputResult r = map_to_input(c.TU, c.TT, c.V0, c.bar.F, opt);

@@ -180,6 +180,31 @@ double BoundaryPath::max_edge_rotation_jump() const {
   return m;
 }
 
+double BoundaryPath::worst_area_ratio(const Eigen::MatrixXi& F) const {
+  // |area| relative to the interpolated area, and a flip (normal reversing between consecutive
+  // samples, which are close enough for any continuous turn) counts as -1.
+  auto normal = [&](const MatrixXd& X, Eigen::Index f) {
+    const Vector3d a = X.row(F(f, 0)).transpose(), b = X.row(F(f, 1)).transpose(), c = X.row(F(f, 2)).transpose();
+    return Vector3d((b - a).cross(c - a));
+  };
+  constexpr int kSamples = 16;
+  double worst = INFINITY;
+  MatrixXd prev = U0_;
+  for (int k = 1; k <= kSamples; ++k) {
+    const double s = static_cast<double>(k) / kSamples;
+    const MatrixXd X = at(s);
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      const Vector3d nx = normal(X, f);
+      const double ideal = (1 - s) * normal(U0_, f).norm() + s * normal(V0_, f).norm();
+      if (!(ideal > 0)) continue;
+      const double ratio = nx.dot(normal(prev, f)) <= 0 ? -1.0 : nx.norm() / ideal;
+      worst = std::min(worst, ratio);
+    }
+    prev = X;
+  }
+  return worst;
+}
+
 MatrixXd BoundaryPath::at(double s) const {
   if (s <= 0) return U0_;
   if (s >= 1) return V0_;

@@ -518,19 +518,30 @@ MapToInputResult map_to_input(const MatrixXd& U_in, const MatrixXi& T_in, const 
                 std::to_string(split.nonpositive_pieces) +
                 " pieces flat in U_0 (near-degenerate input tets)");
   }
-  // First the rotation-aware path; if it fails, the straight path with the time left. The better
-  // attempt (further along) is kept when both fail.
+  // Automatic: the path whose boundary triangles degenerate least goes first (the straight one
+  // when U_0 is close to V_0, the rotation-aware one when parts must turn far); if it fails, the
+  // other one with the time left. The attempt that got further is kept when both fail.
   const MatrixXd U0b = U.topRows(n);
+  std::vector<std::unique_ptr<BoundaryPath>> paths;
+  if (opt.path != BoundaryPathKind::straight) paths.push_back(std::make_unique<BoundaryPath>(U0b, V0, F, true));
+  if (opt.path != BoundaryPathKind::rotation_aware) paths.push_back(std::make_unique<BoundaryPath>(U0b, V0, F, false));
+  if (paths.size() == 2) {
+    const double q_rot = paths[0]->worst_area_ratio(F), q_straight = paths[1]->worst_area_ratio(F);
+    if (opt.progress) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "Ω: worst triangle area ratio along the path: rotation-aware %.3g, straight %.3g",
+                    q_rot, q_straight);
+      opt.progress(buf);
+    }
+    if (q_straight >= q_rot) std::swap(paths[0], paths[1]);
+  }
   MapToInputResult best = res;
   bool have_best = false;
-  for (const bool rotation_aware : {true, false}) {
-    if (opt.path == BoundaryPathKind::rotation_aware && !rotation_aware) break;
-    if (opt.path == BoundaryPathKind::straight && rotation_aware) continue;
-    const BoundaryPath path(U0b, V0, F, rotation_aware);
+  for (size_t k = 0; k < paths.size(); ++k) {
+    const BoundaryPath& path = *paths[k];
     MapToInputResult attempt = res;
-    attempt.path = rotation_aware ? "rotation-aware" : "straight";
-    const double deadline =
-        rotation_aware && opt.path == BoundaryPathKind::automatic ? 0.6 * opt.max_seconds : opt.max_seconds;
+    attempt.path = path.rotation_aware() ? "rotation-aware" : "straight";
+    const double deadline = k == 0 && paths.size() == 2 ? 0.6 * opt.max_seconds : opt.max_seconds;
     run_homotopy(U, T, V0, n, path, opt, t0, deadline, attempt);
     if (attempt.valid) return attempt;
     if (opt.progress) opt.progress("Ω: " + attempt.path + " path failed: " + attempt.message);

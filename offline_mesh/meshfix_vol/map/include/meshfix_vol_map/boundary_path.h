@@ -9,7 +9,8 @@
 // turn turns by more than π where it must), and a small remaining rotation; both are interpolated
 // from the identity, stretches linearly; the positions at s are the least-squares fit of the edges to
 // the interpolated local maps (a graph-Laplacian solve), corrected so that the path starts at U_0
-// and ends at V_0 exactly (s = 0 and s = 1 return copies of U_0 and V_0).
+// and ends at V_0 exactly (s = 0 and s = 1 return copies of U_0 and V_0). Which path suits an
+// input is measured by worst_area_ratio(): map_to_input tries the better one first.
 #pragma once
 
 #include <Eigen/Core>
@@ -30,7 +31,11 @@ class BoundaryPath {
   // Largest difference of unwrapped rotations across an edge, radians, and the largest endpoint
   // correction |V_0 - fit(1)| (diagnostics: both small for a smooth deformation).
   double max_edge_rotation_jump() const;
-  double max_end_correction() const { return R1_.rowwise().norm().maxCoeff(); }
+  double max_end_correction() const { return R1_.size() ? R1_.rowwise().norm().maxCoeff() : 0.0; }
+  // Smallest ratio, over triangles of F and samples s = 1/16 .. 1, of the triangle's area on the
+  // path to the area interpolated between U_0 and V_0 (1 = no collapse, near 0 = a triangle
+  // degenerates on the way, -1 = it flips between two samples).
+  double worst_area_ratio(const Eigen::MatrixXi& F) const;
 
  private:
   Eigen::MatrixXd raw(double s) const;  // the Laplacian fit before the endpoint correction
