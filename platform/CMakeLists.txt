@@ -28,6 +28,11 @@ target_link_libraries(rt_platform_core PUBLIC rt_resample Threads::Threads PRIVA
 qiwarp_target_warnings(rt_platform_core)
 target_compile_definitions(rt_platform_core PRIVATE
   QIWARP_PLATFORM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# The default calibration is compiled in (the .yml stays the source of truth).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/synthetic-1280x720.yml)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/synthetic-1280x720.yml QIWARP_BUNDLED_CALIB)
+configure_file(src/bundled_calibration.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/bundled_calibration.h @ONLY)
+target_include_directories(rt_platform_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # The real-time engine (rt_resample/src/engine) when its Resampler is part of this build; until
 # then the warp runs on rt_resample's reference path.
 file(READ ${PROJECT_SOURCE_DIR}/rt_resample/src/engine/sources.cmake _qiwarp_engine_sources)

@@ -11,6 +11,7 @@
 #include "rt_resample/image.h"
 #include "rt_resample/reference.h"
 #include "rt_resample/warps.h"
+#include "bundled_calibration.h"
 
 #ifdef QIWARP_HAVE_ENGINE
 #include "rt_resample/engine/resampler.h"
@@ -91,15 +92,18 @@ rt_resample::CoordMap build_warp_map(const WarpSpec& warp, const std::string& ca
   CoordMap map;
   switch (warp.kind) {
     case WarpSpec::Kind::kUndistort: {
-      std::string arg = calibration.empty() ? bundled_calibration_path() : calibration;
-      if (arg.empty())
-        throw std::invalid_argument("--warp undistort needs --calib FILE (the bundled calibration is missing)");
       std::string path;
       StereoSide side = StereoSide::kNone;
-      split_calibration_argument(arg, &path, &side);
       CalibrationRequest req;
-      req.side = side;
-      const Calibration cal = read_calibration(path, req);
+      Calibration cal;
+      if (calibration.empty()) {
+        path = kBundledCalibrationName;
+        cal = parse_calibration(kBundledCalibrationText, path, req);
+      } else {
+        split_calibration_argument(calibration, &path, &side);
+        req.side = side;
+        cal = read_calibration(path, req);
+      }
       const CameraModel& cam = cal.camera;
       if (cam.width > 0 && cam.height > 0 && (cam.width != input.width || cam.height != input.height))
         throw std::invalid_argument("the calibration " + path + " is for " + std::to_string(cam.width) + "x" +

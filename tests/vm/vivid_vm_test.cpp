@@ -7,6 +7,7 @@
 
 #include <linux/videodev2.h>
 #include <pthread.h>
+#include <sys/resource.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -28,6 +29,11 @@
 using namespace platform;
 
 namespace {
+
+// The whole test runs at nice 10 (threads inherit it): vivid's frame generator, a kernel thread at
+// nice 0 that plays the camera hardware, must never wait behind the busy processing thread, or it
+// skips sequence numbers. The capture thread runs SCHED_FIFO regardless.
+const int kNiced = setpriority(PRIO_PROCESS, 0, 10);
 
 const char* kCalibration = "vivid-640x480.yml";
 constexpr Size k640x480{640, 480};
@@ -98,6 +104,7 @@ TEST_CASE("vivid: devices are there and enumerate") {
   REQUIRE_MESSAGE(!cap.empty(), describe_v4l2_devices());
   REQUIRE(!out.empty());
   std::printf("%s", describe_v4l2_devices().c_str());
+  CHECK(kNiced == 0);
   V4L2Device d(cap);
   bool has_yuyv = false;
   for (const auto& f : d.enumerate_formats(V4L2_BUF_TYPE_VIDEO_CAPTURE)) has_yuyv |= f.fourcc == V4L2_PIX_FMT_YUYV;

@@ -42,14 +42,14 @@ struct WarpSpec {
 rt_resample::CoordMap build_warp_map(const WarpSpec& warp, const std::string& calibration, Size input,
                                      std::string* description);
 
-// The bundled calibration rt-camera uses when --calib is not given: 1280x720 pinhole with
-// 5-coefficient distortion (platform/data/synthetic-1280x720.yml). Empty when the build tree's
-// data directory is gone.
+// rt-camera's default calibration (used when --calib is not given) is compiled in from
+// platform/data/synthetic-1280x720.yml: 1280x720 pinhole with 5-coefficient distortion. This is
+// the path of that source file (for tests and docs); empty when the source tree is gone.
 std::string bundled_calibration_path();
 
 struct WarpProcessorOptions {
   WarpSpec warp;
-  std::string calibration;   // path[:left|right]; empty: bundled_calibration_path()
+  std::string calibration;   // path[:left|right]; empty: the compiled-in bundled calibration
   rt_resample::BorderSpec border{rt_resample::Border::kConstant, 0.0};
   int threads = 1;           // engine worker threads
 };
