@@ -136,6 +136,63 @@ HWY_INLINE void LineBackward(typename A::D d, const LinePlan& plan, typename A::
   }
 }
 
+// LineForward / LineBackward on two independent bands at once (b may be null): the recursions
+// are latency-bound (one dependent multiply-add per step), two chains in flight hide it.
+template <class A>
+HWY_INLINE void LineForward2(typename A::D d, const LinePlan& plan, typename A::T* a, typename A::T* b,
+                             std::ptrdiff_t step) {
+  const int n = plan.n;
+  if (!b || plan.m != 2 || n < 2) {
+    LineForward<A>(d, plan, a, step);
+    if (b) LineForward<A>(d, plan, b, step);
+    return;
+  }
+  const typename A::T* L = A::lower(plan);
+  auto a2 = hn::LoadU(d, a), b2 = hn::LoadU(d, b);
+  auto a1 = A::NegMulAdd(d, L[2], a2, hn::LoadU(d, a + step));
+  auto b1 = A::NegMulAdd(d, L[2], b2, hn::LoadU(d, b + step));
+  hn::StoreU(a1, d, a + step);
+  hn::StoreU(b1, d, b + step);
+  for (int i = 2; i < n; ++i) {
+    const std::ptrdiff_t o = i * step;
+    const auto ya = A::NegMulAdd(d, L[i * 2 + 0], a1, A::NegMulAdd(d, L[i * 2 + 1], a2, hn::LoadU(d, a + o)));
+    const auto yb = A::NegMulAdd(d, L[i * 2 + 0], b1, A::NegMulAdd(d, L[i * 2 + 1], b2, hn::LoadU(d, b + o)));
+    hn::StoreU(ya, d, a + o);
+    hn::StoreU(yb, d, b + o);
+    a2 = a1, a1 = ya, b2 = b1, b1 = yb;
+  }
+}
+
+template <class A>
+HWY_INLINE void LineBackward2(typename A::D d, const LinePlan& plan, typename A::T* a, typename A::T* b,
+                              std::ptrdiff_t step) {
+  const int n = plan.n;
+  if (!b || plan.m != 2 || n < 2) {
+    LineBackward<A>(d, plan, a, step);
+    if (b) LineBackward<A>(d, plan, b, step);
+    return;
+  }
+  const typename A::T* U = A::upper(plan);
+  const typename A::T* G = A::inv_diag(plan);
+  std::ptrdiff_t o = (n - 1) * step;
+  auto a2 = A::Mul(d, G[n - 1], hn::LoadU(d, a + o)), b2 = A::Mul(d, G[n - 1], hn::LoadU(d, b + o));
+  hn::StoreU(a2, d, a + o);
+  hn::StoreU(b2, d, b + o);
+  o -= step;
+  auto a1 = A::NegMulAdd(d, U[(n - 2) * 2], a2, A::Mul(d, G[n - 2], hn::LoadU(d, a + o)));
+  auto b1 = A::NegMulAdd(d, U[(n - 2) * 2], b2, A::Mul(d, G[n - 2], hn::LoadU(d, b + o)));
+  hn::StoreU(a1, d, a + o);
+  hn::StoreU(b1, d, b + o);
+  for (int i = n - 3; i >= 0; --i) {
+    o = i * step;
+    const auto ca = A::NegMulAdd(d, U[i * 2 + 1], a2, A::NegMulAdd(d, U[i * 2 + 0], a1, A::Mul(d, G[i], hn::LoadU(d, a + o))));
+    const auto cb = A::NegMulAdd(d, U[i * 2 + 1], b2, A::NegMulAdd(d, U[i * 2 + 0], b1, A::Mul(d, G[i], hn::LoadU(d, b + o))));
+    hn::StoreU(ca, d, a + o);
+    hn::StoreU(cb, d, b + o);
+    a2 = a1, a1 = ca, b2 = b1, b1 = cb;
+  }
+}
+
 // In-register transpose of N vectors of N lanes (sized targets): log2(N) rounds of the perfect
 // unshuffle (ConcatEven / ConcatOdd of row pairs), each of which rotates the element index's bits
 // by one; after log2(N) rounds row and column bits have swapped.
@@ -302,8 +359,10 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
   const detail::RingSizes rs = detail::ring_sizes(cols, int(N));
   const std::ptrdiff_t S = rs.stride(w);
   T* band = scratch;
-  T* band2 = band + std::size_t(w) * N;
-  const RowRing<T> fring{band2 + std::size_t(w) * N, rs.forward_rows, S};
+  T* bandb = band + std::size_t(w) * N;
+  T* band2 = bandb + std::size_t(w) * N;
+  T* band2b = band2 + std::size_t(w) * N;
+  const RowRing<T> fring{band2b + std::size_t(w) * N, rs.forward_rows, S};
   const RowRing<T> hring{fring.base + std::size_t(rs.forward_rows) * S, rs.fir_rows, S};
   const RowRing<T> cring{hring.base + std::size_t(rs.fir_rows) * S, m + 1, S};
   const bool vertical_fir = !cols.fir.empty();
@@ -311,12 +370,13 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
   const RowRing<T>& hdst = vertical_fir ? hring : fring;
   int h_done = 0, f_done = 0;
 
-  auto produce_band = [&]() {
-    const int y0 = h_done, nr = std::min(int(N), h - y0);
-    const int blocked = TransposeLoadBand<A>(d, in, y0, nr, w, input_shift, band);
+  // Loads and filters along x the band of rows y0.. (up to N) into buf; returns its row count.
+  auto load_band = [&](int y0, T* buf) {
+    const int nr = std::min(int(N), h - y0);
+    const int blocked = TransposeLoadBand<A>(d, in, y0, nr, w, input_shift, buf);
     for (int l = 0; l < int(N); ++l) {
       if (l >= nr) {
-        for (int x = blocked; x < w; ++x) band[std::size_t(x) * N + l] = T(0);
+        for (int x = blocked; x < w; ++x) buf[std::size_t(x) * N + l] = T(0);
         continue;
       }
       const uint8_t* src = in.base + std::ptrdiff_t(y0 + l) * in.row_stride;
@@ -329,24 +389,40 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
           std::memcpy(&u, src + x * in.step, 2);
           v = u;
         }
-        band[std::size_t(x) * N + l] = T(v) * T(1 << input_shift);
+        buf[std::size_t(x) * N + l] = T(v) * T(1 << input_shift);
       }
     }
-    T* line = band;
-    if (!rows.fir.empty()) {
-      LineFir<A>(d, rows, band, std::ptrdiff_t(N), band2, std::ptrdiff_t(N), w, 1);
-      line = band2;
-    }
-    if (rows.m > 0) {
-      LineForward<A>(d, rows, line, std::ptrdiff_t(N));
-      LineBackward<A>(d, rows, line, std::ptrdiff_t(N));
-    }
+    return nr;
+  };
+  auto store_band = [&](int y0, int nr, const T* line) {
     const int stored = TransposeStoreBand<A>(d, line, nr, w, hdst.row(y0), S);
     for (int l = 0; l < nr; ++l) {
       T* dst = hdst.row(y0 + l);
       for (int x = stored; x < w; ++x) dst[x] = line[std::size_t(x) * N + l];
     }
-    h_done += nr;
+  };
+  // Two bands of N rows at a time (one when fewer rows remain), filtered along x together.
+  auto produce_band = [&]() {
+    const int y0 = h_done;
+    const int na = load_band(y0, band);
+    const int nb = y0 + na < h ? load_band(y0 + na, bandb) : 0;
+    T* la = band;
+    T* lb = nb ? bandb : nullptr;
+    if (!rows.fir.empty()) {
+      LineFir<A>(d, rows, band, std::ptrdiff_t(N), band2, std::ptrdiff_t(N), w, 1);
+      la = band2;
+      if (lb) {
+        LineFir<A>(d, rows, bandb, std::ptrdiff_t(N), band2b, std::ptrdiff_t(N), w, 1);
+        lb = band2b;
+      }
+    }
+    if (rows.m > 0) {
+      LineForward2<A>(d, rows, la, lb, std::ptrdiff_t(N));
+      LineBackward2<A>(d, rows, la, lb, std::ptrdiff_t(N));
+    }
+    store_band(y0, na, la);
+    if (nb) store_band(y0 + na, nb, lb);
+    h_done += na + nb;
   };
 
   auto forward_row = [&](int y) {
@@ -444,9 +520,10 @@ void check_plans(const LinePlan& rows, const LinePlan& cols, const PlaneLayout& 
 }  // namespace
 
 std::size_t prefilter_scratch_elements(const PlaneLayout& layout, const LinePlan& cols) {
-  // Two transposed bands of the widest vector, then the rings (sized for that vector too).
+  // Four transposed bands of the widest vector (two in flight, two FIR temporaries), then the
+  // rings (sized for that vector too).
   const detail::RingSizes rs = detail::ring_sizes(cols, detail::kMaxLanes);
-  return 2 * std::size_t(layout.width) * detail::kMaxLanes +
+  return 4 * std::size_t(layout.width) * detail::kMaxLanes +
          std::size_t(rs.forward_rows + rs.fir_rows + cols.m + 1) * std::size_t(rs.stride(layout.width));
 }
 
