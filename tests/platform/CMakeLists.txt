@@ -49,3 +49,11 @@ add_test(NAME rt_camera.y4m_pipe COMMAND sh -c
   "{ ${cam} --source synthetic --size 320x240 --warp rotate:3 --sink y4m:- --quiet; echo \"rt-camera exit $?\" >&2; } | head -c 100000 | wc -c")
 set_tests_properties(rt_camera.y4m_pipe PROPERTIES LABELS "platform;cli" TIMEOUT 30
   PASS_REGULAR_EXPRESSION "rt-camera exit 0")
+# A Y4M file written by one run is the source of the next; PNG frames land where asked.
+set(cli_dir ${CMAKE_CURRENT_BINARY_DIR}/cli)
+add_test(NAME rt_camera.y4m_file_round_trip COMMAND sh -c
+  "rm -rf ${cli_dir} && mkdir -p ${cli_dir} && \
+   ${cam} --source synthetic --size 320x240 --warp rotate:2 --frames 6 --sink y4m:${cli_dir}/a.y4m --quiet && \
+   ${cam} --source file:${cli_dir}/a.y4m --warp rotate:-2 --sink png:${cli_dir} --quiet && ls ${cli_dir}")
+set_tests_properties(rt_camera.y4m_file_round_trip PROPERTIES LABELS "platform;cli" TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "rt-camera: 6 frames in .*frame_00005.png")
