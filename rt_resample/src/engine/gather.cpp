@@ -282,17 +282,25 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
         wrow = wv;
       }
       for (int c = 0; c < channels; ++c) {
-        auto acc = hn::Zero(d);
+        // Two partial sums per row and two accumulators over rows: the multiply-add chains are
+        // the critical path, halving their length lets consecutive taps overlap.
+        auto acc0 = hn::Zero(d), acc1 = hn::Zero(d);
         for (int rr = 0; rr < R; ++rr) {
           const float* src = planes[c] + tb + rr * S;
           hwy::Prefetch(src + 4 * N);  // rows stream left to right: a few chunks ahead
           const auto lo = hn::LoadU(d, src), hi = hn::LoadU(d, src + N);
-          auto h = hn::Mul(hn::Load(d, wx), Lookup2(d, lo, hi, dx));
-          for (int tx = 1; tx < W; ++tx)
-            h = hn::MulAdd(hn::Load(d, wx + tx * N), Lookup2(d, lo, hi, hn::Add(dx, hn::Set(di, tx))), h);
-          acc = hn::MulAdd(hn::Load(d, wrow + rr * N), h, acc);
+          auto h0 = hn::Mul(hn::Load(d, wx), Lookup2(d, lo, hi, dx));
+          auto h1 = hn::Zero(d);
+          for (int tx = 1; tx < W; ++tx) {
+            const auto t = Lookup2(d, lo, hi, hn::Add(dx, hn::Set(di, tx)));
+            if (tx & 1) h1 = hn::MulAdd(hn::Load(d, wx + tx * N), t, h1);
+            else h0 = hn::MulAdd(hn::Load(d, wx + tx * N), t, h0);
+          }
+          const auto h = hn::Add(h0, h1);
+          if (rr & 1) acc1 = hn::MulAdd(hn::Load(d, wrow + rr * N), h, acc1);
+          else acc0 = hn::MulAdd(hn::Load(d, wrow + rr * N), h, acc0);
         }
-        hn::StoreU(acc, d, out[c] + i);  // tiles are whole vectors
+        hn::StoreU(hn::Add(acc0, acc1), d, out[c] + i);  // tiles are whole vectors
       }
       return;
     }
