@@ -282,8 +282,13 @@ TEST_CASE("run_check: unreadable inputs answer 2 with a JSON error") {
   write_text(dir + "/bad.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 zero 0\n");
   write_text(dir + "/trunc.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n");
   write_text(dir + "/bin.vtk", "# vtk DataFile Version 3.0\nx\nBINARY\nDATASET UNSTRUCTURED_GRID\n");
+  // A count far beyond the file's size must be refused before anything is allocated.
+  write_text(dir + "/huge.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n999999999999\n0 0 0 0\n");
+  write_text(dir + "/huge.vtk", "# vtk DataFile Version 5.1\nx\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n"
+                                "0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 2 4\nOFFSETS vtktypeint64\n0 99\nCONNECTIVITY vtktypeint64\n"
+                                "0 1 2 3\nCELL_TYPES 1\n10\n");
   std::string json;
-  for (const char* f : {"bad.mesh", "trunc.msh", "bin.vtk", "missing.mesh", "x.stl", "t.obj"}) {
+  for (const char* f : {"bad.mesh", "trunc.msh", "bin.vtk", "missing.mesh", "x.stl", "t.obj", "huge.mesh", "huge.vtk"}) {
     CAPTURE(f);
     CHECK(check_files(dir + "/" + f, dir + "/tet.off", &json) == 2);
     CHECK(json.find("\"readable\": false") != std::string::npos);

@@ -91,16 +91,17 @@ bool read_off(const std::string& path, const std::string& text, Eigen::MatrixXd&
   if (tok.next() != "OFF") return error = path + ": OFF header expected", false;
   long long nv = 0, nf = 0, ne = 0;
   if (!tok.next_int(nv, error, "vertex count") || !tok.next_int(nf, error, "face count") ||
-      !tok.next_int(ne, error, "edge count") || nv < 0 || nf < 0)
-    return error = path + ": " + (error.empty() ? "negative count" : error), false;
+      !tok.next_int(ne, error, "edge count") || nv < 0 || nf < 0 || nv > tok.remaining() / 3 ||
+      nf > tok.remaining())
+    return error = path + ": " + (error.empty() ? "bad vertex or face count" : error), false;
   std::vector<double> xyz(3 * nv);
   for (long long i = 0; i < 3 * nv; ++i)
     if (!tok.next_double(xyz[i], error, "vertex coordinate")) return error = path + ": " + error, false;
   std::vector<long long> faces;
   for (long long f = 0; f < nf; ++f) {
     long long k = 0;
-    if (!tok.next_int(k, error, "corner count") || k < 3)
-      return error = path + ": " + (error.empty() ? "face with fewer than 3 corners" : error), false;
+    if (!tok.next_int(k, error, "corner count") || k < 3 || k > tok.remaining())
+      return error = path + ": " + (error.empty() ? "face with fewer than 3 corners, or truncated" : error), false;
     std::vector<long long> poly(k);
     for (long long i = 0; i < k; ++i)
       if (!tok.next_int(poly[i], error, "face corner")) return error = path + ": " + error, false;
@@ -260,7 +261,7 @@ bool read_ply(const std::string& path, const std::string& text, Eigen::MatrixXd&
           }
         } else {
           double c;
-          if (!value(pr.count_type, c) || c < 0) return fail("truncated list in '" + e.name + "'");
+          if (!value(pr.count_type, c) || c < 0 || c > 1e6) return fail("bad list in '" + e.name + "'");
           std::vector<long long> poly(static_cast<size_t>(c));
           for (auto& x : poly) {
             double v;

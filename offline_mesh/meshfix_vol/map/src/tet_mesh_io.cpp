@@ -76,8 +76,8 @@ bool read_medit(const std::string& path, const std::string& text, Eigen::MatrixX
       }
     } else if (key == "vertices") {
       long long n = 0;
-      if (!tok.next_int(n, error, "vertex count") || n < 0)
-        return error = path + ": " + (error.empty() ? "negative vertex count" : error), false;
+      if (!tok.next_int(n, error, "vertex count") || n < 0 || n > tok.remaining() / 4)
+        return error = path + ": " + (error.empty() ? "bad vertex count" : error), false;
       xyz.resize(3 * n);
       for (long long i = 0; i < n; ++i) {
         for (int k = 0; k < 3; ++k)
@@ -88,8 +88,8 @@ bool read_medit(const std::string& path, const std::string& text, Eigen::MatrixX
       have_vertices = true;
     } else if (key == "tetrahedra") {
       long long n = 0;
-      if (!tok.next_int(n, error, "tetrahedron count") || n < 0)
-        return error = path + ": " + (error.empty() ? "negative tetrahedron count" : error), false;
+      if (!tok.next_int(n, error, "tetrahedron count") || n < 0 || n > tok.remaining() / 5)
+        return error = path + ": " + (error.empty() ? "bad tetrahedron count" : error), false;
       tet.resize(4 * n);
       for (long long i = 0; i < n; ++i) {
         for (int k = 0; k < 4; ++k)
@@ -110,8 +110,8 @@ bool read_medit(const std::string& path, const std::string& text, Eigen::MatrixX
         return false;
       }
       long long n = 0;
-      if (!tok.next_int(n, error, "item count") || n < 0)
-        return error = path + ": " + (error.empty() ? "negative item count" : error), false;
+      if (!tok.next_int(n, error, "item count") || n < 0 || n > tok.remaining() / per)
+        return error = path + ": " + (error.empty() ? "bad item count" : error), false;
       for (long long i = 0; i < n * per; ++i) {
         double d;
         if (!tok.next_double(d, error, "value")) return error = path + ": " + error, false;
@@ -159,7 +159,8 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
       if (version == 0) return fail("$Nodes before $MeshFormat");
       if (version < 3) {
         long long n = 0, tag = 0;
-        if (!tok.next_int(n, error, "node count") || n < 0) return fail(error);
+        if (!tok.next_int(n, error, "node count")) return fail(error);
+        if (n < 0 || n > tok.remaining() / 4) return fail("bad node count");
         xyz.resize(3 * n);
         node_tag.resize(n);
         for (long long i = 0; i < n; ++i) {
@@ -181,6 +182,7 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
               !tok.next_int(cnt, error, "block node count"))
             return fail(error);
           if (param) return fail("parametric nodes are not supported");
+          if (cnt < 0 || cnt > tok.remaining() / 4) return fail("bad block node count");
           const size_t first = node_tag.size();
           node_tag.resize(first + cnt);
           xyz.resize(3 * (first + cnt));
@@ -294,7 +296,8 @@ bool read_vtk(const std::string& path, const std::string& text, Eigen::MatrixXd&
     const std::string key = lower(tok.next());
     if (key == "points") {
       long long n = 0;
-      if (!tok.next_int(n, error, "point count") || n < 0) return fail(error);
+      if (!tok.next_int(n, error, "point count")) return fail(error);
+      if (n < 0 || n > tok.remaining() / 3) return fail("bad point count");
       tok.next();  // data type
       xyz.resize(3 * n);
       for (long long i = 0; i < 3 * n; ++i)
@@ -303,6 +306,7 @@ bool read_vtk(const std::string& path, const std::string& text, Eigen::MatrixXd&
       long long a = 0, b = 0;
       if (!tok.next_int(a, error, "cell count") || !tok.next_int(b, error, "cell list size"))
         return fail(error);
+      if (a < 0 || b < 0 || a + b > tok.remaining()) return fail("bad CELLS counts");
       if (lower(tok.peek()) == "offsets") {  // VTK 5.x: OFFSETS a values, CONNECTIVITY b values
         modern = true;
         tok.next();
@@ -315,6 +319,9 @@ bool read_vtk(const std::string& path, const std::string& text, Eigen::MatrixXd&
         conn.resize(b);
         for (long long i = 0; i < b; ++i)
           if (!tok.next_int(conn[i], error, "cell connectivity")) return fail(error);
+        for (long long i = 0; i < a; ++i)
+          if (offsets[i] < (i ? offsets[i - 1] : 0) || offsets[i] > b)
+            return fail("malformed OFFSETS at cell " + std::to_string(i));
       } else {
         conn.resize(b);
         for (long long i = 0; i < b; ++i)
@@ -335,6 +342,7 @@ bool read_vtk(const std::string& path, const std::string& text, Eigen::MatrixXd&
     } else if (key == "cell_types") {
       long long n = 0;
       if (!tok.next_int(n, error, "cell type count")) return fail(error);
+      if (n < 0 || n > tok.remaining()) return fail("bad CELL_TYPES count");
       types.resize(n);
       for (long long i = 0; i < n; ++i)
         if (!tok.next_int(types[i], error, "cell type")) return fail(error);
@@ -372,6 +380,7 @@ bool read_node_ele(const std::string& path, Eigen::MatrixXd& TV, Eigen::MatrixXi
       !nt.next_int(nattr, error, "attribute count") || !nt.next_int(nbm, error, "marker count"))
     return error = node_path + ": " + error, false;
   if (dim != 3) return error = node_path + ": dimension " + std::to_string(dim) + ", 3 expected", false;
+  if (n < 0 || nattr < 0 || n > nt.remaining() / 4) return error = node_path + ": bad node count", false;
   std::vector<double> xyz(3 * n);
   long long base = 0;
   for (long long i = 0; i < n; ++i) {
@@ -394,6 +403,7 @@ bool read_node_ele(const std::string& path, Eigen::MatrixXd& TV, Eigen::MatrixXi
     return error = ele_path + ": " + error, false;
   if (per != 4 && per != 10)
     return error = ele_path + ": " + std::to_string(per) + " nodes per tetrahedron", false;
+  if (m < 0 || eattr < 0 || m > et.remaining() / 5) return error = ele_path + ": bad tetrahedron count", false;
   std::vector<long long> tet(4 * m);
   for (long long t = 0; t < m; ++t) {
     long long id = 0, x = 0;

@@ -2,6 +2,7 @@
 // Keeps the line of every token so that errors can name it.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -14,6 +15,8 @@ class TextTokens {
   TextTokens(const std::string& text, char comment);
 
   bool done() const { return pos_ >= tokens_.size(); }
+  // Tokens left; counts read from a file are checked against it before anything is allocated.
+  long long remaining() const { return static_cast<long long>(tokens_.size() - std::min(pos_, tokens_.size())); }
   const std::string& peek() const;
   int line() const;  // line of the next token (or of the last one at the end)
   std::string next();
