@@ -32,3 +32,8 @@ qiwarp_target_warnings(meshfix-check)
 add_executable(meshfix-vol-apps tools/meshfix_vol_apps_main.cpp)
 target_link_libraries(meshfix-vol-apps PRIVATE meshfix_vol_map)
 qiwarp_target_warnings(meshfix-vol-apps)
+
+# Benchmark (not a test): Ω on a ~29k-face interpenetrating bar, wall and CPU seconds.
+add_executable(meshfix-vol-map-bench bench/meshfix_vol_map_bench.cpp)
+target_link_libraries(meshfix-vol-map-bench PRIVATE meshfix_vol_map)
+qiwarp_target_warnings(meshfix-vol-map-bench)
