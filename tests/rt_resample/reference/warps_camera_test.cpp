@@ -238,8 +238,16 @@ TEST_CASE("calibration: OpenCV YAML, OpenCV JSON, ROS camera_info, stereo sides"
   CHECK(ros.camera.P[2] == 320.0);
   CHECK(ros.camera.P[8] == 1.0);
   CHECK(error_of(kRos, StereoSide::kNone, LensModel::kPinhole).find("contradicts") != std::string::npos);
-  CHECK(parse(replace(kRos, "equidistant", "plumb_bob") + "", StereoSide::kNone).camera.model ==
-        LensModel::kPinhole);
+  // ROS plumb_bob needs the pinhole counts: 4 equidistant numbers become k1 k2 p1 p2 without a note.
+  const Calibration plumb = parse(replace(kRos, "equidistant", "plumb_bob"));
+  CHECK(plumb.camera.model == LensModel::kPinhole);
+  CHECK(plumb.notes.empty());
+  const Calibration rational = parse(replace(replace(kRos, "equidistant", "rational_polynomial"),
+                                             "cols: 4\n  data: [0.01, -0.002, 0.0003, -0.0001]",
+                                             "cols: 8\n  data: [0.01, -0.002, 0.0003, -0.0001, 0.001, 0.1, 0.02, 0.003]"));
+  CHECK(rational.camera.model == LensModel::kPinhole);
+  CHECK(rational.camera.distortion.size() == 8);
+  CHECK(rational.camera.distortion[7] == 0.003);
 
   const Calibration left = parse(kStereo, StereoSide::kLeft), right = parse(kStereo, StereoSide::kRight);
   CHECK(left.camera.K[0] == 500);
