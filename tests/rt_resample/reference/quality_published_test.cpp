@@ -21,14 +21,24 @@ Image<double> skimage(const char* name) {
   return convert_image<double>(f.u8.view());
 }
 
-void check(const char* kernel, double astronaut, double camera) {
+struct Psnr {
+  double astronaut, camera;
+};
+
+Psnr rotations_psnr(const char* kernel) {
   const KernelDef* k = find_kernel(kernel);
   REQUIRE_MESSAGE(k, "kernel " << kernel << " missing from rt_resample/generated/qi_kernels.h");
-  const double a = quality::compounded_rotations(skimage("astronaut.png"), *k).psnr;
-  const double c = quality::compounded_rotations(skimage("camera.png"), *k).psnr;
-  MESSAGE((std::string(kernel) + ": astronaut ") << a << " dB, camera " << c << " dB");
-  CHECK(a == doctest::Approx(astronaut).epsilon(0.05 / astronaut));
-  CHECK(c == doctest::Approx(camera).epsilon(0.05 / camera));
+  const Psnr p{quality::compounded_rotations(skimage("astronaut.png"), *k).psnr,
+               quality::compounded_rotations(skimage("camera.png"), *k).psnr};
+  MESSAGE((std::string(kernel) + ": astronaut ") << p.astronaut << " dB, camera " << p.camera
+                                                 << " dB");
+  return p;
+}
+
+void check(const char* kernel, double astronaut, double camera) {
+  const Psnr p = rotations_psnr(kernel);
+  CHECK(p.astronaut == doctest::Approx(astronaut).epsilon(0.05 / astronaut));
+  CHECK(p.camera == doctest::Approx(camera).epsilon(0.05 / camera));
 }
 
 }  // namespace
@@ -38,3 +48,11 @@ TEST_CASE("30 x 12 degree rotations: published quadratic 34.65 / 34.14 dB") {
 }
 TEST_CASE("30 x 12 degree rotations: cardinal cubic O-MOMS 34.14 / 33.69 dB") { check("omoms3", 34.14, 33.69); }
 TEST_CASE("30 x 12 degree rotations: bilinear 23.21 / 24.17 dB") { check("bspline1", 23.21, 24.17); }
+
+// qi-design's acceptance (issue 3): our optimized quadratic resamples at least as well as the
+// published one, less 0.05 dB, on the same experiment (thesis numbers: 34.65 / 34.14 dB).
+TEST_CASE("30 x 12 degree rotations: optimized sacht-quadratic >= published quadratic - 0.05 dB") {
+  const Psnr ours = rotations_psnr("sacht-quadratic");
+  CHECK(ours.astronaut >= 34.65 - 0.05);
+  CHECK(ours.camera >= 34.14 - 0.05);
+}
