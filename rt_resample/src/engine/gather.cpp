@@ -110,12 +110,14 @@ inline uint8_t fill_u8(double fill) {
 }
 
 void exceptions_f32(const float* const* planes, int channels, const StaticMap& map,
-                    const GatherKernel& k, BorderSpec border, int row, float* const* out) {
+                    const GatherKernel& k, BorderSpec border, int row, int i0, int i1, float* const* out) {
   const auto& ex = map.exceptions();
   const Border mode = border.mode == Border::kConstant ? Border::kHalfSymmetric : border.mode;
   float v[8];
   for (std::size_t e = map.row_first(row); e < map.row_first(row + 1); ++e) {
-    for (int32_t p = ex[e].pixel; p < ex[e].pixel + ex[e].count; ++p) {
+    const int32_t first = std::max(ex[e].pixel, row * map.width() + i0);
+    const int32_t last = std::min(ex[e].pixel + ex[e].count, row * map.width() + i1);
+    for (int32_t p = first; p < last; ++p) {
       const int i = p - row * map.width();
       if (ex[e].outside) {
         for (int c = 0; c < channels; ++c) out[c][i] = float(border.fill);
@@ -131,12 +133,14 @@ void exceptions_f32(const float* const* planes, int channels, const StaticMap& m
 
 void exceptions_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
                       const GatherKernel& k, const FixedFormat& q, BorderSpec border, int row,
-                      uint8_t* const* out) {
+                      int i0, int i1, uint8_t* const* out) {
   const auto& ex = map.exceptions();
   const Border mode = border.mode == Border::kConstant ? Border::kHalfSymmetric : border.mode;
   uint8_t v[8];
   for (std::size_t e = map.row_first(row); e < map.row_first(row + 1); ++e) {
-    for (int32_t p = ex[e].pixel; p < ex[e].pixel + ex[e].count; ++p) {
+    const int32_t first = std::max(ex[e].pixel, row * map.width() + i0);
+    const int32_t last = std::min(ex[e].pixel + ex[e].count, row * map.width() + i1);
+    for (int32_t p = first; p < last; ++p) {
       const int i = p - row * map.width();
       if (ex[e].outside) {
         for (int c = 0; c < channels; ++c) out[c][i] = fill_u8(border.fill);
@@ -175,16 +179,16 @@ struct ChunkSource {
 };
 
 template <class Fn>
-HWY_INLINE void ForEachChunk(const StaticMap& map, int row, size_t N, Fn&& fn) {
+HWY_INLINE void ForEachChunk(const StaticMap& map, int row, int i0, int i1, size_t N, Fn&& fn) {
   const int width = map.width();
   const int32_t* off = map.offsets() + std::size_t(row) * width;
   const uint16_t* ph = map.phases() + std::size_t(row) * width;
-  int i = 0;
-  for (; i + int(N) <= width; i += int(N)) fn(i, off + i, ph + i, int(N));
-  if (i < width) {
+  int i = i0;
+  for (; i + int(N) <= i1; i += int(N)) fn(i, off + i, ph + i, int(N));
+  if (i < i1) {
     HWY_ALIGN int32_t o[detail::kMaxLanes];
     HWY_ALIGN uint16_t p[detail::kMaxLanes];
-    const int n = width - i;
+    const int n = i1 - i;
     for (int t = 0; t < int(N); ++t) {
       o[t] = t < n ? off[i + t] : off[i];
       p[t] = t < n ? ph[i + t] : ph[i];
@@ -236,7 +240,7 @@ HWY_INLINE hn::Vec<D> RowWeight(D d, const hn::TFromD<D>* wy, size_t N, int W, i
 }
 
 void GatherRowF32(const float* const* planes, int channels, const StaticMap& map,
-                  const GatherKernel& k, BorderSpec border, int row, float* const* out) {
+                  const GatherKernel& k, BorderSpec border, int row, int i0, int i1, float* const* out) {
   const hn::ScalableTag<float> d;
   const hn::RebindToSigned<decltype(d)> di;
   const hn::Rebind<uint16_t, decltype(d)> du16;
@@ -253,7 +257,7 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
   const int32_t* const tile_base = map.tile_base();
   const auto inv_phases = hn::Set(d, 1.0f / 256);
   const auto max_off = hn::Set(di, map.max_offset());
-  ForEachChunk(map, row, N, [&](int i, const int32_t* off, const uint16_t* ph, int n) {
+  ForEachChunk(map, row, i0, i1, N, [&](int i, const int32_t* off, const uint16_t* ph, int n) {
     const auto o = hn::Min(hn::Max(hn::LoadU(di, off), hn::Zero(di)), max_off);
     const auto p = hn::PromoteTo(di, hn::LoadU(du16, ph));
     const auto sx = hn::Mul(hn::ConvertTo(d, hn::And(p, hn::Set(di, 255))), inv_phases);
@@ -270,7 +274,7 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
       hn::Store(b, d, wy + t * N);
     }
     const std::size_t chunk = chunk0 + std::size_t(i) / N;
-    if (tiles && tile_rows[chunk]) {
+    if (tiles && n == int(N) && i % int(N) == 0 && tile_rows[chunk]) {
       const int rows = tile_rows[chunk], R = rows + W - 1;
       const int32_t tb = tile_base[chunk];
       hn::Vec<decltype(di)> dx, dy;
@@ -320,7 +324,7 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
       }
     }
   });
-  detail::exceptions_f32(planes, channels, map, k, border, row, out);
+  detail::exceptions_f32(planes, channels, map, k, border, row, i0, i1, out);
 }
 
 // Pairwise int16 products summed into int32 lanes: acc + a.lo * b.lo + a.hi * b.hi, where each
@@ -343,7 +347,7 @@ int VectorLanes32() { return int(hn::Lanes(hn::ScalableTag<int32_t>())); }
 
 void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap& map,
                     const GatherKernel& k, const FixedFormat& q, BorderSpec border, int row,
-                    uint8_t* const* out) {
+                    int i0, int i1, uint8_t* const* out) {
   const hn::ScalableTag<int32_t> d32;
   const hn::Rebind<uint16_t, decltype(d32)> du16;
   const hn::Rebind<uint8_t, decltype(d32)> du8;
@@ -366,7 +370,7 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
   const std::size_t chunk0 = tiles ? std::size_t(row) * std::size_t(map.chunks_per_row()) : 0;
   const uint8_t* const tile_rows = map.tile_rows();
   const int32_t* const tile_base = map.tile_base();
-  ForEachChunk(map, row, N, [&](int i, const int32_t* off, const uint16_t* ph, int n) {
+  ForEachChunk(map, row, i0, i1, N, [&](int i, const int32_t* off, const uint16_t* ph, int n) {
     const auto o = hn::Min(hn::Max(hn::LoadU(d32, off), zero), max_off);
     const auto p = hn::BitCast(d32, hn::PromoteTo(hn::RebindToUnsigned<decltype(d32)>(), hn::LoadU(du16, ph)));
     const auto px = hn::And(p, hn::Set(d32, 255));
@@ -375,7 +379,7 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
     const auto pyW = hn::Mul(py, hn::Set(d32, W));
     for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, pyW), d32, wy + t * N);
     const std::size_t chunk = chunk0 + std::size_t(i) / N;
-    if (tiles && tile_rows[chunk]) {
+    if (tiles && n == int(N) && i % int(N) == 0 && tile_rows[chunk]) {
       // Gather-free: single weights (x from the table of singles), window rows promoted to int32.
       for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, hn::Mul(px, hn::Set(d32, W))), d32, wxs + t * N);
       const int rows = tile_rows[chunk], R = rows + W - 1;
@@ -430,7 +434,7 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
       }
     }
   });
-  detail::exceptions_fixed(planes, channels, map, k, q, border, row, out);
+  detail::exceptions_fixed(planes, channels, map, k, q, border, row, i0, i1, out);
 }
 
 }  // namespace HWY_NAMESPACE
@@ -458,15 +462,29 @@ int vector_lanes32() { return HWY_DYNAMIC_DISPATCH(VectorLanes32)(); }
 
 void gather_row_f32(const float* const* planes, int channels, const StaticMap& map,
                     const GatherKernel& kernel, BorderSpec border, int row, float* const* out) {
+  gather_row_f32(planes, channels, map, kernel, border, row, 0, map.width(), out);
+}
+
+void gather_row_f32(const float* const* planes, int channels, const StaticMap& map,
+                    const GatherKernel& kernel, BorderSpec border, int row, int i0, int i1,
+                    float* const* out) {
   check(map, kernel, channels, row);
-  HWY_DYNAMIC_DISPATCH(GatherRowF32)(planes, channels, map, kernel, border, row, out);
+  if (i0 < 0 || i1 > map.width() || i0 > i1) throw std::invalid_argument("gather: column range outside the map");
+  HWY_DYNAMIC_DISPATCH(GatherRowF32)(planes, channels, map, kernel, border, row, i0, i1, out);
 }
 
 void gather_row_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
                       const GatherKernel& kernel, const FixedFormat& q, BorderSpec border,
                       int row, uint8_t* const* out) {
+  gather_row_fixed(planes, channels, map, kernel, q, border, row, 0, map.width(), out);
+}
+
+void gather_row_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
+                      const GatherKernel& kernel, const FixedFormat& q, BorderSpec border,
+                      int row, int i0, int i1, uint8_t* const* out) {
   check(map, kernel, channels, row);
-  HWY_DYNAMIC_DISPATCH(GatherRowFixed)(planes, channels, map, kernel, q, border, row, out);
+  if (i0 < 0 || i1 > map.width() || i0 > i1) throw std::invalid_argument("gather: column range outside the map");
+  HWY_DYNAMIC_DISPATCH(GatherRowFixed)(planes, channels, map, kernel, q, border, row, i0, i1, out);
 }
 
 namespace reference {
@@ -482,7 +500,7 @@ void gather_row_f32(const float* const* planes, int channels, const StaticMap& m
                       detail::first_tap_y(map, o), map.phases()[p], v);
     for (int c = 0; c < channels; ++c) out[c][i] = v[c];
   }
-  detail::exceptions_f32(planes, channels, map, kernel, border, row, out);
+  detail::exceptions_f32(planes, channels, map, kernel, border, row, 0, map.width(), out);
 }
 
 void gather_row_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
@@ -497,7 +515,7 @@ void gather_row_fixed(const int16_t* const* planes, int channels, const StaticMa
                         detail::first_tap_y(map, o), map.phases()[p], v);
     for (int c = 0; c < channels; ++c) out[c][i] = v[c];
   }
-  detail::exceptions_fixed(planes, channels, map, kernel, q, border, row, out);
+  detail::exceptions_fixed(planes, channels, map, kernel, q, border, row, 0, map.width(), out);
 }
 
 }  // namespace reference

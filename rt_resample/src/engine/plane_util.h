@@ -23,7 +23,7 @@ inline uint32_t read_sample(const ChannelSource& in, int x, int y) {
 // row (source columns computed once, the rule is the same for every row), then whole padded rows.
 template <typename T>
 void fill_padding(T* plane, const PlaneLayout& l, Border mode) {
-  constexpr int kMaxPad = 64;
+  constexpr int kMaxPad = 512;  // plane_layout_for() pads at most 256 + W + 2
   int left[kMaxPad], right[kMaxPad];
   const int pad = l.pad < kMaxPad ? l.pad : kMaxPad;
   for (int k = 0; k < pad; ++k) {

@@ -96,6 +96,11 @@ CoordMap chroma_map(const CoordMap& luma, int cw, int ch, int sy, double oy) {
 }
 
 using Clock = std::chrono::steady_clock;
+
+// Output columns per gather strip (a multiple of every vector length, so tiles stay aligned).
+// Measured: strips of 256 columns made the rotation no faster and RGB 30 % slower (per-call
+// overhead), so whole rows it is; the column-range gather stays for callers that tile.
+constexpr int kGatherStrip = 1 << 20;
 double thread_cpu_ms() {
   timespec ts;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
@@ -201,34 +206,44 @@ struct Resampler::Impl {
         rf[c] = s.row_f.get() + std::size_t(c) * row_capacity;
         ru[c] = s.row_u8.get() + std::size_t(c) * row_capacity;
       }
-      for (int j = j0; j < j1; ++j) {
-        if (arithmetic == Arithmetic::kFloat) {
-          gather_row_f32(pf, nc, g.map, gk, options.border, j, rf);
-        } else {
-          gather_row_fixed(pq, nc, g.map, gk, g.q, options.border, j, ru);
-        }
-        for (int c = 0; c < nc; ++c) {
-          const ChannelPlace& pl = g.places[c];
-          uint8_t* dst = out.plane[pl.plane] + std::ptrdiff_t(j) * out.stride[pl.plane] + pl.offset;
-          if (sample_bytes(format) == 2) {
-            for (int i = 0; i < W; ++i) {
-              const float v = std::nearbyint(std::min(std::max(rf[c][i], 0.0f), 65535.0f));
-              const uint16_t u = uint16_t(v);
-              std::memcpy(dst + std::ptrdiff_t(i) * pl.step, &u, 2);
-            }
-            continue;
-          }
-          if (arithmetic == Arithmetic::kFloat) convert_f32_to_u8(rf[c], ru[c], std::size_t(W));
-          if (g.packs) continue;
-          if (pl.step == 1) {
-            std::memcpy(dst, ru[c], std::size_t(W));
+      // Strips of kGatherStrip output columns, all rows of the band in each: an input window then
+      // stays in cache from one output row to the next even when a row crosses many input rows.
+      for (int x0 = 0; x0 < W; x0 += kGatherStrip) {
+        const int x1 = std::min(W, x0 + kGatherStrip), n = x1 - x0;
+        for (int j = j0; j < j1; ++j) {
+          if (arithmetic == Arithmetic::kFloat) {
+            gather_row_f32(pf, nc, g.map, gk, options.border, j, x0, x1, rf);
           } else {
-            const uint8_t* src = ru[c];
-            for (int i = 0; i < W; ++i) dst[std::ptrdiff_t(i) * pl.step] = src[i];
+            gather_row_fixed(pq, nc, g.map, gk, g.q, options.border, j, x0, x1, ru);
+          }
+          for (int c = 0; c < nc; ++c) {
+            const ChannelPlace& pl = g.places[c];
+            uint8_t* dst = out.plane[pl.plane] + std::ptrdiff_t(j) * out.stride[pl.plane] + pl.offset +
+                           std::ptrdiff_t(x0) * pl.step;
+            if (sample_bytes(format) == 2) {
+              for (int i = 0; i < n; ++i) {
+                const float v = std::nearbyint(std::min(std::max(rf[c][x0 + i], 0.0f), 65535.0f));
+                const uint16_t u = uint16_t(v);
+                std::memcpy(dst + std::ptrdiff_t(i) * pl.step, &u, 2);
+              }
+              continue;
+            }
+            if (arithmetic == Arithmetic::kFloat) convert_f32_to_u8(rf[c] + x0, ru[c] + x0, std::size_t(n));
+            if (g.packs) continue;
+            if (pl.step == 1) {
+              std::memcpy(dst, ru[c] + x0, std::size_t(n));
+            } else {
+              const uint8_t* src = ru[c] + x0;
+              for (int i = 0; i < n; ++i) dst[std::ptrdiff_t(i) * pl.step] = src[i];
+            }
+          }
+          if (g.packs) {
+            const uint8_t* seg[8];
+            for (int c = 0; c < nc; ++c) seg[c] = ru[c] + x0;
+            pack_row(seg, nc, n, out.plane[g.plane_of_channels] + std::ptrdiff_t(j) * out.stride[g.plane_of_channels] +
+                                     std::ptrdiff_t(x0) * nc);
           }
         }
-        if (g.packs)
-          pack_row(ru, nc, W, out.plane[g.plane_of_channels] + std::ptrdiff_t(j) * out.stride[g.plane_of_channels]);
       }
     }
   }
@@ -292,7 +307,7 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
   std::size_t max_scratch = 0;
   for (GridSpec& s : specs) {
     Grid g;
-    g.layout = plane_layout_for(s.in_w, s.in_h, kernel.support);
+    g.layout = plane_layout_for(s.in_w, s.in_h, kernel.support, &s.map);
     g.rows = LinePlan(kernel, s.in_w, options.border.mode);
     g.cols = LinePlan(kernel, s.in_h, options.border.mode);
     g.map = StaticMap(s.map, kernel.support, g.layout, options.border);

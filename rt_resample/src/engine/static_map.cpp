@@ -10,13 +10,24 @@
 namespace rt_resample {
 namespace engine {
 
-PlaneLayout plane_layout_for(int width, int height, int support) {
+PlaneLayout plane_layout_for(int width, int height, int support, const CoordMap* map) {
   PlaneLayout l;
   l.width = width;
   l.height = height;
   // Room for every tap (and the fixed-point path's even-rounded pair fetch) of a position up to
   // 8 pixels outside the image: undistortion maps reach a little beyond the frame's edge.
   l.pad = support + 8;
+  if (map) {
+    // As far as the map reaches, within limits (markers like kOutsideCoordinate stay exceptions).
+    const double limit = std::min(256.0, std::max(width, height) / 4.0);
+    double reach = 0;
+    for (std::size_t p = 0; p < map->x.size() && p < map->y.size(); ++p) {
+      const double x = map->x[p], y = map->y[p];
+      const double r = std::max({-x, x - (width - 1), -y, y - (height - 1)});
+      if (r > reach && r <= limit) reach = r;
+    }
+    l.pad = std::max(l.pad, int(std::ceil(reach)) + support + 2);
+  }
   // Vector loops run up to one vector (<= 64 lanes on any target) past the last column; a stride
   // in whole cache lines of any element size keeps rows aligned alike.
   // Tiles load two vectors from a window's first column: slack of 2 * 64 lanes past the padding.

@@ -8,9 +8,9 @@
 // Per frame: every channel is prefiltered into a padded coefficient plane (float32 or fixed
 // point), then the static map's gather-and-weight writes the output. The output frame has the
 // map's size, the input's format. Chroma of YUYV/NV12 is warped on its own grid (see
-// pixel_format.h and docs/engine.md). Threads: the stages are split into row bands / column strips
-// over a pool created here; every output value is computed by the same arithmetic whatever the
-// thread count, so the output is bit-identical for 1 or N threads.
+// pixel_format.h and docs/engine.md). Threads: unpack and gather are split into bands of rows, the
+// prefilter into channels, over a pool created here; every output value is computed by the same
+// arithmetic whatever the thread count, so the output is bit-identical for 1 or N threads.
 #pragma once
 
 #include <cstddef>

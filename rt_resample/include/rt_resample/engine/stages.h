@@ -118,6 +118,15 @@ void gather_row_f32(const float* const* planes, int channels, const StaticMap& m
 void gather_row_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
                       const GatherKernel& kernel, const FixedFormat& q, BorderSpec border,
                       int row, uint8_t* const* out);
+// Output pixels [i0, i1) of row j only (out still indexed by the pixel's column): the engine walks
+// the output in strips of columns so that an input window stays in cache from one row to the next
+// (a rotation's row crosses hundreds of input rows).
+void gather_row_f32(const float* const* planes, int channels, const StaticMap& map,
+                    const GatherKernel& kernel, BorderSpec border, int row, int i0, int i1,
+                    float* const* out);
+void gather_row_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
+                      const GatherKernel& kernel, const FixedFormat& q, BorderSpec border,
+                      int row, int i0, int i1, uint8_t* const* out);
 
 // Interleaved <-> planar rows of 8-bit samples (the unpack stage before the prefilter and the
 // pack stage after the gather): dst[c][i] = src[i * step + offsets[c]] (step 1..4), and

@@ -39,9 +39,11 @@ struct PlaneLayout {
 };
 
 // The layout the engine uses for an input grid of width x height and a kernel of `support` taps:
-// padding wide enough for every tap of a position within a few pixels of the image, and a stride
-// that lets vector loops run past the last column.
-PlaneLayout plane_layout_for(int width, int height, int support);
+// padding wide enough for every tap of a position within 8 pixels of the image, or (given the map)
+// of every position the map reaches, up to a quarter of the image size and 256 pixels (a 7 degree
+// rotation reaches ~120 pixels out: all its pixels then take the vector path); a stride that lets
+// vector loops run past the last column.
+PlaneLayout plane_layout_for(int width, int height, int support, const CoordMap* map = nullptr);
 
 class StaticMap {
  public:
