@@ -106,8 +106,26 @@ LibcameraSource::LibcameraSource(std::string id, SourceRequest request) : state_
 
 LibcameraSource::~LibcameraSource() { stop(); }
 
+bool LibcameraSource::configured() const { return state_->allocator != nullptr; }
+
 void LibcameraSource::start() {
   State& s = *state_;
+  if (!s.allocator) configure();
+  try {
+    s.camera->requestCompleted.connect(&s, &State::on_complete);
+    if (s.camera->start() < 0) throw SourceError(SourceErrorKind::kIo, "libcamera: camera start() failed");
+    s.running = true;
+    for (auto& r : s.requests)
+      if (s.camera->queueRequest(r.get()) < 0) throw SourceError(SourceErrorKind::kIo, "libcamera: queueRequest failed");
+  } catch (...) {
+    s.teardown();
+    throw;
+  }
+}
+
+void LibcameraSource::configure() {
+  State& s = *state_;
+  s.teardown();
   s.notes.clear();
   s.manager = std::make_unique<lc::CameraManager>();
   if (int err = s.manager->start(); err < 0)
@@ -187,11 +205,6 @@ void LibcameraSource::start() {
       }
     }
     s.completed.reserve(s.requests.size());
-    s.camera->requestCompleted.connect(&s, &State::on_complete);
-    if (s.camera->start() < 0) throw SourceError(SourceErrorKind::kIo, "libcamera: camera start() failed");
-    s.running = true;
-    for (auto& r : s.requests)
-      if (s.camera->queueRequest(r.get()) < 0) throw SourceError(SourceErrorKind::kIo, "libcamera: queueRequest failed");
   } catch (...) {
     s.teardown();
     throw;
@@ -266,6 +279,8 @@ LibcameraSource::LibcameraSource(std::string, SourceRequest request) : state_(st
   state_->request = request;
 }
 LibcameraSource::~LibcameraSource() = default;
+void LibcameraSource::configure() { start(); }
+bool LibcameraSource::configured() const { return false; }
 void LibcameraSource::start() {
   throw SourceError(SourceErrorKind::kNoDevice, "this build has no libcamera support (libcamera-dev was not found)");
 }

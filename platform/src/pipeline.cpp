@@ -56,7 +56,10 @@ void Pipeline::start() {
                                       " is not available to this process");
     }
   }
-  source_.start();
+  // Cameras are configured first and start streaming only once everything downstream is ready.
+  source_.configure();
+  const bool deferred = source_.configured();
+  if (!deferred) source_.start();
   try {
     const Size size = source_.size();
     decoder_.prepare(source_.format(), size, options_.yuv);
@@ -70,7 +73,12 @@ void Pipeline::start() {
     queue_ = std::make_unique<LatestFrameQueue>(raw, options_.queue_depth);
     work_image_ = rt_resample::Image<uint8_t>(work_format_.width, work_format_.height, work_format_.channels);
     sink_.open(out_format_, options_.sink_fps);
+    if (deferred) source_.start();
   } catch (...) {
+    try {
+      sink_.close();
+    } catch (...) {
+    }
     source_.stop();
     throw;
   }

@@ -75,6 +75,9 @@ void V4L2Capture::negotiate() {
   }
   fmt.fmt.pix.pixelformat = fourcc_of(*chosen);
   fmt.fmt.pix.field = V4L2_FIELD_NONE;
+  // Let the driver pick the row pitch: the previous format's (kept by G_FMT) may be wider.
+  fmt.fmt.pix.bytesperline = 0;
+  fmt.fmt.pix.sizeimage = 0;
   if (dev.xioctl(VIDIOC_S_FMT, &fmt) < 0) dev.fail("VIDIOC_S_FMT");
   const auto got = from_v4l2_fourcc(fmt.fmt.pix.pixelformat);
   if (!got)
@@ -162,12 +165,22 @@ void V4L2Capture::unmap_buffers() {
   }
 }
 
-void V4L2Capture::start() {
+void V4L2Capture::configure() {
+  stop();
   notes_.clear();
   device_ = std::make_unique<V4L2Device>(path_);
   try {
     negotiate();
     map_buffers();
+  } catch (...) {
+    stop();
+    throw;
+  }
+}
+
+void V4L2Capture::start() {
+  if (!device_) configure();
+  try {
     int type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     if (device_->xioctl(VIDIOC_STREAMON, &type) < 0) device_->fail("VIDIOC_STREAMON");
     streaming_ = true;

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -226,6 +227,72 @@ TEST_CASE("vivid: a captured YUYV frame rectified by the pipeline matches the of
                 k->name, live->describe().c_str(), worst, differ, a.samples().size(), beyond);
     if (c.continuous) CHECK(worst <= 1);
     else CHECK(double(beyond) / double(a.samples().size()) < 0.01);
+  }
+}
+
+// vivid renders the same colour bars in every format: its own RGB24 rendering is the expectation for
+// what the YUYV, NV12 and I420 decoders make of its Y'CbCr renderings (real driver strides and
+// plane layouts, BT.601 limited range, chroma siting).
+TEST_CASE("vivid: YUYV, NV12 and I420 frames decode to vivid's own RGB24 rendering") {
+  const std::string cap = vivid_node(true);
+  auto grab = [&](PixelFormat pf, rt_resample::Image<uint8_t>& out) {
+    SourceRequest req;
+    req.size = k640x480;
+    req.format = pf;
+    V4L2Capture c(cap, req);
+    c.start();
+    REQUIRE(c.format() == pf);
+    Frame f;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (c.acquire(f, 1000) != AcquireStatus::kFrame) REQUIRE(seconds_since(t0) < 10);
+    FrameDecoder dec;
+    dec.prepare(pf, c.size());
+    out = rt_resample::Image<uint8_t>(c.size().width, c.size().height, working_channels(pf));
+    dec.decode(f, out.view());
+    c.release(f);
+    std::printf("decoded %s: %s, stride %zu\n", pixel_format_name(pf), c.describe().c_str(), f.stride[0]);
+  };
+  rt_resample::Image<uint8_t> rgb, grey;
+  grab(PixelFormat::kRGB24, rgb);
+  grab(PixelFormat::kGREY, grey);
+  CHECK(grey.channels() == 1);
+  {  // vivid's GREY is the full-range Rec. 709 luma of its RGB rendering (measured: white 191 ->
+     // 190, yellow -> 176, blue -> 13); a wrong stride or plane would be far off.
+    double sum = 0;
+    long n = 0;
+    for (int y = 160; y < 440; ++y)
+      for (int x = 0; x < 640; ++x) {
+        const auto p = [&](int c) { return double(rgb.view().at(x, y, c)); };
+        sum += std::fabs(grey.view().at(x, y) - (0.2126 * p(0) + 0.7152 * p(1) + 0.0722 * p(2)));
+        ++n;
+      }
+    std::printf("grey vs Rec. 709 luma of vivid's RGB24: mean difference %.2f\n", sum / double(n));
+    CHECK(sum / double(n) < 1.5);
+  }
+  for (PixelFormat pf : {PixelFormat::kYUYV, PixelFormat::kNV12, PixelFormat::kI420}) {
+    CAPTURE(pixel_format_name(pf));
+    rt_resample::Image<uint8_t> img;
+    grab(pf, img);
+    // Rows below vivid's text overlay; columns 3 px away from each bar edge (chroma is subsampled).
+    long n = 0, close = 0;
+    int worst = 0;
+    for (int y = 160; y < 440; ++y)
+      for (int x = 4; x < 636; ++x) {
+        bool edge = false;
+        for (int d = -3; d <= 3 && !edge; ++d)
+          for (int c = 0; c < 3; ++c) edge |= rgb.view().at(x + d, y, c) != rgb.view().at(x, y, c);
+        if (edge) continue;
+        for (int c = 0; c < 3; ++c) {
+          const int diff = std::abs(img.view().at(x, y, c) - rgb.view().at(x, y, c));
+          worst = std::max(worst, diff);
+          close += diff <= 3;
+          ++n;
+        }
+      }
+    std::printf("%s vs vivid's RGB24: %ld samples compared, %.2f %% within 3 LSB, max %d\n", pixel_format_name(pf), n,
+                100.0 * close / std::max(n, 1L), worst);
+    CHECK(n > 100000);
+    CHECK(double(close) / double(n) > 0.99);
   }
 }
 

@@ -43,8 +43,14 @@ enum class AcquireStatus { kFrame, kTimeout, kEnd };
 class FrameSource {
  public:
   virtual ~FrameSource() = default;
-  // Opens and configures (negotiation happens here; notes() says what was adjusted). Throws
-  // SourceError.
+  // Cameras: opens, negotiates and allocates buffers without streaming yet, so everything
+  // downstream can be prepared before the first frame is captured (frames captured during a long
+  // preparation would otherwise overflow the driver's queue). Afterwards configured() is true and
+  // format()/size() are valid. Other sources do nothing here and everything in start().
+  virtual void configure() {}
+  virtual bool configured() const { return false; }
+  // Opens and configures when configure() was not called (negotiation happens there; notes() says
+  // what was adjusted), then starts streaming. Throws SourceError.
   virtual void start() = 0;
   // Waits up to timeout_ms for the next frame. kEnd: a finite source is exhausted. Throws
   // SourceError (e.g. kVanished). Frames must be released before the next acquire().

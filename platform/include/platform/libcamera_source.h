@@ -16,6 +16,8 @@ class LibcameraSource : public FrameSource {
   // id: a camera id as --list-devices prints it, or empty for the first camera.
   LibcameraSource(std::string id, SourceRequest request);
   ~LibcameraSource() override;
+  void configure() override;
+  bool configured() const override;
   void start() override;
   AcquireStatus acquire(Frame& frame, int timeout_ms) override;
   void release(const Frame& frame) override;

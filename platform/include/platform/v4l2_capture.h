@@ -17,6 +17,8 @@ class V4L2Capture : public FrameSource {
   V4L2Capture(std::string path, SourceRequest request);
   ~V4L2Capture() override;
 
+  void configure() override;
+  bool configured() const override { return device_ != nullptr; }
   void start() override;
   AcquireStatus acquire(Frame& frame, int timeout_ms) override;
   void release(const Frame& frame) override;
