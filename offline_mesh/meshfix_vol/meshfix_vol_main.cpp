@@ -40,6 +40,8 @@ const char kHelp[] =
     "                           hausdorff_vtstar, flipped, ...)\n"
     "  --keep-intermediate DIR  write every flow state phi_NNNN.obj, vtstar.obj and u0.obj\n"
     "  --binary                 binary PLY/STL surface output\n"
+    "  --allow-negative-winding report faces bounding negative winding regions instead of rejecting\n"
+    "                           (for inputs with known tiny fold-overs; such regions cannot be meshed)\n"
     "  --time-step X            cMCF time step in unit-area units (default 1e-4)\n"
     "  --max-steps N            give up the forward flow after N steps (default 5000)\n"
     "  --iterations N           most local-global iterations per reverse solve (default 10)\n"
@@ -114,6 +116,7 @@ int main(int argc, char** argv) {
       else if (a == "--keep-intermediate") opt.keep_intermediate = value("--keep-intermediate");
       else if (a == "--stop-after") stop_after = value("--stop-after");
       else if (a == "--binary") binary = true;
+      else if (a == "--allow-negative-winding") opt.allow_negative_winding = true;
       else if (a == "-q" || a == "--quiet") quiet = true;
       else if (a == "--time-step") opt.cmcf.time_step = std::stod(value("--time-step"));
       else if (a == "--max-steps") opt.cmcf.max_steps = std::stoi(value("--max-steps"));

@@ -130,6 +130,9 @@ TEST_CASE("negative winding: a side pulled through the other, or inward orientat
   pulled_through_sphere(2.6, 24, 24, V, F);
   CHECK_THROWS_WITH_AS(check_input(V, F), doctest::Contains("negative winding number (-1"), InvalidInput);
   CHECK_THROWS_WITH_AS(check_input(V, F), doctest::Contains("ill-posed"), InvalidInput);
+  const InputReport allowed = check_input(V, F, /*allow_negative_winding=*/true);
+  CHECK(allowed.min_winding == -1);
+  CHECK(allowed.negative_winding_faces > 0);
   // Pushed in but not through: a valid (dented) sphere.
   pulled_through_sphere(1.5, 24, 24, V, F);
   CHECK_NOTHROW(check_input(V, F));

@@ -32,7 +32,7 @@ int find_root(std::vector<int>& parent, int x) {
 
 }  // namespace
 
-InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool allow_negative_winding) {
   InputReport r;
   r.vertices = static_cast<int>(V.rows());
   r.faces = static_cast<int>(F.rows());
@@ -173,12 +173,13 @@ InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
     const int out = W[2 * f], in = W[2 * f + 1];
     if (out == std::numeric_limits<int>::max() || in == std::numeric_limits<int>::max()) continue;
     r.max_winding = std::max(r.max_winding, in);
+    r.negative_winding_faces += out < 0;
     if (out < r.min_winding) {
       r.min_winding = out;
       worst = f;
     }
   }
-  if (r.min_winding < 0) {
+  if (r.min_winding < 0 && !allow_negative_winding) {
     const int c = comp[static_cast<size_t>(F(worst, 0))];
     std::ostringstream s;
     s << "the surface encloses a region of negative winding number (" << r.min_winding
@@ -192,6 +193,8 @@ InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
            "the thesis, Fig. 5.16, or a bar bent tighter than half its thickness), so inside and "
            "outside are not defined there. Meshing such a region is ill-posed: no tetrahedral mesh "
            "with positive tets can have this surface as its boundary";
+    s << " (" << r.negative_winding_faces << " faces bound such regions; --allow-negative-winding "
+      << "proceeds anyway when they are known tiny fold-overs)";
     reject(s.str());
   }
   return r;

@@ -50,8 +50,8 @@ std::pair<double, double> area_log_ratio_stats(const Eigen::MatrixXd& V, const E
 
 Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& last) {
   Pipeline p;
-  p.add({"check", [](PipelineState& s, const ProgressFn&) {
-           s.report.input = check_input(s.V0, s.F);
+  p.add({"check", [options](PipelineState& s, const ProgressFn&) {
+           s.report.input = check_input(s.V0, s.F, options.allow_negative_winding);
            s.report.faces = static_cast<int>(s.F.rows());
            s.report.bbox_diagonal = (s.V0.colwise().maxCoeff() - s.V0.colwise().minCoeff()).norm();
            s.normalization = unit_area_normalization(s.V0, s.F);
@@ -105,6 +105,7 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
            s.report.max_fixed_vertices = s.reverse.max_fixed_vertices;
            s.report.relaxation_steps = s.reverse.relaxation_steps;
            s.report.arap_iterations = s.reverse.iterations;
+           s.report.registrations_dropped = s.reverse.registrations_dropped;
            s.report.near_pairs_u0 = s.reverse.near_pairs;
            s.report.margin = ro.margin / s.normalization.scale;
            s.report.min_separation_u0 = s.reverse.min_separation / s.normalization.scale;
@@ -168,6 +169,7 @@ std::string report_json(const PipelineReport& r) {
   s << "  \"flipped\": " << r.flipped << ",\n";
   s << "  \"vertices\": " << r.input.vertices << ",\n";
   s << "  \"components\": " << r.input.components << ",\n";
+  s << "  \"negative_winding_faces\": " << r.input.negative_winding_faces << ",\n";
   s << "  \"genus\": [";
   for (size_t i = 0; i < r.input.genus.size(); ++i) s << (i ? ", " : "") << r.input.genus[i];
   s << "],\n";
@@ -183,6 +185,7 @@ std::string report_json(const PipelineReport& r) {
   s << "  \"max_fixed_vertices\": " << r.max_fixed_vertices << ",\n";
   s << "  \"relaxation_steps\": " << r.relaxation_steps << ",\n";
   s << "  \"arap_iterations\": " << r.arap_iterations << ",\n";
+  s << "  \"registrations_dropped\": " << r.registrations_dropped << ",\n";
   s << "  \"margin\": " << num(r.margin) << ",\n";
   s << "  \"near_pairs_u0\": " << r.near_pairs_u0 << ",\n";
   s << "  \"min_separation_u0\": " << num(r.min_separation_u0) << ",\n";

@@ -4,6 +4,7 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -35,6 +36,7 @@ class ArapStep {
     Eigen::SparseMatrix<double> K = -3.0 * cotmatrix(P, F);
     const Eigen::VectorXd m = massmatrix_barycentric(P, F);
     const double kdiag = K.diagonal().mean();
+    stiffness_ = kdiag;
     alpha_ = inertia * kdiag / m.mean() * m;
     K.diagonal() += alpha_;  // explicit diagonal exists for every vertex of a closed mesh
     Q_ = K;
@@ -56,6 +58,7 @@ class ArapStep {
     refresh_constraints();
   }
   int fixed_count() const { return static_cast<int>(fixed_.size()); }
+  double stiffness() const { return stiffness_; }  // mean diagonal of the ARAP matrix
 
   // Local-global iterations from U (in/out) until no vertex moves more than tol in an iteration
   // (or max_iterations). Returns the iterations done.
@@ -180,6 +183,7 @@ class ArapStep {
   ReverseFlowResult& stats_;
   Eigen::MatrixXd C_;
   Eigen::VectorXd alpha_;
+  double stiffness_ = 0;
   Eigen::SparseMatrix<double> Q_;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt_, constrained_llt_;
   bool constrained_analyzed_ = false;
@@ -194,8 +198,10 @@ struct Violations {
   std::vector<std::pair<int, int>> repel;  // all pairs that push each other away next step
 };
 
+// repel_near: faces within the margin repel too (only in the relaxation at t = 0: during the flow
+// persistent near pairs would push soft parts around every step).
 Violations find_contacts(const Eigen::MatrixXd& U, const Eigen::MatrixXd& Uprev, const Eigen::MatrixXi& F,
-                       const SelfIntersections& detector, double margin, ReverseFlowResult& stats) {
+                         const SelfIntersections& detector, double margin, bool repel_near, ReverseFlowResult& stats) {
   auto t0 = Clock::now();
   Violations c;
   const Contacts found = detector.contacts(U, margin);
@@ -203,7 +209,7 @@ Violations find_contacts(const Eigen::MatrixXd& U, const Eigen::MatrixXd& Uprev,
   c.repel = c.pairs;
   if (margin > 0) {
     for (const NearPair& p : found.near) {
-      c.repel.emplace_back(p.first, p.second);
+      if (repel_near) c.repel.emplace_back(p.first, p.second);
       const double before = triangle_distance(face_triangle(Uprev, F, p.first), face_triangle(Uprev, F, p.second));
       if (p.distance < before) c.pairs.emplace_back(p.first, p.second);
     }
@@ -213,15 +219,20 @@ Violations find_contacts(const Eigen::MatrixXd& U, const Eigen::MatrixXd& Uprev,
   return c;
 }
 
-void add_repulsion(const Eigen::MatrixXd& U, const Eigen::MatrixXi& F, const std::vector<std::pair<int, int>>& pairs,
-                   const Eigen::VectorXd& mass, double weight, Eigen::MatrixXd& f_ext) {
+// Repulsion between contacting faces: each vertex gets scale_i * (own barycenter - other's).
+// scale_i = weight * 1e-5 * (mean ARAP diagonal) * m_i / mean(m): independent of the mesh
+// resolution (forces proportional to the mass alone scale with h^3 and blow coarse meshes apart).
+// The 1e-5 is measured: with the thesis's weight 1000 the coil tests restore areas best; 3x more
+// already distorts, 10x more makes the accumulated forces of persistent near pairs diverge.
+void add_repulsion(const Eigen::MatrixXd& U, const Eigen::MatrixXi& F, const std::set<std::pair<int, int>>& pairs,
+                   const Eigen::VectorXd& scale, Eigen::MatrixXd& f_ext) {
   for (const auto& [a, b] : pairs) {
     if (a == b) continue;  // a degenerate face has no partner to push away from
     const Eigen::RowVector3d ba = (U.row(F(a, 0)) + U.row(F(a, 1)) + U.row(F(a, 2))) / 3.0;
     const Eigen::RowVector3d bb = (U.row(F(b, 0)) + U.row(F(b, 1)) + U.row(F(b, 2))) / 3.0;
     for (int k = 0; k < 3; ++k) {
-      f_ext.row(F(a, k)) += weight * mass[F(a, k)] * (ba - bb);
-      f_ext.row(F(b, k)) += weight * mass[F(b, k)] * (bb - ba);
+      f_ext.row(F(a, k)) += scale[F(a, k)] * (ba - bb);
+      f_ext.row(F(b, k)) += scale[F(b, k)] * (bb - ba);
     }
   }
 }
@@ -244,6 +255,7 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
   mean_edge /= 3.0 * static_cast<double>(F.rows());
 
   // One reverse step towards rest state P, returning whether any margin violation remains.
+  bool relaxing = false;
   auto step = [&](const Eigen::MatrixXd& P) {
     const Eigen::MatrixXd Uprev = U;
     const Eigen::VectorXd mass = massmatrix_barycentric(P, F);
@@ -252,9 +264,11 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
     Eigen::MatrixXd Unew = Uprev;
     const double tol = options.tolerance * mean_edge;
     arap.solve(Unew, options.iterations, tol);
+    // Every pair in contact during this step (counted once) repels in the next one.
+    std::set<std::pair<int, int>> repel;
     for (;;) {
-      const Violations c = find_contacts(Unew, Uprev, F, detector, options.margin, r);
-      add_repulsion(Unew, F, c.repel, mass, options.repulsion, next_force);
+      const Violations c = find_contacts(Unew, Uprev, F, detector, options.margin, relaxing, r);
+      for (const auto& p : c.repel) repel.insert(p);
       if (c.pairs.empty()) break;
       std::vector<int> verts;
       for (const auto& [a, b] : c.pairs)
@@ -270,6 +284,8 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
       arap.solve(Unew, options.iterations, tol);
     }
     r.max_fixed_vertices = std::max(r.max_fixed_vertices, arap.fixed_count());
+    const Eigen::VectorXd scale = options.repulsion * 1e-5 * arap.stiffness() / mass.mean() * mass;
+    add_repulsion(Unew, F, repel, scale, next_force);
     f_ext = next_force;
     auto t0 = Clock::now();
     // A rotation rounds every coordinate: on a barely separated state that can create an
@@ -280,6 +296,7 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
     const bool clean = detector.contacts(registered).intersecting.empty();
     r.detect_seconds += since(t0);
     const double moved = (Unew - Uprev).rowwise().norm().maxCoeff();
+    r.registrations_dropped += !clean;
     U = clean ? std::move(registered) : std::move(Unew);
     ++r.steps;
     return moved;
@@ -293,6 +310,7 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
   // Relaxation at t = 0 (only after a flow): more steps with V_0 as rest state while the surface
   // still moves (the dynamics' drag leaves each step short of the optimum) or faces are closer
   // than the margin (the repulsion pushes them apart).
+  relaxing = true;
   for (int i = 0; K > 0 && i < options.relaxation_steps; ++i) {
     const bool near = options.margin > 0 && !detector.contacts(U, options.margin).near.empty();
     if (!near && last_moved < options.tolerance * mean_edge) break;

@@ -23,6 +23,7 @@ struct InputReport {
   std::vector<double> signed_volume;  // per component (= integral of its winding number)
   int min_winding = 0;                // smallest winding number seen just outside the faces
   int max_winding = 0;                // largest winding number seen just inside the faces
+  int negative_winding_faces = 0;     // faces with a negative winding number just outside
 };
 
 // Checks (V, F) and throws InvalidInput on the first violated rule:
@@ -33,6 +34,8 @@ struct InputReport {
 // (consistently oriented); no region of negative winding number (inward oriented components, or
 // a side pulled through another as in thesis Fig. 5.16: such a shape has no well-defined
 // interior). Returns the statistics above on success.
-InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+// allow_negative_winding: count the faces bounding negative regions (report field) instead of
+// rejecting; for inputs whose tiny local fold-overs are known and accepted.
+InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool allow_negative_winding = false);
 
 }  // namespace meshfix_vol

@@ -26,6 +26,7 @@ struct PipelineOptions {
   // Separation margin of U_0 as a fraction of the input's mean edge length: touching faces are
   // exactly intersection-free but fail TetGen's floating-point checks.
   double margin_edge_fraction = 0.005;
+  bool allow_negative_winding = false;  // see check_input()
   std::string keep_intermediate;  // directory for V_t (every flow state), V_t*, U_0; "" = none
 };
 
@@ -49,6 +50,7 @@ struct PipelineReport {
   int flipped = 0;                                // non-positive tets of the output
   int contact_rounds = 0, max_fixed_vertices = 0, near_pairs_u0 = 0, relaxation_steps = 0;
   long long arap_iterations = 0;
+  int registrations_dropped = 0;
   double margin = 0, min_separation_u0 = 0;       // input units
   std::vector<std::pair<std::string, double>> stage_seconds;
 };

@@ -19,7 +19,8 @@ enum class FixedSolve { kRefactor, kSchur };
 struct ReverseFlowOptions {
   int iterations = 10;        // most local-global iterations per solve
   double tolerance = 1e-3;    // ... stopping when no vertex moves more than this x mean edge
-  double repulsion = 1000;    // weight of the repulsion forces between contacting faces
+  double repulsion = 1000;    // weight of the repulsion forces between contacting faces (see
+                              // add_repulsion in reverse_flow.cpp for the resolution-free units)
   double inertia = 0.001;      // dynamics: lumped masses scaled to this fraction of the ARAP diagonal
   double margin = 0;          // separation margin (normalized units); 0: exact intersection only
   int relaxation_steps = 10;  // most extra steps at t = 0 (while moving or closer than the margin)
@@ -33,6 +34,7 @@ struct ReverseFlowResult {
   int relaxation_steps = 0;
   int contact_rounds = 0;          // re-solves caused by contacts, over all steps
   long long iterations = 0;        // local-global iterations, over all solves
+  int registrations_dropped = 0;   // steps whose rigid registration would have intersected
   int max_fixed_vertices = 0;      // most vertices fixed in one step
   int near_pairs = 0;              // face pairs of U0 still closer than the margin
   double min_separation = 0;       // smallest distance between vertex-disjoint faces of U0 that
