@@ -1,5 +1,6 @@
 #include "platform/libcamera_cameras.h"
 
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -18,8 +19,11 @@ bool have_libcamera() {
 #endif
 }
 
+void quiet_libcamera_logs() { setenv("LIBCAMERA_LOG_LEVELS", "*:ERROR", 0); }
+
 std::vector<std::string> list_libcamera_cameras() {
 #ifdef QIWARP_HAVE_LIBCAMERA
+  quiet_libcamera_logs();
   libcamera::CameraManager manager;
   if (int err = manager.start(); err < 0) {
     throw std::runtime_error("libcamera: CameraManager failed to start (error " +

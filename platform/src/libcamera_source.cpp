@@ -1,5 +1,7 @@
 #include "platform/libcamera_source.h"
 
+#include "platform/libcamera_cameras.h"
+
 #ifdef QIWARP_HAVE_LIBCAMERA
 #include <libcamera/camera.h>
 #include <libcamera/camera_manager.h>
@@ -127,6 +129,7 @@ void LibcameraSource::configure() {
   State& s = *state_;
   s.teardown();
   s.notes.clear();
+  quiet_libcamera_logs();
   s.manager = std::make_unique<lc::CameraManager>();
   if (int err = s.manager->start(); err < 0)
     throw SourceError(SourceErrorKind::kIo, "libcamera: CameraManager failed to start (error " + std::to_string(err) + ")");
