@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -24,12 +25,18 @@
 using namespace platform;
 
 namespace {
-std::string temp_dir() {
-  char tmpl[] = "/tmp/qiwarp-platform-XXXXXX";
-  const char* d = mkdtemp(tmpl);
-  REQUIRE(d);
-  return d;
-}
+// A fresh directory, removed with everything in it when the test case ends.
+struct TempDir {
+  std::string path;
+  TempDir() {
+    char tmpl[] = "/tmp/qiwarp-platform-XXXXXX";
+    const char* d = mkdtemp(tmpl);
+    REQUIRE(d);
+    path = d;
+  }
+  ~TempDir() { std::filesystem::remove_all(path); }
+  operator const std::string&() const { return path; }
+};
 SourceErrorKind start_error(FrameSource& s) {
   try {
     s.start();
@@ -60,7 +67,8 @@ TEST_CASE("V4L2: a missing node and a non-V4L2 node are clear errors") {
 }
 
 TEST_CASE("Y4M: sink output reads back through the Y4M source") {
-  const std::string dir = temp_dir();
+  const TempDir tmp;
+  const std::string& dir = tmp;
   const Size size{320, 32};
   for (bool grey : {false, true}) {
     CAPTURE(grey);
@@ -117,7 +125,8 @@ TEST_CASE("Y4M header parsing: 4:2:0 sitings, mono, rejects what it cannot read"
 }
 
 TEST_CASE("image sequence source and PNG sink") {
-  const std::string dir = temp_dir();
+  const TempDir tmp;
+  const std::string& dir = tmp;
   const Size size{256, 16};
   PngSequenceSink sink(dir + "/f_%03d.png");
   sink.open({size.width, size.height, 3}, 0);
