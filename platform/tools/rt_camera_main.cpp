@@ -59,7 +59,7 @@ const char kHelp[] =
     "  --border B        constant (black) | half-symmetric | whole-symmetric | clamp   [constant]\n"
     "  --threads N       engine worker threads   [1]\n"
     "  --reference       use rt_resample's double reference path instead of the real-time engine\n"
-    "  --cpu N           pin the processing thread to CPU N\n"
+    "  --cpu N           pin the processing thread to CPU N (--threads workers are not pinned)\n"
     "  --capture-cpu N   pin the capture thread to CPU N\n"
     "\n"
     "sink and run:\n"
