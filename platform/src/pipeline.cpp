@@ -205,6 +205,7 @@ void Pipeline::process_loop() {
       // Packed RGB24 / grey is the working image itself; the rest is decoded here, off the
       // capture thread, so driver buffers are never held for long.
       const Frame& f = slot->frame;
+      const int64_t t0 = monotonic_ns();
       rt_resample::ImageView<uint8_t> work = work_image_.view();
       if (f.format == PixelFormat::kRGB24 || f.format == PixelFormat::kGREY) {
         work = rt_resample::interleaved_view(slot->raw.data(), f.width, f.height, work_format_.channels);
@@ -218,8 +219,15 @@ void Pipeline::process_loop() {
           continue;
         }
       }
+      const int64_t t1 = monotonic_ns();
       processor_.process(work, out_image_.view());
+      const int64_t t2 = monotonic_ns();
       sink_.write(out_image_.view(), f.sequence);
+      const int64_t t3 = monotonic_ns();
+      std::lock_guard<std::mutex> lock(stats_mutex_);
+      decode_ns_ += t1 - t0;
+      process_ns_ += t2 - t1;
+      sink_ns_ += t3 - t2;
     } catch (const SinkClosed&) {
       queue_->end_read(slot);
       stop_.store(true);  // the consumer went away: a clean end
@@ -284,6 +292,12 @@ PipelineResult Pipeline::join() {
   result_.total.dropped = result_.queue_dropped + result_.sequence_gaps + result_.corrupt;
   result_.total.p50_ms = total_.quantile_ms(0.5);
   result_.total.p99_ms = total_.quantile_ms(0.99);
+  if (result_.processed) {
+    const double n = double(result_.processed) * 1e6;
+    result_.decode_ms = double(decode_ns_) / n;
+    result_.process_ms = double(process_ns_) / n;
+    result_.sink_ms = double(sink_ns_) / n;
+  }
   return result_;
 }
 

@@ -304,6 +304,9 @@ int main(int argc, char** argv) {
                static_cast<unsigned long long>(r.processed), r.total.seconds, platform::format_stats(r.total).c_str(),
                static_cast<unsigned long long>(r.captured), static_cast<unsigned long long>(r.queue_dropped),
                static_cast<unsigned long long>(r.sequence_gaps));
+  if (r.processed)
+    std::fprintf(stderr, "rt-camera: per frame on the processing thread: decode %.2f ms, warp %.2f ms, sink %.2f ms\n",
+                 r.decode_ms, r.process_ms, r.sink_ms);
   if (r.failed) {
     std::fprintf(stderr, "rt-camera: error: %s\n", r.error.c_str());
     return 1;

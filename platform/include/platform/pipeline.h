@@ -37,6 +37,8 @@ struct PipelineResult {
   uint64_t queue_dropped = 0;  // replaced in the queue by newer frames
   uint64_t sequence_gaps = 0;  // frames missing from the source's sequence numbers
   uint64_t corrupt = 0;        // frames that failed to decode (dropped)
+  // Mean wall time per processed frame of each stage on the processing thread, in ms.
+  double decode_ms = 0, process_ms = 0, sink_ms = 0;
   // The source's own clock over the run: capture times and sequence numbers of the first and last
   // frame, so the source's sustained rate is (last_sequence - first_sequence) / (last - first).
   int64_t first_capture_ns = 0, last_capture_ns = 0;
@@ -93,6 +95,7 @@ class Pipeline {
 
   std::mutex stats_mutex_;
   LatencyHistogram window_, total_;
+  int64_t decode_ns_ = 0, process_ns_ = 0, sink_ns_ = 0;  // sums over processed frames
   uint64_t window_frames_ = 0;
   int64_t window_start_ns_ = 0, run_start_ns_ = 0;
 
