@@ -1,7 +1,13 @@
 #include <Eigen/Dense>
 #include "meshfix_vol/tetrahedralize.h"
 
+#include <sys/wait.h>
 #include <tetgen.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
 
 #include <algorithm>
 #include <array>
@@ -40,8 +46,11 @@ TetMeshCheck check_tet_mesh(const Eigen::MatrixXd& TV, const Eigen::MatrixXi& TT
   return c;
 }
 
-void tetrahedralize(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const TetrahedralizeOptions& options,
-                    Eigen::MatrixXd& TV, Eigen::MatrixXi& TT) {
+namespace {
+
+// Runs TetGen in this process. Returns 0 or TetGen's error code.
+int run_tetgen(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const TetrahedralizeOptions& options,
+               Eigen::MatrixXd& TV, Eigen::MatrixXi& TT) {
   tetgenio in, out;
   in.firstnumber = 0;
   in.numberofpoints = static_cast<int>(V.rows());
@@ -68,6 +77,101 @@ void tetrahedralize(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Te
   try {
     tetrahedralize(&switches[0], &in, &out);
   } catch (int code) {
+    return code == 0 ? 2 : code;
+  }
+  TV.resize(out.numberofpoints, 3);
+  for (int i = 0; i < out.numberofpoints; ++i)
+    for (int c = 0; c < 3; ++c) TV(i, c) = out.pointlist[3 * i + c];
+  TT.resize(out.numberoftetrahedra, 4);
+  const int corners = out.numberofcorners;
+  for (int t = 0; t < out.numberoftetrahedra; ++t)
+    for (int k = 0; k < 4; ++k) TT(t, k) = out.tetrahedronlist[corners * t + k] - out.firstnumber;
+  return 0;
+}
+
+void write_all(int fd, const void* data, size_t n) {
+  const char* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w <= 0) _exit(3);
+    p += w;
+    n -= static_cast<size_t>(w);
+  }
+}
+
+// TetGen can crash (not only throw) on inputs it cannot handle. It runs in a forked child so that
+// a crash becomes an error message; the result comes back through a pipe.
+int run_tetgen_isolated(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const TetrahedralizeOptions& options,
+                        Eigen::MatrixXd& TV, Eigen::MatrixXi& TT) {
+  int fds[2];
+  if (::pipe(fds) != 0) return run_tetgen(V, F, options, TV, TT);
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return run_tetgen(V, F, options, TV, TT);
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    Eigen::MatrixXd cv;
+    Eigen::MatrixXi ct;
+    const int32_t code = run_tetgen(V, F, options, cv, ct);
+    const int64_t np = code == 0 ? cv.rows() : 0, nt = code == 0 ? ct.rows() : 0;
+    write_all(fds[1], &code, sizeof code);
+    write_all(fds[1], &np, sizeof np);
+    write_all(fds[1], &nt, sizeof nt);
+    if (code == 0) {
+      const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> rv = cv;
+      const Eigen::Matrix<int32_t, Eigen::Dynamic, 4, Eigen::RowMajor> rt = ct.cast<int32_t>();
+      write_all(fds[1], rv.data(), sizeof(double) * 3 * static_cast<size_t>(np));
+      write_all(fds[1], rt.data(), sizeof(int32_t) * 4 * static_cast<size_t>(nt));
+    }
+    ::close(fds[1]);
+    _exit(0);
+  }
+  ::close(fds[1]);
+  std::string data;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t r = ::read(fds[0], buf, sizeof buf);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) break;
+    data.append(buf, static_cast<size_t>(r));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    throw TetGenError("TetGen crashed (signal " + std::to_string(WTERMSIG(status)) +
+                      ") on this surface; the reverse flow's U_0 is probably badly distorted (see the report's area statistics)");
+  const size_t head = sizeof(int32_t) + 2 * sizeof(int64_t);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || data.size() < head)
+    throw TetGenError("TetGen's worker process failed");
+  int32_t code;
+  int64_t np, nt;
+  std::memcpy(&code, data.data(), sizeof code);
+  std::memcpy(&np, data.data() + sizeof code, sizeof np);
+  std::memcpy(&nt, data.data() + sizeof code + sizeof np, sizeof nt);
+  if (code != 0) return code;
+  if (data.size() != head + sizeof(double) * 3 * static_cast<size_t>(np) + sizeof(int32_t) * 4 * static_cast<size_t>(nt))
+    throw TetGenError("TetGen's worker process returned a truncated mesh");
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> rv(np, 3);
+  Eigen::Matrix<int32_t, Eigen::Dynamic, 4, Eigen::RowMajor> rt(nt, 4);
+  std::memcpy(rv.data(), data.data() + head, sizeof(double) * 3 * static_cast<size_t>(np));
+  std::memcpy(rt.data(), data.data() + head + sizeof(double) * 3 * static_cast<size_t>(np), sizeof(int32_t) * 4 * static_cast<size_t>(nt));
+  TV = rv;
+  TT = rt.cast<int>();
+  return 0;
+}
+
+}  // namespace
+
+void tetrahedralize(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const TetrahedralizeOptions& options,
+                    Eigen::MatrixXd& TV, Eigen::MatrixXi& TT) {
+  const int code = run_tetgen_isolated(V, F, options, TV, TT);
+  if (code != 0) {
     // TetGen's terminatetetgen codes: 1 out of memory, 2 internal error, 3 self-intersection,
     // 4 a too small feature / input precision, 5 facet intersection, 10 input error.
     const char* what = code == 3 || code == 5 ? "the surface self-intersects (or faces nearly touch)"
@@ -76,16 +180,9 @@ void tetrahedralize(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Te
                                             : "internal or input error";
     throw TetGenError("TetGen failed (code " + std::to_string(code) + "): " + what);
   }
-  if (out.numberoftetrahedra <= 0) throw TetGenError("TetGen produced no tetrahedra");
-  if (out.numberofpoints < V.rows()) throw TetGenError("TetGen dropped input vertices (duplicates?)");
-  TV.resize(out.numberofpoints, 3);
-  for (int i = 0; i < out.numberofpoints; ++i)
-    for (int c = 0; c < 3; ++c) TV(i, c) = out.pointlist[3 * i + c];
+  if (TT.rows() <= 0) throw TetGenError("TetGen produced no tetrahedra");
+  if (TV.rows() < V.rows()) throw TetGenError("TetGen dropped input vertices (duplicates?)");
   if (TV.topRows(V.rows()) != V) throw TetGenError("TetGen moved or reordered input vertices");
-  TT.resize(out.numberoftetrahedra, 4);
-  const int corners = out.numberofcorners;
-  for (int t = 0; t < out.numberoftetrahedra; ++t)
-    for (int k = 0; k < 4; ++k) TT(t, k) = out.tetrahedronlist[corners * t + k] - out.firstnumber;
   const TetMeshCheck c = check_tet_mesh(TV, TT, F);
   if (!c.ok()) {
     std::ostringstream s;

@@ -20,7 +20,8 @@ struct TetrahedralizeOptions {
 // the boundary: every face of F is a face of exactly one tet) and -q (quality, interior Steiner
 // points only). Guarantees checked before returning, TetGenError otherwise: TV's first #V rows are
 // V unchanged, every tet is positive (det[b-a, c-a, d-a] > 0, exact predicate), every face of F
-// bounds exactly one tet.
+// bounds exactly one tet. TetGen runs in a forked worker process (POSIX) so that a TetGen crash
+// becomes a TetGenError instead of taking the caller down.
 void tetrahedralize(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const TetrahedralizeOptions& options,
                     Eigen::MatrixXd& TV, Eigen::MatrixXi& TT);
 
