@@ -273,8 +273,7 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
   m.out_w = map.width;
   m.out_h = map.height;
   m.arithmetic = options.arithmetic;
-  if (m.arithmetic == Arithmetic::kAuto)
-    m.arithmetic = format == PixelFormat::kGray16 ? Arithmetic::kFloat : Arithmetic::kFixed;
+  if (m.arithmetic == Arithmetic::kAuto) m.arithmetic = Arithmetic::kFloat;
   if (m.arithmetic == Arithmetic::kFixed && format == PixelFormat::kGray16)
     throw std::invalid_argument("Resampler: the fixed-point path is for 8-bit formats; gray16 uses float");
 
