@@ -84,9 +84,25 @@ void upsampling_table(int luma, int chroma, bool centred, std::vector<int>& c0,
 }
 }  // namespace
 
+inline void FrameDecoder::put_rgb(int y, int u, int v, uint8_t* rgb) const {
+  const int c = ty_[y];
+  rgb[0] = clamp8((c + trv_[v]) >> 16);
+  rgb[1] = clamp8((c + tgu_[u] + tgv_[v]) >> 16);
+  rgb[2] = clamp8((c + tbu_[u]) >> 16);
+}
+
 void FrameDecoder::prepare(PixelFormat format, Size size, YuvOptions options) {
   if (size.width <= 0 || size.height <= 0)
     throw std::invalid_argument("frame size " + to_string(size) + " is empty");
+  const bool limited = options.range == YuvRange::kLimited;
+  for (int i = 0; i < 256; ++i) {  // the coefficients of yuv_to_rgb
+    const int d = i - 128;
+    ty_[i] = (limited ? 76284 * (i - 16) : i << 16) + 32768;
+    trv_[i] = (limited ? 104595 : 91881) * d;
+    tgu_[i] = -(limited ? 25624 : 22554) * d;
+    tgv_[i] = -(limited ? 53281 : 46802) * d;
+    tbu_[i] = (limited ? 132252 : 116130) * d;
+  }
   format_ = format;
   size_ = size;
   options_ = options;
@@ -103,6 +119,7 @@ void FrameDecoder::prepare(PixelFormat format, Size size, YuvOptions options) {
     case PixelFormat::kI420:
       upsampling_table(size.width, cw, h_centred, col0_, col1_, colw_);
       upsampling_table(size.height, ch, v_centred, row0_, row1_, roww_);
+      chroma_row_.assign(size_t(2) * cw, 0);
       break;
     case PixelFormat::kMJPEG:
       if (!jpeg_) jpeg_ = std::make_unique<Jpeg>();
@@ -120,13 +137,20 @@ void FrameDecoder::decode_420(const uint8_t* y, size_t y_stride, const uint8_t* 
     const uint8_t* v0 = v + row0_[r] * c_stride;
     const uint8_t* v1 = v + row1_[r] * c_stride;
     const int wy = roww_[r];
+    // Vertical first, once per chroma sample (the bilinear weights factor: the sum is the same).
+    const int cw = int(chroma_row_.size() / 2);
+    int* cu = chroma_row_.data();
+    int* cv = cu + cw;
+    for (int i = 0; i < cw; ++i) {
+      cu[i] = (4 - wy) * u0[i * c_step] + wy * u1[i * c_step];
+      cv[i] = (4 - wy) * v0[i * c_step] + wy * v1[i * c_step];
+    }
     uint8_t* o = &out.at(0, r);
     for (int x = 0; x < size_.width; ++x) {
-      const int a = col0_[x] * c_step, b = col1_[x] * c_step, wx = colw_[x];
-      const int w00 = (4 - wx) * (4 - wy), w01 = wx * (4 - wy), w10 = (4 - wx) * wy, w11 = wx * wy;
-      const int uu = (w00 * u0[a] + w01 * u0[b] + w10 * u1[a] + w11 * u1[b] + 8) >> 4;
-      const int vv = (w00 * v0[a] + w01 * v0[b] + w10 * v1[a] + w11 * v1[b] + 8) >> 4;
-      yuv_to_rgb(yr[x], uu, vv, options_.range, o + x * out.pixel_stride);
+      const int a = col0_[x], b = col1_[x], wx = colw_[x];
+      const int uu = ((4 - wx) * cu[a] + wx * cu[b] + 8) >> 4;
+      const int vv = ((4 - wx) * cv[a] + wx * cv[b] + 8) >> 4;
+      put_rgb(yr[x], uu, vv, o + x * out.pixel_stride);
     }
   }
 }
@@ -155,14 +179,17 @@ void FrameDecoder::decode(const Frame& f, rt_resample::ImageView<uint8_t> out) {
       }
       break;
     case PixelFormat::kYUYV:
+      // Pairs Y0 U Y1 V: the even pixel has its own chroma, the odd one the mean of its pair's and
+      // the next pair's (co-sited 4:2:2; the last pair repeats its own).
       for (int r = 0; r < h; ++r) {
         const uint8_t* s = f.plane[0] + r * f.stride[0];
         uint8_t* o = &out.at(0, r);
-        for (int x = 0; x < w; ++x) {
-          const int a = 4 * col0_[x], b = 4 * col1_[x], wx = colw_[x];
-          const int uu = ((4 - wx) * s[a + 1] + wx * s[b + 1] + 2) >> 2;
-          const int vv = ((4 - wx) * s[a + 3] + wx * s[b + 3] + 2) >> 2;
-          yuv_to_rgb(s[2 * x], uu, vv, options_.range, o + 3 * x);
+        const int pairs = w / 2;
+        for (int i = 0; i < pairs; ++i, s += 4, o += 6) {
+          const int u = s[1], v = s[3];
+          const int un = i + 1 < pairs ? s[5] : u, vn = i + 1 < pairs ? s[7] : v;
+          put_rgb(s[0], u, v, o);
+          put_rgb(s[2], (u + un + 1) >> 1, (v + vn + 1) >> 1, o + 3);
         }
       }
       break;
@@ -176,8 +203,8 @@ void FrameDecoder::decode(const Frame& f, rt_resample::ImageView<uint8_t> out) {
       for (int r = 0; r < h; ++r) {
         uint8_t* o = &out.at(0, r);
         for (int x = 0; x < w; ++x)
-          yuv_to_rgb(f.plane[0][r * f.stride[0] + x], f.plane[1][r * f.stride[1] + x],
-                     f.plane[2][r * f.stride[2] + x], options_.range, o + 3 * x);
+          put_rgb(f.plane[0][r * f.stride[0] + x], f.plane[1][r * f.stride[1] + x],
+                  f.plane[2][r * f.stride[2] + x], o + 3 * x);
       }
       break;
     case PixelFormat::kMJPEG: {

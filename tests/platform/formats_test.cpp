@@ -220,3 +220,32 @@ TEST_CASE("MJPEG frames decode through libturbojpeg; a corrupt frame is an error
   tjFree(jpeg);
   tjDestroy(enc);
 }
+
+TEST_CASE("the table-driven decoders compute exactly yuv_to_rgb of the sited chroma") {
+  const int w = 18, h = 6;
+  std::vector<uint8_t> yuyv(size_t(w) * h * 2);
+  uint32_t seed = 12345;
+  for (auto& b : yuyv) b = uint8_t((seed = seed * 1664525u + 1013904223u) >> 24);
+  for (YuvRange range : {YuvRange::kLimited, YuvRange::kFull}) {
+    FrameDecoder dec;
+    dec.prepare(PixelFormat::kYUYV, {w, h}, {ChromaSiting::kMpeg2, range});
+    Frame f;
+    f.format = PixelFormat::kYUYV;
+    f.width = w;
+    f.height = h;
+    set_packed_planes(f, yuyv.data());
+    rt_resample::Image<uint8_t> out(w, h, 3);
+    dec.decode(f, out.view());
+    int mismatches = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const uint8_t* p = &yuyv[size_t(y) * w * 2 + size_t(x / 2) * 4];
+        const uint8_t* q = x / 2 + 1 < w / 2 ? p + 4 : p;
+        const int u = x % 2 ? (p[1] + q[1] + 1) / 2 : p[1], v = x % 2 ? (p[3] + q[3] + 1) / 2 : p[3];
+        uint8_t want[3];
+        yuv_to_rgb(p[x % 2 ? 2 : 0], u, v, range, want);
+        for (int c = 0; c < 3; ++c) mismatches += out.view().at(x, y, c) != want[c];
+      }
+    CHECK(mismatches == 0);
+  }
+}

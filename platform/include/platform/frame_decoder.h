@@ -46,7 +46,11 @@ class FrameDecoder {
   // Bilinear chroma upsampling: for luma column x the two chroma columns and the weight (in 1/4)
   // of the second; same for rows.
   std::vector<int> col0_, col1_, colw_, row0_, row1_, roww_;
-  std::vector<uint8_t> scratch_;
+  std::vector<int> chroma_row_;  // one row of vertically interpolated U,V (in 1/4), 4:2:0
+  // yuv_to_rgb's 16.16 products by sample value (the rounding constant folded into luma), so a
+  // pixel costs five lookups, three adds and three clamps.
+  int32_t ty_[256], trv_[256], tgu_[256], tgv_[256], tbu_[256];
+  void put_rgb(int y, int u, int v, uint8_t* rgb) const;
   std::unique_ptr<Jpeg> jpeg_;
 };
 
