@@ -59,6 +59,7 @@ class ArapStep {
   }
   int fixed_count() const { return static_cast<int>(fixed_.size()); }
   double stiffness() const { return stiffness_; }  // mean diagonal of the ARAP matrix
+  const Eigen::VectorXd& inertia_weights() const { return alpha_; }
 
   // Local-global iterations from U (in/out) until no vertex moves more than tol in an iteration
   // (or max_iterations). Returns the iterations done.
@@ -219,11 +220,13 @@ Violations find_contacts(const Eigen::MatrixXd& U, const Eigen::MatrixXd& Uprev,
   return c;
 }
 
-// Repulsion between contacting faces: each vertex gets scale_i * (own barycenter - other's).
-// scale_i = weight * 1e-5 * (mean ARAP diagonal) * m_i / mean(m): independent of the mesh
-// resolution (forces proportional to the mass alone scale with h^3 and blow coarse meshes apart).
-// The 1e-5 is measured: with the thesis's weight 1000 the coil tests restore areas best; 3x more
-// already distorts, 10x more makes the accumulated forces of persistent near pairs diverge.
+// Repulsion between contacting faces: each vertex gets scale_i * (own barycenter - other's), with
+// scale_i = weight * 1e-4 * (its dynamics weight alpha_i). A force alpha_i * c * d is what moving
+// the vertex's proximity target by c * d would exert, so a freely floating part moves at most
+// c * d = weight/1e4 * d per step (a tenth of the barycenter distance at the default 1000) whatever
+// the resolution and however soft the ARAP modes are. Forces in plain mass units scale with h^3,
+// and forces in stiffness units excite soft (bending) modes without bound: both were measured to
+// blow meshes apart.
 void add_repulsion(const Eigen::MatrixXd& U, const Eigen::MatrixXi& F, const std::set<std::pair<int, int>>& pairs,
                    const Eigen::VectorXd& scale, Eigen::MatrixXd& f_ext) {
   for (const auto& [a, b] : pairs) {
@@ -284,7 +287,7 @@ ReverseFlowResult reverse_flow(const std::vector<Eigen::MatrixXd>& states, const
       arap.solve(Unew, options.iterations, tol);
     }
     r.max_fixed_vertices = std::max(r.max_fixed_vertices, arap.fixed_count());
-    const Eigen::VectorXd scale = options.repulsion * 1e-5 * arap.stiffness() / mass.mean() * mass;
+    const Eigen::VectorXd scale = options.repulsion * 1e-4 * arap.inertia_weights();
     add_repulsion(Unew, F, repel, scale, next_force);
     f_ext = next_force;
     auto t0 = Clock::now();
