@@ -289,9 +289,12 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
         // Two partial sums per row and two accumulators over rows: the multiply-add chains are
         // the critical path, halving their length lets consecutive taps overlap.
         auto acc0 = hn::Zero(d), acc1 = hn::Zero(d);
+        // The next output row's window starts about one input row lower: fetch that row now.
+        hwy::Prefetch(planes[c] + tb + R * S);
+        hwy::Prefetch(planes[c] + tb + R * S + N);
         for (int rr = 0; rr < R; ++rr) {
           const float* src = planes[c] + tb + rr * S;
-          hwy::Prefetch(src + 4 * N);  // rows stream left to right: a few chunks ahead
+          hwy::Prefetch(src + 16 * N);  // rows stream left to right: a few chunks ahead
           const auto lo = hn::LoadU(d, src), hi = hn::LoadU(d, src + N);
           auto h0 = hn::Mul(hn::Load(d, wx), Lookup2(d, lo, hi, dx));
           auto h1 = hn::Zero(d);
