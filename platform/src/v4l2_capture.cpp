@@ -41,10 +41,11 @@ void V4L2Capture::negotiate() {
   if (!dev.can_capture())
     throw SourceError(SourceErrorKind::kUnsupported,
                       path_ + " (" + dev.card() + ") cannot stream video capture");
-  if (dev.multiplanar() && !(dev.capabilities() & V4L2_CAP_VIDEO_CAPTURE))
-    throw SourceError(SourceErrorKind::kUnsupported,
-                      path_ + " only speaks the multi-planar API, which this source does not support");
-  const auto offered = dev.enumerate_formats(V4L2_BUF_TYPE_VIDEO_CAPTURE);
+  // The single-planar API when the node has it, else the multi-planar one (SoC ISPs, vivid with
+  // multiplanar=2); every format read here lives in one memory plane either way.
+  mplane_ = !(dev.capabilities() & V4L2_CAP_VIDEO_CAPTURE);
+  buf_type_ = mplane_ ? V4L2_BUF_TYPE_VIDEO_CAPTURE_MPLANE : V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  const auto offered = dev.enumerate_formats(buf_type_);
   const PixelFormat wanted = request_.format.value_or(PixelFormat::kRGB24);
   std::optional<PixelFormat> chosen;
   for (PixelFormat f : substitutes(wanted)) {
@@ -67,43 +68,68 @@ void V4L2Capture::negotiate() {
               " does not offer: using " + pixel_format_name(*chosen) + "; ";
 
   v4l2_format fmt{};
-  fmt.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  fmt.type = buf_type_;
   if (dev.xioctl(VIDIOC_G_FMT, &fmt) < 0) dev.fail("VIDIOC_G_FMT");
-  if (request_.size.width > 0) {
-    fmt.fmt.pix.width = uint32_t(request_.size.width);
-    fmt.fmt.pix.height = uint32_t(request_.size.height);
+  uint32_t width, height, fourcc, field, bytesperline, memory_planes = 1;
+  if (mplane_) {
+    auto& mp = fmt.fmt.pix_mp;
+    if (request_.size.width > 0) {
+      mp.width = uint32_t(request_.size.width);
+      mp.height = uint32_t(request_.size.height);
+    }
+    mp.pixelformat = fourcc_of(*chosen);
+    mp.field = V4L2_FIELD_NONE;
+    mp.num_planes = 1;
+    mp.plane_fmt[0].bytesperline = 0;  // the driver picks the pitch (see below)
+    mp.plane_fmt[0].sizeimage = 0;
+    if (dev.xioctl(VIDIOC_S_FMT, &fmt) < 0) dev.fail("VIDIOC_S_FMT");
+    width = mp.width, height = mp.height, fourcc = mp.pixelformat, field = mp.field;
+    bytesperline = mp.plane_fmt[0].bytesperline;
+    memory_planes = mp.num_planes;
+  } else {
+    auto& sp = fmt.fmt.pix;
+    if (request_.size.width > 0) {
+      sp.width = uint32_t(request_.size.width);
+      sp.height = uint32_t(request_.size.height);
+    }
+    sp.pixelformat = fourcc_of(*chosen);
+    sp.field = V4L2_FIELD_NONE;
+    // Let the driver pick the row pitch: the previous format's (kept by G_FMT) may be wider.
+    sp.bytesperline = 0;
+    sp.sizeimage = 0;
+    if (dev.xioctl(VIDIOC_S_FMT, &fmt) < 0) dev.fail("VIDIOC_S_FMT");
+    width = sp.width, height = sp.height, fourcc = sp.pixelformat, field = sp.field;
+    bytesperline = sp.bytesperline;
   }
-  fmt.fmt.pix.pixelformat = fourcc_of(*chosen);
-  fmt.fmt.pix.field = V4L2_FIELD_NONE;
-  // Let the driver pick the row pitch: the previous format's (kept by G_FMT) may be wider.
-  fmt.fmt.pix.bytesperline = 0;
-  fmt.fmt.pix.sizeimage = 0;
-  if (dev.xioctl(VIDIOC_S_FMT, &fmt) < 0) dev.fail("VIDIOC_S_FMT");
-  const auto got = from_v4l2_fourcc(fmt.fmt.pix.pixelformat);
+  const auto got = from_v4l2_fourcc(fourcc);
   if (!got)
     throw SourceError(SourceErrorKind::kUnsupported,
-                      path_ + " answered the format request with " + fourcc_string(fmt.fmt.pix.pixelformat) +
+                      path_ + " answered the format request with " + fourcc_string(fourcc) +
                           ", which rt-camera cannot read");
+  if (memory_planes != 1)
+    throw SourceError(SourceErrorKind::kUnsupported,
+                      path_ + " stores " + fourcc_string(fourcc) + " in " + std::to_string(memory_planes) +
+                          " memory planes, which this source does not read");
   if (*got != *chosen)
     notes_ += std::string("the driver switched ") + pixel_format_name(*chosen) + " to " + pixel_format_name(*got) + "; ";
-  if (fmt.fmt.pix.field != V4L2_FIELD_NONE && fmt.fmt.pix.field != V4L2_FIELD_ANY)
+  if (field != V4L2_FIELD_NONE && field != V4L2_FIELD_ANY)
     throw SourceError(SourceErrorKind::kUnsupported, path_ + " delivers interlaced fields, which are not supported");
   format_ = *got;
-  size_ = {int(fmt.fmt.pix.width), int(fmt.fmt.pix.height)};
-  bytes_per_line_ = fmt.fmt.pix.bytesperline;
+  size_ = {int(width), int(height)};
+  bytes_per_line_ = bytesperline;
   if (request_.size.width > 0 && size_ != request_.size)
     notes_ += "requested " + to_string(request_.size) + ", the device gives the nearest it has: " + to_string(size_) + "; ";
   if (bytes_per_line_ == 0) bytes_per_line_ = packed_frame_bytes(format_, size_.width, 1);
 
   v4l2_streamparm parm{};
-  parm.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  parm.type = buf_type_;
   if (request_.fps > 0) {
     parm.parm.capture.timeperframe.numerator = 1000;
     parm.parm.capture.timeperframe.denominator = uint32_t(std::lround(request_.fps * 1000));
     if (dev.xioctl(VIDIOC_S_PARM, &parm) < 0 && errno != ENOTTY && errno != EINVAL) dev.fail("VIDIOC_S_PARM");
   }
   parm = {};
-  parm.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  parm.type = buf_type_;
   if (dev.xioctl(VIDIOC_G_PARM, &parm) == 0 && parm.parm.capture.timeperframe.numerator)
     fps_ = double(parm.parm.capture.timeperframe.denominator) / parm.parm.capture.timeperframe.numerator;
   if (request_.fps > 0 && fps_ > 0 && std::fabs(fps_ - request_.fps) > 0.05)
@@ -111,11 +137,23 @@ void V4L2Capture::negotiate() {
   if (!notes_.empty()) notes_.resize(notes_.size() - 2);
 }
 
+void V4L2Capture::init_buffer(v4l2_buffer& b, v4l2_plane* planes, uint32_t index) const {
+  b = v4l2_buffer{};
+  b.type = buf_type_;
+  b.memory = V4L2_MEMORY_MMAP;
+  b.index = index;
+  if (mplane_) {
+    std::memset(planes, 0, sizeof(v4l2_plane));
+    b.m.planes = planes;
+    b.length = 1;
+  }
+}
+
 void V4L2Capture::map_buffers() {
   V4L2Device& dev = *device_;
   v4l2_requestbuffers req{};
   req.count = uint32_t(std::max(2, request_.buffers));
-  req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  req.type = buf_type_;
   req.memory = V4L2_MEMORY_MMAP;
   if (dev.xioctl(VIDIOC_REQBUFS, &req) < 0) dev.fail("VIDIOC_REQBUFS (mmap buffers)");
   if (req.count < 2)
@@ -123,29 +161,30 @@ void V4L2Capture::map_buffers() {
   buffers_.resize(req.count);
   buffer_count_ = req.count;
   for (uint32_t i = 0; i < req.count; ++i) {
-    v4l2_buffer b{};
-    b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-    b.memory = V4L2_MEMORY_MMAP;
-    b.index = i;
+    v4l2_buffer b;
+    v4l2_plane plane;
+    init_buffer(b, &plane, i);
     if (dev.xioctl(VIDIOC_QUERYBUF, &b) < 0) dev.fail("VIDIOC_QUERYBUF");
-    void* p = mmap(nullptr, b.length, PROT_READ | PROT_WRITE, MAP_SHARED, dev.fd(), b.m.offset);
+    const size_t length = mplane_ ? plane.length : b.length;
+    const off_t offset = mplane_ ? off_t(plane.m.mem_offset) : off_t(b.m.offset);
+    void* p = mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_SHARED, dev.fd(), offset);
     if (p == MAP_FAILED) dev.fail("mmap of buffer " + std::to_string(i));
     buffers_[i].start = p;
-    buffers_[i].length = b.length;
+    buffers_[i].length = length;
     // DMABUF export lets a consumer (GPU, encoder, another V4L2 device) import the frame without
     // a copy; drivers without vb2 dma-buf support answer ENOTTY/EINVAL and that is fine.
     v4l2_exportbuffer e{};
-    e.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    e.type = buf_type_;
     e.index = i;
+    e.plane = 0;
     e.flags = O_CLOEXEC | O_RDONLY;
     if (dev.xioctl(VIDIOC_EXPBUF, &e) == 0) buffers_[i].dmabuf_fd = e.fd;
     dmabuf_exported_ = buffers_[0].dmabuf_fd >= 0;
   }
   for (uint32_t i = 0; i < req.count; ++i) {
-    v4l2_buffer b{};
-    b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-    b.memory = V4L2_MEMORY_MMAP;
-    b.index = i;
+    v4l2_buffer b;
+    v4l2_plane plane;
+    init_buffer(b, &plane, i);
     if (dev.xioctl(VIDIOC_QBUF, &b) < 0) dev.fail("VIDIOC_QBUF");
   }
 }
@@ -159,7 +198,7 @@ void V4L2Capture::unmap_buffers() {
   if (device_) {
     v4l2_requestbuffers req{};
     req.count = 0;
-    req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    req.type = buf_type_;
     req.memory = V4L2_MEMORY_MMAP;
     device_->xioctl(VIDIOC_REQBUFS, &req);  // may fail after ENODEV: nothing left to free then
   }
@@ -181,7 +220,7 @@ void V4L2Capture::configure() {
 void V4L2Capture::start() {
   if (!device_) configure();
   try {
-    int type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    int type = int(buf_type_);
     if (device_->xioctl(VIDIOC_STREAMON, &type) < 0) device_->fail("VIDIOC_STREAMON");
     streaming_ = true;
   } catch (...) {
@@ -200,9 +239,9 @@ AcquireStatus V4L2Capture::acquire(Frame& frame, int timeout_ms) {
     dev.fail("poll");
   }
   if (r == 0) return AcquireStatus::kTimeout;
-  v4l2_buffer b{};
-  b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  b.memory = V4L2_MEMORY_MMAP;
+  v4l2_buffer b;
+  v4l2_plane plane;
+  init_buffer(b, &plane);
   if (dev.xioctl(VIDIOC_DQBUF, &b) < 0) {
     if (errno == EAGAIN) return AcquireStatus::kTimeout;  // woken without a filled buffer
     const int err = errno;
@@ -219,7 +258,7 @@ AcquireStatus V4L2Capture::acquire(Frame& frame, int timeout_ms) {
   frame.format = format_;
   frame.width = size_.width;
   frame.height = size_.height;
-  const uint8_t* base = static_cast<const uint8_t*>(buffers_[b.index].start);
+  const uint8_t* base = static_cast<const uint8_t*>(buffers_[b.index].start) + (mplane_ ? plane.data_offset : 0);
   frame.plane[0] = base;
   frame.stride[0] = bytes_per_line_;
   if (format_ == PixelFormat::kNV12) {
@@ -230,7 +269,8 @@ AcquireStatus V4L2Capture::acquire(Frame& frame, int timeout_ms) {
     frame.stride[1] = frame.stride[2] = bytes_per_line_ / 2;
     frame.plane[2] = frame.plane[1] + frame.stride[1] * size_t((size_.height + 1) / 2);
   }
-  frame.bytes_used = b.bytesused ? b.bytesused : buffers_[b.index].length;
+  const uint32_t used = mplane_ ? plane.bytesused - plane.data_offset : b.bytesused;
+  frame.bytes_used = used ? used : buffers_[b.index].length;
   frame.sequence = b.sequence;
   frame.buffer_index = int(b.index);
   const bool monotonic = (b.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
@@ -247,10 +287,9 @@ AcquireStatus V4L2Capture::acquire(Frame& frame, int timeout_ms) {
 
 void V4L2Capture::release(const Frame& frame) {
   if (!streaming_ || frame.buffer_index < 0) return;
-  v4l2_buffer b{};
-  b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  b.memory = V4L2_MEMORY_MMAP;
-  b.index = uint32_t(frame.buffer_index);
+  v4l2_buffer b;
+  v4l2_plane plane;
+  init_buffer(b, &plane, uint32_t(frame.buffer_index));
   // A failure here (ENODEV) surfaces at the next acquire(), which polls the same fd.
   device_->xioctl(VIDIOC_QBUF, &b);
 }
@@ -258,7 +297,7 @@ void V4L2Capture::release(const Frame& frame) {
 void V4L2Capture::stop() {
   if (!device_) return;
   if (streaming_) {
-    int type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    int type = int(buf_type_);
     device_->xioctl(VIDIOC_STREAMOFF, &type);  // returns every buffer to us
     streaming_ = false;
   }
@@ -276,6 +315,7 @@ std::string V4L2Capture::describe() const {
   s += " " + to_string(size_) + " " + pixel_format_name(format_);
   if (fps_ > 0) s += " " + fps_text(fps_) + " fps";
   s += ", " + std::to_string(buffer_count_) + " mmap buffers";
+  if (mplane_) s += " (multi-planar API)";
   if (dmabuf_exported_) s += ", DMABUF exported";
   return s;
 }

@@ -74,7 +74,7 @@ for f in "${files[@]}"; do cp "$f" "$root/data/"; done
   echo 'echo QIWARP-VM-EXIT=$rc'
   echo 'sync; poweroff -f'
 } > "$root/init"
-sed -i '2i VIVID_OPTS="n_devs=1 node_types=0x101"' "$root/init"
+sed -i '2i VIVID_OPTS="n_devs=2 node_types=0x101,0x101 multiplanar=1,2"' "$root/init"
 chmod +x "$root/init"
 
 mkdir -p "$(dirname "$out")"

@@ -39,11 +39,12 @@ const int kNiced = setpriority(PRIO_PROCESS, 0, 10);
 const char* kCalibration = "vivid-640x480.yml";
 constexpr Size k640x480{640, 480};
 
-// vivid's capture and output nodes (the guest loads vivid with one capture and one output node).
-std::string vivid_node(bool capture) {
+// vivid's capture and output nodes. The guest loads two vivid instances, each with a capture and
+// an output node: the first speaks the single-planar API, the second only the multi-planar one.
+std::string vivid_node(bool capture, bool multiplanar = false) {
   for (const auto& path : find_v4l2_nodes(capture)) {
     V4L2Device d(path);
-    if (d.driver() == "vivid") return path;
+    if (d.driver() == "vivid" && d.multiplanar() == multiplanar) return path;
   }
   return {};
 }
@@ -234,7 +235,10 @@ TEST_CASE("vivid: a captured YUYV frame rectified by the pipeline matches the of
 // what the YUYV, NV12 and I420 decoders make of its Y'CbCr renderings (real driver strides and
 // plane layouts, BT.601 limited range, chroma siting).
 TEST_CASE("vivid: YUYV, NV12 and I420 frames decode to vivid's own RGB24 rendering") {
-  const std::string cap = vivid_node(true);
+  for (bool multiplanar : {false, true}) {
+  CAPTURE(multiplanar);
+  const std::string cap = vivid_node(true, multiplanar);
+  REQUIRE(!cap.empty());
   auto grab = [&](PixelFormat pf, rt_resample::Image<uint8_t>& out) {
     SourceRequest req;
     req.size = k640x480;
@@ -294,6 +298,30 @@ TEST_CASE("vivid: YUYV, NV12 and I420 frames decode to vivid's own RGB24 renderi
     CHECK(n > 100000);
     CHECK(double(close) / double(n) > 0.99);
   }
+  }
+}
+
+TEST_CASE("vivid: a multi-planar-API device streams through the pipeline") {
+  const std::string cap = vivid_node(true, true);
+  REQUIRE(!cap.empty());
+  SourceRequest req;
+  req.size = k640x480;
+  req.format = PixelFormat::kNV12;
+  req.fps = 5;
+  V4L2Capture src(cap, req);
+  WarpProcessorOptions wopt;
+  wopt.calibration = kCalibration;
+  auto proc = make_warp_processor(kernel(), wopt);
+  CountingSink sink;
+  PipelineOptions opt;
+  opt.max_frames = 5;
+  const PipelineResult r = run_pipeline(src, *proc, sink, opt, 30);
+  std::printf("multi-planar: %s: %llu frames, %llu sequence gaps\n", src.describe().c_str(),
+              (unsigned long long)sink.frames, (unsigned long long)r.sequence_gaps);
+  CHECK_MESSAGE(!r.failed, r.error);
+  CHECK(src.describe().find("multi-planar") != std::string::npos);
+  CHECK(sink.frames == 5);
+  CHECK(r.sequence_gaps == 0);
 }
 
 TEST_CASE("vivid: failures a real driver produces are reported, never a hang") {

@@ -1,6 +1,7 @@
 // V4L2 capture source: streaming I/O with mmap'ed driver buffers (exported as DMABUF file
 // descriptors when the driver supports VIDIOC_EXPBUF), format/size/rate negotiation, poll with a
-// timeout, EINTR/EAGAIN handled, ENODEV reported as the device vanishing.
+// timeout, EINTR/EAGAIN handled, ENODEV reported as the device vanishing. Single-planar devices and
+// multi-planar-API devices (formats stored in one memory plane) alike.
 #pragma once
 
 #include <memory>
@@ -9,6 +10,9 @@
 
 #include "platform/frame_source.h"
 #include "platform/v4l2_device.h"
+
+struct v4l2_buffer;  // <linux/videodev2.h>
+struct v4l2_plane;
 
 namespace platform {
 
@@ -41,11 +45,15 @@ class V4L2Capture : public FrameSource {
     int dmabuf_fd = -1;
   };
   void negotiate();
+  // A v4l2_buffer of this stream's type; the multi-planar API gets `planes` (one memory plane).
+  void init_buffer(::v4l2_buffer& b, ::v4l2_plane* planes, uint32_t index = 0) const;
   void map_buffers();
   void unmap_buffers();
 
   std::string path_;
   SourceRequest request_;
+  uint32_t buf_type_ = 1;  // V4L2_BUF_TYPE_VIDEO_CAPTURE, or _MPLANE for multi-planar-only devices
+  bool mplane_ = false;
   std::unique_ptr<V4L2Device> device_;
   std::vector<Buffer> buffers_;
   PixelFormat format_ = PixelFormat::kRGB24;
