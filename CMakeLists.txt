@@ -17,7 +17,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # that is what the aarch64 cross build compiles and runs under qemu.
 option(QIWARP_PORTABLE_ONLY "Build only rt_resample and its tests (cross builds)" OFF)
 option(QIWARP_BUILD_TESTS "Build the doctest suites" ON)
-option(QIWARP_BUILD_BENCH "Build bench/ (needs Google Benchmark; OpenCV optional)" ON)
+option(QIWARP_BUILD_BENCH "Build bench/ (rt-bench, rt-quality; OpenCV is optional)" ON)
 set(QIWARP_AARCH64_TESTS AUTO CACHE STRING
     "Cross-build rt_resample for aarch64 and run its tests under qemu (ON, OFF, AUTO)")
 
@@ -44,6 +44,8 @@ if(NOT QIWARP_PORTABLE_ONLY)
   if(QIWARP_BUILD_BENCH)
     add_subdirectory(bench)
   endif()
+elseif(QIWARP_BUILD_BENCH)
+  add_subdirectory(bench/speed)  # rt-bench needs rt_resample only (OpenCV, rt_platform optional)
 endif()
 
 if(QIWARP_BUILD_TESTS)

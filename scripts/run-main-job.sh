@@ -19,4 +19,17 @@ step() {  # step TITLE COMMAND...: runs the command, then prints its wall time
   printf -- "-- %s: %d.%03d s\n" "$1" $((ms / 1000)) $((ms % 1000))
 }
 
+out=build/main-job
+mkdir -p "$out"
+data=/usr/lib/python3/dist-packages/skimage/data   # python3-skimage's images (install-deps.sh)
+
 step "SIMD targets of this build" "$bin/rt-warp" --simd-targets
+step "rt-warp: 30 compounded 12-degree rotations of astronaut (sacht-quadratic)" \
+  "$bin/rt-warp" --rotate 12 --repeat 30 "$data/astronaut.png" "$out/astronaut-rot30x12.pfm"
+step "rt-quality: PSNR/SSIM of that result over the central disc" \
+  "$bin/rt-quality" --compare "$data/astronaut.png" "$out/astronaut-rot30x12.pfm"
+step "rt-warp: undistort camera.png with the bundled pinhole calibration" \
+  "$bin/rt-warp" --undistort tests/data/calib/pinhole5_512.yml --border constant \
+  "$data/camera.png" "$out/camera-undistorted.png"
+echo
+echo "outputs in $out/"
