@@ -15,6 +15,7 @@
 
 #ifdef QIWARP_HAVE_ENGINE
 #include "rt_resample/engine/resampler.h"
+#include "rt_resample/engine/static_map.h"
 #endif
 
 #ifndef QIWARP_PLATFORM_DATA_DIR
@@ -245,6 +246,17 @@ void EngineWarpProcessor::process(rt_resample::ImageView<const uint8_t> in, rt_r
 #else
   (void)in;
   (void)out;
+#endif
+}
+
+rt_resample::CoordMap EngineWarpProcessor::sampled_positions() const {
+#ifdef QIWARP_HAVE_ENGINE
+  using namespace rt_resample::engine;
+  const int w = impl_->resampler->in_width(), h = impl_->resampler->in_height();
+  return StaticMap(map_, kernel_.support, plane_layout_for(w, h, kernel_.support, &map_), options_.border)
+      .quantized_positions();
+#else
+  return map_;
 #endif
 }
 

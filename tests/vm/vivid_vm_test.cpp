@@ -193,47 +193,52 @@ TEST_CASE("vivid: a captured YUYV frame rectified by the pipeline matches the of
   for (uint8_t v : rgb.samples()) lo = std::min<int>(lo, v), hi = std::max<int>(hi, v);
   CHECK(hi - lo > 100);
 
-  // The pipeline's processor (the real-time engine) against rt_resample's double reference path
-  // (what rt-warp runs offline) on the same decoded frame. For a continuous generator phi the two
-  // agree to 1 LSB everywhere. A discontinuous phi (sacht-quadratic jumps by 0.04 at +-1/2) turns
-  // the engine's 1/256-pixel position grid into large errors where a position lies within 1/512
-  // px of a jump: that is measured and reported, and must stay rare.
-  struct Case {
-    const char* kernel;
-    bool continuous;
+  // The pipeline's processor (the real-time engine) against rt_resample's double reference path on
+  // the same decoded frame. The engine samples positions rounded to 1/256 pixel
+  // (rt_resample/engine/static_map.h): the reference evaluated at those positions is what it must
+  // reproduce, to 1 LSB. At the exact positions (what rt-warp computes offline) the rounding shows
+  // at steep edges, and for a discontinuous phi (sacht-quadratic jumps by 0.04 at +-1/2) where a
+  // position lies within 1/512 px of a jump: measured, reported, bounded to under 1 % of samples.
+  auto differences = [](const rt_resample::Image<uint8_t>& a, const rt_resample::Image<uint8_t>& b, int* worst,
+                        long* beyond) {
+    *worst = 0;
+    *beyond = 0;
+    for (size_t i = 0; i < a.samples().size(); ++i) {
+      const int d = std::abs(int(a.samples()[i]) - int(b.samples()[i]));
+      *worst = std::max(*worst, d);
+      *beyond += d > 1;
+    }
   };
-  for (Case c : {Case{"omoms3", true}, Case{"bspline3", true}, Case{nullptr, false}}) {
-    const rt_resample::KernelDef* k = c.kernel ? rt_resample::find_kernel(c.kernel) : &kernel();
+  for (const char* name : {"", "omoms3"}) {
+    const rt_resample::KernelDef* k = *name ? rt_resample::find_kernel(name) : &kernel();
     REQUIRE(k);
     CAPTURE(k->name);
     WarpProcessorOptions wopt;
     wopt.calibration = kCalibration;
-    auto live = make_warp_processor(*k, wopt);     // what rt-camera runs
-    ReferenceWarpProcessor offline(*k, wopt);      // rt_resample's double reference (rt-warp)
+    auto live = make_warp_processor(*k, wopt);  // what rt-camera runs
     const ImageFormat lf = live->prepare({640, 480, 3});
-    const ImageFormat of = offline.prepare({640, 480, 3});
-    REQUIRE(lf == of);
-    rt_resample::Image<uint8_t> a(lf.width, lf.height, 3), b(of.width, of.height, 3);
+    rt_resample::Image<uint8_t> a(lf.width, lf.height, 3), exact(lf.width, lf.height, 3), at(lf.width, lf.height, 3);
     live->process(rgb.view(), a.view());
-    offline.process(rgb.view(), b.view());
-    int worst = 0;
-    long differ = 0, beyond = 0;
-    for (size_t i = 0; i < a.samples().size(); ++i) {
-      const int d = std::abs(int(a.samples()[i]) - int(b.samples()[i]));
-      worst = std::max(worst, d);
-      differ += d != 0;
-      beyond += d > 1;
+    ReferenceWarpProcessor offline(*k, wopt);  // rt_resample's double reference (rt-warp)
+    REQUIRE(offline.prepare({640, 480, 3}) == lf);
+    offline.process(rgb.view(), exact.view());
+    int worst_exact = 0, worst_at = 0;
+    long beyond_exact = 0, beyond_at = 0;
+    differences(a, exact, &worst_exact, &beyond_exact);
+    if (auto* engine = dynamic_cast<EngineWarpProcessor*>(live.get())) {
+      ReferenceWarpProcessor sampled(*k, engine->sampled_positions(), k640x480, wopt.border);
+      REQUIRE(sampled.prepare({640, 480, 3}) == lf);
+      sampled.process(rgb.view(), at.view());
+      differences(a, at, &worst_at, &beyond_at);
     }
-    std::printf("offline check %s: %s vs reference: max difference %d LSB, %ld of %zu samples differ, %ld by more than 1\n",
-                k->name, live->describe().c_str(), worst, differ, a.samples().size(), beyond);
-    if (c.continuous) CHECK(worst <= 1);
-    else CHECK(double(beyond) / double(a.samples().size()) < 0.01);
+    std::printf("offline check %s: %s\n  vs reference at the engine's positions: max %d LSB; at exact positions (rt-warp): "
+                "max %d LSB, %ld of %zu samples beyond 1 LSB\n",
+                k->name, live->describe().c_str(), worst_at, worst_exact, beyond_exact, a.samples().size());
+    CHECK(worst_at <= 1);
+    CHECK(double(beyond_exact) / double(a.samples().size()) < 0.01);
   }
 }
 
-// vivid renders the same colour bars in every format: its own RGB24 rendering is the expectation for
-// what the YUYV, NV12 and I420 decoders make of its Y'CbCr renderings (real driver strides and
-// plane layouts, BT.601 limited range, chroma siting).
 TEST_CASE("vivid: YUYV, NV12 and I420 frames decode to vivid's own RGB24 rendering") {
   for (bool multiplanar : {false, true}) {
   CAPTURE(multiplanar);

@@ -83,6 +83,10 @@ class EngineWarpProcessor : public FrameProcessor {
                       rt_resample::BorderSpec border, int threads = 1);
   ~EngineWarpProcessor() override;
   ImageFormat prepare(const ImageFormat& input) override;
+  // After prepare(): the map as the engine samples it (positions rounded to its 1/256-pixel grid).
+  // The reference path evaluated there is what the engine must reproduce to 1 LSB.
+  rt_resample::CoordMap sampled_positions() const;
+  const rt_resample::CoordMap& map() const { return map_; }
   void process(rt_resample::ImageView<const uint8_t> in, rt_resample::ImageView<uint8_t> out) override;
   std::string describe() const override;
 
