@@ -30,6 +30,8 @@ native=(build-essential cmake ninja-build pkg-config
         libcamera-dev doctest-dev libpng-dev libturbojpeg0-dev)
 # Benchmarks and test-only references (OpenCV is never linked into a product).
 native+=(libbenchmark-dev libopencv-dev python3-skimage)
+# Public test meshes (bull.off, elephant.off in /usr/share/doc/libcgal-dev/data.tar.gz).
+native+=(libcgal-demo)
 # Real V4L2 driver test: a Debian kernel with vivid, booted under software emulation.
 native+=(qemu-system-x86 busybox-static cpio kmod)
 # aarch64 cross build, run under user-mode emulation.

@@ -4,9 +4,10 @@
 //
 // The engine samples positions rounded to a 1/256-pixel grid (rt_resample/engine/static_map.h).
 // Evaluated at those positions the reference is what the engine must reproduce: <= 1 LSB for every
-// kernel. At the exact positions (what rt-warp computes) the rounding itself shows where the
-// reconstruction is steep, and for a discontinuous phi (sacht-quadratic jumps by 0.04 at +-1/2)
-// wherever a position lies within 1/512 px of a jump: bounded here to under 1 % of the samples.
+// kernel. At the exact positions (what rt-warp computes) the 1/512-px phase rounding shows where
+// this high-frequency pattern's reconstruction is steep: a few LSB at most (the first tap comes from
+// the exact position, so even the discontinuous sacht-quadratic is never evaluated across its
+// jump), on under 1 % of the samples.
 #include <doctest/doctest.h>
 
 #include <unistd.h>
@@ -84,6 +85,7 @@ TEST_CASE("engine processor vs the double reference path") {
                                   << de.beyond_one << " samples beyond 1 LSB");
         CHECK(ds.worst <= 1);
         CHECK(de.beyond_one < 320 * 240 * channels / 100);
+        CHECK(de.worst <= 3);
       }
   // A calibration for another size is refused by prepare(), with both sizes in the message.
   WarpProcessorOptions opt;

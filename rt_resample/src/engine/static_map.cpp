@@ -37,11 +37,6 @@ PlaneLayout plane_layout_for(int width, int height, int support, const CoordMap*
 }
 
 namespace {
-// floor(a / b) for b > 0.
-int64_t floor_div(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-}  // namespace
-
-namespace {
 // The first tap of a run of taps reduced by the border rule's period, so it fits an int16 and the
 // extended taps are unchanged: half-symmetric extension has period 2n, whole-symmetric 2n - 2,
 // clamp none (every tap beyond an end reads the end sample).
@@ -76,11 +71,16 @@ StaticMap::StaticMap(const CoordMap& map, int support, const PlaneLayout& layout
       if (!std::isfinite(x) || !std::isfinite(y) || std::fabs(x) > 1e8 || std::fabs(y) > 1e8)
         throw std::invalid_argument("StaticMap: non-finite or out-of-range map coordinate at output pixel (" +
                                     std::to_string(i) + ", " + std::to_string(j) + ")");
-      // Nearest 1/256 of (position - W/2); ties round up.
-      const int64_t qx = int64_t(std::floor((x - half) * kPhases + 0.5));
-      const int64_t qy = int64_t(std::floor((y - half) * kPhases + 0.5));
-      const int64_t kx = floor_div(qx, kPhases) + 1, ky = floor_div(qy, kPhases) + 1;
-      const int px = int(qx - (kx - 1) * kPhases), py = int(qy - (ky - 1) * kPhases);
+      // Taps from the exact position, the phase to the nearest 1/256 (ties up) but never
+      // carried into the next tap: a carry would evaluate phi on the far side of a piece
+      // boundary, and for discontinuous kernels (sacht-quadratic, regularity -1) that is the far
+      // side of a jump, tens of LSB away from the exact reconstruction. Clamped, the phase error
+      // stays <= 1/256 px on the right side of every piece boundary.
+      const double fx = std::floor(x - half), fy = std::floor(y - half);
+      const int64_t kx = int64_t(fx) + 1, ky = int64_t(fy) + 1;
+      const int px = std::min(int(std::floor((x - half - fx) * kPhases + 0.5)), kPhases - 1);
+      const int py = std::min(int(std::floor((y - half - fy) * kPhases + 0.5)), kPhases - 1);
+      const int64_t qx = (kx - 1) * kPhases + px, qy = (ky - 1) * kPhases + py;
       phases_[p] = uint16_t(px | (py << 8));
       bool outside = false;
       if (border.mode == Border::kConstant) {

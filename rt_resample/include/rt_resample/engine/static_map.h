@@ -11,7 +11,9 @@
 // field holds the first tap (k0x, k0y) reduced by the border rule's period, packed as two int16,
 // and runs of them are listed (8 bytes per run; a row has a few). bytes() states the total.
 //
-// Positions are rounded to the nearest 1/256 pixel. The cost of that rounding (PSNR of the
+// Phases are rounded to the nearest 1/256 pixel, but the first tap always comes from the exact
+// position (the phase is clamped to 255/256 rather than carried into the next tap, so phi is never
+// evaluated across a piece boundary: discontinuous kernels jump there). The cost of that rounding (PSNR of the
 // quantized against the exact-phase reconstruction) is measured by the engine tests and stated in
 // docs/engine.md. quantized_positions() returns the positions actually sampled, so a reference
 // evaluated there is what the engine must reproduce exactly.
