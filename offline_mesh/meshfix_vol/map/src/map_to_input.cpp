@@ -31,6 +31,7 @@ using Eigen::MatrixXi;
 using Eigen::Vector3d;
 using Mat43 = Eigen::Matrix<double, 4, 3>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMaxWeight = 1e6;
 
 Matrix3d edge_matrix(const MatrixXd& X, const MatrixXi& T, Index t) {
   Matrix3d D;
@@ -132,6 +133,9 @@ class Slim {
         // SLIM weight of the symmetric Dirichlet energy: w² = f'(σ) / (2(σ-1)), f = σ² + σ⁻²;
         // its limit at σ = 1 is 4.
         w2(k) = std::abs(sk - 1) < 1e-8 ? 4.0 : (sk - std::pow(sk, -3)) / (sk - 1);
+        // Nearly flat tets would give weights near σ⁻³ and a system LDLT cannot factor; the
+        // clamp only slows the proxy there (the line search still sees the true energy).
+        w2(k) = std::min(w2(k), kMaxWeight);
       }
       const Matrix3d W2 = U * w2.asDiagonal() * U.transpose();
       const Matrix3d R = U * V.transpose();
@@ -348,28 +352,50 @@ void run_homotopy(const MatrixXd& U, const MatrixXi& T, const MatrixXd& V0, int 
     const size_t k = std::max<size_t>(1, static_cast<size_t>(opt.refine_fraction * order.size()));
     std::partial_sort(order.begin(), order.begin() + std::min(k, order.size()), order.end(),
                       [&](int a, int b) { return dens[a] > dens[b]; });
-    std::set<std::pair<int, int>> edges;
     const MatrixXi& Tc = slim->T;
+    detail::TetSplitter sp(Tc, std::vector<MatrixXd>{slim->rest_, slim->X});
+    // Both halves of every tet around (a, b) must stay positive in rest and current space after
+    // rounding the midpoint; an edge that fails is skipped (the next longer one is tried).
+    auto splittable = [&](int a, int b) {
+      const int e[2] = {a, b};
+      const std::vector<int> around = sp.tets_with(e, 2);
+      if (around.empty()) return false;
+      for (int space = 0; space < 2; ++space) {
+        const Vector3d m = 0.5 * (sp.position(space, a) + sp.position(space, b));
+        for (int t : around)
+          for (int replaced : {a, b}) {
+            Vector3d p[4];
+            for (int k = 0; k < 4; ++k) {
+              const int v = sp.tet(t)[k];
+              p[k] = v == replaced ? m : sp.position(space, v);
+            }
+            Matrix3d D;
+            D << p[1] - p[0], p[2] - p[0], p[3] - p[0];
+            if (!(D.determinant() > 0)) return false;
+          }
+      }
+      return true;
+    };
+    long long done = 0;
     for (size_t i = 0; i < std::min(k, order.size()); ++i) {
       const int t = order[i];
-      double best = -1;
-      std::pair<int, int> be{-1, -1};
+      if (t >= sp.num_tets()) continue;
+      // interior edges of the tet as it is now (earlier splits may have changed it), longest first
+      std::vector<std::pair<double, std::pair<int, int>>> cand;
+      const auto tv = sp.tet(t);
       for (int a = 0; a < 4; ++a)
         for (int b = a + 1; b < 4; ++b) {
-          const int va = Tc(t, a), vb = Tc(t, b);
+          const int va = tv[a], vb = tv[b];
           if (va < n && vb < n) continue;  // surface edge (all boundary-boundary edges are)
-          const double l = (slim->rest_.row(va) - slim->rest_.row(vb)).squaredNorm();
-          if (l > best) best = l, be = {std::min(va, vb), std::max(va, vb)};
+          cand.push_back({-(sp.position(0, va) - sp.position(0, vb)).squaredNorm(), {va, vb}});
         }
-      if (be.first >= 0) edges.insert(be);
-    }
-    detail::TetSplitter sp(Tc, std::vector<MatrixXd>{slim->rest_, slim->X});
-    long long done = 0;
-    for (const auto& [a, b] : edges) {
-      const int e[2] = {a, b};
-      if (sp.tets_with(e, 2).empty()) continue;
-      sp.split_edge(a, b);
-      ++done;
+      std::sort(cand.begin(), cand.end());
+      for (const auto& c : cand)
+        if (splittable(c.second.first, c.second.second)) {
+          sp.split_edge(c.second.first, c.second.second);
+          ++done;
+          break;
+        }
     }
     if (!done) return false;
     MatrixXd Xc = sp.positions(1), Rc = sp.positions(0);
@@ -401,6 +427,13 @@ void run_homotopy(const MatrixXd& U, const MatrixXi& T, const MatrixXd& V0, int 
     const double st = std::min(1.0, s + ds);
     MatrixXd D;
     if (!slim->direction(path.at(st), D)) {
+      // Numerically singular proxy: refine the worst tets and retry, as for a stall.
+      if (res.refinements < opt.max_refinements && refine()) {
+        report("refined", energy);
+        history.clear();
+        energy = relax(2 * opt.relax_iterations);
+        continue;
+      }
       why = "the SLIM system could not be factored";
       break;
     }
