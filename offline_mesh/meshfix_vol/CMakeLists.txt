@@ -33,7 +33,7 @@ target_link_libraries(meshfix_vol PUBLIC Eigen3::Eigen CGAL::CGAL tetgen::tetgen
 qiwarp_target_warnings(meshfix_vol)
 
 add_executable(meshfix-vol meshfix_vol_main.cpp)
-target_link_libraries(meshfix-vol PRIVATE meshfix_vol)
+target_link_libraries(meshfix-vol PRIVATE meshfix_vol meshfix_vol_map)
 qiwarp_target_warnings(meshfix-vol)
 
 # Benchmark (not a test): builds a ~30k-face self-intersecting model and times Φ and Ψ.

@@ -1,25 +1,35 @@
 // meshfix-vol: tetrahedral mesh inside a self-intersecting triangle mesh (thesis ch. IV-V).
 // Stages: input checks, forward cMCF flow Φ until intersection-free, reverse flow Ψ back to an
-// intersection-free U_0 close to the input, TetGen inside U_0. The volumetric map Ω back onto the
-// input is not implemented yet: without --stop-after the tool says so and exits 2.
+// intersection-free U_0 close to the input, TetGen inside U_0, and the locally injective
+// volumetric map Ω of those tets back onto the input (meshfix_vol_map). The output is written
+// only when the independent validator (check_volume_mesh) accepts it; otherwise the best attempt
+// goes to OUT.invalid.<ext> and the exit status is 1. `meshfix-vol --check OUT --against IN` runs
+// that validator on its own.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "meshfix_vol/mesh_io.h"
 #include "meshfix_vol/pipeline.h"
 #include "meshfix_vol/write_tet_mesh.h"
+#include "meshfix_vol_map/check_volume_mesh.h"
+#include "meshfix_vol_map/map_to_input.h"
+#include "meshfix_vol_map/run_check.h"
 
 namespace {
 
 const char kHelp[] =
     "usage: meshfix-vol IN -o OUT [--report R.json] [--keep-intermediate DIR]\n"
     "                   [--stop-after surface|tets] [options]\n"
+    "       meshfix-vol --check OUT --against IN\n"
     "\n"
     "Builds a tetrahedral mesh inside a self-intersecting closed triangle mesh IN (.obj .off .ply .stl),\n"
     "overlapping itself consistently with the surface (Sacht, thesis ch. V):\n"
@@ -28,16 +38,23 @@ const char kHelp[] =
     "  phi    conformalized mean-curvature flow until the surface is intersection-free (V_t*)\n"
     "  psi    reverse flow (ARAP + safe contact) back to U_0, intersection-free, close to IN\n"
     "  tets   TetGen inside U_0: no boundary Steiner points, radius-edge bound\n"
-    "  omega  locally injective map of the tets onto IN: NOT IMPLEMENTED YET (exit 2)\n"
+    "  omega  locally injective map of the tets onto IN (homotopy + SLIM), checked independently:\n"
+    "         boundary vertices bit-identical to IN's, every tet positive (exact), boundary = IN's faces\n"
     "\n"
-    "  -o OUT                   output; --stop-after surface: U_0 as .obj/.off/.ply/.stl;\n"
-    "                           --stop-after tets: tet mesh of U_0 as .mesh (Medit), .msh (Gmsh 2.2),\n"
-    "                           .vtk (legacy VTK) or .node/.ele (TetGen: writes .node, .ele, .face).\n"
-    "                           Vertices 0..n-1 are IN's in IN's order; all tets positive.\n"
-    "  --stop-after STAGE       surface | tets (required until omega exists)\n"
+    "  -o OUT                   output: the tet mesh on IN as .mesh (Medit), .msh (Gmsh 2.2), .vtk\n"
+    "                           (legacy VTK) or .node/.ele (TetGen: writes .node, .ele, .face), 17\n"
+    "                           significant digits. Vertices 0..n-1 are IN's, in IN's order, exactly;\n"
+    "                           all tets positive. If no valid map is found, nothing is written to OUT:\n"
+    "                           the best attempt goes to OUT.invalid.<ext> and the exit status is 1.\n"
+    "                           --stop-after surface: U_0 as .obj/.off/.ply/.stl;\n"
+    "                           --stop-after tets: the tet mesh of U_0 (same formats as above).\n"
+    "  --stop-after STAGE       surface | tets: stop before omega\n"
+    "  --check OUT --against IN validate a tet mesh OUT against the input IN (independent of the\n"
+    "                           pipeline): JSON verdict on stdout; exit 0 valid, 1 invalid, 2 unreadable\n"
     "  --report R.json          statistics (faces, intersecting_pairs, phi_seconds, psi_seconds,\n"
     "                           omega_seconds, tets, area_log_ratio_median/_p99, hausdorff_u0,\n"
-    "                           hausdorff_vtstar, flipped, ...)\n"
+    "                           hausdorff_vtstar, flipped, ..., min_dihedral_deg,\n"
+    "                           max_boundary_deviation, stage_seconds)\n"
     "  --keep-intermediate DIR  write every flow state phi_NNNN.obj, vtstar.obj and u0.obj\n"
     "  --binary                 binary PLY/STL surface output\n"
     "  --allow-negative-winding report faces bounding negative winding regions instead of rejecting\n"
@@ -52,10 +69,11 @@ const char kHelp[] =
     "  --margin F               separation margin of U_0, fraction of the mean edge length (default 0.005)\n"
     "  --fixed-solve MODE       refactor | schur: solving with fixed vertices (default refactor)\n"
     "  --radius-edge Q          TetGen quality bound (default 2.0); --max-volume A: TetGen -a\n"
+    "  --omega-seconds S        wall-clock budget of the omega stage (default 600)\n"
     "  -q, --quiet              no progress bar\n"
     "  -h, --help               this text\n"
     "\n"
-    "exit status: 0 success, 1 invalid input or failure, 2 usage error or omega requested.\n";
+    "exit status: 0 success, 1 invalid input or failure (no valid map: OUT.invalid.<ext>), 2 usage error.\n";
 
 int usage_error(const std::string& msg) {
   std::fprintf(stderr, "meshfix-vol: %s (see --help)\n", msg.c_str());
@@ -94,10 +112,29 @@ bool same_file(const std::string& a, const std::string& b) {
   return std::filesystem::exists(b, ec) && std::filesystem::equivalent(a, b, ec);
 }
 
+// The files write_tet_mesh() / write_mesh() create for `path` (.node/.ele: three siblings).
+std::vector<std::string> written_files(const std::string& path) {
+  const std::string ext = meshfix_vol::file_extension(path);
+  if (ext != "node" && ext != "ele") return {path};
+  const std::string stem = path.substr(0, path.size() - ext.size() - 1);
+  return {stem + ".node", stem + ".ele", stem + ".face"};
+}
+
+// Fraction for the progress bar from map_to_input's progress line ("Ω: step s=0.4200 ...").
+double homotopy_fraction(const std::string& line) {
+  const size_t at = line.find(" s=");
+  if (at == std::string::npos) return 0;
+  return std::clamp(std::atof(line.c_str() + at + 3), 0.0, 1.0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace meshfix_vol;
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--check") || !std::strcmp(argv[i], "--against"))
+      return meshfix_vol_map::check_main(argc, argv);
+  meshfix_vol_map::MapToInputOptions map_opt;
   std::string in, out, report_path, stop_after;
   PipelineOptions opt;
   bool binary = false, quiet = false;
@@ -128,6 +165,7 @@ int main(int argc, char** argv) {
       else if (a == "--margin") opt.margin_edge_fraction = std::stod(value("--margin"));
       else if (a == "--radius-edge") opt.tets.radius_edge = std::stod(value("--radius-edge"));
       else if (a == "--max-volume") opt.tets.max_volume = std::stod(value("--max-volume"));
+      else if (a == "--omega-seconds") map_opt.max_seconds = std::stod(value("--omega-seconds"));
       else if (a == "--fixed-solve") {
         const std::string m = value("--fixed-solve");
         if (m == "refactor") opt.reverse.fixed_solve = FixedSolve::kRefactor;
@@ -144,25 +182,25 @@ int main(int argc, char** argv) {
   }
   if (in.empty()) return usage_error("no input file");
   if (out.empty()) return usage_error("no output file (-o OUT)");
-  if (stop_after.empty())
-    return usage_error("the volumetric map stage (omega: mapping the tets of U_0 back onto the input) is "
-                       "not implemented yet, so no output on the input surface can be produced; use "
-                       "--stop-after surface or --stop-after tets");
-  if (stop_after != "surface" && stop_after != "tets") return usage_error("--stop-after must be surface or tets");
+  const bool omega = stop_after.empty();
+  if (!omega && stop_after != "surface" && stop_after != "tets")
+    return usage_error("--stop-after must be surface or tets");
   if (opt.cmcf.time_step <= 0 || opt.cmcf.max_steps <= 0 || opt.reverse.iterations <= 0 ||
-      opt.reverse.repulsion < 0 || opt.margin_edge_fraction < 0 || opt.tets.radius_edge < 0)
+      opt.reverse.repulsion < 0 || opt.margin_edge_fraction < 0 || opt.tets.radius_edge < 0 ||
+      !(map_opt.max_seconds > 0))
     return usage_error("numeric options must be positive");
   const std::string oext = file_extension(out);
   const bool surface_ext = oext == "obj" || oext == "off" || oext == "ply" || oext == "stl";
   const bool tet_ext = oext == "mesh" || oext == "msh" || oext == "vtk" || oext == "node" || oext == "ele";
   if (stop_after == "surface" && !surface_ext) return usage_error("--stop-after surface writes .obj, .off, .ply or .stl");
   if (stop_after == "tets" && !tet_ext) return usage_error("--stop-after tets writes .mesh, .msh, .vtk, .node or .ele");
-  // Never overwrite the input (also not through the .node/.ele/.face siblings or the report).
-  std::vector<std::string> outputs{out};
-  if (oext == "node" || oext == "ele") {
-    const std::string stem = out.substr(0, out.size() - oext.size() - 1);
-    outputs = {stem + ".node", stem + ".ele", stem + ".face"};
-  }
+  if (omega && !tet_ext) return usage_error("the tet mesh output is .mesh, .msh, .vtk, .node or .ele");
+  // Never overwrite the input (also not through the .node/.ele/.face siblings, the report or
+  // the place a failed map's best attempt would go).
+  const std::string invalid_out = meshfix_vol_map::invalid_output_path(out);
+  std::vector<std::string> outputs = written_files(out);
+  if (omega)
+    for (const std::string& o : written_files(invalid_out)) outputs.push_back(o);
   if (!report_path.empty()) outputs.push_back(report_path);
   for (const std::string& o : outputs)
     if (same_file(in, o)) return usage_error("output " + o + " is the input file; refusing to overwrite it");
@@ -175,15 +213,39 @@ int main(int argc, char** argv) {
     return 1;
   }
   ProgressBar bar(!quiet);
-  const Pipeline pipeline = Pipeline::standard(opt, stop_after);
+  Pipeline pipeline = Pipeline::standard(opt, omega ? "tets" : stop_after);
+  // Ω and its independent check: the map is accepted only when both say valid.
+  meshfix_vol_map::MapToInputResult map;
+  meshfix_vol_map::VolumeMeshCheck verdict;
+  if (omega)
+    pipeline.add({"omega", [&](PipelineState& s, const ProgressFn& progress) {
+                    meshfix_vol_map::MapToInputOptions mo = map_opt;
+                    mo.progress = [&](const std::string& line) {
+                      if (progress) progress("omega", homotopy_fraction(line), line);
+                    };
+                    map = meshfix_vol_map::map_to_input(s.TV, s.TT, s.V0, s.F, mo);
+                    s.report.omega_seconds = map.seconds;
+                    verdict = meshfix_vol_map::check_volume_mesh(map.TV, map.T, s.V0, s.F);
+                    s.report.tets = static_cast<int>(map.T.rows());
+                    s.report.tet_vertices = static_cast<int>(map.TV.rows());
+                    s.report.flipped = static_cast<int>(verdict.inverted());
+                    s.report.min_dihedral_deg = verdict.min_dihedral_deg;
+                    s.report.max_boundary_deviation = verdict.max_boundary_deviation;
+                  }});
+  std::string written;  // where a failed map's best attempt went ("" = nowhere)
   try {
     pipeline.run(
         state, [&](const std::string& s, double f, const std::string& n) { bar.update(s, f, n); },
         [&](const std::string& s, double sec) { bar.done(s, sec); });
     if (stop_after == "surface") {
       write_mesh(out, state.U0, state.F, binary);
-    } else {
+    } else if (stop_after == "tets") {
       write_tet_mesh(out, state.TV, state.TT, state.F);
+    } else if (map.valid && verdict.valid) {
+      write_tet_mesh(out, map.TV, map.T, state.F);
+    } else if (map.T.rows() > 0) {
+      write_tet_mesh(invalid_out, map.TV, map.T, state.F);
+      written = invalid_out;
     }
   } catch (const InvalidInput& e) {
     std::fprintf(stderr, "\nmeshfix-vol: invalid input %s: %s\n", in.c_str(), e.what());
@@ -202,6 +264,24 @@ int main(int argc, char** argv) {
                r.contact_rounds, r.area_log_ratio_median, r.area_log_ratio_p99, r.vtstar_area_log_ratio_median,
                r.vtstar_area_log_ratio_p99, r.hausdorff_u0, r.hausdorff_vtstar, r.bbox_diagonal);
   if (stop_after == "tets") std::fprintf(stderr, "%d tets, %d vertices, %d flipped\n", r.tets, r.tet_vertices, r.flipped);
+  const bool map_failed = omega && !(map.valid && verdict.valid);
+  if (omega)
+    std::fprintf(stderr,
+                 "omega %.3f s (%s path, %d steps, %d SLIM iterations, %d refinements): %d tets, %d vertices, "
+                 "%d inverted (exact), min dihedral %.3g deg, max boundary deviation %.3g\n",
+                 map.seconds, map.path.c_str(), map.steps, map.slim_iterations, map.refinements, r.tets,
+                 r.tet_vertices, r.flipped, verdict.min_dihedral_deg, verdict.max_boundary_deviation);
+  if (map_failed) {
+    std::string why = map.message;
+    if (why.empty()) {  // the map claimed success, the independent check disagrees
+      why = "the validator rejected the map";
+      for (const std::string& e : verdict.errors) why += "; " + e;
+    }
+    std::fprintf(stderr, "meshfix-vol: no valid volumetric map: %s\n", why.c_str());
+    if (!written.empty())
+      std::fprintf(stderr, "meshfix-vol: best attempt written to %s (not to %s); try a larger --omega-seconds\n",
+                   written.c_str(), out.c_str());
+  }
   if (!report_path.empty()) {
     std::ofstream rep(report_path);
     rep << report_json(r);
@@ -210,5 +290,5 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  return 0;
+  return map_failed ? 1 : 0;
 }

@@ -9,13 +9,23 @@ qiwarp_add_doctest(NAME meshfix_vol_pipeline_tests
   LIBS meshfix_vol
   LABELS meshfix_vol)
 
-# The tool's contract: no silent output without the volumetric map stage, never overwrite input.
+# The tool's contract: end to end onto the input, checked by the independent validator; never an
+# inverted mesh at OUT (a budget too small for Ω leaves OUT alone, writes OUT.invalid.mesh, exit 1);
+# never overwrite the input.
 set(_mf_data ${CMAKE_CURRENT_BINARY_DIR}/cli)
 file(MAKE_DIRECTORY ${_mf_data})
-add_test(NAME meshfix_vol_cli_requires_stop_after
-  COMMAND meshfix-vol ${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj -o ${_mf_data}/out.mesh)
-set_tests_properties(meshfix_vol_cli_requires_stop_after PROPERTIES LABELS meshfix_vol
-  PASS_REGULAR_EXPRESSION "volumetric map stage .* is not implemented yet")
+add_test(NAME meshfix_vol_cli_end_to_end
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol>
+          -DIN=${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj
+          -DOUT=${_mf_data}/e2e.mesh -DREPORT=${_mf_data}/e2e.json -DEXPECT=valid
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.cmake)
+add_test(NAME meshfix_vol_cli_omega_budget_exhausted
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol>
+          -DIN=${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj
+          -DOUT=${_mf_data}/budget.mesh -DREPORT=${_mf_data}/budget.json -DOMEGA_SECONDS=1e-9
+          -DEXPECT=invalid -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.cmake)
+set_tests_properties(meshfix_vol_cli_end_to_end meshfix_vol_cli_omega_budget_exhausted PROPERTIES
+  LABELS meshfix_vol)
 add_test(NAME meshfix_vol_cli_refuses_overwrite
   COMMAND meshfix-vol ${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj
           -o ${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj --stop-after surface)

@@ -189,6 +189,9 @@ std::string report_json(const PipelineReport& r) {
   s << "  \"margin\": " << num(r.margin) << ",\n";
   s << "  \"near_pairs_u0\": " << r.near_pairs_u0 << ",\n";
   s << "  \"min_separation_u0\": " << num(r.min_separation_u0) << ",\n";
+  s << "  \"min_dihedral_deg\": " << (r.min_dihedral_deg ? num(*r.min_dihedral_deg) : "null") << ",\n";
+  s << "  \"max_boundary_deviation\": " << (r.max_boundary_deviation ? num(*r.max_boundary_deviation) : "null")
+    << ",\n";
   s << "  \"stage_seconds\": {";
   for (size_t i = 0; i < r.stage_seconds.size(); ++i)
     s << (i ? ", " : "") << "\"" << r.stage_seconds[i].first << "\": " << num(r.stage_seconds[i].second);

@@ -1,7 +1,8 @@
 // meshfix-vol as a pipeline of named stages over one shared state, with a report.
-// Stages today: check -> phi (forward cMCF) -> psi (reverse flow) -> measure -> tets (TetGen).
-// The volumetric map Ω (issue 7) plugs in as one more stage after "tets" that fills
-// report.omega_seconds and report.flipped (and moves TV onto V_0).
+// Stages: check -> phi (forward cMCF) -> psi (reverse flow) -> measure -> tets (TetGen).
+// The volumetric map Ω lives in meshfix_vol_map (which does not depend on this library); the
+// meshfix-vol tool adds it as one more stage "omega" after "tets" that fills
+// report.omega_seconds, tets, tet_vertices, flipped, min_dihedral_deg and max_boundary_deviation.
 #pragma once
 
 #include <Eigen/Core>
@@ -37,7 +38,7 @@ struct PipelineReport {
   int intersecting_pairs = 0;  // of the input (CGAL self_intersections pairs)
   int flow_steps = 0;          // t* / δ
   double phi_seconds = 0, psi_seconds = 0;
-  std::optional<double> omega_seconds;  // null until the volumetric map exists
+  std::optional<double> omega_seconds;  // null unless the omega stage ran
   double detect_seconds = 0;            // all self-intersection queries in Φ
   long long detect_calls = 0;
   double pairs_per_second = 0;          // intersecting pairs reported per second of detection in Φ
@@ -48,6 +49,9 @@ struct PipelineReport {
   double hausdorff_u0 = 0, hausdorff_vtstar = 0;  // to V_0, input units
   double bbox_diagonal = 0;                       // of V_0, input units
   int flipped = 0;                                // non-positive tets of the output
+  // of the output of the omega stage (null unless it ran): smallest dihedral angle in degrees,
+  // largest |TV_i - V0_i| over the input vertices (0 when the boundary is exact)
+  std::optional<double> min_dihedral_deg, max_boundary_deviation;
   int contact_rounds = 0, max_fixed_vertices = 0, near_pairs_u0 = 0, relaxation_steps = 0;
   long long arap_iterations = 0;
   int registrations_dropped = 0;
@@ -93,7 +97,8 @@ class Pipeline {
 
 // The report as a JSON object (keys: faces, intersecting_pairs, phi_seconds, psi_seconds,
 // omega_seconds, tets, area_log_ratio_median, area_log_ratio_p99, hausdorff_u0,
-// hausdorff_vtstar, flipped, then the extra statistics).
+// hausdorff_vtstar, flipped, then the extra statistics, min_dihedral_deg, max_boundary_deviation
+// and stage_seconds).
 std::string report_json(const PipelineReport& report);
 
 // Median and 99th percentile of |log(A / A0)| per face.
