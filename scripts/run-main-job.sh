@@ -31,5 +31,18 @@ step "rt-quality: PSNR/SSIM of that result over the central disc" \
 step "rt-warp: undistort camera.png with the bundled pinhole calibration" \
   "$bin/rt-warp" --undistort tests/data/calib/pinhole5_512.yml --border constant \
   "$data/camera.png" "$out/camera-undistorted.png"
+step "rt-camera: synthetic 1280x720 source, bundled undistortion, sacht-cubic, 300 frames unpaced" \
+  "$bin/rt-camera" --source synthetic --size 1280x720 --kernel sacht-cubic --sink null --frames 300
+mkdir -p "$out/rectified"
+step "rt-camera: 5 rectified frames as PNG in $out/rectified" \
+  "$bin/rt-camera" --source synthetic --size 1280x720 --kernel sacht-cubic --frames 5 \
+  --sink "png:$out/rectified" --overwrite --quiet
+step "meshfix-vol: tet mesh inside the bundled self-intersecting coil" \
+  "$bin/meshfix-vol" tests/data/meshes/coil_small.obj -o "$out/coil.mesh" --report "$out/coil.json"
+echo "report ($out/coil.json):"
+cat "$out/coil.json"
+echo
+step "meshfix-vol --check: the output against the input, independently" \
+  "$bin/meshfix-vol" --check "$out/coil.mesh" --against tests/data/meshes/coil_small.obj
 echo
 echo "outputs in $out/"
