@@ -28,6 +28,13 @@ ExternalProject_Add(rt_resample_aarch64
   INSTALL_COMMAND ""
   BUILD_ALWAYS ON)   # the sources are this tree: let the inner build decide what is stale
 
+# Portable suites without SIMD kernels of their own: once, on qemu's default CPU.
+get_property(_portable GLOBAL PROPERTY QIWARP_PORTABLE_SUITES)
+foreach(suite IN LISTS _portable)
+  add_test(NAME ${suite}.aarch64 COMMAND ${QIWARP_QEMU_AARCH64} -cpu max ${_dir}/bin/${suite})
+  set_tests_properties(${suite}.aarch64 PROPERTIES LABELS "aarch64")
+endforeach()
+
 # SVE vector lengths to emulate; the target list is the aarch64 one from QiwarpTesting.cmake.
 get_property(_suites GLOBAL PROPERTY QIWARP_SIMD_SUITES)
 foreach(suite IN LISTS _suites)

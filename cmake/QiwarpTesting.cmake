@@ -1,7 +1,9 @@
 # Test helpers: every suite is a doctest executable registered with CTest.
 #
-# qiwarp_add_doctest(NAME n SOURCES s... [LIBS l...] [LABELS l...] [SIMD])
-#   SIMD: the suite exercises Highway kernels. Besides the plain run (best target), it is run once
+# qiwarp_add_doctest(NAME n SOURCES s... [LIBS l...] [LABELS l...] [SIMD] [PORTABLE])
+#   PORTABLE: the suite depends on rt_resample alone; the aarch64 cross build runs it once under
+#   qemu (see QiwarpAarch64.cmake).
+#   SIMD (implies PORTABLE): the suite exercises Highway kernels. Besides the plain run (best target), it is run once
 #   per SIMD target with QIWARP_SIMD_TARGET set; the test main forces that target and exits 77
 #   (CTest: skipped) when the CPU lacks it. SIMD suites are also what the aarch64 cross build runs
 #   under qemu (see QiwarpAarch64.cmake), so they must depend on rt_resample alone.
@@ -16,12 +18,15 @@ else()
 endif()
 
 function(qiwarp_add_doctest)
-  cmake_parse_arguments(T "SIMD" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "SIMD;PORTABLE" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE qiwarp_test_main ${T_LIBS})
   qiwarp_target_warnings(${T_NAME})
   add_test(NAME ${T_NAME} COMMAND ${T_NAME})
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
+  if(T_PORTABLE AND NOT T_SIMD)
+    set_property(GLOBAL APPEND PROPERTY QIWARP_PORTABLE_SUITES ${T_NAME})
+  endif()
   if(T_SIMD)
     set_property(GLOBAL APPEND PROPERTY QIWARP_SIMD_SUITES ${T_NAME})
     foreach(target IN LISTS QIWARP_SIMD_TEST_TARGETS)
