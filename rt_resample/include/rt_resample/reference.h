@@ -53,6 +53,11 @@ class IfirLineSolver {
   void solve_lines(double* g, std::ptrdiff_t stride, std::ptrdiff_t lane_stride, int lanes) const;
   int exact_head_rows() const { return head_; }  // rows computed before the steady state
   int length() const { return n_; }
+  // The factors A = L U of the line's banded system (border folded into the end rows), for fast
+  // paths that apply them in their own arithmetic: lower()[i*m + l-1] = L(i, i-l) (unit
+  // diagonal), upper()[i*(m+1) + l] = U(i, i+l), m = ifir_taps / 2.
+  const std::vector<double>& lower() const { return lower_; }
+  const std::vector<double>& upper() const { return upper_; }
 
  private:
   int n_ = 0, m_ = 0, head_ = 0;

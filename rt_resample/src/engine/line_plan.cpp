@@ -7,6 +7,7 @@
 
 #include "rt_resample/engine/stages.h"
 #include "rt_resample/kernels.h"
+#include "rt_resample/reference.h"
 
 namespace rt_resample {
 namespace engine {
@@ -66,28 +67,15 @@ LinePlan::LinePlan(const KernelDef& kernel, int length, Border border_mode)
   if (n < 1) throw std::invalid_argument("LinePlan: line length must be >= 1");
   if (!(kernel.fir_taps == 1 && kernel.fir[0] == 1.0)) fir.assign(kernel.fir, kernel.fir + kernel.fir_taps);
   if (m > 0) {
-    // Row i of A: e_j at column extend(i + j) (the extension folded into the end rows). Banded
-    // LU without pivoting; every row is computed, so the first and last rows are exact and the
-    // middle ones reach the steady state by themselves.
-    const double* e = kernel.ifir;
-    std::vector<double> L(std::size_t(n) * m, 0.0), U(std::size_t(n) * (m + 1), 0.0), band(2 * m + 1);
-    auto Lij = [&](int i, int j) -> double& { return L[std::size_t(i) * m + (i - j - 1)]; };
-    auto Uij = [&](int i, int j) -> double& { return U[std::size_t(i) * (m + 1) + (j - i)]; };
+    // The exact banded LU of the line's system is the reference's (first and last rows exact,
+    // the middle ones at the steady state); the engine only re-packs it for its arithmetic and
+    // insists on a well-conditioned pivot, which the fixed-point headroom relies on.
+    const rt_resample::reference::IfirLineSolver solver(kernel, n, mode);
+    const std::vector<double>& L = solver.lower();
+    const std::vector<double>& U = solver.upper();
     for (int i = 0; i < n; ++i) {
-      std::fill(band.begin(), band.end(), 0.0);
-      for (int j = -m; j <= m; ++j) band[m + (extend_index(i + j, n, mode) - i)] += e[m + j];
-      const int k_lo = std::max(0, i - m);
-      for (int j = k_lo; j < i; ++j) {
-        double s = band[m + (j - i)];
-        for (int k = std::max(k_lo, j - m); k < j; ++k) s -= Lij(i, k) * Uij(k, j);
-        Lij(i, j) = s / Uij(j, j);
-      }
-      for (int j = i; j <= std::min(n - 1, i + m); ++j) {
-        double s = band[m + (j - i)];
-        for (int k = std::max(k_lo, j - m); k < i; ++k) s -= Lij(i, k) * Uij(k, j);
-        Uij(i, j) = s;
-      }
-      if (!(std::fabs(Uij(i, i)) > 1e-12) || !std::isfinite(Uij(i, i)))
+      const double pivot = U[std::size_t(i) * (m + 1)];
+      if (!(std::fabs(pivot) > 1e-12) || !std::isfinite(pivot))
         throw std::invalid_argument(std::string("kernel '") + kernel.name +
                                     "': its IFIR system is singular for a line of " +
                                     std::to_string(n) + " samples");
