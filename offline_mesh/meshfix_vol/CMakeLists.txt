@@ -25,6 +25,7 @@ add_library(meshfix_vol STATIC
   src/self_intersections.cpp
   src/shapes.cpp
   src/surface_queries.cpp
+  src/tetgen_input.cpp
   src/tetrahedralize.cpp
   src/write_tet_mesh.cpp)
 target_include_directories(meshfix_vol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,6 +1,8 @@
 #include <Eigen/Dense>
 #include "meshfix_vol/tetrahedralize.h"
 
+#include "meshfix_vol/tetgen_input.h"
+
 #include <sys/wait.h>
 #include <tetgen.h>
 #include <unistd.h>
@@ -52,23 +54,7 @@ namespace {
 int run_tetgen(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const TetrahedralizeOptions& options,
                Eigen::MatrixXd& TV, Eigen::MatrixXi& TT) {
   tetgenio in, out;
-  in.firstnumber = 0;
-  in.numberofpoints = static_cast<int>(V.rows());
-  in.pointlist = new REAL[3 * V.rows()];
-  for (Eigen::Index i = 0; i < V.rows(); ++i)
-    for (int c = 0; c < 3; ++c) in.pointlist[3 * i + c] = V(i, c);
-  in.numberoffacets = static_cast<int>(F.rows());
-  in.facetlist = new tetgenio::facet[F.rows()];
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    tetgenio::facet& fa = in.facetlist[f];
-    tetgenio::init(&fa);
-    fa.numberofpolygons = 1;
-    fa.polygonlist = new tetgenio::polygon[1];
-    tetgenio::init(&fa.polygonlist[0]);
-    fa.polygonlist[0].numberofvertices = 3;
-    fa.polygonlist[0].vertexlist = new int[3];
-    for (int k = 0; k < 3; ++k) fa.polygonlist[0].vertexlist[k] = F(f, k);
-  }
+  tetgen_input(V, F, in);
   std::ostringstream sw;
   sw << "pYQ";
   if (options.radius_edge > 0) sw << "q" << options.radius_edge;

@@ -2,6 +2,8 @@
 
 #include <tetgen.h>
 
+#include "meshfix_vol/tetgen_input.h"
+
 #include <vector>
 
 namespace meshfix_vol_map {
@@ -36,40 +38,20 @@ bool run(std::string switches, tetgenio& in, Eigen::MatrixXd& TV, Eigen::MatrixX
   return true;
 }
 
-void set_points(tetgenio& in, const Eigen::MatrixXd& V) {
-  in.firstnumber = 0;
-  in.numberofpoints = static_cast<int>(V.rows());
-  in.pointlist = new REAL[3 * V.rows()];
-  for (Eigen::Index i = 0; i < V.rows(); ++i)
-    for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = V(i, k);
-}
-
 }  // namespace
 
 bool tetrahedralize_surface(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                             const std::string& switches, Eigen::MatrixXd& TV, Eigen::MatrixXi& T,
                             std::string& error) {
   tetgenio in;
-  set_points(in, V);
-  in.numberoffacets = static_cast<int>(F.rows());
-  in.facetlist = new tetgenio::facet[F.rows()];
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    tetgenio::facet& fa = in.facetlist[f];
-    tetgenio::init(&fa);
-    fa.numberofpolygons = 1;
-    fa.polygonlist = new tetgenio::polygon[1];
-    tetgenio::init(&fa.polygonlist[0]);
-    fa.polygonlist[0].numberofvertices = 3;
-    fa.polygonlist[0].vertexlist = new int[3];
-    for (int k = 0; k < 3; ++k) fa.polygonlist[0].vertexlist[k] = F(f, k);
-  }
+  meshfix_vol::tetgen_input(V, F, in);
   return run(switches, in, TV, T, error);
 }
 
 bool tetrahedralize_points(const Eigen::MatrixXd& P, const std::string& switches,
                            Eigen::MatrixXd& TV, Eigen::MatrixXi& T, std::string& error) {
   tetgenio in;
-  set_points(in, P);
+  meshfix_vol::tetgen_input(P, Eigen::MatrixXi(0, 3), in);
   return run(switches, in, TV, T, error);
 }
 
