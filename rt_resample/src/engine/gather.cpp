@@ -109,49 +109,49 @@ inline uint8_t fill_u8(double fill) {
   return uint8_t(std::lround(std::min(255.0, std::max(0.0, fill))));
 }
 
-void exceptions_f32(const float* const* planes, int channels, const StaticMap& map,
-                    const GatherKernel& k, BorderSpec border, int row, int i0, int i1, float* const* out) {
+// Visits the exception pixels of output row `row` with i0 <= i < i1: visit(i, p, outside), p the
+// pixel's index in the map.
+template <class Visit>
+void for_each_exception(const StaticMap& map, int row, int i0, int i1, const Visit& visit) {
   const auto& ex = map.exceptions();
-  const Border mode = border.mode == Border::kConstant ? Border::kHalfSymmetric : border.mode;
-  float v[8];
   for (std::size_t e = map.row_first(row); e < map.row_first(row + 1); ++e) {
     const int32_t first = std::max(ex[e].pixel, row * map.width() + i0);
     const int32_t last = std::min(ex[e].pixel + ex[e].count, row * map.width() + i1);
-    for (int32_t p = first; p < last; ++p) {
-      const int i = p - row * map.width();
-      if (ex[e].outside) {
-        for (int c = 0; c < channels; ++c) out[c][i] = float(border.fill);
-        continue;
-      }
-      const int32_t o = map.offsets()[p];
-      pixel_f32(planes, channels, map, k, mode, StaticMap::first_tap_x(o), StaticMap::first_tap_y(o),
-                map.phases()[p], v);
-      for (int c = 0; c < channels; ++c) out[c][i] = v[c];
-    }
+    for (int32_t p = first; p < last; ++p) visit(p - row * map.width(), p, ex[e].outside != 0);
   }
+}
+
+void exceptions_f32(const float* const* planes, int channels, const StaticMap& map,
+                    const GatherKernel& k, BorderSpec border, int row, int i0, int i1, float* const* out) {
+  const Border mode = border.mode == Border::kConstant ? Border::kHalfSymmetric : border.mode;
+  float v[8];
+  for_each_exception(map, row, i0, i1, [&](int i, int32_t p, bool outside) {
+    if (outside) {
+      for (int c = 0; c < channels; ++c) out[c][i] = float(border.fill);
+      return;
+    }
+    const int32_t o = map.offsets()[p];
+    pixel_f32(planes, channels, map, k, mode, StaticMap::first_tap_x(o), StaticMap::first_tap_y(o),
+              map.phases()[p], v);
+    for (int c = 0; c < channels; ++c) out[c][i] = v[c];
+  });
 }
 
 void exceptions_fixed(const int16_t* const* planes, int channels, const StaticMap& map,
                       const GatherKernel& k, const FixedFormat& q, BorderSpec border, int row,
                       int i0, int i1, uint8_t* const* out) {
-  const auto& ex = map.exceptions();
   const Border mode = border.mode == Border::kConstant ? Border::kHalfSymmetric : border.mode;
   uint8_t v[8];
-  for (std::size_t e = map.row_first(row); e < map.row_first(row + 1); ++e) {
-    const int32_t first = std::max(ex[e].pixel, row * map.width() + i0);
-    const int32_t last = std::min(ex[e].pixel + ex[e].count, row * map.width() + i1);
-    for (int32_t p = first; p < last; ++p) {
-      const int i = p - row * map.width();
-      if (ex[e].outside) {
-        for (int c = 0; c < channels; ++c) out[c][i] = fill_u8(border.fill);
-        continue;
-      }
-      const int32_t o = map.offsets()[p];
-      pixel_fixed(planes, channels, map, k, q, mode, StaticMap::first_tap_x(o), StaticMap::first_tap_y(o),
-                  map.phases()[p], v);
-      for (int c = 0; c < channels; ++c) out[c][i] = v[c];
+  for_each_exception(map, row, i0, i1, [&](int i, int32_t p, bool outside) {
+    if (outside) {
+      for (int c = 0; c < channels; ++c) out[c][i] = fill_u8(border.fill);
+      return;
     }
-  }
+    const int32_t o = map.offsets()[p];
+    pixel_fixed(planes, channels, map, k, q, mode, StaticMap::first_tap_x(o), StaticMap::first_tap_y(o),
+                map.phases()[p], v);
+    for (int c = 0; c < channels; ++c) out[c][i] = v[c];
+  });
 }
 
 }  // namespace detail
