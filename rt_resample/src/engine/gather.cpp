@@ -171,30 +171,26 @@ namespace engine {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Offsets and phases of pixels [i, i + N) of a row; past the row's end (tail) a copy padded with
-// a safe offset.
-struct ChunkSource {
-  const int32_t* off;
-  const uint16_t* ph;
-};
-
-template <class Fn>
-HWY_INLINE void ForEachChunk(const StaticMap& map, int row, int i0, int i1, size_t N, Fn&& fn) {
-  const int width = map.width();
-  const int32_t* off = map.offsets() + std::size_t(row) * width;
-  const uint16_t* ph = map.phases() + std::size_t(row) * width;
-  int i = i0;
-  for (; i + int(N) <= i1; i += int(N)) fn(i, off + i, ph + i, int(N));
-  if (i < i1) {
-    HWY_ALIGN int32_t o[detail::kMaxLanes];
-    HWY_ALIGN uint16_t p[detail::kMaxLanes];
-    const int n = i1 - i;
-    for (int t = 0; t < int(N); ++t) {
-      o[t] = t < n ? off[i + t] : off[i];
-      p[t] = t < n ? ph[i + t] : ph[i];
-    }
-    fn(i, o, p, n);
+// The chunk of output pixels [i, i + N) of a row (i < i1): points off/ph at their offsets and
+// phases and returns how many of them lie before i1; a partial last chunk points into the tail
+// copies, padded with its first pixel (a safe offset). A plain loop over chunks, not a callback:
+// Highway's vector stores may alias anything, so state captured by reference would be reloaded
+// from memory after every store.
+HWY_INLINE int ChunkAt(const int32_t* off_row, const uint16_t* ph_row, int i, int i1, int N,
+                       int32_t* off_tail, uint16_t* ph_tail, const int32_t*& off, const uint16_t*& ph) {
+  if (i + N <= i1) {
+    off = off_row + i;
+    ph = ph_row + i;
+    return N;
   }
+  const int n = i1 - i;
+  for (int t = 0; t < N; ++t) {
+    off_tail[t] = off_row[t < n ? i + t : i];
+    ph_tail[t] = ph_row[t < n ? i + t : i];
+  }
+  off = off_tail;
+  ph = ph_tail;
+  return n;
 }
 
 // Lane i of the result is lane idx[i] of the 2N-lane table (lo, hi); 0 <= idx < 2N.
@@ -218,14 +214,16 @@ HWY_INLINE V Lookup2(D d, V lo, V hi, hn::Vec<hn::RebindToSigned<D>> idx) {
 #endif
 }
 
-// Per-lane window coordinates of a tile chunk: offset - base = dy * S + dx, 0 <= dx < 2N.
+// Per-lane window coordinates of a tile chunk: offset - base = dy * S + dx, 0 <= dx < 2N; inv_s =
+// 1 / S. In float, exactly: rel < 2^24, and (rel + 0.5) / S lies at least 0.5 / S away from an
+// integer, far beyond float rounding.
 template <class DI>
-HWY_INLINE void TileCoords(DI di, hn::Vec<DI> rel, std::ptrdiff_t S, hn::Vec<DI>& dx, hn::Vec<DI>& dy) {
+HWY_INLINE void TileCoords(DI di, hn::Vec<DI> rel, float s, float inv_s, hn::Vec<DI>& dx, hn::Vec<DI>& dy) {
   const hn::Rebind<float, DI> df;
-  // (rel + 0.5) / S lies at least 0.5 / S away from an integer, far beyond float rounding.
-  const auto q = hn::Mul(hn::Add(hn::ConvertTo(df, rel), hn::Set(df, 0.5f)), hn::Set(df, float(1.0 / double(S))));
-  dy = hn::ConvertTo(di, hn::Floor(q));
-  dx = hn::Sub(rel, hn::Mul(dy, hn::Set(di, int32_t(S))));
+  const auto relf = hn::ConvertTo(df, rel);
+  const auto dyf = hn::Floor(hn::Mul(hn::Add(relf, hn::Set(df, 0.5f)), hn::Set(df, inv_s)));
+  dy = hn::ConvertTo(di, dyf);
+  dx = hn::ConvertTo(di, hn::NegMulAdd(dyf, hn::Set(df, s), relf));
 }
 
 // The vertical weight of window row rr for every lane: wy[rr - dy] when that tap exists, else 0.
@@ -239,13 +237,17 @@ HWY_INLINE hn::Vec<D> RowWeight(D d, const hn::TFromD<D>* wy, size_t N, int W, i
   return w;
 }
 
-void GatherRowF32(const float* const* planes, int channels, const StaticMap& map,
-                  const GatherKernel& k, BorderSpec border, int row, int i0, int i1, float* const* out) {
+// kW > 0: the kernel has kW taps and degree kW - 1 (every generated kernel but nearest), known at
+// compile time so that the tap, Horner and window-row loops unroll and their trip counts never
+// mispredict; kW == 0: any kernel, read at run time.
+template <int kW>
+void GatherRowF32T(const float* const* planes, int channels, const StaticMap& map,
+                   const GatherKernel& k, BorderSpec border, int row, int i0, int i1, float* const* out) {
   const hn::ScalableTag<float> d;
   const hn::RebindToSigned<decltype(d)> di;
   const hn::Rebind<uint16_t, decltype(d)> du16;
   const size_t N = hn::Lanes(d);
-  const int W = k.support, deg = k.degree;
+  const int W = kW ? kW : k.support, deg = kW ? kW - 1 : k.degree;
   const std::ptrdiff_t S = map.layout().stride;
   HWY_ALIGN float wx[16 * detail::kMaxLanes];
   HWY_ALIGN float wy[16 * detail::kMaxLanes];
@@ -257,7 +259,18 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
   const int32_t* const tile_base = map.tile_base();
   const auto inv_phases = hn::Set(d, 1.0f / 256);
   const auto max_off = hn::Set(di, map.max_offset());
-  ForEachChunk(map, row, i0, i1, N, [&](int i, const int32_t* off, const uint16_t* ph, int n) {
+  const float Sf = float(S), inv_S = float(1.0 / double(S));
+  const int32_t* const off_row = map.offsets() + std::size_t(row) * std::size_t(map.width());
+  const uint16_t* const ph_row = map.phases() + std::size_t(row) * std::size_t(map.width());
+  HWY_ALIGN int32_t off_tail[detail::kMaxLanes];
+  HWY_ALIGN uint16_t ph_tail[detail::kMaxLanes];
+  // Tile records exist per chunk of the row's N-pixel grid: only a range starting on it uses them.
+  const bool on_grid = tiles && i0 % int(N) == 0;
+  std::size_t chunk = chunk0 + std::size_t(i0) / N;
+  for (int i = i0; i < i1; i += int(N), ++chunk) {
+    const int32_t* off;
+    const uint16_t* ph;
+    const int n = ChunkAt(off_row, ph_row, i, i1, int(N), off_tail, ph_tail, off, ph);
     const auto o = hn::Min(hn::Max(hn::LoadU(di, off), hn::Zero(di)), max_off);
     const auto p = hn::PromoteTo(di, hn::LoadU(du16, ph));
     const auto sx = hn::Mul(hn::ConvertTo(d, hn::And(p, hn::Set(di, 255))), inv_phases);
@@ -273,12 +286,11 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
       hn::Store(a, d, wx + t * N);
       hn::Store(b, d, wy + t * N);
     }
-    const std::size_t chunk = chunk0 + std::size_t(i) / N;
-    if (tiles && n == int(N) && i % int(N) == 0 && tile_rows[chunk]) {
+    if (on_grid && n == int(N) && tile_rows[chunk]) {
       const int rows = tile_rows[chunk], R = rows + W - 1;
       const int32_t tb = tile_base[chunk];
       hn::Vec<decltype(di)> dx, dy;
-      TileCoords(di, hn::Sub(hn::LoadU(di, off), hn::Set(di, tb)), S, dx, dy);
+      TileCoords(di, hn::Sub(hn::LoadU(di, off), hn::Set(di, tb)), Sf, inv_S, dx, dy);
       // One window row per tap row (rows == 1, the common case): the weights are wy as they are.
       const float* wrow = wy;
       if (rows > 1) {
@@ -309,7 +321,7 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
         }
         hn::StoreU(hn::Add(acc0, acc1), d, out[c] + i);  // tiles are whole vectors
       }
-      return;
+      continue;
     }
     for (int c = 0; c < channels; ++c) {
       auto acc = hn::Zero(d);
@@ -326,8 +338,17 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
         std::memcpy(out[c] + i, tail, sizeof(float) * std::size_t(n));
       }
     }
-  });
+  }
   detail::exceptions_f32(planes, channels, map, k, border, row, i0, i1, out);
+}
+
+void GatherRowF32(const float* const* planes, int channels, const StaticMap& map,
+                  const GatherKernel& k, BorderSpec border, int row, int i0, int i1, float* const* out) {
+  const bool poly = k.degree == k.support - 1;
+  if (poly && k.support == 2) return GatherRowF32T<2>(planes, channels, map, k, border, row, i0, i1, out);
+  if (poly && k.support == 3) return GatherRowF32T<3>(planes, channels, map, k, border, row, i0, i1, out);
+  if (poly && k.support == 4) return GatherRowF32T<4>(planes, channels, map, k, border, row, i0, i1, out);
+  GatherRowF32T<0>(planes, channels, map, k, border, row, i0, i1, out);
 }
 
 // Pairwise int16 products summed into int32 lanes: acc + a.lo * b.lo + a.hi * b.hi, where each
@@ -373,7 +394,17 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
   const std::size_t chunk0 = tiles ? std::size_t(row) * std::size_t(map.chunks_per_row()) : 0;
   const uint8_t* const tile_rows = map.tile_rows();
   const int32_t* const tile_base = map.tile_base();
-  ForEachChunk(map, row, i0, i1, N, [&](int i, const int32_t* off, const uint16_t* ph, int n) {
+  const float Sf = float(S), inv_S = float(1.0 / double(S));
+  const int32_t* const off_row = map.offsets() + std::size_t(row) * std::size_t(map.width());
+  const uint16_t* const ph_row = map.phases() + std::size_t(row) * std::size_t(map.width());
+  HWY_ALIGN int32_t off_tail[detail::kMaxLanes];
+  HWY_ALIGN uint16_t ph_tail[detail::kMaxLanes];
+  const bool on_grid = tiles && i0 % int(N) == 0;
+  std::size_t chunk = chunk0 + std::size_t(i0) / N;
+  for (int i = i0; i < i1; i += int(N), ++chunk) {
+    const int32_t* off;
+    const uint16_t* ph;
+    const int n = ChunkAt(off_row, ph_row, i, i1, int(N), off_tail, ph_tail, off, ph);
     const auto o = hn::Min(hn::Max(hn::LoadU(d32, off), zero), max_off);
     const auto p = hn::BitCast(d32, hn::PromoteTo(hn::RebindToUnsigned<decltype(d32)>(), hn::LoadU(du16, ph)));
     const auto px = hn::And(p, hn::Set(d32, 255));
@@ -381,14 +412,13 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
     const auto pxK = hn::Mul(px, hn::Set(d32, K));
     const auto pyW = hn::Mul(py, hn::Set(d32, W));
     for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, pyW), d32, wy + t * N);
-    const std::size_t chunk = chunk0 + std::size_t(i) / N;
-    if (tiles && n == int(N) && i % int(N) == 0 && tile_rows[chunk]) {
+    if (on_grid && n == int(N) && tile_rows[chunk]) {
       // Gather-free: single weights (x from the table of singles), window rows promoted to int32.
       for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, hn::Mul(px, hn::Set(d32, W))), d32, wxs + t * N);
       const int rows = tile_rows[chunk], R = rows + W - 1;
       const int32_t tb = tile_base[chunk];
       hn::Vec<decltype(d32)> dx, dy;
-      TileCoords(d32, hn::Sub(hn::LoadU(d32, off), hn::Set(d32, tb)), S, dx, dy);
+      TileCoords(d32, hn::Sub(hn::LoadU(d32, off), hn::Set(d32, tb)), Sf, inv_S, dx, dy);
       const int32_t* wrow = wy;
       if (rows > 1) {
         for (int rr = 0; rr < R; ++rr) hn::Store(RowWeight(d32, wy, N, W, rows, rr, dy), d32, wv + rr * N);
@@ -410,7 +440,7 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
         v = hn::Min(hn::Max(v, zero), max8);
         hn::StoreU(hn::DemoteTo(du8, v), du8, out[c] + i);
       }
-      return;
+      continue;
     }
     for (int kk = 0; kk < K; ++kk) hn::Store(hn::GatherIndex(d32, k.pair_q.data() + kk, pxK), d32, wx + kk * N);
     const auto ob = hn::ShiftLeft<1>(o);  // byte offsets of the first taps
@@ -436,7 +466,7 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
         std::memcpy(out[c] + i, tail, std::size_t(n));
       }
     }
-  });
+  }
   detail::exceptions_fixed(planes, channels, map, k, q, border, row, i0, i1, out);
 }
 
