@@ -306,19 +306,23 @@ HWY_INLINE void RowForward(typename A::D d, const LinePlan& cols, int w, int y, 
 // next row (beyond the end, or beyond the band's look-ahead) counts as zero.
 template <class A>
 HWY_INLINE void RowBackward(typename A::D d, const LinePlan& cols, int w, int y, const typename A::T* f,
-                            const typename A::T* const* next, typename A::T* out) {
+                            const typename A::T* const* next, typename A::T* out, typename A::T* plane) {
   using T = typename A::T;
   const size_t N = hn::Lanes(d);
   const int m = cols.m;
   const T* U = A::upper(cols) + std::size_t(y) * m;
   const T g = A::inv_diag(cols)[y];
+  const bool stream = plane && reinterpret_cast<uintptr_t>(plane) % (N * sizeof(T)) == 0;
   if (m == 2 && next[0] && next[1]) {
     const T u1 = U[0], u2 = U[1];
     const T* n1 = next[0];
     const T* n2 = next[1];
     for (int x = 0; x < w; x += int(N)) {
       const auto c = A::NegMulAdd(d, u1, hn::LoadU(d, n1 + x), A::Mul(d, g, hn::LoadU(d, f + x)));
-      hn::StoreU(A::NegMulAdd(d, u2, hn::LoadU(d, n2 + x), c), d, out + x);
+      const auto v = A::NegMulAdd(d, u2, hn::LoadU(d, n2 + x), c);
+      hn::StoreU(v, d, out + x);
+      if (stream) hn::Stream(v, d, plane + x);
+      else if (plane) hn::StoreU(v, d, plane + x);
     }
     return;
   }
@@ -327,6 +331,8 @@ HWY_INLINE void RowBackward(typename A::D d, const LinePlan& cols, int w, int y,
     for (int l = 1; l <= m; ++l)
       if (next[l - 1]) c = A::NegMulAdd(d, U[l - 1], hn::LoadU(d, next[l - 1] + x), c);
     hn::StoreU(c, d, out + x);
+    if (stream) hn::Stream(c, d, plane + x);
+    else if (plane) hn::StoreU(c, d, plane + x);
   }
 }
 
@@ -457,17 +463,19 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
     const int yb = std::min(h, y0 + B);
     const int y_end = yb + rs.settle >= h ? h : yb + rs.settle;
     produce_forward(y_end);
-    // Rows of the band go to the output directly when it has the work type; the look-ahead rows
-    // (and, otherwise, every row) live in the small state ring.
-    auto state_row = [&](int y) { return direct_out && y < yb ? direct_out + layout.index(0, y) : cring.row(y); };
+    // The recursion's state lives in the small ring (in cache); the band's rows also go to the
+    // output plane when it has the work type, written with streaming stores: the plane is far
+    // larger than the caches and is only read again by the gather, so fetching its lines before
+    // overwriting them (what an ordinary store does) would be wasted memory traffic.
     for (int y = y_end - 1; y >= y0; --y) {
-      T* out = state_row(y);
+      T* out = cring.row(y);
+      T* plane = direct_out && y < yb ? direct_out + layout.index(0, y) : nullptr;
       if (m > 0) {
         const T* next[detail::kMaxIfirHalf];
-        for (int l = 1; l <= m; ++l) next[l - 1] = y + l < y_end ? state_row(y + l) : nullptr;
-        RowBackward<A>(d, cols, w, y, fring.row(y), next, out);
+        for (int l = 1; l <= m; ++l) next[l - 1] = y + l < y_end ? cring.row(y + l) : nullptr;
+        RowBackward<A>(d, cols, w, y, fring.row(y), next, out, plane);
       } else {
-        std::memcpy(out, fring.row(y), sizeof(T) * std::size_t(w));
+        std::memcpy(plane ? plane : out, fring.row(y), sizeof(T) * std::size_t(w));
       }
       if (y < yb && !direct_out) row_done(y, out);
     }

@@ -28,6 +28,10 @@ PlaneLayout plane_layout_for(int width, int height, int support, const CoordMap*
     }
     l.pad = std::max(l.pad, int(std::ceil(reach)) + support + 2);
   }
+  // A whole number of 64-byte lines of float (and int32) samples: with the stride below, every
+  // row's first image sample is then cache-line aligned, so the prefilter can write the plane
+  // with streaming stores.
+  l.pad = (l.pad + 15) / 16 * 16;
   // Vector loops run up to one vector (<= 64 lanes on any target) past the last column; a stride
   // in whole cache lines of any element size keeps rows aligned alike.
   // Tiles load two vectors from a window's first column: slack of 2 * 64 lanes past the padding.
