@@ -27,6 +27,7 @@ add_library(meshfix_vol STATIC
   src/surface_queries.cpp
   src/tetgen_input.cpp
   src/tetrahedralize.cpp
+  src/winding_probes.cpp
   src/write_tet_mesh.cpp)
 target_include_directories(meshfix_vol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # CGAL stays PUBLIC for the existing smoke test, which includes CGAL headers directly.

@@ -38,13 +38,46 @@ set_tests_properties(meshfix_vol_cli_tets PROPERTIES LABELS meshfix_vol
   PASS_REGULAR_EXPRESSION "tets, [0-9]+ vertices, 0 flipped")
 
 # Public closed meshes from the Debian package libcgal-demo (CGAL's data archive): the bull as
-# shipped (it self-intersects) and the elephant, decimated by the test until it does.
+# shipped (it self-intersects), the bull, cow and elephant decimated by the tests until they do.
 set(_mf_tar /usr/share/doc/libcgal-dev/data.tar.gz)
 set(_mf_pkg ${CMAKE_CURRENT_BINARY_DIR}/cgal_data)
-if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/bull.off)
+if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/cow.off)
   file(MAKE_DIRECTORY ${_mf_pkg})
-  execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf ${_mf_tar} data/meshes/elephant.off data/meshes/bull.off
+  execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf ${_mf_tar} data/meshes/elephant.off data/meshes/bull.off data/meshes/cow.off
                   WORKING_DIRECTORY ${_mf_pkg} RESULT_VARIABLE _mf_rc)
 endif()
 target_compile_definitions(meshfix_vol_pipeline_tests PRIVATE
   MESHFIX_PACKAGED_MESHES="${_mf_pkg}/data/meshes")
+
+# The tool on decimated public meshes (the suite's decimation, written by meshfix-vol-decimate):
+# the cow decimated to 1000 faces is valid self-intersecting input and maps end to end; the bull
+# decimated to 750 faces encloses a sliver of winding number -1 (two folded sheets), for which no
+# tet mesh with positive tets exists: rejected at the check, and with --allow-negative-winding
+# the map fails with that explanation (OUT.invalid.mesh, exit 1).
+add_test(NAME meshfix_vol_decimate_cow1000
+  COMMAND meshfix-vol-decimate ${_mf_pkg}/data/meshes/cow.off ${_mf_data}/cow1000.off 1000)
+add_test(NAME meshfix_vol_decimate_bull750
+  COMMAND meshfix-vol-decimate ${_mf_pkg}/data/meshes/bull.off ${_mf_data}/bull750.off 750)
+set_tests_properties(meshfix_vol_decimate_cow1000 meshfix_vol_decimate_bull750 PROPERTIES
+  FIXTURES_SETUP meshfix_vol_decimated LABELS meshfix_vol)
+add_test(NAME meshfix_vol_cli_decimated_cow
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> -DIN=${_mf_data}/cow1000.off
+          -DOUT=${_mf_data}/cow1000.mesh -DREPORT=${_mf_data}/cow1000.json -DEXPECT=valid
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.cmake)
+add_test(NAME meshfix_vol_cli_bull750_ill_posed
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> -DIN=${_mf_data}/bull750.off
+          -DOUT=${_mf_data}/bull750.mesh -DREPORT=${_mf_data}/bull750.json -DEXPECT=ill_posed
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.cmake)
+add_test(NAME meshfix_vol_cli_bull750_forced
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> -DIN=${_mf_data}/bull750.off
+          -DOUT=${_mf_data}/bull750f.mesh -DREPORT=${_mf_data}/bull750f.json -DEXPECT=invalid
+          -DEXTRA_ARGS=--allow-negative-winding "-DEXPECT_MESSAGE=no tet mesh with positive tets has this boundary"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.cmake)
+set_tests_properties(meshfix_vol_cli_decimated_cow meshfix_vol_cli_bull750_ill_posed meshfix_vol_cli_bull750_forced
+  PROPERTIES FIXTURES_REQUIRED meshfix_vol_decimated LABELS meshfix_vol)
+
+# Test-only helper: writes the suite's decimated inputs (decimate.h) as files, for running them
+# through meshfix-vol by hand and for the CLI test on the decimated bull.
+add_executable(meshfix-vol-decimate decimate_main.cpp)
+target_link_libraries(meshfix-vol-decimate PRIVATE meshfix_vol)
+qiwarp_target_warnings(meshfix-vol-decimate)

@@ -3,14 +3,18 @@
 // thickness, or an inward oriented solid) is rejected as ill-posed.
 #include <doctest/doctest.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <limits>
 
+#include "solid_angle_winding.h"
 #include "meshfix_vol/check_input.h"
 #include "meshfix_vol/shapes.h"
 #include "meshfix_vol/winding_number.h"
 #include "test_meshes.h"
 
 using namespace meshfix_vol;
+using meshfix_vol_test::solid_angle_winding;
 using meshfix_vol_test::octahedron;
 using meshfix_vol_test::torus;
 
@@ -124,6 +128,32 @@ TEST_CASE("each broken rule is rejected with its reason") {
   CHECK_THROWS_WITH_AS(check_input(T, TF), doctest::Contains("not edge-manifold"), InvalidInput);
 }
 
+// The top of the sphere pushed through the bottom by 1-2% of the radius: the negative region is
+// a flat cone next to pieces of the crossing faces only; probes at the face centroids (the
+// check's former method, replayed here) all see winding >= 0, but the probes around the
+// intersection segments find it.
+TEST_CASE("negative winding next to pieces of crossing faces only is found") {
+  for (double depth : {2.03, 2.04}) {
+    Eigen::MatrixXd V;
+    Eigen::MatrixXi F;
+    pulled_through_sphere(depth, 24, 24, V, F);
+    Eigen::MatrixXd centroid_probes(2 * F.rows(), 3);
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+      const Eigen::Vector3d n = (b - a).cross(c - a);
+      const double h = 1e-4 * std::sqrt(0.5 * n.norm());
+      centroid_probes.row(2 * f) = (a + b + c) / 3 + h * n.normalized();
+      centroid_probes.row(2 * f + 1) = (a + b + c) / 3 - h * n.normalized();
+    }
+    CHECK(winding_numbers(V, F, centroid_probes).minCoeff() >= 0);
+    CHECK_THROWS_WITH_AS(check_input(V, F), doctest::Contains("negative winding number (-1 at ("), InvalidInput);
+    const InputReport r = check_input(V, F, /*allow_negative_winding=*/true);
+    CHECK(r.min_winding == -1);
+    CHECK(r.negative_winding_faces > 0);
+    CHECK(solid_angle_winding(V, F, r.min_winding_point) == doctest::Approx(-1).epsilon(1e-6));
+  }
+}
+
 TEST_CASE("negative winding: a side pulled through the other, or inward orientation, is ill-posed") {
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
@@ -138,13 +168,15 @@ TEST_CASE("negative winding: a side pulled through the other, or inward orientat
   CHECK_NOTHROW(check_input(V, F));
 
   // A bar bent tighter than half its thickness folds its inner side backwards through the bend
-  // axis. In 3D with straight legs and caps that fold is covered by the legs and the region has
-  // winding number 0 and 2, not -1: the winding test cannot see it (measured here so that a
-  // change of behaviour is noticed), while a bend radius above half the thickness stays at 0..1.
+  // axis. In 3D with straight legs and caps that fold is covered by the legs and the regions have
+  // winding numbers 0 to 4 (the probes around the intersection segments reach the sectors at the
+  // bend axis; an independent solid-angle sum gives 3.0000 there), never -1: the winding test
+  // cannot see it (measured here so that a change of behaviour is noticed), while a bend radius
+  // above half the thickness stays at 0..1.
   bent_capsule(0.15, 0.3, 2.0, 90, 16, V, F);
   InputReport r = check_input(V, F);
   CHECK(r.min_winding == 0);
-  CHECK(r.max_winding == 2);
+  CHECK(r.max_winding == 4);
   bent_capsule(0.45, 0.3, 2.0, 90, 16, V, F);
   r = check_input(V, F);
   CHECK(r.max_winding == 1);

@@ -3,8 +3,12 @@
 #   -DEXPECT=valid:   exit 0, OUT written, `meshfix-vol --check OUT --against IN` exits 0 with
 #                     "valid": true, the report has a numeric omega_seconds, flipped 0 and the
 #                     Table 5.1 columns, max_boundary_deviation 0, no OUT.invalid.<ext>.
-#   -DEXPECT=invalid: (a budget too small to find the map) exit 1, nothing at OUT, the best
-#                     attempt at OUT.invalid.<ext>, which the validator rejects (exit 1).
+#   -DEXPECT=invalid: (a budget too small to find the map, or an input for which no map
+#                     exists) exit 1, nothing at OUT, the best attempt at OUT.invalid.<ext>,
+#                     which the validator rejects (exit 1).
+#   -DEXPECT=ill_posed: (an input with a region of negative winding number) exit 1 at the
+#                     check stage, with the message saying so; nothing at OUT or OUT.invalid.
+#   [-DEXTRA_ARGS=a;b] more arguments; [-DEXPECT_MESSAGE=text] text stderr must contain.
 get_filename_component(_ext ${OUT} LAST_EXT)
 string(REGEX REPLACE "\\.[^./]*$" ".invalid${_ext}" INVALID ${OUT})
 file(REMOVE ${OUT} ${INVALID} ${REPORT})
@@ -12,8 +16,30 @@ set(_args ${IN} -o ${OUT} --report ${REPORT} -q)
 if(DEFINED OMEGA_SECONDS)
   list(APPEND _args --omega-seconds ${OMEGA_SECONDS})
 endif()
+if(DEFINED EXTRA_ARGS)
+  list(APPEND _args ${EXTRA_ARGS})
+endif()
 execute_process(COMMAND ${TOOL} ${_args} RESULT_VARIABLE rc ERROR_VARIABLE err)
 message(STATUS "meshfix-vol: exit ${rc}\n${err}")
+if(DEFINED EXPECT_MESSAGE)
+  string(FIND "${err}" "${EXPECT_MESSAGE}" _at)
+  if(_at LESS 0)
+    message(FATAL_ERROR "stderr does not say \"${EXPECT_MESSAGE}\"")
+  endif()
+endif()
+if(EXPECT STREQUAL "ill_posed")
+  if(NOT rc EQUAL 1)
+    message(FATAL_ERROR "expected exit 1 (invalid input), got ${rc}")
+  endif()
+  string(FIND "${err}" "negative winding number (-1 at (" _at)
+  if(_at LESS 0)
+    message(FATAL_ERROR "the message does not name the negative winding region")
+  endif()
+  if(EXISTS ${OUT} OR EXISTS ${INVALID})
+    message(FATAL_ERROR "an input rejected by the check must not produce ${OUT} or ${INVALID}")
+  endif()
+  return()
+endif()
 if(EXPECT STREQUAL "invalid")
   if(NOT rc EQUAL 1)
     message(FATAL_ERROR "expected exit 1 (no valid map within the budget), got ${rc}")

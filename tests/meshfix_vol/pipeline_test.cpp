@@ -13,13 +13,17 @@
 #include <filesystem>
 #include <fstream>
 
+#include "solid_angle_winding.h"
+#include "meshfix_vol/check_input.h"
 #include "meshfix_vol/mesh_io.h"
 #include "meshfix_vol/pipeline.h"
+#include "meshfix_vol/self_intersections.h"
 #include "meshfix_vol/shapes.h"
 #include "meshfix_vol/write_tet_mesh.h"
 #include "decimate.h"
 
 using namespace meshfix_vol;
+using meshfix_vol_test::solid_angle_winding;
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 namespace {
@@ -136,31 +140,64 @@ TEST_CASE("public data: CGAL's bull as shipped in libcgal-demo self-intersects")
   run_and_check("bull.off (libcgal-demo)", V, F);
 }
 
-// At t* = one flow step the ~7 faces around the 4 intersections stay locked at V_t* (their
-// vertices are fixed by the contact handling in every step), so the 99th percentile depends on
-// how many faces there are: 0.22 at 750 faces, 0.25 at 700, 0.28 at 550, 0.46 at 450 (measured).
-TEST_CASE("public data: CGAL's bull decimated to 750 faces (thesis Fig. 5.12)") {
+// Decimation creates self-intersections (thesis Fig. 5.12), but an edge collapse can also fold a
+// sheet through its neighbour, and that is ill-posed input: a point is covered by as many
+// positive tets as its winding number, so a region of winding -1 cannot be the inside of any tet
+// mesh with positive tets (no map Ω exists). CGAL's bull decimated to 750 faces (and to every
+// target from 400 to 760 that was tried) is such a case: its 4 intersecting pairs are two sheets
+// through the vertices 33 and 39 that cross each other and enclose a sliver of winding -1 near
+// (0.417, -0.198, 0.099), about 0.05 long and 1e-8 in volume, next to pieces of the crossing
+// faces only (not next to any face centroid, where the check used to look).
+TEST_CASE("public data: CGAL's bull decimated to 750 faces folds a sheet through another (ill-posed)") {
   Eigen::MatrixXd V0, V;
   Eigen::MatrixXi F0, F;
   if (!read_packaged("bull.off", V0, F0)) return;
   meshfix_vol_test::decimate(V0, F0, 750, V, F);
   REQUIRE(F.rows() == 750);
-  run_and_check("bull.off decimated to 750 faces", V, F);
+  const auto pairs = SelfIntersections(F).intersecting_pairs(V);
+  CHECK(pairs.size() == 4);
+  CHECK_THROWS_WITH_AS(check_input(V, F), doctest::Contains("negative winding number (-1 at ("), InvalidInput);
+  const InputReport r = check_input(V, F, /*allow_negative_winding=*/true);
+  CHECK(r.min_winding == -1);
+  CHECK(solid_angle_winding(V, F, r.min_winding_point) == doctest::Approx(-1).epsilon(1e-6));
+  // The region is where the intersecting faces are.
+  const Eigen::Vector3d a = V.row(F(pairs[0].first, 0));
+  CHECK((r.min_winding_point - a).norm() < 0.1);
+  // The pipeline refuses it at the check stage, before any flow.
+  PipelineState s;
+  s.V0 = V;
+  s.F = F;
+  CHECK_THROWS_AS(Pipeline::standard(PipelineOptions{}, "tets").run(s, {}), InvalidInput);
+}
+
+// A decimated mesh that is valid input: CGAL's cow decimated to 1000 faces self-intersects
+// (13 pairs) without negative winding anywhere.
+TEST_CASE("public data: CGAL's cow decimated to 1000 faces (thesis Fig. 5.12)") {
+  Eigen::MatrixXd V0, V;
+  Eigen::MatrixXi F0, F;
+  if (!read_packaged("cow.off", V0, F0)) return;
+  meshfix_vol_test::decimate(V0, F0, 1000, V, F);
+  REQUIRE(F.rows() == 1000);
+  CHECK(check_input(V, F).min_winding == 0);
+  run_and_check("cow.off decimated to 1000 faces", V, F);
 }
 
 // Known limitation, measured so that a change is noticed: CGAL's elephant decimated to 400 faces
-// (4 intersecting pairs) is valid input, but on such a coarse mesh cMCF does not remove its
-// intersections (they grow to ~50 pairs); the pipeline must fail with a clear message, not hang.
+// (4 intersecting pairs) folds a sheet through another as well (winding -1, rejected by the
+// check); let through with allow_negative_winding, cMCF does not remove its intersections (they
+// grow to ~50 pairs): the pipeline must fail with a clear message, not hang.
 TEST_CASE("public data: a coarse decimation where cMCF does not untangle fails cleanly") {
   Eigen::MatrixXd V0, V;
   Eigen::MatrixXi F0, F;
   if (!read_packaged("elephant.off", V0, F0)) return;
   meshfix_vol_test::decimate(V0, F0, 400, V, F);
+  CHECK_THROWS_WITH_AS(check_input(V, F), doctest::Contains("negative winding number (-1"), InvalidInput);
   PipelineState s;
   s.V0 = V;
   s.F = F;
   PipelineOptions opt;
   opt.cmcf.max_steps = 300;
+  opt.allow_negative_winding = true;
   CHECK_THROWS_WITH_AS(Pipeline::standard(opt, "tets").run(s, {}), doctest::Contains("did not remove all self-intersections"),
                        std::runtime_error);
   CHECK(s.report.intersecting_pairs == 4);

@@ -6,7 +6,11 @@
 #include <cstdio>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
+#include <Eigen/Geometry>
+
+#include "../meshfix_vol/solid_angle_winding.h"
 #include "bar_fixture.h"
 #include "meshfix_vol_map/boundary_path.h"
 #include "meshfix_vol_map/check_volume_mesh.h"
@@ -16,6 +20,7 @@
 #include "meshfix_vol_map/tetrahedralize_surface.h"
 
 using namespace meshfix_vol_map;
+using meshfix_vol_test::solid_angle_winding;
 
 namespace {
 bool bit_identical(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
@@ -69,6 +74,60 @@ TEST_CASE("map_to_input maps the U0 bar onto the interpenetrating V0 bar") {
   CHECK(v.inverted() == 0);
   CHECK(v.max_boundary_deviation == 0.0);
   CHECK(v.min_dihedral_deg > 1.0);
+}
+
+// Why an input with a region of negative winding number has no valid output (meshfix-vol's
+// check rejects it): in a tet mesh with positive tets whose boundary is V0, every point off the
+// surface lies in exactly as many tets as V0's winding number around it (the degree of the
+// map). Measured on Ω's result for the bar whose ends overlap (winding 2 there).
+TEST_CASE("every point lies in as many tets of the map as the input winds around it") {
+  const BarCase c = make_bar_case();
+  MapToInputOptions opt;
+  opt.max_seconds = 60;
+  const MapToInputResult r = map_to_input(c.TU, c.TT, c.V0, c.bar.F, opt);
+  REQUIRE(r.valid);
+  const Eigen::Vector3d lo = c.V0.colwise().minCoeff(), hi = c.V0.colwise().maxCoeff();
+  std::vector<Eigen::Vector3d> tlo(r.T.rows()), thi(r.T.rows());
+  for (Eigen::Index t = 0; t < r.T.rows(); ++t) {
+    tlo[t] = thi[t] = r.TV.row(r.T(t, 0)).transpose();
+    for (int k = 1; k < 4; ++k) {
+      tlo[t] = tlo[t].cwiseMin(r.TV.row(r.T(t, k)).transpose());
+      thi[t] = thi[t].cwiseMax(r.TV.row(r.T(t, k)).transpose());
+    }
+  }
+  unsigned state = 12345;
+  auto uniform = [&] { return (state = state * 1664525u + 1013904223u) / 4294967296.0; };
+  int counted = 0, overlapping = 0, mismatches = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d p(lo(0) + uniform() * (hi(0) - lo(0)), lo(1) + uniform() * (hi(1) - lo(1)),
+                            lo(2) + uniform() * (hi(2) - lo(2)));
+    const double w = solid_angle_winding(c.V0, c.bar.F, p);
+    if (std::abs(w - std::round(w)) > 1e-6) continue;  // on the surface (not the case in practice)
+    int inside = 0;
+    bool on_face = false;
+    for (Eigen::Index t = 0; t < r.T.rows() && !on_face; ++t) {
+      if ((p.array() < tlo[t].array()).any() || (p.array() > thi[t].array()).any()) continue;
+      Eigen::Vector3d q[4];
+      for (int k = 0; k < 4; ++k) q[k] = r.TV.row(r.T(t, k)).transpose();
+      int signs = 0;
+      for (int k = 0; k < 4; ++k) {
+        Eigen::Vector3d s[4] = {q[0], q[1], q[2], q[3]};
+        s[k] = p;
+        const int o = orient3d_exact(s[0], s[1], s[2], s[3]);
+        on_face = on_face || o == 0;
+        signs += o > 0;
+      }
+      inside += signs == 4;
+    }
+    if (on_face) continue;
+    ++counted;
+    overlapping += inside == 2;
+    mismatches += inside != static_cast<int>(std::lround(w));
+  }
+  MESSAGE(counted << " points, " << overlapping << " in the overlap of the ends (winding 2)");
+  CHECK(counted > 2900);
+  CHECK(overlapping > 0);
+  CHECK(mismatches == 0);
 }
 
 TEST_CASE("map_to_input on a bar bent from a gentle arc: harder homotopy, still valid") {

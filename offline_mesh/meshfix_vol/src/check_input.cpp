@@ -12,7 +12,9 @@
 
 #include "meshfix_vol/exact_predicates.h"
 #include "meshfix_vol/massmatrix.h"
+#include "meshfix_vol/self_intersections.h"
 #include "meshfix_vol/winding_number.h"
+#include "meshfix_vol/winding_probes.h"
 
 namespace meshfix_vol {
 namespace {
@@ -152,38 +154,38 @@ InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool
   }
   for (int c = 0; c < r.components; ++c) r.genus.push_back(static_cast<int>((2 - (nv[c] - ne[c] + nf[c])) / 2));
 
-  // Winding numbers a hair outside and inside every face. Any region of negative winding number
-  // is bounded by faces, and the outside probe of each such face lies in a negative region.
-  const Eigen::VectorXd A = face_areas(V, F);
-  Eigen::MatrixXd probes(2 * F.rows(), 3);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const Eigen::Vector3d nrm = (b - a).cross(c - a).normalized();
-    const Eigen::Vector3d g = (a + b + c) / 3;
-    // A step far below the face's size, but far above double rounding at its coordinates.
-    const double step = std::max(1e-4 * std::sqrt(A[f]), 1e-9 * (g.norm() + 1));
-    probes.row(2 * f) = g + step * nrm;
-    probes.row(2 * f + 1) = g - step * nrm;
-  }
-  const Eigen::VectorXi W = winding_numbers(V, F, probes);
+  // Winding numbers a hair off the surface: both sides of every face, and the four sectors
+  // around every piece of every intersection segment (winding_probes.h). Any region of negative
+  // winding number is bounded by faces or pieces of faces, so some probe lies in it.
+  const std::vector<std::pair<int, int>> pairs = SelfIntersections(F).intersecting_pairs(V);
+  const WindingProbes probes = winding_probes(V, F, pairs);
+  const Eigen::VectorXi W = winding_numbers(V, F, probes.points);
   r.min_winding = 0;
   r.max_winding = 0;
   Eigen::Index worst = -1;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const int out = W[2 * f], in = W[2 * f + 1];
-    if (out == std::numeric_limits<int>::max() || in == std::numeric_limits<int>::max()) continue;
-    r.max_winding = std::max(r.max_winding, in);
-    r.negative_winding_faces += out < 0;
-    if (out < r.min_winding) {
-      r.min_winding = out;
+  std::vector<char> bounds_negative(static_cast<size_t>(F.rows()), 0);
+  for (Eigen::Index i = 0; i < W.size(); ++i) {
+    const int w = W[i];
+    if (w == std::numeric_limits<int>::max()) continue;  // on the surface: undefined
+    const int f = probes.face[static_cast<size_t>(i)];
+    r.max_winding = std::max(r.max_winding, w);
+    if (w < 0) bounds_negative[static_cast<size_t>(f)] = 1;
+    if (w < r.min_winding) {
+      r.min_winding = w;
       worst = f;
+      r.min_winding_point = probes.points.row(i).transpose();
     }
   }
+  r.negative_winding_faces =
+      static_cast<int>(std::count(bounds_negative.begin(), bounds_negative.end(), char(1)));
   if (r.min_winding < 0 && !allow_negative_winding) {
     const int c = comp[static_cast<size_t>(F(worst, 0))];
     std::ostringstream s;
+    const Eigen::Vector3d& at = r.min_winding_point;
+    s.precision(9);
     s << "the surface encloses a region of negative winding number (" << r.min_winding
-      << ", just outside " << face_str(F, worst) << "): ";
+      << " at (" << at(0) << ", " << at(1) << ", " << at(2) << "), next to " << face_str(F, worst)
+      << "): ";
     if (r.signed_volume[static_cast<size_t>(c)] < 0)
       s << "component " << c << " is oriented inward (signed volume "
         << r.signed_volume[static_cast<size_t>(c)] << " < 0); flip its faces if it is meant as a "
@@ -194,7 +196,8 @@ InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool
            "outside are not defined there. Meshing such a region is ill-posed: no tetrahedral mesh "
            "with positive tets can have this surface as its boundary";
     s << " (" << r.negative_winding_faces << " faces bound such regions; --allow-negative-winding "
-      << "proceeds anyway when they are known tiny fold-overs)";
+      << "proceeds anyway, e.g. to U_0 and its tets with --stop-after tets, but no map onto this "
+      << "surface with positive tets exists)";
     reject(s.str());
   }
   return r;

@@ -21,9 +21,12 @@ struct InputReport {
   int components = 0;
   std::vector<int> genus;             // per connected component
   std::vector<double> signed_volume;  // per component (= integral of its winding number)
-  int min_winding = 0;                // smallest winding number seen just outside the faces
-  int max_winding = 0;                // largest winding number seen just inside the faces
-  int negative_winding_faces = 0;     // faces with a negative winding number just outside
+  // Winding numbers a hair off the surface (winding_probes.h: both sides of every face and the
+  // sectors around every intersection segment, so every region the surface bounds is seen).
+  int min_winding = 0;                // smallest (0 unless the input has negative regions)
+  int max_winding = 0;                // largest (2 or more where parts overlap)
+  int negative_winding_faces = 0;     // faces next to a region of negative winding number
+  Eigen::Vector3d min_winding_point = Eigen::Vector3d::Zero();  // a probe where min_winding is
 };
 
 // Checks (V, F) and throws InvalidInput on the first violated rule:
