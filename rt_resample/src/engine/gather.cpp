@@ -193,6 +193,27 @@ HWY_INLINE int ChunkAt(const int32_t* off_row, const uint16_t* ph_row, int i, in
   return n;
 }
 
+// A row's map data from pixel i0 on: offsets, phases and, when i0 lies on the grid of N-pixel
+// chunks the tile records are kept for, the records of the chunk at i0 and after (else null).
+// Returned by value so the kernels hold it in registers.
+struct RowChunks {
+  const int32_t* off;
+  const uint16_t* ph;
+  const uint8_t* tile_rows;
+  const int32_t* tile_base;
+};
+
+HWY_INLINE RowChunks RowChunksOf(const StaticMap& map, int row, int i0, size_t N) {
+  const std::size_t p0 = std::size_t(row) * std::size_t(map.width());
+  RowChunks r{map.offsets() + p0, map.phases() + p0, nullptr, nullptr};
+  if (map.tile_lanes() == int(N) && i0 % int(N) == 0) {
+    const std::size_t c0 = std::size_t(row) * std::size_t(map.chunks_per_row()) + std::size_t(i0) / N;
+    r.tile_rows = map.tile_rows() + c0;
+    r.tile_base = map.tile_base() + c0;
+  }
+  return r;
+}
+
 // Lane i of the result is lane idx[i] of the 2N-lane table (lo, hi); 0 <= idx < 2N.
 template <class D, class V>
 HWY_INLINE V Lookup2(D d, V lo, V hi, hn::Vec<hn::RebindToSigned<D>> idx) {
@@ -253,24 +274,16 @@ void GatherRowF32T(const float* const* planes, int channels, const StaticMap& ma
   HWY_ALIGN float wy[16 * detail::kMaxLanes];
   HWY_ALIGN float tail[detail::kMaxLanes];
   HWY_ALIGN float wv[(StaticMap::kMaxTileRows + 16) * detail::kMaxLanes];
-  const bool tiles = map.tile_lanes() == int(N);
-  const std::size_t chunk0 = tiles ? std::size_t(row) * std::size_t(map.chunks_per_row()) : 0;
-  const uint8_t* const tile_rows = map.tile_rows();
-  const int32_t* const tile_base = map.tile_base();
   const auto inv_phases = hn::Set(d, 1.0f / 256);
   const auto max_off = hn::Set(di, map.max_offset());
   const float Sf = float(S), inv_S = float(1.0 / double(S));
-  const int32_t* const off_row = map.offsets() + std::size_t(row) * std::size_t(map.width());
-  const uint16_t* const ph_row = map.phases() + std::size_t(row) * std::size_t(map.width());
+  const RowChunks rc = RowChunksOf(map, row, i0, N);
   HWY_ALIGN int32_t off_tail[detail::kMaxLanes];
   HWY_ALIGN uint16_t ph_tail[detail::kMaxLanes];
-  // Tile records exist per chunk of the row's N-pixel grid: only a range starting on it uses them.
-  const bool on_grid = tiles && i0 % int(N) == 0;
-  std::size_t chunk = chunk0 + std::size_t(i0) / N;
-  for (int i = i0; i < i1; i += int(N), ++chunk) {
+  for (int i = i0, chunk = 0; i < i1; i += int(N), ++chunk) {
     const int32_t* off;
     const uint16_t* ph;
-    const int n = ChunkAt(off_row, ph_row, i, i1, int(N), off_tail, ph_tail, off, ph);
+    const int n = ChunkAt(rc.off, rc.ph, i, i1, int(N), off_tail, ph_tail, off, ph);
     const auto o = hn::Min(hn::Max(hn::LoadU(di, off), hn::Zero(di)), max_off);
     const auto p = hn::PromoteTo(di, hn::LoadU(du16, ph));
     const auto sx = hn::Mul(hn::ConvertTo(d, hn::And(p, hn::Set(di, 255))), inv_phases);
@@ -286,9 +299,9 @@ void GatherRowF32T(const float* const* planes, int channels, const StaticMap& ma
       hn::Store(a, d, wx + t * N);
       hn::Store(b, d, wy + t * N);
     }
-    if (on_grid && n == int(N) && tile_rows[chunk]) {
-      const int rows = tile_rows[chunk], R = rows + W - 1;
-      const int32_t tb = tile_base[chunk];
+    if (rc.tile_rows && n == int(N) && rc.tile_rows[chunk]) {
+      const int rows = rc.tile_rows[chunk], R = rows + W - 1;
+      const int32_t tb = rc.tile_base[chunk];
       hn::Vec<decltype(di)> dx, dy;
       TileCoords(di, hn::Sub(hn::LoadU(di, off), hn::Set(di, tb)), Sf, inv_S, dx, dy);
       // One window row per tap row (rows == 1, the common case): the weights are wy as they are.
@@ -390,21 +403,14 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
   const hn::Rebind<int16_t, decltype(d32)> d16h;
   HWY_ALIGN int32_t wxs[16 * detail::kMaxLanes];
   HWY_ALIGN int32_t wv[(StaticMap::kMaxTileRows + 16) * detail::kMaxLanes];
-  const bool tiles = map.tile_lanes() == int(N);
-  const std::size_t chunk0 = tiles ? std::size_t(row) * std::size_t(map.chunks_per_row()) : 0;
-  const uint8_t* const tile_rows = map.tile_rows();
-  const int32_t* const tile_base = map.tile_base();
   const float Sf = float(S), inv_S = float(1.0 / double(S));
-  const int32_t* const off_row = map.offsets() + std::size_t(row) * std::size_t(map.width());
-  const uint16_t* const ph_row = map.phases() + std::size_t(row) * std::size_t(map.width());
+  const RowChunks rc = RowChunksOf(map, row, i0, N);
   HWY_ALIGN int32_t off_tail[detail::kMaxLanes];
   HWY_ALIGN uint16_t ph_tail[detail::kMaxLanes];
-  const bool on_grid = tiles && i0 % int(N) == 0;
-  std::size_t chunk = chunk0 + std::size_t(i0) / N;
-  for (int i = i0; i < i1; i += int(N), ++chunk) {
+  for (int i = i0, chunk = 0; i < i1; i += int(N), ++chunk) {
     const int32_t* off;
     const uint16_t* ph;
-    const int n = ChunkAt(off_row, ph_row, i, i1, int(N), off_tail, ph_tail, off, ph);
+    const int n = ChunkAt(rc.off, rc.ph, i, i1, int(N), off_tail, ph_tail, off, ph);
     const auto o = hn::Min(hn::Max(hn::LoadU(d32, off), zero), max_off);
     const auto p = hn::BitCast(d32, hn::PromoteTo(hn::RebindToUnsigned<decltype(d32)>(), hn::LoadU(du16, ph)));
     const auto px = hn::And(p, hn::Set(d32, 255));
@@ -412,11 +418,11 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
     const auto pxK = hn::Mul(px, hn::Set(d32, K));
     const auto pyW = hn::Mul(py, hn::Set(d32, W));
     for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, pyW), d32, wy + t * N);
-    if (on_grid && n == int(N) && tile_rows[chunk]) {
+    if (rc.tile_rows && n == int(N) && rc.tile_rows[chunk]) {
       // Gather-free: single weights (x from the table of singles), window rows promoted to int32.
       for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, hn::Mul(px, hn::Set(d32, W))), d32, wxs + t * N);
-      const int rows = tile_rows[chunk], R = rows + W - 1;
-      const int32_t tb = tile_base[chunk];
+      const int rows = rc.tile_rows[chunk], R = rows + W - 1;
+      const int32_t tb = rc.tile_base[chunk];
       hn::Vec<decltype(d32)> dx, dy;
       TileCoords(d32, hn::Sub(hn::LoadU(d32, off), hn::Set(d32, tb)), Sf, inv_S, dx, dy);
       const int32_t* wrow = wy;
