@@ -12,6 +12,7 @@ add_library(meshfix_vol_map STATIC
   src/tet_splitter.cpp
   src/split_boundary_only_elements.cpp
   src/boundary_path.cpp
+  src/improve_dihedral_angles.cpp
   src/map_to_input.cpp
   src/tetrahedralize_surface.cpp
   src/bent_bar.cpp

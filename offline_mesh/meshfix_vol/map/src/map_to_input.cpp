@@ -18,6 +18,7 @@
 
 #include "meshfix_vol_map/boundary_path.h"
 #include "meshfix_vol_map/exact_orientation.h"
+#include "meshfix_vol_map/improve_dihedral_angles.h"
 #include "meshfix_vol_map/split_boundary_only_elements.h"
 #include "tet_splitter.h"
 
@@ -499,8 +500,34 @@ void run_homotopy(const MatrixXd& U, const MatrixXi& T, const MatrixXd& V0, int 
     }
     if (!res.inverted) {
       res.valid = true;
+      // Raise the smallest dihedral angles by moving free vertices (each move keeps its star
+      // positive by exact orientation, so the map stays valid); the energy is re-measured.
+      if (opt.dihedral_sweeps > 0) {
+        ImproveDihedralOptions io;
+        io.sweeps = opt.dihedral_sweeps;
+        io.target_deg = opt.dihedral_target_deg;
+        io.max_seconds = std::max(0.0, std::min(30.0, deadline - since(t0)));
+        MatrixXd X = res.TV;
+        const ImproveDihedralStats st = improve_dihedral_angles(X, res.T, n, io);
+        res.min_dihedral_before_deg = st.min_before_deg;
+        if (count_nonpositive_tets(X, res.T) == 0) {  // guaranteed; confirmed
+          res.TV = X;
+          res.min_dihedral_deg = st.min_after_deg;
+          res.dihedral_moves = st.moves;
+          const double e = slim->energy(X);
+          if (std::isfinite(e)) res.energy = e / slim->total_volume();
+        } else {
+          res.min_dihedral_deg = st.min_before_deg;
+        }
+        if (opt.progress) {
+          char buf[160];
+          std::snprintf(buf, sizeof buf, "Ω: smallest dihedral angle %.2f -> %.2f deg (%lld vertex moves, %.1fs)",
+                        st.min_before_deg, res.min_dihedral_deg, res.dihedral_moves, st.seconds);
+          opt.progress(buf);
+        }
+      }
       res.seconds = since(t0);
-      report("done", slim->energy(slim->X));
+      report("done", slim->energy(res.TV));
       return;
     }
     why = std::to_string(res.inverted) + " tets are flat or inverted by exact orientation at V_0";

@@ -39,6 +39,10 @@ struct MapToInputOptions {
   int polish_iterations = 30;     // at most this many more at V_0 (stop when the energy settles)
   int max_refinements = 30;       // stall-triggered refinement rounds
   double refine_fraction = 0.02;  // fraction of tets (the worst) refined per round
+  // After a valid map: move interior vertices to raise the smallest dihedral angles
+  // (improve_dihedral_angles.h; every tet stays positive, exact). 0 sweeps: off.
+  int dihedral_sweeps = 8;
+  double dihedral_target_deg = 20;  // tets below this angle have their free vertices moved
   // Progress lines ("Ω: s=0.42 ..."), at most about one per second; null = silent.
   std::function<void(const std::string&)> progress;
 };
@@ -58,6 +62,10 @@ struct MapToInputResult {
   double seconds = 0;
   std::string path;           // boundary path of the reported attempt: "rotation-aware" or "straight"
   double energy = 0;          // symmetric Dirichlet energy / total rest volume (6 = isometry)
+  // Smallest dihedral angle of the valid map before and after improve_dihedral_angles, degrees,
+  // and how many vertex moves that took (0 when it is off or the map is not valid).
+  double min_dihedral_before_deg = 0, min_dihedral_deg = 0;
+  long long dihedral_moves = 0;
 };
 
 // U: #U x 3 tet mesh vertices in U_0 space (rows 0..n-1 the surface vertices, in input order),
