@@ -214,6 +214,19 @@ HWY_INLINE RowChunks RowChunksOf(const StaticMap& map, int row, int i0, size_t N
   return r;
 }
 
+// Keeps a vector the kernel reuses in a register. x86's two-table permute overwrites one of its
+// tables, so for the W lookups of one window row GCC otherwise reloads the row from memory before
+// each of them (measured: 6 loads per row instead of 2 for W = 3, which made the load ports the
+// bottleneck of the RGB24 gather); an empty asm that "modifies" the vector forbids that.
+template <class V>
+HWY_INLINE void PinRegister(V& v) {
+#if HWY_ARCH_X86 && HWY_TARGET != HWY_SCALAR && (defined(__GNUC__) || defined(__clang__))
+  asm("" : "+v"(v.raw));
+#else
+  (void)v;
+#endif
+}
+
 // Lane i of the result is lane idx[i] of the 2N-lane table (lo, hi); 0 <= idx < 2N.
 template <class D, class V>
 HWY_INLINE V Lookup2(D d, V lo, V hi, hn::Vec<hn::RebindToSigned<D>> idx) {
@@ -320,7 +333,9 @@ void GatherRowF32T(const float* const* planes, int channels, const StaticMap& ma
         for (int rr = 0; rr < R; ++rr) {
           const float* src = planes[c] + tb + rr * S;
           hwy::Prefetch(src + 16 * N);  // rows stream left to right: a few chunks ahead
-          const auto lo = hn::LoadU(d, src), hi = hn::LoadU(d, src + N);
+          auto lo = hn::LoadU(d, src), hi = hn::LoadU(d, src + N);
+          PinRegister(lo);
+          PinRegister(hi);
           auto h0 = hn::Mul(hn::Load(d, wx), Lookup2(d, lo, hi, dx));
           auto h1 = hn::Zero(d);
           for (int tx = 1; tx < W; ++tx) {
@@ -435,7 +450,9 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
         for (int rr = 0; rr < R; ++rr) {
           const int16_t* src = planes[c] + tb + rr * S;
           hwy::Prefetch(src + 4 * N);
-          const auto lo = hn::PromoteTo(d32, hn::LoadU(d16h, src)), hi = hn::PromoteTo(d32, hn::LoadU(d16h, src + N));
+          auto lo = hn::PromoteTo(d32, hn::LoadU(d16h, src)), hi = hn::PromoteTo(d32, hn::LoadU(d16h, src + N));
+          PinRegister(lo);
+          PinRegister(hi);
           auto h = hn::Mul(hn::Load(d32, wxs), Lookup2(d32, lo, hi, dx));
           for (int tx = 1; tx < W; ++tx)
             h = hn::Add(h, hn::Mul(hn::Load(d32, wxs + tx * N), Lookup2(d32, lo, hi, hn::Add(dx, hn::Set(d32, tx)))));
