@@ -280,19 +280,9 @@ int main(int argc, char** argv) {
       for (const std::string& e : verdict.errors) why += "; " + e;
     }
     std::fprintf(stderr, "meshfix-vol: no valid volumetric map: %s\n", why.c_str());
-    // With --allow-negative-winding the failure is certain, not a matter of budget: a point is
-    // covered by as many positive tets as its winding number, so a region of winding -1 cannot
-    // be covered by any tet mesh with positive tets and this boundary.
+    // With --allow-negative-winding the failure is certain, not a matter of budget (the map says
+    // why: no tet mesh with positive tets has a boundary enclosing negative winding).
     const bool impossible = r.input.min_winding < 0;
-    if (impossible) {
-      const Eigen::Vector3d& at = r.input.min_winding_point;
-      std::fprintf(stderr,
-                   "meshfix-vol: expected: the input encloses a region of winding number %d (at (%.9g, %.9g, "
-                   "%.9g), %d faces next to such regions, accepted by --allow-negative-winding); every point is "
-                   "covered by as many positive tets as its winding number, so no tet mesh with positive tets "
-                   "has this boundary\n",
-                   r.input.min_winding, at(0), at(1), at(2), r.input.negative_winding_faces);
-    }
     if (!written.empty())
       std::fprintf(stderr, "meshfix-vol: best attempt written to %s (not to %s)%s\n", written.c_str(), out.c_str(),
                    impossible || map.message.find("budget") == std::string::npos

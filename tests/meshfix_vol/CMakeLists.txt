@@ -71,7 +71,7 @@ add_test(NAME meshfix_vol_cli_bull750_ill_posed
 add_test(NAME meshfix_vol_cli_bull750_forced
   COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> -DIN=${_mf_data}/bull750.off
           -DOUT=${_mf_data}/bull750f.mesh -DREPORT=${_mf_data}/bull750f.json -DEXPECT=invalid
-          -DEXTRA_ARGS=--allow-negative-winding "-DEXPECT_MESSAGE=no tet mesh with positive tets has this boundary"
+          -DEXTRA_ARGS=--allow-negative-winding "-DEXPECT_MESSAGE=no valid map exists: V_0 encloses a region of winding number -1"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.cmake)
 set_tests_properties(meshfix_vol_cli_decimated_cow meshfix_vol_cli_bull750_ill_posed meshfix_vol_cli_bull750_forced
   PROPERTIES FIXTURES_REQUIRED meshfix_vol_decimated LABELS meshfix_vol)

@@ -1,7 +1,7 @@
 # Suites of meshfix-vol II (volumetric map, validator, applications).
 qiwarp_add_doctest(NAME meshfix_vol_map_tests
   SOURCES bar_fixture.cpp map_to_input_test.cpp improve_dihedral_angles_test.cpp check_volume_mesh_test.cpp applications_test.cpp
-  LIBS meshfix_vol_map
+  LIBS meshfix_vol_map meshfix_vol  # meshfix_vol: its shapes (the flying saucer) as test input
   LABELS meshfix_vol)
 
 # The tools end to end: the demo writes an Ω mesh and its input, the validator accepts it (0),

@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "../meshfix_vol/solid_angle_winding.h"
 #include "bar_fixture.h"
+#include "meshfix_vol/shapes.h"
 #include "meshfix_vol_map/boundary_path.h"
 #include "meshfix_vol_map/check_volume_mesh.h"
 #include "meshfix_vol_map/exact_orientation.h"
@@ -128,6 +130,32 @@ TEST_CASE("every point lies in as many tets of the map as the input winds around
   CHECK(counted > 2900);
   CHECK(overlapping > 0);
   CHECK(mismatches == 0);
+}
+
+// The flying saucer of thesis Fig. 5.16 (the sphere's top pulled through its bottom): a region of
+// winding number -1, so no map exists (see the test above); map_to_input must say so at once,
+// not spend its budget, and return U_0's tets with the boundary at V_0 as the best attempt.
+TEST_CASE("map_to_input refuses a V0 that encloses negative winding, at once") {
+  Eigen::MatrixXd U0, V0, TV;
+  Eigen::MatrixXi F, F2, T;
+  meshfix_vol::pulled_through_sphere(0.0, 16, 16, U0, F);  // the sphere itself
+  meshfix_vol::pulled_through_sphere(2.6, 16, 16, V0, F2);
+  REQUIRE(F == F2);
+  std::string error;
+  REQUIRE(tetrahedralize_surface(U0, F, "pq1.5Y", TV, T, error));
+  MapToInputOptions opt;
+  opt.max_seconds = 600;
+  const MapToInputResult r = map_to_input(TV, T, V0, F, opt);
+  MESSAGE(r.message);
+  CHECK_FALSE(r.valid);
+  CHECK(r.message.find("no valid map exists: V_0 encloses a region of winding number -1") != std::string::npos);
+  CHECK(r.seconds < 10);
+  CHECK(r.steps == 0);
+  CHECK(bit_identical(r.TV.topRows(V0.rows()), V0));
+  const VolumeMeshCheck v = check_volume_mesh(r.TV, r.T, V0, F);
+  CHECK_FALSE(v.valid);
+  CHECK(v.inverted() == r.inverted);
+  CHECK(r.inverted > 0);
 }
 
 TEST_CASE("map_to_input on a bar bent from a gentle arc: harder homotopy, still valid") {

@@ -21,7 +21,8 @@ add_library(meshfix_vol_map STATIC
   src/biharmonic_weights.cpp
   src/positive_winding_number_mesh.cpp)
 target_include_directories(meshfix_vol_map PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# meshfix_vol only for its TetGen input helper (tetrahedralize_surface); the validator uses none of it.
+# meshfix_vol only for its TetGen input helper (tetrahedralize_surface) and, in the map, its exact
+# negative-winding check of V_0 (no map exists then); the validator uses none of it.
 target_link_libraries(meshfix_vol_map PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL tetgen::tetgen meshfix_vol)
 qiwarp_target_warnings(meshfix_vol_map)
 
