@@ -220,6 +220,9 @@ int main(int argc, char** argv) {
   if (omega)
     pipeline.add({"omega", [&](PipelineState& s, const ProgressFn& progress) {
                     meshfix_vol_map::MapToInputOptions mo = map_opt;
+                    // The check stage has measured V_0's winding exactly; the map repeats it
+                    // only to refuse an input let through by --allow-negative-winding.
+                    mo.check_negative_winding = s.report.input.min_winding < 0;
                     mo.progress = [&](const std::string& line) {
                       if (progress) progress("omega", homotopy_fraction(line), line);
                     };

@@ -569,25 +569,27 @@ MapToInputResult map_to_input(const MatrixXd& U_in, const MatrixXi& T_in, const 
   // A point lies in as many positive tets of a mesh bounded by V0 as V0's winding number around
   // it, so where that number is negative no valid map exists: say so at once instead of spending
   // the budget (meshfix-vol I's exact check, which probes every region the surface bounds).
-  try {
-    const meshfix_vol::InputReport in = meshfix_vol::check_input(V0, F, /*allow_negative_winding=*/true);
-    if (in.min_winding < 0) {
-      res.TV = U_in;
-      res.TV.topRows(n) = V0;
-      res.T = T_in;
-      res.inverted = count_nonpositive_tets(res.TV, res.T);
-      char at[160];
-      std::snprintf(at, sizeof at, "(%.9g, %.9g, %.9g)", in.min_winding_point(0), in.min_winding_point(1),
-                    in.min_winding_point(2));
-      return fail("map_to_input: no valid map exists: V_0 encloses a region of winding number " +
-                  std::to_string(in.min_winding) + " (at " + at + ", " +
-                  std::to_string(in.negative_winding_faces) +
-                  " faces next to such regions), and every point lies in as many positive tets as V_0's "
-                  "winding number around it (best attempt: U_0's tets with the boundary at V_0, " +
-                  std::to_string(res.inverted) + " inverted)");
+  if (opt.check_negative_winding) {
+    try {
+      const meshfix_vol::InputReport in = meshfix_vol::check_input(V0, F, /*allow_negative_winding=*/true);
+      if (in.min_winding < 0) {
+        res.TV = U_in;
+        res.TV.topRows(n) = V0;
+        res.T = T_in;
+        res.inverted = count_nonpositive_tets(res.TV, res.T);
+        char at[160];
+        std::snprintf(at, sizeof at, "(%.9g, %.9g, %.9g)", in.min_winding_point(0), in.min_winding_point(1),
+                      in.min_winding_point(2));
+        return fail("map_to_input: no valid map exists: V_0 encloses a region of winding number " +
+                    std::to_string(in.min_winding) + " (at " + at + ", " +
+                    std::to_string(in.negative_winding_faces) +
+                    " faces next to such regions), and every point lies in as many positive tets as V_0's "
+                    "winding number around it (best attempt: U_0's tets with the boundary at V_0, " +
+                    std::to_string(res.inverted) + " inverted)");
+      }
+    } catch (const meshfix_vol::InvalidInput&) {
+      // Other defects of V0 as a surface (e.g. a zero-area face) do not decide the map's existence.
     }
-  } catch (const meshfix_vol::InvalidInput&) {
-    // Other defects of V0 as a surface (e.g. a zero-area face) do not decide the map's existence.
   }
   MatrixXd U = U_in;
   MatrixXi T = T_in;

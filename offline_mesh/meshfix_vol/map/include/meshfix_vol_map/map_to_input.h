@@ -42,6 +42,9 @@ struct MapToInputOptions {
   // After a valid map: move interior vertices to raise the smallest dihedral angles
   // (improve_dihedral_angles.h; every tet stays positive, exact). 0 sweeps: off.
   int dihedral_sweeps = 8;
+  // Refuse at once when V_0 encloses a region of negative winding number (no map exists there);
+  // a caller that has already checked V_0 exactly (meshfix-vol's check stage) may skip it.
+  bool check_negative_winding = true;
   double dihedral_target_deg = 20;  // tets below this angle have their free vertices moved
   // Progress lines ("Ω: s=0.42 ..."), at most about one per second; null = silent.
   std::function<void(const std::string&)> progress;
