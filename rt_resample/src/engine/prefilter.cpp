@@ -16,6 +16,7 @@
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "src/engine/prefilter.cpp"  // relative to rt_resample/
 #include <hwy/foreach_target.h>                      // IWYU pragma: keep
+#include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
 HWY_BEFORE_NAMESPACE();
@@ -223,26 +224,33 @@ HWY_INLINE int TransposeLoadBand(typename A::D d, const ChannelSource& in, int y
   const hn::Rebind<uint8_t, decltype(di)> du8;
   const hn::Rebind<uint16_t, decltype(di)> du16;
   const hn::RebindToUnsigned<decltype(di)> du32;
-  const auto scale = hn::Set(d, typename A::T(1 << shift));
+  // The band's row pointers and the sample size, read once (not through `in` after every store).
+  const uint8_t* rows[N];
+  for (size_t l = 0; l < N; ++l) rows[l] = int(l) < nr ? in.base + std::ptrdiff_t(y0 + int(l)) * in.row_stride : nullptr;
+  const bool wide = in.bytes != 1;
+  const hn::Vec<decltype(di)> shift_v = hn::Set(di, shift);
   hn::Vec<typename A::D> v[N];
   int x0 = 0;
   for (; x0 + int(N) <= w; x0 += int(N)) {
     for (size_t l = 0; l < N; ++l) {
-      if (int(l) >= nr) {
+      if (!rows[l]) {
         v[l] = hn::Zero(d);
         continue;
       }
-      const uint8_t* src = in.base + std::ptrdiff_t(y0 + int(l)) * in.row_stride;
+      // N rows are read side by side, N samples at a time: more streams than the hardware
+      // prefetchers follow, so fetch each row a few blocks ahead.
+      hwy::Prefetch(rows[l] + (x0 + 8 * int(N)) * (wide ? 2 : 1));
       hn::Vec<decltype(di)> iv;
-      if (in.bytes == 1) {
-        iv = hn::BitCast(di, hn::PromoteTo(du32, hn::LoadU(du8, src + x0)));
+      if (!wide) {
+        iv = hn::BitCast(di, hn::PromoteTo(du32, hn::LoadU(du8, rows[l] + x0)));
       } else {
-        iv = hn::BitCast(di, hn::PromoteTo(du32, hn::LoadU(du16, reinterpret_cast<const uint16_t*>(src) + x0)));
+        iv = hn::BitCast(di, hn::PromoteTo(du32, hn::LoadU(du16, reinterpret_cast<const uint16_t*>(rows[l]) + x0)));
       }
+      // Samples times 2^shift (exact: 16-bit samples and shift <= 14 stay below 2^31).
       if constexpr (std::is_same_v<typename A::T, float>) {
-        v[l] = hn::Mul(hn::ConvertTo(d, iv), scale);
+        v[l] = hn::ConvertTo(d, shift ? hn::Shl(iv, shift_v) : iv);
       } else {
-        v[l] = hn::Mul(iv, scale);
+        v[l] = hn::Shl(iv, shift_v);
       }
     }
     TransposeSquare(d, v);
