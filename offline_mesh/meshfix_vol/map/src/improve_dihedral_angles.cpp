@@ -71,12 +71,22 @@ ImproveDihedralStats improve_dihedral_angles(Eigen::MatrixXd& V, const Eigen::Ma
   std::vector<std::vector<int>> stars(static_cast<size_t>(V.rows()));
   for (Index t = 0; t < nt; ++t)
     for (int k = 0; k < 4; ++k) stars[static_cast<size_t>(T(t, k))].push_back(static_cast<int>(t));
-  for (int sweep = 0; sweep < opt.sweeps && elapsed() < opt.max_seconds; ++sweep) {
+  // First `sweeps` passes over every tet below the target, then up to 4x as many focused on the
+  // tets near the current smallest angle (cheap passes that keep raising the minimum).
+  // The focused passes stop when the smallest angle has not grown by 0.01 deg in 3 of them.
+  std::vector<double> minima;
+  for (int sweep = 0; sweep < 5 * opt.sweeps && elapsed() < opt.max_seconds; ++sweep) {
+    const double current = *std::min_element(q.begin(), q.end());
+    if (sweep >= opt.sweeps) {
+      if (minima.size() >= 3 && current < minima[minima.size() - 3] + 0.01) break;
+      minima.push_back(current);
+    }
     ++st.sweeps;
+    const double threshold = sweep < opt.sweeps ? opt.target_deg : std::min(opt.target_deg, 1.5 * current + 1);
     // Free vertices of bad tets, the worst tets' vertices first.
     std::vector<std::pair<double, int>> todo;
     for (Index t = 0; t < nt; ++t)
-      if (q[static_cast<size_t>(t)] < opt.target_deg)
+      if (q[static_cast<size_t>(t)] < threshold)
         for (int k = 0; k < 4; ++k)
           if (T(t, k) >= n_fixed) todo.push_back({q[static_cast<size_t>(t)], T(t, k)});
     std::sort(todo.begin(), todo.end());
@@ -131,7 +141,8 @@ ImproveDihedralStats improve_dihedral_angles(Eigen::MatrixXd& V, const Eigen::Ma
       ++moved;
     }
     st.moves += moved;
-    if (!moved) break;
+    if (!moved && sweep >= opt.sweeps) break;
+    if (!moved) sweep = opt.sweeps - 1;  // the broad passes are done: focus
   }
   st.min_after_deg = nt ? *std::min_element(q.begin(), q.end()) : 0;
   st.seconds = elapsed();

@@ -9,7 +9,9 @@ namespace meshfix_vol_map {
 
 struct ImproveDihedralOptions {
   double target_deg = 20;  // vertices of tets whose smallest dihedral angle is below this move
-  int sweeps = 8;          // passes over those vertices (stops early when nothing moves)
+  int sweeps = 8;          // passes over those vertices, then up to 4 x sweeps passes over the
+                           // vertices of the tets near the current smallest angle (each phase
+                           // ends early when nothing moves)
   double max_seconds = 30; // wall-clock budget
 };
 
