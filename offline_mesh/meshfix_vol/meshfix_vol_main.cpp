@@ -273,7 +273,7 @@ int main(int argc, char** argv) {
                  "omega %.3f s (%s path, %d steps, %d SLIM iterations, %d refinements): %d tets, %d vertices, "
                  "%d inverted (exact), min dihedral %.3g deg (%.3g before vertex smoothing), max boundary "
                  "deviation %.3g\n",
-                 map.seconds, map.path.c_str(), map.steps, map.slim_iterations, map.refinements, r.tets,
+                 map.seconds, map.path.empty() ? "no" : map.path.c_str(), map.steps, map.slim_iterations, map.refinements, r.tets,
                  r.tet_vertices, r.flipped, verdict.min_dihedral_deg,
                  map.valid ? map.min_dihedral_before_deg : verdict.min_dihedral_deg, verdict.max_boundary_deviation);
   if (map_failed) {
