@@ -74,8 +74,8 @@ inline RingSizes ring_sizes(const LinePlan& cols, int n) {
   auto up = [n](int v) { return (v + n - 1) / n * n; };
   RingSizes r;
   r.settle = cols.settle_rows;
-  r.forward_rows = up(kVerticalBand + r.settle + 3 * n + cols.m);  // bands arrive 2n rows at a time
-  r.fir_rows = cols.fir.empty() ? 0 : up(int(cols.fir.size()) + 2 * n);
+  r.forward_rows = up(kVerticalBand + r.settle + 5 * n + cols.m);  // bands arrive 4n rows at a time
+  r.fir_rows = cols.fir.empty() ? 0 : up(int(cols.fir.size()) + 4 * n);
   return r;
 }
 

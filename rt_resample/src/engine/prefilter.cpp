@@ -137,60 +137,75 @@ HWY_INLINE void LineBackward(typename A::D d, const LinePlan& plan, typename A::
   }
 }
 
-// LineForward / LineBackward on two independent bands at once (b may be null): the recursions
-// are latency-bound (one dependent multiply-add per step), two chains in flight hide it.
+// LineForward / LineBackward on four independent bands at once (the common 5-tap IFIR): the
+// recursions are latency-bound (one dependent multiply-add per step and band), four chains in
+// flight keep both FMA units busy (two left them half idle on this machine class). The steps
+// are LineForward's and LineBackward's, in their order, so the values are the same.
 template <class A>
-HWY_INLINE void LineForward2(typename A::D d, const LinePlan& plan, typename A::T* a, typename A::T* b,
-                             std::ptrdiff_t step) {
+HWY_INLINE void LineForward4(typename A::D d, const LinePlan& plan, typename A::T* a, typename A::T* b,
+                             typename A::T* c, typename A::T* e, std::ptrdiff_t step) {
   const int n = plan.n;
-  if (!b || plan.m != 2 || n < 2) {
-    LineForward<A>(d, plan, a, step);
-    if (b) LineForward<A>(d, plan, b, step);
-    return;
-  }
   const typename A::T* L = A::lower(plan);
-  auto a2 = hn::LoadU(d, a), b2 = hn::LoadU(d, b);
+  auto a2 = hn::LoadU(d, a), b2 = hn::LoadU(d, b), c2 = hn::LoadU(d, c), e2 = hn::LoadU(d, e);
   auto a1 = A::NegMulAdd(d, L[2], a2, hn::LoadU(d, a + step));
   auto b1 = A::NegMulAdd(d, L[2], b2, hn::LoadU(d, b + step));
+  auto c1 = A::NegMulAdd(d, L[2], c2, hn::LoadU(d, c + step));
+  auto e1 = A::NegMulAdd(d, L[2], e2, hn::LoadU(d, e + step));
   hn::StoreU(a1, d, a + step);
   hn::StoreU(b1, d, b + step);
+  hn::StoreU(c1, d, c + step);
+  hn::StoreU(e1, d, e + step);
   for (int i = 2; i < n; ++i) {
     const std::ptrdiff_t o = i * step;
-    const auto ya = A::NegMulAdd(d, L[i * 2 + 0], a1, A::NegMulAdd(d, L[i * 2 + 1], a2, hn::LoadU(d, a + o)));
-    const auto yb = A::NegMulAdd(d, L[i * 2 + 0], b1, A::NegMulAdd(d, L[i * 2 + 1], b2, hn::LoadU(d, b + o)));
+    const typename A::T l0 = L[i * 2 + 0], l1 = L[i * 2 + 1];
+    const auto ya = A::NegMulAdd(d, l0, a1, A::NegMulAdd(d, l1, a2, hn::LoadU(d, a + o)));
+    const auto yb = A::NegMulAdd(d, l0, b1, A::NegMulAdd(d, l1, b2, hn::LoadU(d, b + o)));
+    const auto yc = A::NegMulAdd(d, l0, c1, A::NegMulAdd(d, l1, c2, hn::LoadU(d, c + o)));
+    const auto ye = A::NegMulAdd(d, l0, e1, A::NegMulAdd(d, l1, e2, hn::LoadU(d, e + o)));
     hn::StoreU(ya, d, a + o);
     hn::StoreU(yb, d, b + o);
-    a2 = a1, a1 = ya, b2 = b1, b1 = yb;
+    hn::StoreU(yc, d, c + o);
+    hn::StoreU(ye, d, e + o);
+    a2 = a1, a1 = ya, b2 = b1, b1 = yb, c2 = c1, c1 = yc, e2 = e1, e1 = ye;
   }
 }
 
 template <class A>
-HWY_INLINE void LineBackward2(typename A::D d, const LinePlan& plan, typename A::T* a, typename A::T* b,
-                              std::ptrdiff_t step) {
+HWY_INLINE void LineBackward4(typename A::D d, const LinePlan& plan, typename A::T* a, typename A::T* b,
+                              typename A::T* c, typename A::T* e, std::ptrdiff_t step) {
   const int n = plan.n;
-  if (!b || plan.m != 2 || n < 2) {
-    LineBackward<A>(d, plan, a, step);
-    if (b) LineBackward<A>(d, plan, b, step);
-    return;
-  }
   const typename A::T* U = A::upper(plan);
   const typename A::T* G = A::inv_diag(plan);
   std::ptrdiff_t o = (n - 1) * step;
-  auto a2 = A::Mul(d, G[n - 1], hn::LoadU(d, a + o)), b2 = A::Mul(d, G[n - 1], hn::LoadU(d, b + o));
+  const typename A::T g = G[n - 1];
+  auto a2 = A::Mul(d, g, hn::LoadU(d, a + o)), b2 = A::Mul(d, g, hn::LoadU(d, b + o));
+  auto c2 = A::Mul(d, g, hn::LoadU(d, c + o)), e2 = A::Mul(d, g, hn::LoadU(d, e + o));
   hn::StoreU(a2, d, a + o);
   hn::StoreU(b2, d, b + o);
+  hn::StoreU(c2, d, c + o);
+  hn::StoreU(e2, d, e + o);
   o -= step;
-  auto a1 = A::NegMulAdd(d, U[(n - 2) * 2], a2, A::Mul(d, G[n - 2], hn::LoadU(d, a + o)));
-  auto b1 = A::NegMulAdd(d, U[(n - 2) * 2], b2, A::Mul(d, G[n - 2], hn::LoadU(d, b + o)));
+  const typename A::T u = U[(n - 2) * 2], g1 = G[n - 2];
+  auto a1 = A::NegMulAdd(d, u, a2, A::Mul(d, g1, hn::LoadU(d, a + o)));
+  auto b1 = A::NegMulAdd(d, u, b2, A::Mul(d, g1, hn::LoadU(d, b + o)));
+  auto c1 = A::NegMulAdd(d, u, c2, A::Mul(d, g1, hn::LoadU(d, c + o)));
+  auto e1 = A::NegMulAdd(d, u, e2, A::Mul(d, g1, hn::LoadU(d, e + o)));
   hn::StoreU(a1, d, a + o);
   hn::StoreU(b1, d, b + o);
+  hn::StoreU(c1, d, c + o);
+  hn::StoreU(e1, d, e + o);
   for (int i = n - 3; i >= 0; --i) {
     o = i * step;
-    const auto ca = A::NegMulAdd(d, U[i * 2 + 1], a2, A::NegMulAdd(d, U[i * 2 + 0], a1, A::Mul(d, G[i], hn::LoadU(d, a + o))));
-    const auto cb = A::NegMulAdd(d, U[i * 2 + 1], b2, A::NegMulAdd(d, U[i * 2 + 0], b1, A::Mul(d, G[i], hn::LoadU(d, b + o))));
+    const typename A::T u0 = U[i * 2 + 0], u1 = U[i * 2 + 1], gi = G[i];
+    const auto ca = A::NegMulAdd(d, u1, a2, A::NegMulAdd(d, u0, a1, A::Mul(d, gi, hn::LoadU(d, a + o))));
+    const auto cb = A::NegMulAdd(d, u1, b2, A::NegMulAdd(d, u0, b1, A::Mul(d, gi, hn::LoadU(d, b + o))));
+    const auto cc = A::NegMulAdd(d, u1, c2, A::NegMulAdd(d, u0, c1, A::Mul(d, gi, hn::LoadU(d, c + o))));
+    const auto ce = A::NegMulAdd(d, u1, e2, A::NegMulAdd(d, u0, e1, A::Mul(d, gi, hn::LoadU(d, e + o))));
     hn::StoreU(ca, d, a + o);
     hn::StoreU(cb, d, b + o);
-    a2 = a1, a1 = ca, b2 = b1, b1 = cb;
+    hn::StoreU(cc, d, c + o);
+    hn::StoreU(ce, d, e + o);
+    a2 = a1, a1 = ca, b2 = b1, b1 = cb, c2 = c1, c1 = cc, e2 = e1, e1 = ce;
   }
 }
 
@@ -372,11 +387,14 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
   const int w = layout.width, h = layout.height, m = cols.m;
   const detail::RingSizes rs = detail::ring_sizes(cols, int(N));
   const std::ptrdiff_t S = rs.stride(w);
-  T* band = scratch;
-  T* bandb = band + std::size_t(w) * N;
-  T* band2 = bandb + std::size_t(w) * N;
-  T* band2b = band2 + std::size_t(w) * N;
-  const RowRing<T> fring{band2b + std::size_t(w) * N, rs.forward_rows, S};
+  // Four transposed bands of N rows (raw, and their FIR output), then the rings.
+  T* band[4];
+  T* fir_out[4];
+  for (int k = 0; k < 4; ++k) {
+    band[k] = scratch + std::size_t(k) * std::size_t(w) * N;
+    fir_out[k] = scratch + std::size_t(4 + k) * std::size_t(w) * N;
+  }
+  const RowRing<T> fring{scratch + std::size_t(8) * std::size_t(w) * N, rs.forward_rows, S};
   const RowRing<T> hring{fring.base + std::size_t(rs.forward_rows) * S, rs.fir_rows, S};
   const RowRing<T> cring{hring.base + std::size_t(rs.fir_rows) * S, m + 1, S};
   const bool vertical_fir = !cols.fir.empty();
@@ -415,28 +433,34 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
       for (int x = stored; x < w; ++x) dst[x] = line[std::size_t(x) * N + l];
     }
   };
-  // Two bands of N rows at a time (one when fewer rows remain), filtered along x together.
+  // Four bands of N rows at a time (fewer when fewer rows remain), filtered along x together.
   auto produce_band = [&]() {
     const int y0 = h_done;
-    const int na = load_band(y0, band);
-    const int nb = y0 + na < h ? load_band(y0 + na, bandb) : 0;
-    T* la = band;
-    T* lb = nb ? bandb : nullptr;
+    int nr[4] = {0, 0, 0, 0};
+    T* line[4];
+    int bands = 0, y = y0;
+    for (; bands < 4 && y < h; ++bands) {
+      nr[bands] = load_band(y, band[bands]);
+      line[bands] = band[bands];
+      y += nr[bands];
+    }
     if (!rows.fir.empty()) {
-      LineFir<A>(d, rows, band, std::ptrdiff_t(N), band2, std::ptrdiff_t(N), w, 1);
-      la = band2;
-      if (lb) {
-        LineFir<A>(d, rows, bandb, std::ptrdiff_t(N), band2b, std::ptrdiff_t(N), w, 1);
-        lb = band2b;
+      for (int k = 0; k < bands; ++k) {
+        LineFir<A>(d, rows, band[k], std::ptrdiff_t(N), fir_out[k], std::ptrdiff_t(N), w, 1);
+        line[k] = fir_out[k];
       }
     }
-    if (rows.m > 0) {
-      LineForward2<A>(d, rows, la, lb, std::ptrdiff_t(N));
-      LineBackward2<A>(d, rows, la, lb, std::ptrdiff_t(N));
+    if (rows.m == 2 && rows.n >= 2 && bands == 4) {
+      LineForward4<A>(d, rows, line[0], line[1], line[2], line[3], std::ptrdiff_t(N));
+      LineBackward4<A>(d, rows, line[0], line[1], line[2], line[3], std::ptrdiff_t(N));
+    } else if (rows.m > 0) {
+      for (int k = 0; k < bands; ++k) {
+        LineForward<A>(d, rows, line[k], std::ptrdiff_t(N));
+        LineBackward<A>(d, rows, line[k], std::ptrdiff_t(N));
+      }
     }
-    store_band(y0, na, la);
-    if (nb) store_band(y0 + na, nb, lb);
-    h_done += na + nb;
+    for (int k = 0, yk = y0; k < bands; yk += nr[k], ++k) store_band(yk, nr[k], line[k]);
+    h_done = y;
   };
 
   auto forward_row = [&](int y) {
@@ -536,10 +560,10 @@ void check_plans(const LinePlan& rows, const LinePlan& cols, const PlaneLayout& 
 }  // namespace
 
 std::size_t prefilter_scratch_elements(const PlaneLayout& layout, const LinePlan& cols) {
-  // Four transposed bands of the widest vector (two in flight, two FIR temporaries), then the
+  // Eight transposed bands of the widest vector (four in flight, four FIR outputs), then the
   // rings (sized for that vector too).
   const detail::RingSizes rs = detail::ring_sizes(cols, detail::kMaxLanes);
-  return 4 * std::size_t(layout.width) * detail::kMaxLanes +
+  return 8 * std::size_t(layout.width) * detail::kMaxLanes +
          std::size_t(rs.forward_rows + rs.fir_rows + cols.m + 1) * std::size_t(rs.stride(layout.width));
 }
 
