@@ -1,5 +1,7 @@
 // Interleaved <-> planar 8-bit rows (the engine's unpack / pack stages), Highway kernels with
 // scalar references in namespace reference.
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "rt_resample/engine/stages.h"
@@ -75,6 +77,32 @@ void PackRow(const uint8_t* const* src, int channels, int n, uint8_t* dst) {
     for (int c = 0; c < channels; ++c) dst[std::ptrdiff_t(i) * channels + c] = src[c][i];
 }
 
+// The float gather's rows rounded to 8 bits and interleaved in one pass (convert_f32_to_u8's
+// arithmetic: clamped to [0, 255], rounded to nearest, ties to even).
+void PackRowF32(const float* const* src, int channels, int n, uint8_t* dst) {
+  const hn::ScalableTag<float> df;
+  const hn::Rebind<uint8_t, decltype(df)> du8;
+  const int N = int(hn::Lanes(df));
+  const auto lo = hn::Zero(df), hi = hn::Set(df, 255.0f);
+  auto to_u8 = [&](const float* p) { return hn::DemoteTo(du8, hn::NearestInt(hn::Min(hn::Max(hn::LoadU(df, p), lo), hi))); };
+  int i = 0;
+  if (channels == 1) {
+    for (; i + N <= n; i += N) hn::StoreU(to_u8(src[0] + i), du8, dst + i);
+  } else if (channels == 2) {
+    for (; i + N <= n; i += N) hn::StoreInterleaved2(to_u8(src[0] + i), to_u8(src[1] + i), du8, dst + 2 * i);
+  } else if (channels == 3) {
+    for (; i + N <= n; i += N)
+      hn::StoreInterleaved3(to_u8(src[0] + i), to_u8(src[1] + i), to_u8(src[2] + i), du8, dst + 3 * i);
+  } else if (channels == 4) {
+    for (; i + N <= n; i += N)
+      hn::StoreInterleaved4(to_u8(src[0] + i), to_u8(src[1] + i), to_u8(src[2] + i), to_u8(src[3] + i), du8,
+                            dst + 4 * i);
+  }
+  for (; i < n; ++i)
+    for (int c = 0; c < channels; ++c)
+      dst[std::ptrdiff_t(i) * channels + c] = uint8_t(std::nearbyint(std::min(std::max(src[c][i], 0.0f), 255.0f)));
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace engine
 }  // namespace rt_resample
@@ -86,6 +114,7 @@ namespace engine {
 
 HWY_EXPORT(UnpackRow);
 HWY_EXPORT(PackRow);
+HWY_EXPORT(PackRowF32);
 
 void unpack_row(const uint8_t* src, int step, const int* offsets, int channels, int n, uint8_t* const* dst) {
   if (step == 1 && channels == 1 && offsets[0] == 0) {
@@ -103,7 +132,16 @@ void pack_row(const uint8_t* const* src, int channels, int n, uint8_t* dst) {
   HWY_DYNAMIC_DISPATCH(PackRow)(src, channels, n, dst);
 }
 
+void pack_row_f32(const float* const* src, int channels, int n, uint8_t* dst) {
+  HWY_DYNAMIC_DISPATCH(PackRowF32)(src, channels, n, dst);
+}
+
 namespace reference {
+void pack_row_f32(const float* const* src, int channels, int n, uint8_t* dst) {
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < channels; ++c)
+      dst[std::ptrdiff_t(i) * channels + c] = uint8_t(std::nearbyint(std::min(std::max(src[c][i], 0.0f), 255.0f)));
+}
 void unpack_row(const uint8_t* src, int step, const int* offsets, int channels, int n, uint8_t* const* dst) {
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < channels; ++c) dst[c][i] = src[std::ptrdiff_t(i) * step + offsets[c]];

@@ -228,8 +228,8 @@ struct Resampler::Impl {
               }
               continue;
             }
-            if (arithmetic == Arithmetic::kFloat) convert_f32_to_u8(rf[c] + x0, ru[c] + x0, std::size_t(n));
             if (g.packs) continue;
+            if (arithmetic == Arithmetic::kFloat) convert_f32_to_u8(rf[c] + x0, ru[c] + x0, std::size_t(n));
             if (pl.step == 1) {
               std::memcpy(dst, ru[c] + x0, std::size_t(n));
             } else {
@@ -238,10 +238,17 @@ struct Resampler::Impl {
             }
           }
           if (g.packs) {
-            const uint8_t* seg[8];
-            for (int c = 0; c < nc; ++c) seg[c] = ru[c] + x0;
-            pack_row(seg, nc, n, out.plane[g.plane_of_channels] + std::ptrdiff_t(j) * out.stride[g.plane_of_channels] +
-                                     std::ptrdiff_t(x0) * nc);
+            uint8_t* dst = out.plane[g.plane_of_channels] + std::ptrdiff_t(j) * out.stride[g.plane_of_channels] +
+                           std::ptrdiff_t(x0) * nc;
+            if (arithmetic == Arithmetic::kFloat) {
+              const float* seg[8];
+              for (int c = 0; c < nc; ++c) seg[c] = rf[c] + x0;
+              pack_row_f32(seg, nc, n, dst);  // rounded to 8 bits and interleaved in one pass
+            } else {
+              const uint8_t* seg[8];
+              for (int c = 0; c < nc; ++c) seg[c] = ru[c] + x0;
+              pack_row(seg, nc, n, dst);
+            }
           }
         }
       }

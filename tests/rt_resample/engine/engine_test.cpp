@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "../reference/test_kernels.h"
+#include "rt_resample/convert.h"
 #include "rt_resample/engine/resampler.h"
 #include "rt_resample/engine/stages.h"
 #include "rt_resample/kernels.h"
@@ -514,6 +515,26 @@ TEST_CASE("unpack_row / pack_row equal their scalar definitions for every step a
       pack_row(ca.data(), step, n, o1.data());
       er::pack_row(ca.data(), step, n, o2.data());
       CHECK(o1 == o2);
+      // The float path's one-pass round-and-interleave equals convert_f32_to_u8 then pack_row,
+      // also for values out of range and at rounding ties (x.5 goes to even).
+      std::vector<std::vector<float>> f(step, std::vector<float>(n));
+      std::vector<const float*> pf;
+      for (int c = 0; c < step; ++c) {
+        for (int i = 0; i < n; ++i) f[c][i] = float((i * 53 + c * 17) % 301) * 0.5f - 20.25f + (i % 5 == 0 ? 0.25f : 0.0f);
+        pf.push_back(f[c].data());
+      }
+      std::vector<std::vector<uint8_t>> u(step, std::vector<uint8_t>(n));
+      std::vector<const uint8_t*> pu;
+      for (int c = 0; c < step; ++c) {
+        rt_resample::reference::convert_f32_to_u8(f[c].data(), u[c].data(), std::size_t(n));
+        pu.push_back(u[c].data());
+      }
+      std::vector<uint8_t> want(src.size()), got(src.size()), got_ref(src.size());
+      er::pack_row(pu.data(), step, n, want.data());
+      pack_row_f32(pf.data(), step, n, got.data());
+      er::pack_row_f32(pf.data(), step, n, got_ref.data());
+      CHECK(got == want);
+      CHECK(got_ref == want);
     }
   }
 }

@@ -133,10 +133,15 @@ void gather_row_fixed(const int16_t* const* planes, int channels, const StaticMa
 // dst[i * channels + c] = src[c][i] (channels 1..4).
 void unpack_row(const uint8_t* src, int step, const int* offsets, int channels, int n, uint8_t* const* dst);
 void pack_row(const uint8_t* const* src, int channels, int n, uint8_t* dst);
+// The float path's last step for 8-bit frames in one pass: rows of float results rounded to 8 bits
+// as convert_f32_to_u8 rounds (clamp to [0, 255], nearest, ties to even) and interleaved as
+// pack_row interleaves (channels 1..4).
+void pack_row_f32(const float* const* src, int channels, int n, uint8_t* dst);
 
 namespace reference {
 void unpack_row(const uint8_t* src, int step, const int* offsets, int channels, int n, uint8_t* const* dst);
 void pack_row(const uint8_t* const* src, int channels, int n, uint8_t* dst);
+void pack_row_f32(const float* const* src, int channels, int n, uint8_t* dst);
 
 // The scalar definitions the kernels above are tested against (same signatures and results:
 // fixed point exactly, including the streaming prefilter's banded backward sweeps; the float
