@@ -216,6 +216,47 @@ HWY_INLINE void LineBackward4(typename A::D d, const LinePlan& plan, typename A:
 template <class D>
 HWY_INLINE void TransposeSquare(D d, hn::Vec<D>* v) {
   constexpr size_t N = hn::MaxLanes(D());
+#if HWY_TARGET == HWY_AVX3
+  if constexpr (N == 16 && sizeof(hn::TFromD<D>) == 4) {
+    // AVX-512, 16 x 16 32-bit lanes: the in-block unpacks (cheap, single-cycle) do the first two
+    // rounds, two rounds of 128-bit block shuffles the rest: 64 shuffles as before, but half of
+    // them in-block instead of all two-table permutes.
+    const hn::Repartition<uint64_t, D> d64;
+    hn::Vec<D> t[16];
+    for (int i = 0; i < 16; i += 2) {
+      t[i] = hn::InterleaveLower(d, v[i], v[i + 1]);      // rows i, i+1: lanes 0 1 of each block
+      t[i + 1] = hn::InterleaveUpper(d, v[i], v[i + 1]);  // lanes 2 3
+    }
+    for (int i = 0; i < 16; i += 4) {
+      for (int k = 0; k < 2; ++k) {
+        const auto a = hn::BitCast(d64, t[i + k]), b = hn::BitCast(d64, t[i + 2 + k]);
+        v[i + 2 * k] = hn::BitCast(d, hn::InterleaveLower(d64, a, b));
+        v[i + 2 * k + 1] = hn::BitCast(d, hn::InterleaveUpper(d64, a, b));
+      }
+    }
+    // Now v[4q + j] holds, in block b, row 4q..4q+3's element 4b + j. Gather the blocks.
+    // Blocks 0 and 2 of a then of b (sel 0), or blocks 1 and 3 (sel 1).
+    const hn::Repartition<int32_t, D> di;
+    const auto blocks = [di](hn::Vec<D> a, hn::Vec<D> b, int sel) {
+      const __m512i ai = hn::BitCast(di, a).raw, bi = hn::BitCast(di, b).raw;
+      const __m512i r = sel ? _mm512_shuffle_i32x4(ai, bi, 0xDD) : _mm512_shuffle_i32x4(ai, bi, 0x88);
+      return hn::BitCast(D(), hn::Vec<decltype(di)>{r});
+    };
+    for (int j = 0; j < 4; ++j) {
+      t[j] = blocks(v[j], v[4 + j], 0);        // blocks 0, 2 of rows 0-3 and 4-7
+      t[4 + j] = blocks(v[j], v[4 + j], 1);    // blocks 1, 3
+      t[8 + j] = blocks(v[8 + j], v[12 + j], 0);
+      t[12 + j] = blocks(v[8 + j], v[12 + j], 1);
+    }
+    for (int j = 0; j < 4; ++j) {
+      v[j] = blocks(t[j], t[8 + j], 0);          // column j
+      v[4 + j] = blocks(t[4 + j], t[12 + j], 0);  // column 4 + j
+      v[8 + j] = blocks(t[j], t[8 + j], 1);       // column 8 + j
+      v[12 + j] = blocks(t[4 + j], t[12 + j], 1); // column 12 + j
+    }
+    return;
+  }
+#endif
   hn::Vec<D> t[N];
   for (size_t round = 1; round < N; round *= 2) {
     for (size_t o = 0; o < N / 2; ++o) {
