@@ -297,6 +297,10 @@ void GatherRowF32T(const float* const* planes, int channels, const StaticMap& ma
     const int32_t* off;
     const uint16_t* ph;
     const int n = ChunkAt(rc.off, rc.ph, i, i1, int(N), off_tail, ph_tail, off, ph);
+    // The map streams from memory (6 bytes per pixel, read once per frame): fetch it well ahead,
+    // the hardware prefetchers alone left the chunk waiting on its phases.
+    hwy::Prefetch(rc.off + i + 512);
+    hwy::Prefetch(rc.ph + i + 512);
     const auto o = hn::Min(hn::Max(hn::LoadU(di, off), hn::Zero(di)), max_off);
     const auto p = hn::PromoteTo(di, hn::LoadU(du16, ph));
     const auto sx = hn::Mul(hn::ConvertTo(d, hn::And(p, hn::Set(di, 255))), inv_phases);
@@ -426,6 +430,8 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
     const int32_t* off;
     const uint16_t* ph;
     const int n = ChunkAt(rc.off, rc.ph, i, i1, int(N), off_tail, ph_tail, off, ph);
+    hwy::Prefetch(rc.off + i + 512);  // as in GatherRowF32T
+    hwy::Prefetch(rc.ph + i + 512);
     const auto o = hn::Min(hn::Max(hn::LoadU(d32, off), zero), max_off);
     const auto p = hn::BitCast(d32, hn::PromoteTo(hn::RebindToUnsigned<decltype(d32)>(), hn::LoadU(du16, ph)));
     const auto px = hn::And(p, hn::Set(d32, 255));
