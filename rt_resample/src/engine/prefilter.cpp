@@ -558,6 +558,7 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
 void PrefilterF32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                   const PlaneLayout& layout, float* plane, float* scratch) {
   PrefilterPlane<FloatArith>(in, rows, cols, layout, 0, scratch, plane, [](int, const float*) {});
+  hwy::FlushStream();  // the rows were written with streaming stores, which are weakly ordered
   detail::fill_padding(plane, layout, rows.mode);
 }
 
