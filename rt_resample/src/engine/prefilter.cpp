@@ -555,11 +555,45 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
   }
 }
 
+// detail::fill_padding with the left and right margins of every row copied by vectors (reversed
+// rows for the symmetric rules, a broadcast for clamp) where the sizes allow; the same values.
+template <typename T>
+void FillPadding(T* plane, const PlaneLayout& l, Border mode) {
+  const hn::CappedTag<T, 16> d;
+  const int N = int(hn::Lanes(d)), w = l.width, p = l.pad;
+  const bool half = mode == Border::kHalfSymmetric || mode == Border::kConstant;
+  const bool whole = mode == Border::kWholeSymmetric, clamp = mode == Border::kClamp;
+  if (p % N != 0 || w < p + 2 || !(half || whole || clamp) || l.height < 1) {
+    detail::fill_padding(plane, l, mode);
+    return;
+  }
+  // Half-symmetric: row[-1 - k] = row[k] and row[w + k] = row[w - 1 - k]; whole-symmetric: one
+  // sample further in (the edge sample is not repeated).
+  const int in = whole ? 1 : 0;
+  for (int y = 0; y < l.height; ++y) {
+    T* row = plane + l.index(0, y);
+    if (clamp) {
+      const auto a = hn::Set(d, row[0]), b = hn::Set(d, row[w - 1]);
+      for (int k = 0; k < p; k += N) hn::StoreU(a, d, row - p + k), hn::StoreU(b, d, row + w + k);
+      continue;
+    }
+    for (int k = 0; k < p; k += N) {
+      hn::StoreU(hn::Reverse(d, hn::LoadU(d, row + p - k - N + in)), d, row - p + k);
+      hn::StoreU(hn::Reverse(d, hn::LoadU(d, row + w - k - N - in)), d, row + w + k);
+    }
+  }
+  const std::size_t row_bytes = sizeof(T) * std::size_t(w + 2 * p);
+  for (int y = -p; y < 0; ++y)
+    std::memcpy(plane + l.index(-p, y), plane + l.index(-p, int(extend_index(y, l.height, mode))), row_bytes);
+  for (int y = l.height; y < l.height + p; ++y)
+    std::memcpy(plane + l.index(-p, y), plane + l.index(-p, int(extend_index(y, l.height, mode))), row_bytes);
+}
+
 void PrefilterF32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                   const PlaneLayout& layout, float* plane, float* scratch) {
   PrefilterPlane<FloatArith>(in, rows, cols, layout, 0, scratch, plane, [](int, const float*) {});
   hwy::FlushStream();  // the rows were written with streaming stores, which are weakly ordered
-  detail::fill_padding(plane, layout, rows.mode);
+  FillPadding(plane, layout, rows.mode);
 }
 
 void PrefilterFixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
@@ -579,7 +613,7 @@ void PrefilterFixed(const ChannelSource& in, const LinePlan& rows, const LinePla
     }
     for (; x < layout.width; ++x) dst[x] = detail::saturate_i16(detail::round_shift(src[x], sh));
   });
-  detail::fill_padding(plane, layout, rows.mode);
+  FillPadding(plane, layout, rows.mode);
 }
 
 }  // namespace HWY_NAMESPACE
