@@ -94,8 +94,10 @@ void PackRowF32(const float* const* src, int channels, int n, uint8_t* dst) {
   const hn::ScalableTag<float> df;
   const hn::Rebind<uint8_t, decltype(df)> du8;
   const int N = int(hn::Lanes(df));
-  const auto lo = hn::Zero(df), hi = hn::Set(df, 255.0f);
-  auto to_u8 = [&](const float* p) { return hn::DemoteTo(du8, hn::NearestInt(hn::Min(hn::Max(hn::LoadU(df, p), lo), hi))); };
+  // Rounding first and then saturating to [0, 255] (DemoteTo saturates) is the same as clamping
+  // first for every |v| < 2^31; the engine's values are bounded far below that (255 times the
+  // kernel's gains), so the float clamp is left out.
+  auto to_u8 = [&](const float* p) { return hn::DemoteTo(du8, hn::NearestInt(hn::LoadU(df, p))); };
   int i = 0;
   if (channels == 1) {
     for (; i + N <= n; i += N) hn::StoreU(to_u8(src[0] + i), du8, dst + i);
