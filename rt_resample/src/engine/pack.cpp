@@ -99,6 +99,22 @@ void PackRowF32(const float* const* src, int channels, int n, uint8_t* dst) {
   // kernel's gains), so the float clamp is left out.
   auto to_u8 = [&](const float* p) { return hn::DemoteTo(du8, hn::NearestInt(hn::LoadU(df, p))); };
   int i = 0;
+#if HWY_TARGET == HWY_AVX3
+  if (channels == 3) {
+    // 64 pixels at a time: four rounded vectors of a channel packed into one of 64 bytes
+    // (saturating packs, then the lanes put back in order), one full-width interleaving store.
+    const hn::ScalableTag<uint8_t> d8;
+    const __m512i order = _mm512_setr_epi32(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15);
+    auto pack64 = [&](const float* p) {
+      const __m512i a = hn::NearestInt(hn::LoadU(df, p)).raw, b = hn::NearestInt(hn::LoadU(df, p + 16)).raw;
+      const __m512i c = hn::NearestInt(hn::LoadU(df, p + 32)).raw, e = hn::NearestInt(hn::LoadU(df, p + 48)).raw;
+      // packs/packus work within 128-bit blocks: block k holds a[4k..4k+3], b[..], c[..], e[..].
+      const __m512i u = _mm512_packus_epi16(_mm512_packs_epi32(a, b), _mm512_packs_epi32(c, e));
+      return hn::Vec<decltype(d8)>{_mm512_permutexvar_epi32(order, u)};
+    };
+    for (; i + 64 <= n; i += 64) hn::StoreInterleaved3(pack64(src[0] + i), pack64(src[1] + i), pack64(src[2] + i), d8, dst + 3 * i);
+  }
+#endif
   if (channels == 1) {
     for (; i + N <= n; i += N) hn::StoreU(to_u8(src[0] + i), du8, dst + i);
   } else if (channels == 2) {
