@@ -171,28 +171,6 @@ namespace engine {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// The chunk of output pixels [i, i + N) of a row (i < i1): points off/ph at their offsets and
-// phases and returns how many of them lie before i1; a partial last chunk points into the tail
-// copies, padded with its first pixel (a safe offset). A plain loop over chunks, not a callback:
-// Highway's vector stores may alias anything, so state captured by reference would be reloaded
-// from memory after every store.
-HWY_INLINE int ChunkAt(const int32_t* off_row, const uint16_t* ph_row, int i, int i1, int N,
-                       int32_t* off_tail, uint16_t* ph_tail, const int32_t*& off, const uint16_t*& ph) {
-  if (i + N <= i1) {
-    off = off_row + i;
-    ph = ph_row + i;
-    return N;
-  }
-  const int n = i1 - i;
-  for (int t = 0; t < N; ++t) {
-    off_tail[t] = off_row[t < n ? i + t : i];
-    ph_tail[t] = ph_row[t < n ? i + t : i];
-  }
-  off = off_tail;
-  ph = ph_tail;
-  return n;
-}
-
 // A row's map data from pixel i0 on: offsets, phases and, when i0 lies on the grid of N-pixel
 // chunks the tile records are kept for, the records of the chunk at i0 and after (else null).
 // Returned by value so the kernels hold it in registers.
@@ -225,6 +203,38 @@ HWY_INLINE void PinRegister(V& v) {
 #else
   (void)v;
 #endif
+}
+
+// Copies of a partial last chunk's map data, padded with its first pixel (a safe offset).
+struct ChunkTail {
+  HWY_ALIGN int32_t off[detail::kMaxLanes];
+  HWY_ALIGN uint16_t ph[detail::kMaxLanes];
+};
+
+// The chunk of output pixels [i, i + N) of a row (i < i1): points off/ph at their offsets and
+// phases and returns how many of them lie before i1 (a partial last chunk points into `tail`).
+// The kernels call it from a plain loop over chunks, not through a callback: Highway's vector
+// stores may alias anything, so state captured by reference would be reloaded from memory after
+// every store.
+HWY_INLINE int ChunkAt(const RowChunks& rc, int i, int i1, int N, ChunkTail& tail, const int32_t*& off,
+                       const uint16_t*& ph) {
+  // The map streams from memory (6 bytes per pixel, read once per frame): fetch it well ahead,
+  // the hardware prefetchers alone left the chunk waiting on its phases.
+  hwy::Prefetch(rc.off + i + 512);
+  hwy::Prefetch(rc.ph + i + 512);
+  if (i + N <= i1) {
+    off = rc.off + i;
+    ph = rc.ph + i;
+    return N;
+  }
+  const int n = i1 - i;
+  for (int t = 0; t < N; ++t) {
+    tail.off[t] = rc.off[t < n ? i + t : i];
+    tail.ph[t] = rc.ph[t < n ? i + t : i];
+  }
+  off = tail.off;
+  ph = tail.ph;
+  return n;
 }
 
 // Lane i of the result is lane idx[i] of the 2N-lane table (lo, hi); 0 <= idx < 2N.
@@ -291,16 +301,11 @@ void GatherRowF32T(const float* const* planes, int channels, const StaticMap& ma
   const auto max_off = hn::Set(di, map.max_offset());
   const float Sf = float(S), inv_S = float(1.0 / double(S));
   const RowChunks rc = RowChunksOf(map, row, i0, N);
-  HWY_ALIGN int32_t off_tail[detail::kMaxLanes];
-  HWY_ALIGN uint16_t ph_tail[detail::kMaxLanes];
+  ChunkTail chunk_tail;
   for (int i = i0, chunk = 0; i < i1; i += int(N), ++chunk) {
     const int32_t* off;
     const uint16_t* ph;
-    const int n = ChunkAt(rc.off, rc.ph, i, i1, int(N), off_tail, ph_tail, off, ph);
-    // The map streams from memory (6 bytes per pixel, read once per frame): fetch it well ahead,
-    // the hardware prefetchers alone left the chunk waiting on its phases.
-    hwy::Prefetch(rc.off + i + 512);
-    hwy::Prefetch(rc.ph + i + 512);
+    const int n = ChunkAt(rc, i, i1, int(N), chunk_tail, off, ph);
     const auto o = hn::Min(hn::Max(hn::LoadU(di, off), hn::Zero(di)), max_off);
     const auto p = hn::PromoteTo(di, hn::LoadU(du16, ph));
     const auto sx = hn::Mul(hn::ConvertTo(d, hn::And(p, hn::Set(di, 255))), inv_phases);
@@ -424,14 +429,11 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
   HWY_ALIGN int32_t wv[(StaticMap::kMaxTileRows + 16) * detail::kMaxLanes];
   const float Sf = float(S), inv_S = float(1.0 / double(S));
   const RowChunks rc = RowChunksOf(map, row, i0, N);
-  HWY_ALIGN int32_t off_tail[detail::kMaxLanes];
-  HWY_ALIGN uint16_t ph_tail[detail::kMaxLanes];
+  ChunkTail chunk_tail;
   for (int i = i0, chunk = 0; i < i1; i += int(N), ++chunk) {
     const int32_t* off;
     const uint16_t* ph;
-    const int n = ChunkAt(rc.off, rc.ph, i, i1, int(N), off_tail, ph_tail, off, ph);
-    hwy::Prefetch(rc.off + i + 512);  // as in GatherRowF32T
-    hwy::Prefetch(rc.ph + i + 512);
+    const int n = ChunkAt(rc, i, i1, int(N), chunk_tail, off, ph);
     const auto o = hn::Min(hn::Max(hn::LoadU(d32, off), zero), max_off);
     const auto p = hn::BitCast(d32, hn::PromoteTo(hn::RebindToUnsigned<decltype(d32)>(), hn::LoadU(du16, ph)));
     const auto px = hn::And(p, hn::Set(d32, 255));
