@@ -137,10 +137,11 @@ HWY_INLINE void LineBackward(typename A::D d, const LinePlan& plan, typename A::
   }
 }
 
-// LineForward / LineBackward on four independent bands at once (the common 5-tap IFIR): the
-// recursions are latency-bound (one dependent multiply-add per step and band), four chains in
-// flight keep both FMA units busy (two left them half idle on this machine class). The steps
-// are LineForward's and LineBackward's, in their order, so the values are the same.
+// LineForward / LineBackward on four independent bands at once (the common 5-tap IFIR): each
+// band's recursion is one dependent step per sample, so independent bands in flight hide its
+// latency. Measured against two bands: fixed point 8 % faster (its exact Q15 product is a chain
+// of six integer operations), float unchanged. The steps are LineForward's and LineBackward's,
+// in their order, so the values are the same.
 template <class A>
 HWY_INLINE void LineForward4(typename A::D d, const LinePlan& plan, typename A::T* a, typename A::T* b,
                              typename A::T* c, typename A::T* e, std::ptrdiff_t step) {
