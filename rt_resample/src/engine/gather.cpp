@@ -198,7 +198,7 @@ HWY_INLINE RowChunks RowChunksOf(const StaticMap& map, int row, int i0, size_t N
 // bottleneck of the RGB24 gather); an empty asm that "modifies" the vector forbids that.
 template <class V>
 HWY_INLINE void PinRegister(V& v) {
-#if HWY_ARCH_X86 && HWY_TARGET != HWY_SCALAR && (defined(__GNUC__) || defined(__clang__))
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_SSSE3 && (defined(__GNUC__) || defined(__clang__))  // x86 SIMD targets only
   asm("" : "+v"(v.raw));
 #else
   (void)v;
