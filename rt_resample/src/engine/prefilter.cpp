@@ -636,11 +636,12 @@ void check_plans(const LinePlan& rows, const LinePlan& cols, const PlaneLayout& 
 }
 }  // namespace
 
-std::size_t prefilter_scratch_elements(const PlaneLayout& layout, const LinePlan& cols) {
-  // Eight transposed bands of the widest vector (four in flight, four FIR outputs), then the
-  // rings (sized for that vector too).
-  const detail::RingSizes rs = detail::ring_sizes(cols, detail::kMaxLanes);
-  return 8 * std::size_t(layout.width) * detail::kMaxLanes +
+std::size_t prefilter_scratch_elements(const PlaneLayout& layout, const LinePlan& cols, int lanes) {
+  // Eight transposed bands of the vector (four in flight, four FIR outputs), then the rings
+  // (sized for that vector too).
+  if (lanes <= 0 || lanes > detail::kMaxLanes) lanes = detail::kMaxLanes;
+  const detail::RingSizes rs = detail::ring_sizes(cols, lanes);
+  return 8 * std::size_t(layout.width) * std::size_t(lanes) +
          std::size_t(rs.forward_rows + rs.fir_rows + cols.m + 1) * std::size_t(rs.stride(layout.width));
 }
 

@@ -129,6 +129,7 @@ struct Resampler::Impl {
     AlignedBuffer<uint8_t> row_u8;
   };
   std::vector<Scratch> scratch;
+  int scratch_lanes = 0;  // the 32-bit lanes the prefilter scratch is sized for
   StageTimes times;
   std::size_t row_capacity = 0;
 
@@ -310,6 +311,9 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
                        chroma_map(map, map.width / 2, map.height / 2, 2, 0.5), {{1, 0, 2}, {1, 1, 2}}});
       break;
   }
+  // Scratch for the vector width of the target dispatch selects now (the CPU's widest unless a
+  // narrower one is forced); process() refuses a wider target later instead of overrunning it.
+  m.scratch_lanes = vector_lanes32();
   std::size_t max_scratch = 0;
   for (GridSpec& s : specs) {
     Grid g;
@@ -338,7 +342,7 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
         g.planes_q.back().resize(g.layout.elements());
       }
     }
-    max_scratch = std::max(max_scratch, prefilter_scratch_elements(g.layout, g.cols));
+    max_scratch = std::max(max_scratch, prefilter_scratch_elements(g.layout, g.cols, m.scratch_lanes));
     m.row_capacity = std::max(m.row_capacity, std::size_t(g.map.width()) + 64);
     m.grids.push_back(std::move(g));
   }
@@ -361,6 +365,10 @@ Resampler& Resampler::operator=(Resampler&&) noexcept = default;
 
 void Resampler::process(const ConstFrameView& in, const FrameView& out) {
   Impl& m = *impl_;
+  if (vector_lanes32() > m.scratch_lanes)
+    throw std::logic_error("Resampler::process: the SIMD target has " + std::to_string(vector_lanes32()) +
+                           " lanes, the Resampler was prepared for " + std::to_string(m.scratch_lanes) +
+                           " (a wider target was forced after construction): construct it again");
   if (in.format != m.format || out.format != m.format)
     throw std::invalid_argument(std::string("Resampler::process: frames must be ") + pixel_format_name(m.format));
   if (in.width != m.in_w || in.height != m.in_h)

@@ -24,6 +24,7 @@
 #include "rt_resample/engine/stages.h"
 #include "rt_resample/kernels.h"
 #include "rt_resample/reference.h"
+#include "rt_resample/simd_targets.h"
 #include "rt_resample/warps.h"
 
 // Counts heap allocations while armed (the "no allocation per frame" check).
@@ -494,6 +495,29 @@ TEST_CASE("Resampler rejects bad input with a message") {
                   std::invalid_argument);
   CHECK_THROWS_AS(r.process(interleaved_view<const uint8_t>(a.data(), 10, 10, 3), interleaved_view(b.data(), 10, 10, 1)),
                   std::invalid_argument);
+}
+
+TEST_CASE("Resampler refuses to run on a wider SIMD target than it was prepared for") {
+  // Its prefilter scratch is sized for the vector width at construction; a wider target forced
+  // afterwards must be refused, not overrun the buffers. Narrower is fine.
+  const std::string started = active_simd_target();
+  const std::vector<std::string> targets = available_simd_targets();  // best (widest) first
+  std::string narrow;
+  for (const std::string& t : targets)
+    if (t == "SSE4" || t == "NEON" || t == "SSSE3") narrow = t;
+  if (narrow.empty() || targets.size() < 2) return;  // nothing wider to switch to
+  REQUIRE(force_simd_target(narrow));
+  const int narrow_lanes = vector_lanes32();
+  const KernelDef& k = kernel("bspline3");
+  Resampler r(k, PixelFormat::kGray8, 40, 30, warp_map(40, 30, 40, 30, 3, 1));
+  std::vector<uint8_t> a(40 * 30, 7), b(40 * 30);
+  CHECK_NOTHROW(r.process(interleaved_view<const uint8_t>(a.data(), 40, 30, 1), interleaved_view(b.data(), 40, 30, 1)));
+  REQUIRE(force_simd_target(targets.front()));
+  if (vector_lanes32() > narrow_lanes) {
+    CHECK_THROWS_WITH_AS(r.process(interleaved_view<const uint8_t>(a.data(), 40, 30, 1), interleaved_view(b.data(), 40, 30, 1)),
+                         doctest::Contains("construct it again"), std::logic_error);
+  }
+  force_simd_target(started == targets.front() ? "" : started);
 }
 
 TEST_CASE("unpack_row / pack_row equal their scalar definitions for every step and tail") {

@@ -85,9 +85,12 @@ struct FixedFormat {
 };
 FixedFormat fixed_format_for(const LinePlan& rows, const LinePlan& cols, int scale_bits);
 
-// Scratch the prefilters need (elements of their type, any target), for a plane layout and the
-// column plan: two transposed row bands and rings of a few hundred rows, never whole planes.
-std::size_t prefilter_scratch_elements(const PlaneLayout& layout, const LinePlan& cols);
+// Scratch the prefilters need (elements of their type), for a plane layout and the column plan:
+// eight transposed row bands and rings of a few hundred rows, never whole planes. lanes: the
+// widest 32-bit vector the prefilter will run with (vector_lanes32() of the target in use, the
+// widest of the CPU when none is forced); 0: enough for any target (64 lanes; several MB more at
+// 1080p than a 4-lane NEON board needs).
+std::size_t prefilter_scratch_elements(const PlaneLayout& layout, const LinePlan& cols, int lanes = 0);
 
 // Prefilters one channel into `plane` (layout.elements() values), padding included.
 void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
