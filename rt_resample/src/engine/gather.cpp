@@ -281,6 +281,26 @@ HWY_INLINE hn::Vec<D> RowWeight(D d, const hn::TFromD<D>* wy, size_t N, int W, i
   return w;
 }
 
+// The window of a tile chunk (map data at `off`): its first element tb, its row count R = rows +
+// W - 1, every lane's column dx in it, and per window row the lanes' vertical weights: wy itself
+// when the chunk has one first-tap row (the common case), else selected per lane (RowWeight) into
+// wv. Returns where the row weights are.
+template <class D>
+HWY_INLINE const hn::TFromD<D>* TileWindow(D d, const RowChunks& rc, int chunk, const int32_t* off, size_t N,
+                                           int W, float s, float inv_s, const hn::TFromD<D>* wy,
+                                           hn::TFromD<D>* wv, int& R, int32_t& tb,
+                                           hn::Vec<hn::RebindToSigned<D>>& dx) {
+  const hn::RebindToSigned<D> di;
+  const int rows = rc.tile_rows[chunk];
+  R = rows + W - 1;
+  tb = rc.tile_base[chunk];
+  hn::Vec<decltype(di)> dy;
+  TileCoords(di, hn::Sub(hn::LoadU(di, off), hn::Set(di, tb)), s, inv_s, dx, dy);
+  if (rows == 1) return wy;
+  for (int rr = 0; rr < R; ++rr) hn::Store(RowWeight(d, wy, N, W, rows, rr, dy), d, wv + rr * N);
+  return wv;
+}
+
 // kW > 0: the kernel has kW taps and degree kW - 1 (every generated kernel but nearest), known at
 // compile time so that the tap, Horner and window-row loops unroll and their trip counts never
 // mispredict; kW == 0: any kernel, read at run time.
@@ -322,16 +342,10 @@ void GatherRowF32T(const float* const* planes, int channels, const StaticMap& ma
       hn::Store(b, d, wy + t * N);
     }
     if (rc.tile_rows && n == int(N) && rc.tile_rows[chunk]) {
-      const int rows = rc.tile_rows[chunk], R = rows + W - 1;
-      const int32_t tb = rc.tile_base[chunk];
-      hn::Vec<decltype(di)> dx, dy;
-      TileCoords(di, hn::Sub(hn::LoadU(di, off), hn::Set(di, tb)), Sf, inv_S, dx, dy);
-      // One window row per tap row (rows == 1, the common case): the weights are wy as they are.
-      const float* wrow = wy;
-      if (rows > 1) {
-        for (int rr = 0; rr < R; ++rr) hn::Store(RowWeight(d, wy, N, W, rows, rr, dy), d, wv + rr * N);
-        wrow = wv;
-      }
+      int R;
+      int32_t tb;
+      hn::Vec<decltype(di)> dx;
+      const float* wrow = TileWindow(d, rc, chunk, off, N, W, Sf, inv_S, wy, wv, R, tb, dx);
       for (int c = 0; c < channels; ++c) {
         // Two partial sums per row and two accumulators over rows: the multiply-add chains are
         // the critical path, halving their length lets consecutive taps overlap.
@@ -444,15 +458,10 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
     if (rc.tile_rows && n == int(N) && rc.tile_rows[chunk]) {
       // Gather-free: single weights (x from the table of singles), window rows promoted to int32.
       for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, hn::Mul(px, hn::Set(d32, W))), d32, wxs + t * N);
-      const int rows = rc.tile_rows[chunk], R = rows + W - 1;
-      const int32_t tb = rc.tile_base[chunk];
-      hn::Vec<decltype(d32)> dx, dy;
-      TileCoords(d32, hn::Sub(hn::LoadU(d32, off), hn::Set(d32, tb)), Sf, inv_S, dx, dy);
-      const int32_t* wrow = wy;
-      if (rows > 1) {
-        for (int rr = 0; rr < R; ++rr) hn::Store(RowWeight(d32, wy, N, W, rows, rr, dy), d32, wv + rr * N);
-        wrow = wv;
-      }
+      int R;
+      int32_t tb;
+      hn::Vec<decltype(d32)> dx;
+      const int32_t* wrow = TileWindow(d32, rc, chunk, off, N, W, Sf, inv_S, wy, wv, R, tb, dx);
       for (int c = 0; c < channels; ++c) {
         auto acc = zero;
         for (int rr = 0; rr < R; ++rr) {
