@@ -326,7 +326,6 @@ void GatherRowF32T(const float* const* planes, int channels, const StaticMap& ma
     const int32_t* off;
     const uint16_t* ph;
     const int n = ChunkAt(rc, i, i1, int(N), chunk_tail, off, ph);
-    const auto o = hn::Min(hn::Max(hn::LoadU(di, off), hn::Zero(di)), max_off);
     const auto p = hn::PromoteTo(di, hn::LoadU(du16, ph));
     const auto sx = hn::Mul(hn::ConvertTo(d, hn::And(p, hn::Set(di, 255))), inv_phases);
     const auto sy = hn::Mul(hn::ConvertTo(d, hn::ShiftRight<8>(p)), inv_phases);
@@ -374,6 +373,8 @@ void GatherRowF32T(const float* const* planes, int channels, const StaticMap& ma
       }
       continue;
     }
+    // Off the tile path: one gather per tap, from offsets clamped into the plane.
+    const auto o = hn::Min(hn::Max(hn::LoadU(di, off), hn::Zero(di)), max_off);
     for (int c = 0; c < channels; ++c) {
       auto acc = hn::Zero(d);
       for (int ty = 0; ty < W; ++ty) {
@@ -448,7 +449,6 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
     const int32_t* off;
     const uint16_t* ph;
     const int n = ChunkAt(rc, i, i1, int(N), chunk_tail, off, ph);
-    const auto o = hn::Min(hn::Max(hn::LoadU(d32, off), zero), max_off);
     const auto p = hn::BitCast(d32, hn::PromoteTo(hn::RebindToUnsigned<decltype(d32)>(), hn::LoadU(du16, ph)));
     const auto px = hn::And(p, hn::Set(d32, 255));
     const auto py = hn::ShiftRight<8>(p);
@@ -483,6 +483,7 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
       continue;
     }
     for (int kk = 0; kk < K; ++kk) hn::Store(hn::GatherIndex(d32, k.pair_q.data() + kk, pxK), d32, wx + kk * N);
+    const auto o = hn::Min(hn::Max(hn::LoadU(d32, off), zero), max_off);  // clamped into the plane
     const auto ob = hn::ShiftLeft<1>(o);  // byte offsets of the first taps
     for (int c = 0; c < channels; ++c) {
       const int32_t* base = reinterpret_cast<const int32_t*>(planes[c]);
