@@ -19,6 +19,17 @@ inline uint32_t read_sample(const ChannelSource& in, int x, int y) {
   return v;
 }
 
+// The padding rows above and below the image, whole rows (margins included) copied by the
+// border rule; the rows' own margins must be filled first.
+template <typename T>
+void fill_padding_rows(T* plane, const PlaneLayout& l, Border mode) {
+  const std::size_t row_bytes = sizeof(T) * std::size_t(l.width + 2 * l.pad);
+  for (int y = -l.pad; y < 0; ++y)
+    std::memcpy(plane + l.index(-l.pad, y), plane + l.index(-l.pad, int(extend_index(y, l.height, mode))), row_bytes);
+  for (int y = l.height; y < l.height + l.pad; ++y)
+    std::memcpy(plane + l.index(-l.pad, y), plane + l.index(-l.pad, int(extend_index(y, l.height, mode))), row_bytes);
+}
+
 // Fills the plane's padding from its interior by the border rule: the columns of every interior
 // row (source columns computed once, the rule is the same for every row), then whole padded rows.
 template <typename T>
@@ -35,11 +46,7 @@ void fill_padding(T* plane, const PlaneLayout& l, Border mode) {
     for (int k = 0; k < pad; ++k) row[-pad + k] = row[left[k]];
     for (int k = 0; k < pad; ++k) row[l.width + k] = row[right[k]];
   }
-  const std::size_t row_bytes = sizeof(T) * std::size_t(l.width + 2 * l.pad);
-  for (int y = -l.pad; y < 0; ++y)
-    std::memcpy(plane + l.index(-l.pad, y), plane + l.index(-l.pad, int(extend_index(y, l.height, mode))), row_bytes);
-  for (int y = l.height; y < l.height + l.pad; ++y)
-    std::memcpy(plane + l.index(-l.pad, y), plane + l.index(-l.pad, int(extend_index(y, l.height, mode))), row_bytes);
+  fill_padding_rows(plane, l, mode);
 }
 
 // round(v * c / 2^15), exactly, in 32-bit arithmetic: |v| < 2^27 and |c| < 2^17 - 1 keep every

@@ -583,11 +583,7 @@ void FillPadding(T* plane, const PlaneLayout& l, Border mode) {
       hn::StoreU(hn::Reverse(d, hn::LoadU(d, row + w - k - N - in)), d, row + w + k);
     }
   }
-  const std::size_t row_bytes = sizeof(T) * std::size_t(w + 2 * p);
-  for (int y = -p; y < 0; ++y)
-    std::memcpy(plane + l.index(-p, y), plane + l.index(-p, int(extend_index(y, l.height, mode))), row_bytes);
-  for (int y = l.height; y < l.height + p; ++y)
-    std::memcpy(plane + l.index(-p, y), plane + l.index(-p, int(extend_index(y, l.height, mode))), row_bytes);
+  detail::fill_padding_rows(plane, l, mode);
 }
 
 void PrefilterF32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
