@@ -127,9 +127,11 @@ void PackRowF32(const float* const* src, int channels, int n, uint8_t* dst) {
       hn::StoreInterleaved4(to_u8(src[0] + i), to_u8(src[1] + i), to_u8(src[2] + i), to_u8(src[3] + i), du8,
                             dst + 4 * i);
   }
-  for (; i < n; ++i)
-    for (int c = 0; c < channels; ++c)
-      dst[std::ptrdiff_t(i) * channels + c] = uint8_t(std::nearbyint(std::min(std::max(src[c][i], 0.0f), 255.0f)));
+  if (i < n) {  // the last pixels by the scalar definition
+    const float* rest[4];
+    for (int c = 0; c < channels; ++c) rest[c] = src[c] + i;
+    reference::pack_row_f32(rest, channels, n - i, dst + std::ptrdiff_t(i) * channels);
+  }
 }
 
 }  // namespace HWY_NAMESPACE
