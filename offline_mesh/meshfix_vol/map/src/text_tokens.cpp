@@ -45,37 +45,41 @@ int TextTokens::line() const {
 
 std::string TextTokens::next() { return done() ? std::string() : tokens_[pos_++]; }
 
-bool TextTokens::next_double(double& v, std::string& error, const char* what) {
+const std::string* TextTokens::take_number(std::string& error, const char* what, int& ln) {
   if (done()) {
     error = std::string(what) + " expected at line " + std::to_string(line()) + ", got end of file";
-    return false;
+    return nullptr;
   }
-  const int ln = line();
-  const std::string& t = tokens_[pos_++];
+  ln = line();
+  return &tokens_[pos_++];
+}
+
+namespace {
+bool not_a_number(std::string& error, const char* what, int ln, const std::string& t) {
+  error = std::string(what) + " expected at line " + std::to_string(ln) + ", got '" + t + "'";
+  return false;
+}
+}  // namespace
+
+bool TextTokens::next_double(double& v, std::string& error, const char* what) {
+  int ln = 0;
+  const std::string* t = take_number(error, what, ln);
+  if (!t) return false;
   char* end = nullptr;
   errno = 0;
-  v = std::strtod(t.c_str(), &end);  // glibc strtod rounds correctly: 17 digits round-trip exactly
-  if (end == t.c_str() || *end != '\0') {
-    error = std::string(what) + " expected at line " + std::to_string(ln) + ", got '" + t + "'";
-    return false;
-  }
+  v = std::strtod(t->c_str(), &end);  // glibc strtod rounds correctly: 17 digits round-trip exactly
+  if (end == t->c_str() || *end != '\0') return not_a_number(error, what, ln, *t);
   return true;
 }
 
 bool TextTokens::next_int(long long& v, std::string& error, const char* what) {
-  if (done()) {
-    error = std::string(what) + " expected at line " + std::to_string(line()) + ", got end of file";
-    return false;
-  }
-  const int ln = line();
-  const std::string& t = tokens_[pos_++];
+  int ln = 0;
+  const std::string* t = take_number(error, what, ln);
+  if (!t) return false;
   char* end = nullptr;
   errno = 0;
-  v = std::strtoll(t.c_str(), &end, 10);
-  if (end == t.c_str() || *end != '\0' || errno == ERANGE) {
-    error = std::string(what) + " expected at line " + std::to_string(ln) + ", got '" + t + "'";
-    return false;
-  }
+  v = std::strtoll(t->c_str(), &end, 10);
+  if (end == t->c_str() || *end != '\0' || errno == ERANGE) return not_a_number(error, what, ln, *t);
   return true;
 }
 

@@ -25,6 +25,9 @@ class TextTokens {
   bool next_int(long long& v, std::string& error, const char* what);
 
  private:
+  // The next token for a numeric read and its line, or null (error set) at the end of the file.
+  const std::string* take_number(std::string& error, const char* what, int& ln);
+
   std::vector<std::string> tokens_;
   std::vector<int> lines_;
   size_t pos_ = 0;
