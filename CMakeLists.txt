@@ -21,8 +21,21 @@ option(QIWARP_BUILD_BENCH "Build bench/ (rt-bench, rt-quality; OpenCV is optiona
 set(QIWARP_AARCH64_TESTS AUTO CACHE STRING
     "Cross-build rt_resample for aarch64 and run its tests under qemu (ON, OFF, AUTO)")
 
-list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+# Bindings into users' pipelines, each added by its own folder (platform/gstreamer/,
+# rt_resample/python/) with its own install() rules. AUTO builds it when its Debian packages are
+# found (GStreamer 1.22 dev / pybind11 + python3-dev), ON makes their absence an error, OFF skips it.
+set(QIWARP_BUILD_GSTREAMER AUTO CACHE STRING
+    "Build the GStreamer element in platform/gstreamer (AUTO, ON, OFF)")
+set_property(CACHE QIWARP_BUILD_GSTREAMER PROPERTY STRINGS AUTO ON OFF)
+set(QIWARP_BUILD_PYTHON AUTO CACHE STRING
+    "Build the Python module in rt_resample/python (AUTO, ON, OFF)")
+set_property(CACHE QIWARP_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(QiwarpWarnings)   # qiwarp_target_warnings(): -Wall -Wextra -Werror for project code
+include(QiwarpInstall)    # GNUInstallDirs, qiwarp_install_rpath()
+# Every library may end up in a shared object (the GStreamer plugin, the Python module).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 if(CMAKE_CROSSCOMPILING)
   include(QiwarpCrossHeaders)  # hwy::hwy and doctest::doctest without -isystem /usr/include
