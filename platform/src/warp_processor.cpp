@@ -25,6 +25,12 @@
 namespace platform {
 
 namespace {
+std::string shortest(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 std::vector<double> parse_numbers(const std::string& s, const std::string& what) {
   std::vector<double> out;
   std::stringstream in(s);
@@ -87,7 +93,7 @@ std::string bundled_calibration_path() {
 }
 
 rt_resample::CoordMap build_warp_map(const WarpSpec& warp, const std::string& calibration, Size input,
-                                     std::string* description) {
+                                     std::string* description, const UndistortOptions& undistort) {
   using namespace rt_resample;
   std::string desc;
   CoordMap map;
@@ -96,6 +102,7 @@ rt_resample::CoordMap build_warp_map(const WarpSpec& warp, const std::string& ca
       std::string path;
       StereoSide side = StereoSide::kNone;
       CalibrationRequest req;
+      req.model = undistort.model;
       Calibration cal;
       if (calibration.empty()) {
         path = kBundledCalibrationName;
@@ -105,16 +112,22 @@ rt_resample::CoordMap build_warp_map(const WarpSpec& warp, const std::string& ca
         req.side = side;
         cal = read_calibration(path, req);
       }
-      const CameraModel& cam = cal.camera;
+      CameraModel& cam = cal.camera;
       if (cam.width > 0 && cam.height > 0 && (cam.width != input.width || cam.height != input.height))
         throw std::invalid_argument("the calibration " + path + " is for " + std::to_string(cam.width) + "x" +
                                     std::to_string(cam.height) + " images but the stream is " + to_string(input) +
                                     ": capture at --size " + std::to_string(cam.width) + "x" +
                                     std::to_string(cam.height) + " or give a calibration made at " +
                                     to_string(input));
+      if (undistort.alpha >= 0) {
+        // A file without an image size is taken to be for the stream's size (checked above otherwise).
+        if (cam.width <= 0 || cam.height <= 0) cam.width = input.width, cam.height = input.height;
+        cam = with_alpha(cam, undistort.alpha);
+      }
       map = sample_map(input.width, input.height, undistort_rectify_map(cam));
       desc = std::string("undistort (") + path + ", " + lens_model_name(cam.model) + " " +
-             std::to_string(cam.distortion.size()) + " coefficients)";
+             std::to_string(cam.distortion.size()) + " coefficients" +
+             (undistort.alpha >= 0 ? ", alpha " + shortest(undistort.alpha) : std::string()) + ")";
       break;
     }
     case WarpSpec::Kind::kProjective: {
@@ -166,7 +179,7 @@ ImageFormat ReferenceWarpProcessor::prepare(const ImageFormat& input) {
     if (*fixed_input_ != size)
       throw std::invalid_argument("the map was made for " + to_string(*fixed_input_) + " input, not " + to_string(size));
   } else {
-    map_ = build_warp_map(options_.warp, options_.calibration, size, &description_);
+    map_ = build_warp_map(options_.warp, options_.calibration, size, &description_, options_.undistort);
   }
   in_ = input;
   out_ = {map_.width, map_.height, input.channels};
@@ -225,13 +238,14 @@ ImageFormat EngineWarpProcessor::prepare(const ImageFormat& input) {
     if (*fixed_input_ != size)
       throw std::invalid_argument("the map was made for " + to_string(*fixed_input_) + " input, not " + to_string(size));
   } else {
-    map_ = build_warp_map(options_.warp, options_.calibration, size, &description_);
+    map_ = build_warp_map(options_.warp, options_.calibration, size, &description_, options_.undistort);
   }
 #ifdef QIWARP_HAVE_ENGINE
   using namespace rt_resample::engine;
   ResamplerOptions opt;
   opt.border = options_.border;
   opt.threads = options_.threads;
+  opt.arithmetic = options_.arithmetic;
   impl_->resampler = std::make_unique<Resampler>(kernel_, input.channels == 1 ? rt_resample::engine::PixelFormat::kGray8 : rt_resample::engine::PixelFormat::kRgb24,
                                                  input.width, input.height, map_, opt);
   return {map_.width, map_.height, input.channels};

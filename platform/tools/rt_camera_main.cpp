@@ -21,6 +21,7 @@
 #include "platform/v4l2_device.h"
 #include "platform/v4l2_output.h"
 #include "platform/warp_processor.h"
+#include "platform/warp_settings.h"
 #include "platform/y4m.h"
 #include "rt_resample/kernels.h"
 
@@ -50,14 +51,9 @@ const char kHelp[] =
     "  --buffers N       driver buffers (V4L2, libcamera)   [4]\n"
     "  --loop            file sources: start again at the end\n"
     "\n"
-    "processing:\n"
-    "  --calib FILE      OpenCV FileStorage / ROS camera_info calibration, FILE:left|right for a\n"
-    "                    stereo file   [the bundled 1280x720 calibration]\n"
-    "  --warp W          undistort | rotate:DEG | translate:DX,DY | affine:A,B,C,D,E,F |\n"
-    "                    homography:H1,..,H9 | resize:WxH   [undistort]\n"
-    "  --kernel NAME     quasi-interpolator from rt_resample/generated/qi_kernels.h  [default kernel]\n"
-    "  --border B        constant (black) | half-symmetric | whole-symmetric | clamp   [constant]\n"
-    "  --threads N       engine worker threads   [1]\n"
+    "processing (the GStreamer element qiwarp takes the same settings as properties):\n";
+// Then platform::warp_settings_help(), then:
+const char kHelpTail[] =
     "  --reference       use rt_resample's double reference path instead of the real-time engine\n"
     "  --cpu N           pin the processing thread to CPU N (--threads workers are not pinned)\n"
     "  --capture-cpu N   pin the capture thread to CPU N\n"
@@ -81,8 +77,8 @@ struct Options {
   platform::SourceRequest request;
   platform::YuvOptions yuv;
   bool loop = false;
-  std::string calib, warp = "undistort", kernel, border = "constant", sink = "null";
-  int threads = 1;
+  platform::WarpSettings warp;  // --calib, --warp, --kernel, ... (warp_setting_table())
+  std::string sink = "null";
   bool reference = false, y4m420 = false, overwrite = false, quiet = false, list = false;
   platform::PipelineOptions pipeline;
 };
@@ -90,6 +86,12 @@ struct Options {
 [[noreturn]] void usage_error(const std::string& msg) {
   std::fprintf(stderr, "rt-camera: %s (see --help)\n", msg.c_str());
   std::exit(2);
+}
+
+bool is_warp_setting(const std::string& arg) {
+  for (const auto& row : platform::warp_setting_table())
+    if (arg == std::string("--") + row.name) return true;
+  return false;
 }
 
 long parse_int(const std::string& opt, const std::string& v, long lo, long hi) {
@@ -111,6 +113,8 @@ Options parse(int argc, char** argv) {
     };
     if (a == "-h" || a == "--help") {
       std::fputs(kHelp, stdout);
+      std::fputs(platform::warp_settings_help().c_str(), stdout);
+      std::fputs(kHelpTail, stdout);
       std::exit(0);
     } else if (a == "--source") o.source = value();
     else if (a == "--size") {
@@ -140,12 +144,14 @@ Options parse(int argc, char** argv) {
       else usage_error("--yuv-range is limited or full, got '" + v + "'");
     } else if (a == "--buffers") o.request.buffers = int(parse_int(a, value(), 2, 32));
     else if (a == "--loop") o.loop = true;
-    else if (a == "--calib") o.calib = value();
-    else if (a == "--warp") o.warp = value();
-    else if (a == "--kernel") o.kernel = value();
-    else if (a == "--border") o.border = value();
-    else if (a == "--threads") o.threads = int(parse_int(a, value(), 1, 256));
-    else if (a == "--reference") o.reference = true;
+    else if (is_warp_setting(a)) {
+      const std::string v = value();
+      try {
+        platform::set_warp_setting(o.warp, a.substr(2), v);
+      } catch (const std::invalid_argument& e) {
+        usage_error(std::string("--") + e.what());
+      }
+    } else if (a == "--reference") o.reference = true;
     else if (a == "--cpu") o.pipeline.processing_cpu = int(parse_int(a, value(), 0, 4095));
     else if (a == "--capture-cpu") o.pipeline.capture_cpu = int(parse_int(a, value(), 0, 4095));
     else if (a == "--sink") o.sink = value();
@@ -190,15 +196,6 @@ std::unique_ptr<platform::FrameSink> make_sink(const Options& o) {
   usage_error("unknown --sink '" + s + "' (null, y4m:-, y4m:FILE, png:PATTERN, v4l2:/dev/videoN)");
 }
 
-rt_resample::BorderSpec parse_border(const std::string& b) {
-  using rt_resample::Border;
-  if (b == "constant") return {Border::kConstant, 0.0};
-  if (b == "half-symmetric") return {Border::kHalfSymmetric, 0.0};
-  if (b == "whole-symmetric") return {Border::kWholeSymmetric, 0.0};
-  if (b == "clamp") return {Border::kClamp, 0.0};
-  usage_error("unknown --border '" + b + "' (constant, half-symmetric, whole-symmetric, clamp)");
-}
-
 int list_devices() {
   std::fputs(platform::describe_v4l2_devices().c_str(), stdout);
   if (!platform::have_libcamera()) {
@@ -221,24 +218,14 @@ int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   if (o.list) return list_devices();
 
-  const rt_resample::KernelDef* kernel =
-      o.kernel.empty() ? rt_resample::default_kernel() : rt_resample::find_kernel(o.kernel);
-  if (!kernel) {
-    if (o.kernel.empty()) {
-      std::fprintf(stderr, "rt-camera: this build has no kernels (%s)\n", rt_resample::kernel_names().c_str());
-      return 1;
-    }
-    usage_error("unknown --kernel '" + o.kernel + "' (have: " + rt_resample::kernel_names() + ")");
-  }
-  platform::WarpProcessorOptions wopt;
+  platform::ResolvedWarp warp;
   try {
-    wopt.warp = platform::WarpSpec::parse(o.warp);
-  } catch (const std::exception& e) {
-    usage_error(e.what());
+    warp = platform::resolve(o.warp);
+  } catch (const std::invalid_argument& e) {
+    usage_error(std::string("--") + e.what());
   }
-  wopt.calibration = o.calib;
-  wopt.border = parse_border(o.border);
-  wopt.threads = o.threads;
+  const rt_resample::KernelDef* kernel = warp.kernel;
+  const platform::WarpProcessorOptions wopt = platform::processor_options(warp);
 
   auto source = make_source(o);
   auto sink = make_sink(o);

@@ -5,6 +5,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TURBOJPEG_TEST REQUIRED IMPORTED_TARGET libturbojpeg)  # encodes MJPEG test frames
 qiwarp_add_doctest(NAME platform_tests
   SOURCES libcamera_smoke_test.cpp formats_test.cpp sources_sinks_test.cpp warp_processor_test.cpp
+          warp_settings_test.cpp
   LIBS rt_platform PkgConfig::TURBOJPEG_TEST
   LABELS platform)
 # Its own executable: it replaces the global operator new to count allocations.
@@ -29,7 +30,15 @@ rt_camera_test(no_such_device "cannot open /dev/video-qiwarp-none: No such file 
 rt_camera_test(calib_size_mismatch "calibration .* is for 1280x720 images but the stream is 640x480"
   ${cam} --source synthetic --size 640x480 --frames 1)
 rt_camera_test(bad_option "unknown option '--bogus'" ${cam} --bogus)
-rt_camera_test(bad_kernel "unknown --kernel 'no-such-kernel'" ${cam} --kernel no-such-kernel)
+rt_camera_test(bad_kernel "--kernel: unknown kernel 'no-such-kernel'" ${cam} --kernel no-such-kernel)
+# The processing options come from platform::warp_setting_table() (shared with the GStreamer element).
+rt_camera_test(help_lists_warp_settings
+  "--calib FILE.*--warp W.*--kernel NAME.*--border B.*--fill V.*--model M.*--alpha A.*--threads N.*--arithmetic A"
+  ${cam} --help)
+rt_camera_test(bad_threads "--threads: wants an integer in 1..256, got '2.7'" ${cam} --threads 2.7)
+rt_camera_test(alpha_rotate "--alpha: applies to the undistort warp only" ${cam} --warp rotate:3 --alpha 0.5)
+rt_camera_test(alpha_fixed_point "undistort \\(synthetic-1280x720.yml \\(bundled\\), pinhole 5 coefficients, alpha 0.5\\).*fixed.*rt-camera: 3 frames"
+  ${cam} --source synthetic --alpha 0.5 --arithmetic fixed --kernel sacht-linear --frames 3)
 rt_camera_test(libcamera_no_camera "libcamera: no camera found" ${cam} --source libcamera)
 rt_camera_test(list_devices "libcamera" ${cam} --list-devices)
 add_test(NAME rt_camera.exit_codes COMMAND sh -c

@@ -15,7 +15,9 @@
 #include "platform/frame_processor.h"
 #include "platform/pixel_format.h"
 #include "rt_resample/border.h"
+#include "rt_resample/camera_model.h"
 #include "rt_resample/coord_map.h"
+#include "rt_resample/engine/resampler.h"
 #include "rt_resample/kernel_def.h"
 
 namespace platform {
@@ -36,11 +38,17 @@ struct WarpSpec {
   static WarpSpec parse(const std::string& text);
 };
 
+// How an undistortion reads its calibration and picks its new camera matrix.
+struct UndistortOptions {
+  std::optional<rt_resample::LensModel> model;  // decides a 4-coefficient vector the file leaves open
+  double alpha = -1.0;  // < 0: the file's P, else K; 0..1: rt_resample::with_alpha (OpenCV's alpha)
+};
+
 // The map for input frames of `input` size: output pixel -> input position, and its output size.
 // Undistortion needs `calibration` (a path, optionally ":left"/":right"); its image size must equal
 // `input`, otherwise std::invalid_argument says both sizes and what to change.
 rt_resample::CoordMap build_warp_map(const WarpSpec& warp, const std::string& calibration, Size input,
-                                     std::string* description);
+                                     std::string* description, const UndistortOptions& undistort = {});
 
 // rt-camera's default calibration (used when --calib is not given) is compiled in from
 // platform/data/synthetic-1280x720.yml: 1280x720 pinhole with 5-coefficient distortion. This is
@@ -50,8 +58,10 @@ std::string bundled_calibration_path();
 struct WarpProcessorOptions {
   WarpSpec warp;
   std::string calibration;   // path[:left|right]; empty: the compiled-in bundled calibration
+  UndistortOptions undistort;
   rt_resample::BorderSpec border{rt_resample::Border::kConstant, 0.0};
   int threads = 1;           // engine worker threads
+  rt_resample::engine::Arithmetic arithmetic = rt_resample::engine::Arithmetic::kAuto;  // engine only
 };
 
 class ReferenceWarpProcessor : public FrameProcessor {
