@@ -30,6 +30,11 @@ native=(build-essential cmake ninja-build pkg-config
         libcamera-dev doctest-dev libpng-dev libturbojpeg0-dev)
 # Benchmarks and test-only references (OpenCV is never linked into a product).
 native+=(libbenchmark-dev libopencv-dev python3-skimage)
+# Into users' pipelines: the GStreamer element (and OpenCV's cameraundistort, its peer in bench/),
+# the Python module (cv2 is its test-only reference).
+native+=(libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-tools
+         gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-opencv
+         pybind11-dev python3-dev python3-numpy python3-pytest python3-opencv)
 # Public test meshes (bull.off, elephant.off in /usr/share/doc/libcgal-dev/data.tar.gz).
 native+=(libcgal-demo)
 # Real V4L2 driver test: a Debian kernel with vivid, booted under software emulation.
