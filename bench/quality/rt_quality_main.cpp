@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -150,8 +151,10 @@ int run(int argc, char** argv) {
   if (ks.empty()) throw std::invalid_argument("no kernels in this build");
   std::vector<std::pair<std::string, Image<double>>> imgs;
   for (const auto& p : split(images)) imgs.emplace_back(base_name(p), load(p));
-  if (std::system(("mkdir -p '" + out_dir + "'").c_str()) != 0)
-    throw std::runtime_error("cannot create " + out_dir);
+  // std::filesystem, not a shell: any character in the path is only a character.
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + out_dir + ": " + ec.message());
 
   std::vector<Row> rows;
   const auto t_all = std::chrono::steady_clock::now();
