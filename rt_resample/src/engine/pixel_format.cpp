@@ -15,7 +15,7 @@ constexpr NamedFormat kNames[] = {
     {"gray8", PixelFormat::kGray8},   {"rgb24", PixelFormat::kRgb24}, {"bgr24", PixelFormat::kBgr24},
     {"rgba32", PixelFormat::kRgba32}, {"yuyv", PixelFormat::kYuyv},   {"nv12", PixelFormat::kNv12},
     {"gray16", PixelFormat::kGray16}, {"grey", PixelFormat::kGray8},  {"gray", PixelFormat::kGray8},
-    {"grey16", PixelFormat::kGray16},
+    {"grey16", PixelFormat::kGray16}, {"grayf32", PixelFormat::kGrayF32}, {"greyf32", PixelFormat::kGrayF32},
 };
 }  // namespace
 
@@ -38,7 +38,9 @@ bool parse_pixel_format(std::string_view name, PixelFormat* format) {
   return false;
 }
 
-int sample_bytes(PixelFormat format) { return format == PixelFormat::kGray16 ? 2 : 1; }
+int sample_bytes(PixelFormat format) {
+  return format == PixelFormat::kGray16 ? 2 : format == PixelFormat::kGrayF32 ? 4 : 1;
+}
 
 const char* frame_size_problem(PixelFormat format, int width, int height) {
   if (width <= 0 || height <= 0) return "frame width and height must be positive";
@@ -59,6 +61,7 @@ std::size_t bytes_per_pixel_plane0(PixelFormat f) {
     case PixelFormat::kYuyv: return 2;
     case PixelFormat::kNv12: return 1;
     case PixelFormat::kGray16: return 2;
+    case PixelFormat::kGrayF32: return 4;
   }
   return 1;
 }

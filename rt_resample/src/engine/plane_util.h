@@ -11,6 +11,14 @@ namespace rt_resample {
 namespace engine {
 namespace detail {
 
+// A float32 sample (ChannelSource::bytes == 4).
+inline float read_sample_f32(const ChannelSource& in, int x, int y) {
+  float v;
+  std::memcpy(&v, in.base + std::ptrdiff_t(y) * in.row_stride + std::ptrdiff_t(x) * in.step, 4);
+  return v;
+}
+
+// An 8- or 16-bit sample.
 inline uint32_t read_sample(const ChannelSource& in, int x, int y) {
   const uint8_t* p = in.base + std::ptrdiff_t(y) * in.row_stride + std::ptrdiff_t(x) * in.step;
   if (in.bytes == 1) return *p;

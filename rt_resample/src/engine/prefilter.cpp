@@ -271,9 +271,48 @@ HWY_INLINE void TransposeSquare(D d, hn::Vec<D>* v) {
 
 // Band rows y0..y0+nr-1 of a planar (step 1) source into transposed scratch, N x N blocks at a
 // time; returns the first column left to the caller (all of them when blocks do not apply).
+// float32 samples (bytes == 4, float path only): the blocks as TransposeLoadBand's, loaded as they
+// are. A loop of its own so the 8/16-bit loop below stays as it was.
+template <class A>
+HWY_INLINE int TransposeLoadBandF32(typename A::D d, const ChannelSource& in, int y0, int nr, int w,
+                                    typename A::T* band) {
+#if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
+  constexpr size_t N = hn::MaxLanes(typename A::D());
+  if constexpr (!std::is_same_v<typename A::T, float>) {
+    (void)d, (void)in, (void)y0, (void)nr, (void)w, (void)band;
+    return 0;
+  } else {
+    if (N < 2 || in.step != 4) return 0;
+    const float* rows[N];
+    for (size_t l = 0; l < N; ++l)
+      rows[l] = int(l) < nr ? reinterpret_cast<const float*>(in.base + std::ptrdiff_t(y0 + int(l)) * in.row_stride)
+                            : nullptr;
+    hn::Vec<typename A::D> v[N];
+    int x0 = 0;
+    for (; x0 + int(N) <= w; x0 += int(N)) {
+      for (size_t l = 0; l < N; ++l) {
+        if (!rows[l]) {
+          v[l] = hn::Zero(d);
+          continue;
+        }
+        hwy::Prefetch(rows[l] + x0 + 8 * int(N));
+        v[l] = hn::LoadU(d, rows[l] + x0);
+      }
+      TransposeSquare(d, v);
+      for (size_t j = 0; j < N; ++j) hn::StoreU(v[j], d, band + (std::size_t(x0) + j) * N);
+    }
+    return x0;
+  }
+#else
+  (void)d, (void)in, (void)y0, (void)nr, (void)w, (void)band;
+  return 0;
+#endif
+}
+
 template <class A>
 HWY_INLINE int TransposeLoadBand(typename A::D d, const ChannelSource& in, int y0, int nr, int w,
                                  int shift, typename A::T* band) {
+  if (in.bytes == 4) return TransposeLoadBandF32<A>(d, in, y0, nr, w, band);
 #if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
   constexpr size_t N = hn::MaxLanes(typename A::D());
   if (N < 2 || in.step != in.bytes) return 0;
@@ -454,6 +493,14 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
         continue;
       }
       const uint8_t* src = in.base + std::ptrdiff_t(y0 + l) * in.row_stride;
+      if (in.bytes == 4) {  // float32 samples (float path only), taken as they are
+        for (int x = blocked; x < w; ++x) {
+          float f;
+          std::memcpy(&f, src + x * in.step, 4);
+          buf[std::size_t(x) * N + l] = T(f);
+        }
+        continue;
+      }
       for (int x = blocked; x < w; ++x) {
         uint32_t v;
         if (in.bytes == 1) {
@@ -630,6 +677,11 @@ void check_plans(const LinePlan& rows, const LinePlan& cols, const PlaneLayout& 
   if (rows.n != layout.width || cols.n != layout.height)
     throw std::invalid_argument("prefilter: line plans do not match the plane size");
 }
+// Fixed point's Q formats are derived for integer samples; float samples take the float path.
+void check_fixed_source(const ChannelSource& in) {
+  if (in.bytes != 1 && in.bytes != 2)
+    throw std::invalid_argument("prefilter_fixed: 8- or 16-bit samples only (float32 samples use prefilter_f32)");
+}
 }  // namespace
 
 std::size_t prefilter_scratch_elements(const PlaneLayout& layout, const LinePlan& cols, int lanes) {
@@ -650,6 +702,7 @@ void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan
 void prefilter_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                      const FixedFormat& q, const PlaneLayout& layout, int32_t* scratch, int16_t* plane) {
   check_plans(rows, cols, layout);
+  check_fixed_source(in);
   HWY_DYNAMIC_DISPATCH(PrefilterFixed)(in, rows, cols, q, layout, scratch, plane);
 }
 
@@ -699,7 +752,11 @@ void prefilter_plane(const ChannelSource& in, const LinePlan& rows, const LinePl
   std::vector<T> v, tmp;
   v.resize(layout.width);
   for (int y = 0; y < layout.height; ++y) {
-    for (int x = 0; x < layout.width; ++x) v[x] = T(detail::read_sample(in, x, y)) * T(1 << shift);
+    if (in.bytes == 4) {
+      for (int x = 0; x < layout.width; ++x) v[x] = T(detail::read_sample_f32(in, x, y));
+    } else {
+      for (int x = 0; x < layout.width; ++x) v[x] = T(detail::read_sample(in, x, y)) * T(1 << shift);
+    }
     filter_line(rows, rc[0], rc[1], rc[2], rc[3], v, tmp, mul, 0, 0);
     for (int x = 0; x < layout.width; ++x) work[layout.index(x, y)] = v[x];
   }
@@ -725,6 +782,7 @@ void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan
 void prefilter_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                      const FixedFormat& q, const PlaneLayout& layout, int32_t* /*scratch*/, int16_t* plane) {
   check_plans(rows, cols, layout);
+  check_fixed_source(in);
   const int32_t* rc[4] = {rows.fir_q.data(), rows.lower_q.data(), rows.upper_q.data(), rows.inv_diag_q.data()};
   const int32_t* cc[4] = {cols.fir_q.data(), cols.lower_q.data(), cols.upper_q.data(), cols.inv_diag_q.data()};
   std::vector<int32_t> work(layout.elements());

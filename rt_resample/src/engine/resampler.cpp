@@ -193,6 +193,7 @@ struct Resampler::Impl {
   // Gather task t: a band of output rows of every grid.
   void gather_band(int task, int tasks) {
     Scratch& s = scratch[std::size_t(task)];
+    const int bytes = sample_bytes(format);
     for (Grid& g : grids) {
       const int H = g.map.height(), W = g.map.width();
       const int j0 = int(int64_t(H) * task / tasks), j1 = int(int64_t(H) * (task + 1) / tasks);
@@ -221,7 +222,16 @@ struct Resampler::Impl {
             const ChannelPlace& pl = g.places[c];
             uint8_t* dst = out.plane[pl.plane] + std::ptrdiff_t(j) * out.stride[pl.plane] + pl.offset +
                            std::ptrdiff_t(x0) * pl.step;
-            if (sample_bytes(format) == 2) {
+            if (bytes == 4) {
+              // float32 samples: the gather's values as they are (no rounding, no clamping).
+              if (pl.step == 4) {
+                std::memcpy(dst, rf[c] + x0, std::size_t(n) * 4);
+              } else {
+                for (int i = 0; i < n; ++i) std::memcpy(dst + std::ptrdiff_t(i) * pl.step, rf[c] + x0 + i, 4);
+              }
+              continue;
+            }
+            if (bytes == 2) {
               for (int i = 0; i < n; ++i) {
                 const float v = std::nearbyint(std::min(std::max(rf[c][x0 + i], 0.0f), 65535.0f));
                 const uint16_t u = uint16_t(v);
@@ -282,8 +292,9 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
   m.out_h = map.height;
   m.arithmetic = options.arithmetic;
   if (m.arithmetic == Arithmetic::kAuto) m.arithmetic = Arithmetic::kFloat;
-  if (m.arithmetic == Arithmetic::kFixed && format == PixelFormat::kGray16)
-    throw std::invalid_argument("Resampler: the fixed-point path is for 8-bit formats; gray16 uses float");
+  if (m.arithmetic == Arithmetic::kFixed && (format == PixelFormat::kGray16 || format == PixelFormat::kGrayF32))
+    throw std::invalid_argument(std::string("Resampler: the fixed-point path is for 8-bit formats; ") +
+                                pixel_format_name(format) + " uses float");
 
   // Grids and where their channels live in a frame.
   struct GridSpec {
@@ -295,6 +306,7 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
   switch (format) {
     case PixelFormat::kGray8: specs.push_back({in_width, in_height, map, {{0, 0, 1}}}); break;
     case PixelFormat::kGray16: specs.push_back({in_width, in_height, map, {{0, 0, 2}}}); break;
+    case PixelFormat::kGrayF32: specs.push_back({in_width, in_height, map, {{0, 0, 4}}}); break;
     case PixelFormat::kRgb24:
     case PixelFormat::kBgr24: specs.push_back({in_width, in_height, map, {{0, 0, 3}, {0, 1, 3}, {0, 2, 3}}}); break;
     case PixelFormat::kRgba32:
@@ -383,6 +395,10 @@ void Resampler::process(const ConstFrameView& in, const FrameView& out) {
   for (int p = 0; p < planes; ++p) {
     if (!in.plane[p] || !out.plane[p]) throw std::invalid_argument("Resampler::process: null plane");
   }
+  if (m.format == PixelFormat::kGrayF32 &&
+      ((reinterpret_cast<uintptr_t>(in.plane[0]) | reinterpret_cast<uintptr_t>(out.plane[0]) |
+        uintptr_t(in.stride[0]) | uintptr_t(out.stride[0])) % 4) != 0)
+    throw std::invalid_argument("Resampler::process: grayf32 rows must be 4-byte aligned");
   m.in = in;
   m.out = out;
   const auto t0 = Clock::now();
@@ -416,7 +432,8 @@ namespace {
 int format_channels(PixelFormat f) {
   switch (f) {
     case PixelFormat::kGray8:
-    case PixelFormat::kGray16: return 1;
+    case PixelFormat::kGray16:
+    case PixelFormat::kGrayF32: return 1;
     case PixelFormat::kRgb24:
     case PixelFormat::kBgr24: return 3;
     case PixelFormat::kRgba32: return 4;
@@ -438,7 +455,8 @@ void check_view(const ImageView<T>& v, PixelFormat f, const char* which) {
 
 void Resampler::process(ImageView<const uint8_t> in, ImageView<uint8_t> out) {
   if (sample_bytes(impl_->format) != 1)
-    throw std::invalid_argument("Resampler::process: gray16 needs uint16 images");
+    throw std::invalid_argument(std::string("Resampler::process: ") + pixel_format_name(impl_->format) +
+                                " needs " + (impl_->format == PixelFormat::kGray16 ? "uint16" : "float") + " images");
   check_view<const uint8_t, uint8_t>(in, impl_->format, "input");
   check_view<uint8_t, uint8_t>(out, impl_->format, "output");
   ConstFrameView fi;
@@ -473,6 +491,26 @@ void Resampler::process(ImageView<const uint16_t> in, ImageView<uint16_t> out) {
   fo.height = out.height;
   fo.plane[0] = reinterpret_cast<uint8_t*>(out.data);
   fo.stride[0] = out.row_stride * 2;
+  process(fi, fo);
+}
+
+void Resampler::process(ImageView<const float> in, ImageView<float> out) {
+  if (impl_->format != PixelFormat::kGrayF32)
+    throw std::invalid_argument("Resampler::process: float images are for grayf32");
+  check_view<const float, float>(in, impl_->format, "input");
+  check_view<float, float>(out, impl_->format, "output");
+  ConstFrameView fi;
+  fi.format = impl_->format;
+  fi.width = in.width;
+  fi.height = in.height;
+  fi.plane[0] = reinterpret_cast<const uint8_t*>(in.data);
+  fi.stride[0] = in.row_stride * 4;
+  FrameView fo;
+  fo.format = impl_->format;
+  fo.width = out.width;
+  fo.height = out.height;
+  fo.plane[0] = reinterpret_cast<uint8_t*>(out.data);
+  fo.stride[0] = out.row_stride * 4;
   process(fi, fo);
 }
 

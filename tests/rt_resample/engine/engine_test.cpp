@@ -598,3 +598,114 @@ TEST_CASE("streaming prefilter: several vertical bands agree with the exact whol
     CHECK(worst_q <= 0.5 / (1 << q.coeff_bits) + 0.03);
   }
 }
+
+TEST_CASE("grayf32: float samples through the float path, unrounded and unclamped, against the reference") {
+  // Values well outside [0, 255] with fractional parts: the float format must neither round nor
+  // clamp (nor scale) them. w = 61 is no multiple of any vector length: the tails run too.
+  const int w = 61, h = 43, ow = 57, oh = 49;
+  auto img = test_image(w, h, 1, 255, 71);
+  for (std::size_t i = 0; i < img.size(); ++i) img[i] = img[i] * 3.7 - 300.0 + 0.001 * double(i % 97);
+  double lo = img[0], hi = img[0];
+  for (double v : img) lo = std::min(lo, v), hi = std::max(hi, v);
+  const double range = hi - lo;
+  const std::vector<float> in(img.begin(), img.end());
+  img.assign(in.begin(), in.end());  // the reference sees exactly the float samples
+  for (const char* name : {"sacht-published-quadratic", "bspline3", "bspline5", "keys"}) {
+    const KernelDef& k = kernel(name);
+    for (Border b : kBorders) {
+      CAPTURE(std::string(name));
+      CAPTURE(int(b));
+      const BorderSpec border{b, -123.25};
+      // The prefilter alone: SIMD kernel and its scalar definition against the double reference.
+      const PlaneLayout L = plane_layout_for(w, h, k.support);
+      const LinePlan rows(k, w, b), cols(k, h, b);
+      std::vector<float> simd(L.elements()), ref(L.elements()), scratch(prefilter_scratch_elements(L, cols));
+      const ChannelSource src{reinterpret_cast<const uint8_t*>(in.data()), std::ptrdiff_t(w) * 4, 4, 4};
+      prefilter_f32(src, rows, cols, L, simd.data(), scratch.data());
+      er::prefilter_f32(src, rows, cols, L, ref.data(), scratch.data());
+      std::vector<double> exact = img;
+      rr::prefilter(interleaved_view(exact.data(), w, h, 1), k, border);
+      double peak = 0;
+      for (double v : exact) peak = std::max(peak, std::fabs(v));
+      double worst_p = 0, worst_r = 0;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          worst_p = std::max(worst_p, std::fabs(simd[L.index(x, y)] - exact[std::size_t(y) * w + x]));
+          worst_r = std::max(worst_r, std::fabs(ref[L.index(x, y)] - exact[std::size_t(y) * w + x]));
+        }
+      CHECK(worst_p <= 1e-5 * peak);
+      CHECK(worst_r <= 1e-5 * peak);
+
+      // The whole Resampler, with a far-outside pixel (border rule / fill).
+      CoordMap raw = warp_map(ow, oh, w, h, 11.0, 0.97);
+      raw.x[7] = kOutsideCoordinate;
+      ResamplerOptions o;
+      o.border = border;
+      Resampler r(k, PixelFormat::kGrayF32, w, h, raw, o);
+      CHECK(r.arithmetic() == Arithmetic::kFloat);
+      std::vector<float> out(std::size_t(ow) * oh);
+      r.process(interleaved_view<const float>(in.data(), w, h, 1), interleaved_view(out.data(), ow, oh, 1));
+      const StaticMap map(raw, k.support, L, border);
+      const auto want = reference_output(img, w, h, 1, k, map.quantized_positions(), border);
+      double worst = 0;
+      bool below = false, above = false;
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        worst = std::max(worst, std::fabs(double(out[i]) - want[i]));
+        below = below || out[i] < 0.0f;
+        above = above || out[i] > 255.0f;
+      }
+      CHECK(worst <= 1e-4 * range);
+      CHECK(below);  // not clamped to [0, 255]
+      CHECK(above);
+      if (b == Border::kConstant) CHECK(out[7] == -123.25f);
+    }
+  }
+}
+
+TEST_CASE("grayf32: a strided float channel (step != 4) reads the same samples") {
+  // Channel 1 of interleaved float pairs: the prefilter's scalar load path.
+  const int w = 37, h = 29;
+  const auto img = test_image(w, h, 2, 255, 73);
+  const std::vector<float> pairs(img.begin(), img.end());
+  std::vector<float> plane1(std::size_t(w) * h);
+  for (std::size_t i = 0; i < plane1.size(); ++i) plane1[i] = pairs[2 * i + 1];
+  const KernelDef& k = kernel("sacht-published-quadratic");
+  const PlaneLayout L = plane_layout_for(w, h, k.support);
+  const LinePlan rows(k, w, Border::kHalfSymmetric), cols(k, h, Border::kHalfSymmetric);
+  std::vector<float> a(L.elements()), b(L.elements()), scratch(prefilter_scratch_elements(L, cols));
+  const ChannelSource strided{reinterpret_cast<const uint8_t*>(pairs.data()) + 4, std::ptrdiff_t(w) * 8, 8, 4};
+  const ChannelSource planar{reinterpret_cast<const uint8_t*>(plane1.data()), std::ptrdiff_t(w) * 4, 4, 4};
+  prefilter_f32(strided, rows, cols, L, a.data(), scratch.data());
+  prefilter_f32(planar, rows, cols, L, b.data(), scratch.data());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, double(std::fabs(a[i] - b[i])));
+  CHECK(worst <= 1e-5 * 255);
+}
+
+TEST_CASE("grayf32: fixed point refuses float samples with a message") {
+  const KernelDef& k = kernel("bspline3");
+  const CoordMap map = warp_map(10, 10, 10, 10, 0, 1);
+  ResamplerOptions o;
+  o.arithmetic = Arithmetic::kFixed;
+  CHECK_THROWS_WITH_AS(Resampler(k, PixelFormat::kGrayF32, 10, 10, map, o), doctest::Contains("grayf32 uses float"),
+                       std::invalid_argument);
+  const PlaneLayout L = plane_layout_for(10, 10, k.support);
+  const LinePlan rows(k, 10, Border::kHalfSymmetric), cols(k, 10, Border::kHalfSymmetric);
+  const FixedFormat q = fixed_format_for(rows, cols, 14);
+  std::vector<float> f(100, 1.0f);
+  std::vector<int32_t> scratch(prefilter_scratch_elements(L, cols));
+  std::vector<int16_t> plane(L.elements());
+  const ChannelSource src{reinterpret_cast<const uint8_t*>(f.data()), 40, 4, 4};
+  CHECK_THROWS_AS(prefilter_fixed(src, rows, cols, q, L, scratch.data(), plane.data()), std::invalid_argument);
+  CHECK_THROWS_AS(er::prefilter_fixed(src, rows, cols, q, L, scratch.data(), plane.data()), std::invalid_argument);
+  PixelFormat parsed = PixelFormat::kGray8;
+  CHECK(parse_pixel_format("GrayF32", &parsed));
+  CHECK(parsed == PixelFormat::kGrayF32);
+  CHECK(sample_bytes(PixelFormat::kGrayF32) == 4);
+  CHECK(packed_frame_bytes(PixelFormat::kGrayF32, 5, 3) == 60);
+  // A uint8 image for a float Resampler is refused, not misread.
+  Resampler r(k, PixelFormat::kGrayF32, 10, 10, map);
+  std::vector<uint8_t> a(100), b(100);
+  CHECK_THROWS_AS(r.process(interleaved_view<const uint8_t>(a.data(), 10, 10, 1), interleaved_view(b.data(), 10, 10, 1)),
+                  std::invalid_argument);
+}

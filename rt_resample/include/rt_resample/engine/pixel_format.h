@@ -7,6 +7,8 @@
 //   kNv12    a Y plane, then a plane of interleaved U,V bytes at half width and half height, 4:2:0
 //            with MPEG-2 siting (co-sited horizontally, centred vertically between two luma rows)
 //   kGray16  one native-endian uint16 per pixel
+//   kGrayF32 one native-endian float32 per pixel (float path only: read into the float prefilter
+//            as they are, written unrounded and unclamped; rows 4-byte aligned)
 // Planar chroma is resampled on its own grid: the luma map is carried to chroma coordinates with
 // the format's siting (see docs/engine.md), never by resampling chroma at luma resolution.
 #pragma once
@@ -18,14 +20,15 @@
 namespace rt_resample {
 namespace engine {
 
-enum class PixelFormat { kGray8, kRgb24, kBgr24, kRgba32, kYuyv, kNv12, kGray16 };
+// New formats are appended, so the values of the existing ones keep their meaning.
+enum class PixelFormat { kGray8, kRgb24, kBgr24, kRgba32, kYuyv, kNv12, kGray16, kGrayF32 };
 
-// "gray8", "rgb24", "bgr24", "rgba32", "yuyv", "nv12", "gray16".
+// "gray8", "rgb24", "bgr24", "rgba32", "yuyv", "nv12", "gray16", "grayf32".
 const char* pixel_format_name(PixelFormat format);
-// The names above (any case, also "grey", "gray"); false for an unknown name.
+// The names above (any case, also "grey", "gray", "grey16", "greyf32"); false for an unknown name.
 bool parse_pixel_format(std::string_view name, PixelFormat* format);
 
-// Bytes per sample element (2 for kGray16, else 1).
+// Bytes per sample element (2 for kGray16, 4 for kGrayF32, else 1).
 int sample_bytes(PixelFormat format);
 
 // Width/height restrictions of the format: empty when w x h is valid, else why not (YUYV needs an

@@ -55,7 +55,7 @@ struct StageTimes {
 class Resampler {
  public:
   // Throws std::invalid_argument with a message naming the problem (invalid kernel, size not
-  // allowed by the format, empty or inconsistent map, fixed point asked for 16-bit samples,
+  // allowed by the format, empty or inconsistent map, fixed point asked for 16-bit or float samples,
   // threads < 1, non-finite map coordinates).
   Resampler(const KernelDef& kernel, PixelFormat format, int in_width, int in_height,
             const CoordMap& map, const ResamplerOptions& options = {});
@@ -70,6 +70,8 @@ class Resampler {
   void process(ImageView<const uint8_t> in, ImageView<uint8_t> out);
   // kGray16.
   void process(ImageView<const uint16_t> in, ImageView<uint16_t> out);
+  // kGrayF32 (float path; output unrounded and unclamped).
+  void process(ImageView<const float> in, ImageView<float> out);
 
   PixelFormat format() const;
   Arithmetic arithmetic() const;  // resolved (never kAuto)

@@ -22,8 +22,9 @@
 namespace rt_resample {
 namespace engine {
 
-// One channel of a frame as the prefilter reads it: sample (x, y) is the 8-bit (bytes == 1) or
-// native-endian 16-bit (bytes == 2) value at base + y * row_stride + x * step (all in bytes).
+// One channel of a frame as the prefilter reads it: sample (x, y) is the 8-bit (bytes == 1),
+// native-endian 16-bit (bytes == 2) or float32 (bytes == 4; prefilter_f32 only, 4-byte aligned)
+// value at base + y * row_stride + x * step (all in bytes).
 struct ChannelSource {
   const uint8_t* base = nullptr;
   std::ptrdiff_t row_stride = 0;
