@@ -43,3 +43,35 @@ Point2 distort_point(const CameraModel& camera, double x, double y);
 PointMap undistort_rectify_map(const CameraModel& camera);
 
 }  // namespace rt_resample
+
+namespace rt_resample {
+
+// The new camera matrix (row-major 3x3) that trades the undistorted image's valid pixels against
+// its field of view, as OpenCV 4.6 computes it, for images of the calibration's size (camera.width x
+// camera.height, which must be known; the new size is that size):
+// - pinhole: cv::getOptimalNewCameraMatrix(K, D, size, alpha) (centerPrincipalPoint = false):
+//   alpha 0 keeps only valid pixels, 1 keeps every source pixel. OpenCV's 9x9 grid (points at
+//   x*W/8, y*H/8: up to W and H, not W-1, H-1), its inner / outer rectangles and its point
+//   undistortion (5 fixed iterations, tangential, rational, thin-prism and tilt terms, the
+//   icdist < 0 fallback) are replicated, including 4.6's float arithmetic (CV_32FC2 points,
+//   Rect_<float>, (W-1)/width in float): the matrix equals cv2's (bit for bit on the test cases).
+//   R is ignored (OpenCV's function has none), so with R != I alpha 0 does not guarantee valid pixels.
+//   Because the grid reaches W and H, alpha 0 output borders may sample up to ~1 px past the last
+//   source pixel on the right / bottom.
+// - fisheye: cv::fisheye::estimateNewCameraMatrixForUndistortRectify(K, D, size, camera.R,
+//   balance = alpha, new_size = size, fov_scale = 1): the four edge midpoints (w/2 and h/2 are
+//   integer halves), fisheye::undistortPoints (Newton, 10 iterations, eps 1e-8), 4.6's aspect
+//   handling (it scales the centre's x by fx/fy: later OpenCV differs when fx != fy).
+// Unlike OpenCV, K's skew K(0,1) is honoured when undistorting (no change when it is 0) and the
+// result has no skew (OpenCV would copy K(0,1) into it). Throws std::invalid_argument for an invalid
+// camera, an unknown size, alpha outside [0, 1] or NaN, a fisheye edge midpoint whose undistortion
+// does not converge (OpenCV would use (-1e6, -1e6)), or a degenerate result (folded border,
+// non-finite or non-positive focal length).
+std::array<double, 9> optimal_new_camera_matrix(const CameraModel& camera, double alpha);
+
+// `camera` with its new camera matrix P chosen by alpha: alpha < 0 keeps the file's P (K when it
+// has none: the front ends' default; no size needed), else P = optimal_new_camera_matrix(camera,
+// alpha). R, K and the distortion stay. Throws std::invalid_argument for NaN or alpha > 1.
+CameraModel with_alpha(const CameraModel& camera, double alpha);
+
+}  // namespace rt_resample

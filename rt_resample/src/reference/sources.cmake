@@ -9,6 +9,7 @@ target_sources(rt_resample PRIVATE
 target_sources(rt_resample PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/warps.cpp
   ${CMAKE_CURRENT_LIST_DIR}/camera_model.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/optimal_new_camera_matrix.cpp
   ${CMAKE_CURRENT_LIST_DIR}/config_tree.cpp
   ${CMAKE_CURRENT_LIST_DIR}/calibration.cpp
 )

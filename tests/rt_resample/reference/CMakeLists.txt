@@ -1,7 +1,7 @@
 # Suites of the double reference path, warps, camera maps, calibration, image files, rt-warp.
 # rt_resample_reference_tests depends on rt_resample alone (also runs on aarch64 under qemu).
 qiwarp_add_doctest(NAME rt_resample_reference_tests PORTABLE
-  SOURCES reference_core_test.cpp warps_camera_test.cpp generated_kernels_test.cpp
+  SOURCES reference_core_test.cpp warps_camera_test.cpp generated_kernels_test.cpp new_camera_matrix_test.cpp
   LIBS rt_resample
   LABELS rt_resample)
 
