@@ -116,10 +116,11 @@ TEST_CASE("warp settings: resolve gives the engine's types and refuses what was 
 }
 
 TEST_CASE("warp settings: alpha chooses the new camera matrix of the undistortion") {
-  // The bundled 1280x720 calibration has barrel distortion: with the file's K the corners of the
-  // output fall outside the input; alpha 0 keeps only valid pixels (OpenCV's grid is 9x9, so a
-  // fraction of a pixel may still be missed between its points); alpha 1 keeps every source pixel,
-  // so parts of the output border show no source at all.
+  // The bundled 1280x720 calibration has barrel distortion: with the file's K every output pixel
+  // sees the source (the corners are pulled inwards) but the source's edges are cropped away.
+  // alpha 0 keeps only valid pixels and as many as can be (OpenCV's 9x9 grid reaches x = W, so up to
+  // about a pixel past the last column may be sampled: margin 1.25); alpha 1 keeps every source
+  // pixel, so parts of the output border see no source at all.
   const Size in{1280, 720};
   WarpSettings s;
   std::string d_k, d0, d1;
@@ -128,15 +129,24 @@ TEST_CASE("warp settings: alpha chooses the new camera matrix of the undistortio
   const auto m0 = build_warp_map(resolve(s), in, &d0);
   set_warp_setting(s, "alpha", "1");
   const auto m1 = build_warp_map(resolve(s), in, &d1);
+  CHECK(d_k.find("alpha") == std::string::npos);
   CHECK(d0.find("alpha 0") != std::string::npos);
   CHECK(d1.find("alpha 1") != std::string::npos);
-  CHECK(border_pixels_outside(m0, in, 0.5) == 0);
-  CHECK(border_pixels_outside(m_k, in, 0.5) > 0);
-  CHECK(border_pixels_outside(m1, in, 0.5) > border_pixels_outside(m_k, in, 0.5));
-  // alpha 1 reaches (nearly) every input column and row: the map's in-image samples span the input.
-  double xmin = 1e9, xmax = -1e9;
-  for (size_t i = 0; i < m1.x.size(); ++i)
-    if (std::isfinite(m1.x[i]) && m1.x[i] > -1 && m1.x[i] < in.width) xmin = std::min(xmin, m1.x[i]), xmax = std::max(xmax, m1.x[i]);
-  CHECK(xmin < 1.0);
-  CHECK(xmax > in.width - 2.0);
+  CHECK(border_pixels_outside(m_k, in, 0.5) == 0);
+  CHECK(border_pixels_outside(m0, in, 1.25) == 0);
+  CHECK(border_pixels_outside(m1, in, 0.5) > 100);
+  // The input columns the map reaches: alpha 1 all of them; alpha 0 too (its valid rectangle
+  // touches the source's edges at mid-height); K, whose focal length stays, crops them.
+  auto column_span = [&](const rt_resample::CoordMap& m) {
+    double lo = 1e9, hi = -1e9;
+    for (size_t i = 0; i < m.x.size(); ++i)
+      if (m.x[i] > -1 && m.x[i] < in.width && m.y[i] > -1 && m.y[i] < in.height)
+        lo = std::min(lo, m.x[i]), hi = std::max(hi, m.x[i]);
+    return hi - lo;
+  };
+  CHECK(column_span(m1) > in.width - 3.0);
+  CHECK(column_span(m_k) < column_span(m1) - 10.0);
+  CHECK(column_span(m0) > in.width - 3.0);
+  MESSAGE("input columns reached: alpha 1 " << column_span(m1) << ", K " << column_span(m_k) << ", alpha 0 "
+                                            << column_span(m0));
 }
