@@ -18,3 +18,8 @@ include(src/engine/sources.cmake)
 if(NOT QIWARP_PORTABLE_ONLY)
   add_subdirectory(tools)
 endif()
+
+# The Python module qiwarp (QIWARP_BUILD_PYTHON; a host build only: it links the host's Python).
+if(NOT QIWARP_PORTABLE_ONLY AND NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(python)
+endif()

@@ -12,3 +12,6 @@ if(NOT QIWARP_PORTABLE_ONLY)
   add_subdirectory(meshfix_vol)
   add_subdirectory(meshfix_vol_map)
 endif()
+if(TARGET qiwarp_python)
+  add_subdirectory(python)  # pytest suites of the Python module qiwarp
+endif()
