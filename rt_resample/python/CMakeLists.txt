@@ -37,8 +37,9 @@ set_target_properties(qiwarp_python PROPERTIES
 target_link_libraries(qiwarp_python PRIVATE rt_resample)
 qiwarp_target_warnings(qiwarp_python)
 
-# The pure-Python half beside the extension in the build tree (re-copied when it changes).
-configure_file(qiwarp/__init__.py ${PROJECT_BINARY_DIR}/python/qiwarp/__init__.py COPYONLY)
+# The pure-Python half beside the extension in the build tree, with the project version written
+# in (configure_file re-runs when the file changes); the same file is installed.
+configure_file(qiwarp/__init__.py ${PROJECT_BINARY_DIR}/python/qiwarp/__init__.py @ONLY)
 set(QIWARP_PYTHON_BUILD_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "PYTHONPATH of the built qiwarp package")
 set(QIWARP_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "the interpreter qiwarp is built for")
 
@@ -55,6 +56,6 @@ set(QIWARP_PYTHON_INSTALL_DIR ${_qiwarp_py_dir} CACHE STRING
 
 if(QIWARP_INSTALL)
   install(TARGETS qiwarp_python LIBRARY DESTINATION ${QIWARP_PYTHON_INSTALL_DIR}/qiwarp COMPONENT Python)
-  install(FILES qiwarp/__init__.py DESTINATION ${QIWARP_PYTHON_INSTALL_DIR}/qiwarp COMPONENT Python)
+  install(FILES ${PROJECT_BINARY_DIR}/python/qiwarp/__init__.py DESTINATION ${QIWARP_PYTHON_INSTALL_DIR}/qiwarp COMPONENT Python)
   qiwarp_install_rpath(qiwarp_python ${QIWARP_PYTHON_INSTALL_DIR}/qiwarp)
 endif()

@@ -281,7 +281,12 @@ class PyResampler {
     o.border = border;
     o.threads = threads;
     o.arithmetic = parse_arithmetic(arithmetic);
-    engine_ = std::make_unique<re::Resampler>(kernel_by_name(kernel), format_, in_.width, in_.height, map, o);
+    const rr::KernelDef& k = kernel_by_name(kernel);
+    {
+      // Compiling the static map is engine work too (a full pass over the map): no GIL needed.
+      py::gil_scoped_release nogil;
+      engine_ = std::make_unique<re::Resampler>(k, format_, in_.width, in_.height, map, o);
+    }
     if (!native_) {
       const std::size_t b = std::size_t(dtype_bytes(dtype));
       in_plane_.resize(b * std::size_t(in_.width) * in_.height);

@@ -222,6 +222,10 @@ def test_bad_input_raises_with_a_message():
     bad[0, 1] = np.inf
     with pytest.raises(ValueError, match=r"map_y\[0, 1\] is not finite"):
         qiwarp.remap(src, mx, bad)
+    bad = mx.copy()
+    bad[2, 3] = 1e9
+    with pytest.raises(ValueError, match=r"out-of-range map coordinate at output pixel \(3, 2\)"):
+        qiwarp.remap(src, bad, my)
     with pytest.raises(ValueError, match="unknown kernel 'lanczos9'.*sacht-quadratic"):
         qiwarp.remap(src, mx, my, kernel="lanczos9")
     with pytest.raises(ValueError, match="unknown border"):

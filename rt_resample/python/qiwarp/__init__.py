@@ -22,7 +22,7 @@ import os as _os
 
 from . import _qiwarp
 
-__version__ = "0.1.0"
+__version__ = "@PROJECT_VERSION@"  # the project version, written in by CMake (configure_file)
 
 __all__ = [
     "remap",
