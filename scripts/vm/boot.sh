@@ -10,8 +10,11 @@ initrd=${2:?missing INITRAMFS}
 log=${3:?missing LOG}
 limit=${4:-300}
 qemu=$(command -v qemu-system-x86_64) || { echo "boot: qemu-system-x86_64 not found (apt-get install qemu-system-x86)" >&2; exit 1; }
+# Software emulation by default: a /dev/kvm that opens is no proof that KVM works (on this CI's
+# machines a nested /dev/kvm is writable, yet the guest hangs in SeaBIOS until the timeout).
+# QIWARP_VM_ACCEL=kvm opts in where KVM is known to work.
 accel=tcg,thread=multi
-[ -w /dev/kvm ] && accel=kvm
+[ "${QIWARP_VM_ACCEL:-tcg}" = kvm ] && [ -w /dev/kvm ] && accel=kvm
 cpus=$(nproc); [ "$cpus" -gt 2 ] && cpus=2
 start=$(date +%s%N)
 timeout --signal=KILL "$limit" "$qemu" -accel "$accel" -cpu max -smp "$cpus" -m 768 \
