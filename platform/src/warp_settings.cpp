@@ -185,12 +185,29 @@ ResolvedWarp resolve(const WarpSettings& s) {
 }
 
 std::string warp_settings_help() {
+  // rt-camera's layout: the option in the first 20 columns (a longer one gets its own line), the
+  // text wrapped at 100 columns and indented under itself.
+  constexpr std::size_t kIndent = 20, kWidth = 100;
   std::string out;
   for (const auto& row : warp_setting_table()) {
-    std::string head = std::string("  --") + row.name + " " + row.value_name;
-    head.resize(std::max<std::size_t>(head.size() + 1, 26), ' ');
+    std::string line = std::string("  --") + row.name + " " + row.value_name;
+    if (line.size() >= kIndent) {
+      out += line + "\n";
+      line.clear();
+    }
+    line.resize(kIndent, ' ');
     const std::string def = warp_setting_default(row.name);
-    out += head + row.help + "   [" + (def.empty() ? "none" : def) + "]\n";
+    std::istringstream words(std::string(row.help) + "   [" + (def.empty() ? "none" : def) + "]");
+    bool first = true;
+    for (std::string w; words >> w; first = false) {
+      if (!first && line.size() + 1 + w.size() > kWidth) {
+        out += line + "\n";
+        line.assign(kIndent, ' ');
+        first = true;
+      }
+      line += (first ? "" : " ") + w;
+    }
+    out += line + "\n";
   }
   return out;
 }
