@@ -107,3 +107,14 @@ def test_resampler_errors():
     with pytest.raises(ValueError, match="unknown kernel"):
         qiwarp.Resampler("cubic", (25, 35), np.uint8, mx, my)
     assert "bspline3" in repr(r) and "bspline3" in r.describe()
+
+
+def test_positional_arguments_follow_the_documented_order():
+    # Resampler(kernel, src_shape, dtype, map_x, map_y, border, threads, arithmetic, fill=...)
+    src = textured(30, 40, 4, np.uint8)
+    mx, my = affine_maps(30, 40, 30, 40, degrees=30.0, scale=0.7)
+    r = qiwarp.Resampler("omoms3", src.shape, np.uint8, mx, my, "constant", 2, "float", fill=9)
+    assert (r.border, r.threads, r.arithmetic, r.fill) == ("constant", 2, "float", 9.0)
+    got = r.process(src)
+    assert np.array_equal(got, qiwarp.remap(src, mx, my, "omoms3", "constant", 9))
+    assert (got == 9).all(axis=-1).any()  # the rotation leaves corners outside: filled

@@ -68,11 +68,11 @@ def remap(src, map_x, map_y, kernel=_DEFAULT_KERNEL, border=_DEFAULT_BORDER, fil
 class Resampler(_qiwarp.Resampler):
     """A prepared warp for a stream of frames: the map is compiled once, process() runs per frame.
 
-    Resampler(kernel, src_shape, dtype, map_x, map_y, border="half-symmetric", fill=0,
-              threads=1, arithmetic="auto")
+    Resampler(kernel, src_shape, dtype, map_x, map_y, border="half-symmetric", threads=1,
+              arithmetic="auto", fill=0)
 
     kernel: a name of kernels(). src_shape: (H, W) or (H, W, C), C in (1, 3, 4). dtype: uint8,
-    uint16 or float32 (anything numpy.dtype() accepts). map_x, map_y: as for remap().
+    uint16 or float32 (anything numpy.dtype() accepts). map_x, map_y, border, fill: as for remap().
     threads: engine worker threads (the output is bit-identical for any count). arithmetic:
     "auto" (= "float"), "float", or "fixed" (8-bit only: fixed-point prefilter and gather).
 
@@ -84,8 +84,8 @@ class Resampler(_qiwarp.Resampler):
     describe() names the engine configuration.
     """
 
-    def __init__(self, kernel, src_shape, dtype, map_x, map_y, border=_DEFAULT_BORDER, fill=0,
-                 threads=1, arithmetic="auto"):
+    def __init__(self, kernel, src_shape, dtype, map_x, map_y, border=_DEFAULT_BORDER, threads=1,
+                 arithmetic="auto", fill=0):
         super().__init__(str(kernel), src_shape, dtype, map_x, map_y, str(border), float(fill),
                          int(threads), str(arithmetic))
 
