@@ -18,13 +18,16 @@ if(NOT QIWARP_AARCH64_CXX OR NOT QIWARP_QEMU_AARCH64 OR NOT EXISTS ${_hwy_arm64}
 endif()
 
 include(ExternalProject)
-set(_dir ${CMAKE_BINARY_DIR}/aarch64)
+set(_dir ${PROJECT_BINARY_DIR}/aarch64)
 ExternalProject_Add(rt_resample_aarch64
-  SOURCE_DIR ${CMAKE_SOURCE_DIR}
+  SOURCE_DIR ${PROJECT_SOURCE_DIR}
   BINARY_DIR ${_dir}
-  CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${CMAKE_SOURCE_DIR}/cmake/toolchain-aarch64.cmake
+  CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/toolchain-aarch64.cmake
              -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
              -DQIWARP_PORTABLE_ONLY=ON
+             # Static, as the embedded core is linked; no bindings (host-only packages).
+             -DQIWARP_BUILD_SHARED=OFF -DQIWARP_INSTALL=OFF
+             -DQIWARP_BUILD_GSTREAMER=OFF -DQIWARP_BUILD_PYTHON=OFF
   INSTALL_COMMAND ""
   BUILD_ALWAYS ON)   # the sources are this tree: let the inner build decide what is stale
 

@@ -5,7 +5,7 @@
 # libstdc++'s #include_next <stdlib.h> and mixes in host C headers, so a cross build sees only the
 # one subfolder it needs, through a link in the build tree.
 function(qiwarp_cross_header_dir out_var subdir)
-  set(root ${CMAKE_BINARY_DIR}/cross-headers/${subdir})
+  set(root ${PROJECT_BINARY_DIR}/cross-headers/${subdir})
   if(NOT EXISTS ${root}/${subdir})
     file(MAKE_DIRECTORY ${root})
     file(CREATE_LINK /usr/include/${subdir} ${root}/${subdir} SYMBOLIC)

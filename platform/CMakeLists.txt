@@ -10,7 +10,7 @@ pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 find_package(Threads REQUIRED)
 
-add_library(rt_platform_core STATIC
+qiwarp_add_library(rt_platform_core
   src/pixel_format.cpp
   src/frame_decoder.cpp
   src/latency_stats.cpp
@@ -22,8 +22,9 @@ add_library(rt_platform_core STATIC
   src/v4l2_capture.cpp
   src/v4l2_output.cpp
   src/warp_processor.cpp
+  src/warp_settings.cpp
 )
-target_include_directories(rt_platform_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rt_platform_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(rt_platform_core PUBLIC rt_resample Threads::Threads PRIVATE PkgConfig::TURBOJPEG)
 qiwarp_target_warnings(rt_platform_core)
 target_compile_definitions(rt_platform_core PRIVATE
@@ -42,14 +43,14 @@ else()
   message(STATUS "rt_resample engine not in this build: rt-camera warps on the reference path")
 endif()
 
-add_library(rt_platform
+qiwarp_add_library(rt_platform
   src/libcamera_cameras.cpp
   src/libcamera_source.cpp
   src/image_sources.cpp
   src/image_file.cpp          # still-image files (owned by the core issue, used by rt-warp)
 )
 target_link_libraries(rt_platform PRIVATE PkgConfig::LIBPNG)
-target_include_directories(rt_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rt_platform PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(rt_platform PUBLIC rt_platform_core rt_resample)
 if(LIBCAMERA_FOUND)
   target_link_libraries(rt_platform PRIVATE PkgConfig::LIBCAMERA)
@@ -58,6 +59,12 @@ else()
   message(STATUS "libcamera not found: rt-camera is built without the libcamera source")
 endif()
 qiwarp_target_warnings(rt_platform)
+
+qiwarp_install_headers(${CMAKE_CURRENT_SOURCE_DIR}/include)
+if(QIWARP_INSTALL)
+  # The bundled calibrations, for --calib and as examples (rt-camera's default is compiled in).
+  install(DIRECTORY data/ DESTINATION ${QIWARP_INSTALL_DATADIR} FILES_MATCHING PATTERN "*.yml")
+endif()
 
 
 add_subdirectory(tools)

@@ -6,11 +6,16 @@ target_include_directories(qiwarp_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/s
 qiwarp_target_warnings(qiwarp_test_main)
 
 add_subdirectory(rt_resample)
-if(NOT QIWARP_PORTABLE_ONLY)
+if(QIWARP_BUILD_PLATFORM)
   add_subdirectory(platform)
+endif()
+if(QIWARP_BUILD_MESH)
   add_subdirectory(qi_design)
   add_subdirectory(meshfix_vol)
   add_subdirectory(meshfix_vol_map)
+endif()
+if(QIWARP_INSTALL AND NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(package)  # installs this build and builds consumers against it
 endif()
 if(TARGET qiwarp_python)
   add_subdirectory(python)  # pytest suites of the Python module qiwarp

@@ -1,5 +1,5 @@
 # qi_design: the quasi-interpolator optimizer (thesis ch. III) and the qi-design tool.
-add_library(qi_design STATIC
+qiwarp_add_library(qi_design
   src/admissibility.cpp
   src/baseline_kernels.cpp
   src/error_kernel.cpp
@@ -17,7 +17,8 @@ add_library(qi_design STATIC
   src/spectral_factorization.cpp
   src/write_kernel_files.cpp
 )
-target_include_directories(qi_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(qi_design PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+qiwarp_install_headers(${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)
 target_link_libraries(qi_design PUBLIC Eigen3::Eigen Threads::Threads)
 qiwarp_target_warnings(qi_design)
@@ -26,6 +27,8 @@ add_executable(qi-design qi_design_main.cpp)
 target_link_libraries(qi-design PRIVATE qi_design)
 target_compile_definitions(qi-design PRIVATE QI_DESIGN_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 qiwarp_target_warnings(qi-design)
+# Installed too; only --regenerate uses QI_DESIGN_SOURCE_ROOT (it rewrites the source tree's files).
+qiwarp_install_programs(qi-design)
 
 # qi-kernels: the full search; rewrites the committed rt_resample/generated/qi_kernels.{h,json}
 # (atomically, only when the whole run succeeded) and docs/kernels/.

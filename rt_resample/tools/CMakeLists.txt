@@ -2,3 +2,4 @@
 add_executable(rt-warp rt_warp_main.cpp)
 target_link_libraries(rt-warp PRIVATE rt_resample rt_platform)
 qiwarp_target_warnings(rt-warp)
+qiwarp_install_programs(rt-warp)

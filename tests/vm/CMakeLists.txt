@@ -11,7 +11,7 @@ target_link_libraries(vivid_vm_test PRIVATE qiwarp_test_main rt_platform_core)
 qiwarp_target_warnings(vivid_vm_test)
 
 add_test(NAME platform_vm_vivid
-  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/vm/run-vivid-test.sh ${CMAKE_BINARY_DIR}/vm
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/vm/run-vivid-test.sh ${PROJECT_BINARY_DIR}/vm
           $<TARGET_FILE:vivid_vm_test> --duration=true -- ${PROJECT_SOURCE_DIR}/platform/data/vivid-640x480.yml)
 # qemu itself is bounded by QIWARP_VM_TIMEOUT (300 s, scripts/vm/boot.sh); this is the backstop.
 # RUN_SERIAL: vivid paces frames by wall time, so a starved emulator would skip sequence numbers.

@@ -2,7 +2,7 @@
 # and the applications (meshfix-vol II). Owned by that issue.
 # CGAL is in two translation units only: exact_orientation.cpp (the map) and
 # check_volume_mesh.cpp (the validator's own copy, which keeps it independent of the map).
-add_library(meshfix_vol_map STATIC
+qiwarp_add_library(meshfix_vol_map
   src/text_tokens.cpp
   src/tet_mesh_io.cpp
   src/read_surface_mesh.cpp
@@ -20,7 +20,8 @@ add_library(meshfix_vol_map STATIC
   src/heat_geodesic.cpp
   src/biharmonic_weights.cpp
   src/positive_winding_number_mesh.cpp)
-target_include_directories(meshfix_vol_map PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(meshfix_vol_map PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+qiwarp_install_headers(${CMAKE_CURRENT_SOURCE_DIR}/include)
 # meshfix_vol only for its TetGen input helper (tetrahedralize_surface) and, in the map, its exact
 # negative-winding check of V_0 (no map exists then); the validator uses none of it.
 target_link_libraries(meshfix_vol_map PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL tetgen::tetgen meshfix_vol)
@@ -35,8 +36,9 @@ qiwarp_target_warnings(meshfix-check)
 add_executable(meshfix-vol-apps tools/meshfix_vol_apps_main.cpp)
 target_link_libraries(meshfix-vol-apps PRIVATE meshfix_vol_map)
 qiwarp_target_warnings(meshfix-vol-apps)
+qiwarp_install_programs(meshfix-check meshfix-vol-apps)
 
-# Benchmark (not a test): Ω on a ~29k-face interpenetrating bar, wall and CPU seconds.
+# Benchmark (not a test, not installed): Ω on a ~29k-face interpenetrating bar, wall and CPU seconds.
 add_executable(meshfix-vol-map-bench bench/meshfix_vol_map_bench.cpp)
 target_link_libraries(meshfix-vol-map-bench PRIVATE meshfix_vol_map)
 qiwarp_target_warnings(meshfix-vol-map-bench)

@@ -5,7 +5,7 @@ qiwarp_add_doctest(NAME rt_resample_reference_tests PORTABLE
   LIBS rt_resample
   LABELS rt_resample)
 
-if(QIWARP_PORTABLE_ONLY)
+if(NOT TARGET rt_platform)  # image files and rt-warp need the platform
   return()
 endif()
 
@@ -16,15 +16,15 @@ qiwarp_add_doctest(NAME rt_warp_cli_tests
   LABELS rt_resample)
 target_compile_definitions(rt_warp_cli_tests PRIVATE
   RT_WARP_EXE="$<TARGET_FILE:rt-warp>"
-  QIWARP_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
+  QIWARP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 add_dependencies(rt_warp_cli_tests rt-warp)
 
 # The published PSNR numbers of the 30 x 12-degree rotation experiment (a few seconds).
 qiwarp_add_doctest(NAME rt_resample_quality_tests
-  SOURCES quality_published_test.cpp ${CMAKE_SOURCE_DIR}/bench/quality/quality_experiments.cpp
+  SOURCES quality_published_test.cpp ${PROJECT_SOURCE_DIR}/bench/quality/quality_experiments.cpp
   LIBS rt_platform
   LABELS rt_resample)
-target_include_directories(rt_resample_quality_tests PRIVATE ${CMAKE_SOURCE_DIR}/bench/quality)
+target_include_directories(rt_resample_quality_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench/quality)
 
 # Camera maps against OpenCV (test-only reference; OpenCV is linked into this executable only).
 find_package(OpenCV QUIET COMPONENTS core calib3d imgproc)
