@@ -16,6 +16,7 @@ constexpr NamedFormat kNames[] = {
     {"rgba32", PixelFormat::kRgba32}, {"yuyv", PixelFormat::kYuyv},   {"nv12", PixelFormat::kNv12},
     {"gray16", PixelFormat::kGray16}, {"grey", PixelFormat::kGray8},  {"gray", PixelFormat::kGray8},
     {"grey16", PixelFormat::kGray16}, {"grayf32", PixelFormat::kGrayF32}, {"greyf32", PixelFormat::kGrayF32},
+    {"i420", PixelFormat::kI420},     {"yu12", PixelFormat::kI420},
 };
 }  // namespace
 
@@ -48,6 +49,8 @@ const char* frame_size_problem(PixelFormat format, int width, int height) {
   if (format == PixelFormat::kYuyv && width % 2) return "YUYV needs an even width";
   if (format == PixelFormat::kNv12 && (width % 2 || height % 2))
     return "NV12 needs an even width and height";
+  if (format == PixelFormat::kI420 && (width % 2 || height % 2))
+    return "I420 needs an even width and height";
   return "";
 }
 
@@ -62,6 +65,7 @@ std::size_t bytes_per_pixel_plane0(PixelFormat f) {
     case PixelFormat::kNv12: return 1;
     case PixelFormat::kGray16: return 2;
     case PixelFormat::kGrayF32: return 4;
+    case PixelFormat::kI420: return 1;
   }
   return 1;
 }
@@ -77,6 +81,10 @@ BasicFrameView<Byte> packed(PixelFormat format, int width, int height, Byte* dat
   if (format == PixelFormat::kNv12) {
     f.plane[1] = data + f.stride[0] * height;
     f.stride[1] = width;  // width / 2 pairs of U,V bytes
+  } else if (format == PixelFormat::kI420) {
+    f.plane[1] = data + f.stride[0] * height;
+    f.stride[1] = f.stride[2] = width / 2;
+    f.plane[2] = f.plane[1] + f.stride[1] * (height / 2);
   }
   return f;
 }
@@ -84,7 +92,11 @@ BasicFrameView<Byte> packed(PixelFormat format, int width, int height, Byte* dat
 
 std::size_t packed_frame_bytes(PixelFormat format, int width, int height) {
   const std::size_t luma = bytes_per_pixel_plane0(format) * std::size_t(width) * height;
-  return format == PixelFormat::kNv12 ? luma + luma / 2 : luma;
+  return format == PixelFormat::kNv12 || format == PixelFormat::kI420 ? luma + luma / 2 : luma;
+}
+
+int plane_count(PixelFormat format) {
+  return format == PixelFormat::kNv12 ? 2 : format == PixelFormat::kI420 ? 3 : 1;
 }
 
 FrameView packed_frame(PixelFormat format, int width, int height, uint8_t* data) {

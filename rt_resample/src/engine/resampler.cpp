@@ -322,6 +322,12 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
       specs.push_back({in_width / 2, in_height / 2,
                        chroma_map(map, map.width / 2, map.height / 2, 2, 0.5), {{1, 0, 2}, {1, 1, 2}}});
       break;
+    case PixelFormat::kI420:
+      // NV12's chroma grid; U and V are two planar channels (no unpack, written row by row).
+      specs.push_back({in_width, in_height, map, {{0, 0, 1}}});
+      specs.push_back({in_width / 2, in_height / 2,
+                       chroma_map(map, map.width / 2, map.height / 2, 2, 0.5), {{1, 0, 1}, {2, 0, 1}}});
+      break;
   }
   // Scratch for the vector width of the target dispatch selects now (the CPU's widest unless a
   // narrower one is forced); process() refuses a wider target later instead of overrunning it.
@@ -391,7 +397,7 @@ void Resampler::process(const ConstFrameView& in, const FrameView& out) {
     throw std::invalid_argument("Resampler::process: output frame is " + std::to_string(out.width) + "x" +
                                 std::to_string(out.height) + ", the map gives " + std::to_string(m.out_w) +
                                 "x" + std::to_string(m.out_h));
-  const int planes = m.format == PixelFormat::kNv12 ? 2 : 1;
+  const int planes = plane_count(m.format);
   for (int p = 0; p < planes; ++p) {
     if (!in.plane[p] || !out.plane[p]) throw std::invalid_argument("Resampler::process: null plane");
   }

@@ -406,6 +406,125 @@ TEST_CASE("Resampler: YUYV and NV12 chroma is warped on its own grid with the fo
   }
 }
 
+TEST_CASE("Resampler: I420 equals NV12 with the chroma planes (de)interleaved, padded strides, any threads") {
+  // I420 shares NV12's chroma grid (the NV12 case above checks that grid against the reference),
+  // so its output must be NV12's byte for byte once U and V are split into two planes.
+  for (const char* name : {"sacht-published-quadratic", "bspline5"}) {
+    const KernelDef& k = kernel(name);
+    const int w = 52, h = 38, ow = 46, oh = 30;
+    const CoordMap map = warp_map(ow, oh, w, h, 11.0, 0.9);
+    const auto y_img = test_image(w, h, 1, 255, 41);
+    const auto uv_img = test_image(w / 2, h / 2, 2, 255, 42);
+    std::vector<uint8_t> nv12_in(packed_frame_bytes(PixelFormat::kNv12, w, h));
+    for (int i = 0; i < w * h; ++i) nv12_in[std::size_t(i)] = uint8_t(y_img[std::size_t(i)]);
+    for (std::size_t i = 0; i < uv_img.size(); ++i) nv12_in[std::size_t(w) * h + i] = uint8_t(uv_img[i]);
+    // I420 input with padded rows (stride > width) and the planes in separate buffers.
+    const int ys = w + 13, cs = w / 2 + 7;
+    std::vector<uint8_t> iy(std::size_t(ys) * h, 0xEE), iu(std::size_t(cs) * (h / 2), 0xEE), iv(iu.size(), 0xEE);
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) iy[std::size_t(j) * ys + i] = uint8_t(y_img[std::size_t(j) * w + i]);
+    for (int j = 0; j < h / 2; ++j)
+      for (int i = 0; i < w / 2; ++i) {
+        iu[std::size_t(j) * cs + i] = uint8_t(uv_img[(std::size_t(j) * (w / 2) + i) * 2]);
+        iv[std::size_t(j) * cs + i] = uint8_t(uv_img[(std::size_t(j) * (w / 2) + i) * 2 + 1]);
+      }
+    ConstFrameView in;
+    in.format = PixelFormat::kI420;
+    in.width = w;
+    in.height = h;
+    in.plane[0] = iy.data();
+    in.plane[1] = iu.data();
+    in.plane[2] = iv.data();
+    in.stride[0] = ys;
+    in.stride[1] = in.stride[2] = cs;
+    for (Arithmetic a : {Arithmetic::kFixed, Arithmetic::kFloat}) {
+      for (int threads : {1, 3}) {
+        CAPTURE(std::string(name));
+        CAPTURE(std::string(arithmetic_name(a)));
+        CAPTURE(threads);
+        ResamplerOptions o;
+        o.arithmetic = a;
+        o.threads = threads;
+        Resampler nv(k, PixelFormat::kNv12, w, h, map, o);
+        Resampler i4(k, PixelFormat::kI420, w, h, map, o);
+        std::vector<uint8_t> nv_out(packed_frame_bytes(PixelFormat::kNv12, ow, oh));
+        nv.process(packed_frame(PixelFormat::kNv12, w, h, static_cast<const uint8_t*>(nv12_in.data())),
+                   packed_frame(PixelFormat::kNv12, ow, oh, nv_out.data()));
+        // Packed I420 output, and a padded one (the padding must stay untouched).
+        std::vector<uint8_t> packed_out(packed_frame_bytes(PixelFormat::kI420, ow, oh));
+        g_allocations = 0;
+        g_count_allocations = true;
+        i4.process(in, packed_frame(PixelFormat::kI420, ow, oh, packed_out.data()));
+        g_count_allocations = false;
+        CHECK(g_allocations.load() == 0);
+        const int oys = ow + 5, ocs = ow / 2 + 3;
+        std::vector<uint8_t> py(std::size_t(oys) * oh, 0x5A), pu(std::size_t(ocs) * (oh / 2), 0x5A), pv(pu.size(), 0x5A);
+        FrameView out;
+        out.format = PixelFormat::kI420;
+        out.width = ow;
+        out.height = oh;
+        out.plane[0] = py.data();
+        out.plane[1] = pu.data();
+        out.plane[2] = pv.data();
+        out.stride[0] = oys;
+        out.stride[1] = out.stride[2] = ocs;
+        i4.process(in, out);
+        const std::size_t luma = std::size_t(ow) * oh, cw = std::size_t(ow / 2);
+        int bad = 0, bad_pad = 0;
+        for (int j = 0; j < oh; ++j)
+          for (int i = 0; i < oys; ++i) {
+            const uint8_t got = py[std::size_t(j) * oys + i];
+            if (i >= ow) bad_pad += got != 0x5A;
+            else bad += got != nv_out[std::size_t(j) * ow + i] || packed_out[std::size_t(j) * ow + i] != got;
+          }
+        for (int j = 0; j < oh / 2; ++j)
+          for (std::size_t i = 0; i < std::size_t(ocs); ++i) {
+            const uint8_t gu = pu[std::size_t(j) * ocs + i], gv = pv[std::size_t(j) * ocs + i];
+            if (i >= cw) {
+              bad_pad += (gu != 0x5A) + (gv != 0x5A);
+              continue;
+            }
+            const uint8_t wu = nv_out[luma + (j * cw + i) * 2], wv = nv_out[luma + (j * cw + i) * 2 + 1];
+            bad += (gu != wu) + (gv != wv);
+            bad += (packed_out[luma + j * cw + i] != wu) + (packed_out[luma + luma / 4 + j * cw + i] != wv);
+          }
+        CHECK(bad == 0);
+        CHECK(bad_pad == 0);
+      }
+    }
+  }
+}
+
+TEST_CASE("I420: plane layout, names and size rules") {
+  CHECK(packed_frame_bytes(PixelFormat::kI420, 8, 6) == 72);
+  std::vector<uint8_t> buf(72);
+  const FrameView f = packed_frame(PixelFormat::kI420, 8, 6, buf.data());
+  CHECK(f.plane[1] == buf.data() + 48);
+  CHECK(f.plane[2] == buf.data() + 60);
+  CHECK(f.stride[0] == 8);
+  CHECK(f.stride[1] == 4);
+  CHECK(f.stride[2] == 4);
+  CHECK(as_const(f).plane[2] == f.plane[2]);
+  CHECK(as_const(f).stride[2] == 4);
+  CHECK(plane_count(PixelFormat::kI420) == 3);
+  CHECK(plane_count(PixelFormat::kNv12) == 2);
+  CHECK(plane_count(PixelFormat::kRgb24) == 1);
+  PixelFormat p = PixelFormat::kGray8;
+  CHECK(parse_pixel_format("YU12", &p));
+  CHECK(p == PixelFormat::kI420);
+  CHECK(std::string(pixel_format_name(PixelFormat::kI420)) == "i420");
+  CHECK(std::string(frame_size_problem(PixelFormat::kI420, 8, 5)) == "I420 needs an even width and height");
+  const KernelDef& k = kernel("bspline3");
+  CHECK_THROWS_WITH_AS(Resampler(k, PixelFormat::kI420, 10, 9, warp_map(10, 10, 10, 9, 0, 1)),
+                       doctest::Contains("even width and height"), std::invalid_argument);
+  Resampler r(k, PixelFormat::kI420, 10, 10, warp_map(10, 10, 10, 10, 0, 1));
+  std::vector<uint8_t> a(150), b(150);
+  ConstFrameView in = packed_frame(PixelFormat::kI420, 10, 10, static_cast<const uint8_t*>(a.data()));
+  in.plane[2] = nullptr;
+  CHECK_THROWS_WITH_AS(r.process(in, packed_frame(PixelFormat::kI420, 10, 10, b.data())),
+                       doctest::Contains("null plane"), std::invalid_argument);
+}
+
 TEST_CASE("Resampler: bit-identical output for 1 and 4 threads, and no allocation per frame") {
   const KernelDef& k = kernel("sacht-published-quadratic");
   const int w = 96, h = 70;
