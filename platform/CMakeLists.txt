@@ -68,3 +68,6 @@ endif()
 
 
 add_subdirectory(tools)
+if(NOT QIWARP_BUILD_GSTREAMER STREQUAL "OFF")
+  add_subdirectory(gstreamer)  # the GStreamer element qiwarp (AUTO: when GStreamer's dev files are found)
+endif()

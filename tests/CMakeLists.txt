@@ -20,3 +20,6 @@ endif()
 if(TARGET qiwarp_python)
   add_subdirectory(python)  # pytest suites of the Python module qiwarp
 endif()
+if(TARGET gstqiwarp)
+  add_subdirectory(gstreamer)  # the GStreamer element, in-process pipelines against the engine
+endif()
