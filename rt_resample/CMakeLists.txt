@@ -18,6 +18,7 @@ target_link_libraries(rt_resample PUBLIC hwy::hwy)
 qiwarp_target_warnings(rt_resample)
 include(src/reference/sources.cmake)
 include(src/engine/sources.cmake)
+include(src/cli/sources.cmake)  # the tools' shared command-line grammar (rt_resample/cli.h)
 
 qiwarp_install_headers(${CMAKE_CURRENT_SOURCE_DIR}/include)
 if(QIWARP_INSTALL)

@@ -6,6 +6,7 @@ target_include_directories(qiwarp_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/s
 qiwarp_target_warnings(qiwarp_test_main)
 
 add_subdirectory(rt_resample)
+add_subdirectory(cli)  # the tools' shared command-line grammar, a test per rule per tool
 if(QIWARP_BUILD_PLATFORM)
   add_subdirectory(platform)
 endif()

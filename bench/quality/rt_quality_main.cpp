@@ -14,6 +14,7 @@
 
 #include "platform/image_file.h"
 #include "quality_experiments.h"
+#include "rt_resample/cli.h"
 #include "rt_resample/image_convert.h"
 #include "rt_resample/kernels.h"
 #include "rt_resample/quality.h"
@@ -22,10 +23,7 @@ namespace {
 
 using namespace rt_resample;
 
-const char kHelp[] =
-    "usage: rt-quality [--images A.png,B.png] [--kernels all|k1,k2] [--out DIR] [--fast]\n"
-    "       rt-quality --compare REFERENCE IMAGE   (prints PSNR and SSIM of IMAGE over the disc)\n"
-    "\n"
+const char kAbout[] =
     "Experiments per kernel and image (PSNR over the central disc of radius 0.4 min(W,H), MSE pooled\n"
     "over channels, peak 255, unclipped float result; SSIM over the same disc):\n"
     "  rot30x12   30 compounded 12-degree rotations about the centre\n"
@@ -33,23 +31,12 @@ const char kHelp[] =
     "  fig3.12    90 random translations in groups of 3 returning to the start (final value; the\n"
     "             curve after every group is in the plot and CSV)\n"
     "  half4      4 compounded translations by exactly (0.5, 0.5) (Fig. 3.13 stress case)\n"
-    "Writes DIR/quality.md, DIR/quality.csv, DIR/fig3_12.svg (DIR default: quality-results).\n"
-    "--fast runs only rot30x12 and half4.\n";
+    "Writes DIR/quality.md, DIR/quality.csv, DIR/fig3_12_<image>.svg.\n"
+    "Every warp extends the image half-symmetrically (the thesis's border; --border is rt-warp's).";
 
 const char kDefaultImages[] =
     "/usr/lib/python3/dist-packages/skimage/data/astronaut.png,"
     "/usr/lib/python3/dist-packages/skimage/data/camera.png";
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> v;
-  std::size_t b = 0;
-  for (;;) {
-    const std::size_t e = s.find(',', b);
-    v.push_back(s.substr(b, e == std::string::npos ? std::string::npos : e - b));
-    if (e == std::string::npos) return v;
-    b = e + 1;
-  }
-}
 
 std::string base_name(const std::string& p) {
   std::string b = p.substr(p.rfind('/') == std::string::npos ? 0 : p.rfind('/') + 1);
@@ -115,42 +102,46 @@ void write_svg(const std::string& path, const std::vector<Row>& rows, const std:
 }
 
 int run(int argc, char** argv) {
+  namespace cli = rt_resample::cli;
   std::string images = kDefaultImages, kernels = "all", out_dir = "quality-results";
-  bool fast = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") { std::fputs(kHelp, stdout); return 0; }
-    else if (a == "--images") images = value();
-    else if (a == "--kernels") kernels = value();
-    else if (a == "--out") out_dir = value();
-    else if (a == "--fast") fast = true;
-    else if (a == "--compare") {
-      const std::string ref = value(), img = value();
-      const Image<double> r = load(ref), t = load(img);
-      if (r.width() != t.width() || r.height() != t.height() || r.channels() != t.channels())
-        throw std::runtime_error("--compare: " + ref + " and " + img + " differ in size or channels");
-      std::printf("psnr_db %.6f\nssim %.6f\n", psnr_disc(r.view(), t.view()), ssim_disc(r.view(), t.view()));
-      return 0;
-    }
-    else throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
+  bool fast = false, compare = false;
+  std::vector<std::string> compared;
+  cli::Parser p("rt-quality",
+                "rt-quality [--images A.png,B.png] [--kernels all|k1,k2] [--out DIR] [--fast]\n"
+                "rt-quality --compare REFERENCE IMAGE   (prints PSNR and SSIM of IMAGE over the disc)",
+                kAbout);
+  p.text("--images", "A.png,B.png", "input images (default: python3-skimage's astronaut and camera)",
+         [&](const std::string& v) { images = v; })
+      .text("--kernels,--kernel", "all|k1,k2", "kernels by name (rt-warp --list-kernels)", &kernels)
+      .text("--out", "DIR", "output folder (created)", &out_dir)
+      .flag("--fast", "run only rot30x12 and half4", &fast)
+      .flag("--compare", "instead of the experiments: PSNR and SSIM of IMAGE against REFERENCE", &compare)
+      .positional("REFERENCE IMAGE", "the two images of --compare",
+                  [&](const std::string& v) { compared.push_back(v); }, true);
+  if (auto rc = p.parse(argc, argv)) return *rc;
+  if (!compare && !compared.empty()) return p.usage_error("unexpected argument '" + compared.front() + "'");
+  if (compare) {
+    if (compared.size() != 2) return p.usage_error("--compare needs REFERENCE and IMAGE");
+    const std::string &ref = compared[0], &img = compared[1];
+    const Image<double> r = load(ref), t = load(img);
+    if (r.width() != t.width() || r.height() != t.height() || r.channels() != t.channels())
+      throw std::runtime_error("--compare: " + ref + " and " + img + " differ in size or channels");
+    std::printf("psnr_db %.6f\nssim %.6f\n", psnr_disc(r.view(), t.view()), ssim_disc(r.view(), t.view()));
+    return 0;
   }
   std::vector<const KernelDef*> ks;
   if (kernels == "all") {
     for (const KernelDef& k : all_kernels()) ks.push_back(&k);
   } else {
-    for (const auto& n : split(kernels)) {
+    for (const auto& n : cli::split_list(kernels)) {
       const KernelDef* k = find_kernel(n);
-      if (!k) throw std::invalid_argument("unknown kernel '" + n + "'; known: " + kernel_names());
+      if (!k) return p.usage_error("--kernels: unknown kernel '" + n + "' (have: all, " + kernel_names() + ")");
       ks.push_back(k);
     }
   }
   if (ks.empty()) throw std::invalid_argument("no kernels in this build");
   std::vector<std::pair<std::string, Image<double>>> imgs;
-  for (const auto& p : split(images)) imgs.emplace_back(base_name(p), load(p));
+  for (const auto& path : cli::split_list(images)) imgs.emplace_back(base_name(path), load(path));
   // std::filesystem, not a shell: any character in the path is only a character.
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);

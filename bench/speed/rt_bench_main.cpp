@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "rt_resample/camera_model.h"
+#include "rt_resample/cli.h"
 #include "rt_resample/engine/resampler.h"
 #include "rt_resample/kernels.h"
 #include "rt_resample/simd_targets.h"
@@ -46,55 +47,13 @@ using engine::Arithmetic;
 using engine::PixelFormat;
 using Clock = std::chrono::steady_clock;
 
-const char kHelp[] =
-    "usage: rt-bench [options]\n"
-    "\n"
+const char kAbout[] =
     "Speed of rt_resample's real-time engine (prefilter + gather, Resampler::process) against\n"
-    "OpenCV remap with fixed-point maps, measured in the same process on the same input.\n"
-    "\n"
-    "  --json               one JSON object per case on stdout (else a table)\n"
-    "  --frames N           frames per measurement, the median is reported (default 25, >= 1)\n"
-    "  --kernels a,b        kernels (default: sacht-linear, sacht-quadratic, sacht-cubic, or their\n"
-    "                       published versions when the optimized ones are absent)\n"
-    "  --formats a,b        gray8, rgb24, bgr24, rgba32, yuyv, nv12, gray16 (default gray8,rgb24)\n"
-    "  --maps a,b           undistort, rotate7 (default both)\n"
-    "  --targets a,b        Highway targets, e.g. AVX3,AVX2,SSE4 (default: every available one)\n"
-    "  --arithmetic a,b     fixed, float (default fixed,float; gray16 is always float)\n"
-    "  --threads N          engine threads (default 1; OpenCV is always run with 1)\n"
-    "  --size WxH           frame size (default 1920x1080; the maps scale with it)\n"
-    "  --no-opencv          skip the OpenCV peers\n"
-    "  --quality [A.png,..] instead of timing: on each image (default: python3-skimage's astronaut\n"
-    "                       and camera) and map, the PSNR of 1/256-pixel phases against exact\n"
-    "                       phases (double reference), and the largest difference of the fixed and\n"
-    "                       float engine from the double reference at the quantized phases\n"
-    "  -h, --help           this text\n"
-    "\n"
-    "Numbers measured under qemu (aarch64 cross builds) are emulation, not timings.\n";
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t a = 0;
-  while (a <= s.size()) {
-    const std::size_t b = s.find(',', a);
-    const std::string t = s.substr(a, b == std::string::npos ? std::string::npos : b - a);
-    if (!t.empty()) out.push_back(t);
-    if (b == std::string::npos) break;
-    a = b + 1;
-  }
-  return out;
-}
+    "OpenCV remap with fixed-point maps, measured in the same process on the same input.";
 
 [[noreturn]] void usage_error(const std::string& msg) {
   std::fprintf(stderr, "rt-bench: %s (see --help)\n", msg.c_str());
   std::exit(2);
-}
-
-int parse_int(const char* s, const char* what, int lo, int hi) {
-  char* end = nullptr;
-  const long v = std::strtol(s, &end, 10);
-  if (!s[0] || *end || v < lo || v > hi)
-    usage_error(std::string(what) + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return int(v);
 }
 
 CoordMap make_map(const std::string& name, int w, int h) {
@@ -323,44 +282,55 @@ int main(int argc, char** argv) {
   targets.erase(std::remove_if(targets.begin(), targets.end(),
                                [](const std::string& t) { return t == "SCALAR" || t == "EMU128" || t == "SSSE3"; }),
                 targets.end());
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) usage_error(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
-      std::fputs(kHelp, stdout);
-      return 0;
-    } else if (a == "--json") json = true;
-    else if (a == "--no-opencv") opencv = false;
-    else if (a == "--quality") {
-      quality = true;
-      if (i + 1 < argc && argv[i + 1][0] != '-') quality_images = split(argv[++i]);
-    }
-    else if (a == "--frames") frames = parse_int(value(), "--frames", 1, 100000);
-    else if (a == "--threads") threads = parse_int(value(), "--threads", 1, 256);
-    else if (a == "--kernels") kernels = split(value());
-    else if (a == "--formats") formats = split(value());
-    else if (a == "--maps") maps = split(value());
-    else if (a == "--targets") targets = split(value());
-    else if (a == "--arithmetic") arith = split(value());
-    else if (a == "--size") {
-      const std::string s = value();
-      if (std::sscanf(s.c_str(), "%dx%d", &w, &h) != 2 || w < 16 || h < 16 || w > 16000 || h > 16000)
-        usage_error("--size must be WxH with 16 <= W, H <= 16000");
-    } else usage_error("unknown option '" + a + "'");
-  }
+  namespace cli = rt_resample::cli;
+  cli::Parser p("rt-bench", "rt-bench [options]", kAbout);
+  p.flag("--json", "one JSON object per case on stdout (else a table)", &json)
+      .integer("--frames", "N", "frames per measurement, the median is reported", &frames, 1, 100000)
+      .text("--kernels,--kernel", "a,b", "kernels (default: sacht-linear, sacht-quadratic, sacht-cubic, or their "
+            "published versions when the optimized ones are absent)",
+            [&](const std::string& v) { kernels = cli::split_list(v); })
+      .text("--formats,--format", "a,b", "gray8 (or grey), rgb24, bgr24, rgba32, yuyv, nv12, i420, gray16",
+            [&](const std::string& v) { formats = cli::split_list(v); }, "gray8,rgb24")
+      .text("--maps", "a,b", "undistort, rotate7", [&](const std::string& v) { maps = cli::split_list(v); },
+            "undistort,rotate7")
+      .text("--targets", "a,b", "Highway targets, e.g. AVX3,AVX2,SSE4 (default: every available one)",
+            [&](const std::string& v) { targets = cli::split_list(v); })
+      .text("--arithmetic", "a,b", "fixed, float (gray16 is always float)",
+            [&](const std::string& v) { arith = cli::split_list(v); }, "fixed,float")
+      .integer("--threads", "N", "engine threads (OpenCV is always run with 1)", &threads, 1, 256)
+      .text("--size", "WxH", "frame size (the maps scale with it), 16 <= W, H <= 16000",
+            [&](const std::string& s) {
+              char tail = 0;
+              if (std::sscanf(s.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 16000 ||
+                  h > 16000)
+                throw std::invalid_argument("wants WxH with 16 <= W, H <= 16000, got '" + s + "'");
+            },
+            "1920x1080")
+      .flag("--no-opencv", "skip the OpenCV peers", [&] { opencv = false; })
+      .add({{"--quality"}, cli::Option::Arg::kOptional, "A.png,..",
+            "instead of timing: on each image (default: python3-skimage's astronaut and camera) and map, "
+            "the PSNR of 1/256-pixel phases against exact phases (double reference), and the largest "
+            "difference of the fixed and float engine from the double reference at the quantized phases",
+            "",
+            [&](const std::optional<std::string>& v) {
+              quality = true;
+              if (v) quality_images = cli::split_list(*v);
+            }})
+      .epilog("Numbers measured under qemu (aarch64 cross builds) are emulation, not timings.");
+  if (auto rc = p.parse(argc, argv)) return *rc;
   if (kernels.empty()) kernels = default_kernels();
   if (kernels.empty()) usage_error("no kernel available: the generated kernel header is empty");
   for (const std::string& k : kernels)
-    if (!find_kernel(k)) usage_error("unknown kernel '" + k + "' (have: " + kernel_names() + ")");
+    if (!find_kernel(k)) usage_error("--kernels: unknown kernel '" + k + "' (have: " + kernel_names() + ")");
   std::vector<PixelFormat> fmts;
   for (const std::string& f : formats) {
     PixelFormat pf;
-    if (!engine::parse_pixel_format(f, &pf)) usage_error("unknown format '" + f + "'");
+    if (!engine::parse_pixel_format(f, &pf))
+      usage_error("--formats: unknown format '" + f + "' (gray8 or grey, rgb24, bgr24, rgba32, yuyv, nv12, i420, gray16)");
     fmts.push_back(pf);
   }
+  for (const std::string& m : maps)
+    if (m != "undistort" && m != "rotate7") usage_error("--maps: unknown map '" + m + "' (undistort, rotate7)");
   if (quality) {
 #if QIWARP_HAVE_PLATFORM
     try {
@@ -374,9 +344,9 @@ int main(int argc, char** argv) {
 #endif
   }
   for (const std::string& a : arith)
-    if (a != "fixed" && a != "float") usage_error("unknown arithmetic '" + a + "' (fixed, float)");
+    if (a != "fixed" && a != "float") usage_error("--arithmetic: unknown arithmetic '" + a + "' (fixed, float)");
   for (const std::string& t : targets) {
-    if (!force_simd_target(t)) usage_error("SIMD target '" + t + "' is not available on this machine");
+    if (!force_simd_target(t)) usage_error("--targets: SIMD target '" + t + "' is not available on this machine");
   }
   force_simd_target("");
   if (targets.empty()) targets.push_back(active_simd_target());

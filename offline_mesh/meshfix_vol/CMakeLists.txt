@@ -26,7 +26,7 @@ target_link_libraries(meshfix_vol PUBLIC Eigen3::Eigen CGAL::CGAL tetgen::tetgen
 qiwarp_target_warnings(meshfix_vol)
 
 add_executable(meshfix-vol meshfix_vol_main.cpp)
-target_link_libraries(meshfix-vol PRIVATE meshfix_vol meshfix_vol_map)
+target_link_libraries(meshfix-vol PRIVATE meshfix_vol meshfix_vol_map rt_resample)  # rt_resample: rt_resample/cli.h
 qiwarp_target_warnings(meshfix-vol)
 qiwarp_install_programs(meshfix-vol)
 

@@ -23,14 +23,11 @@
 #include "meshfix_vol_map/check_volume_mesh.h"
 #include "meshfix_vol_map/map_to_input.h"
 #include "meshfix_vol_map/run_check.h"
+#include "rt_resample/cli.h"
 
 namespace {
 
-const char kHelp[] =
-    "usage: meshfix-vol IN -o OUT [--report R.json] [--keep-intermediate DIR]\n"
-    "                   [--stop-after surface|tets] [options]\n"
-    "       meshfix-vol --check OUT --against IN\n"
-    "\n"
+const char kAbout[] =
     "Builds a tetrahedral mesh inside a self-intersecting closed triangle mesh IN (.obj .off .ply .stl),\n"
     "overlapping itself consistently with the surface (Sacht, thesis ch. V):\n"
     "  check  closed, edge- and vertex-manifold, consistently outward oriented, no degenerate or\n"
@@ -39,41 +36,7 @@ const char kHelp[] =
     "  psi    reverse flow (ARAP + safe contact) back to U_0, intersection-free, close to IN\n"
     "  tets   TetGen inside U_0: no boundary Steiner points, radius-edge bound\n"
     "  omega  locally injective map of the tets onto IN (homotopy + SLIM), checked independently:\n"
-    "         boundary vertices bit-identical to IN's, every tet positive (exact), boundary = IN's faces\n"
-    "\n"
-    "  -o OUT                   output: the tet mesh on IN as .mesh (Medit), .msh (Gmsh 2.2), .vtk\n"
-    "                           (legacy VTK) or .node/.ele (TetGen: writes .node, .ele, .face), 17\n"
-    "                           significant digits. Vertices 0..n-1 are IN's, in IN's order, exactly;\n"
-    "                           all tets positive. If no valid map is found, nothing is written to OUT:\n"
-    "                           the best attempt goes to OUT.invalid.<ext> and the exit status is 1.\n"
-    "                           --stop-after surface: U_0 as .obj/.off/.ply/.stl;\n"
-    "                           --stop-after tets: the tet mesh of U_0 (same formats as above).\n"
-    "  --stop-after STAGE       surface | tets: stop before omega\n"
-    "  --check OUT --against IN validate a tet mesh OUT against the input IN (independent of the\n"
-    "                           pipeline): JSON verdict on stdout; exit 0 valid, 1 invalid, 2 unreadable\n"
-    "  --report R.json          statistics (faces, intersecting_pairs, phi_seconds, psi_seconds,\n"
-    "                           omega_seconds, tets, area_log_ratio_median/_p99, hausdorff_u0,\n"
-    "                           hausdorff_vtstar, flipped, ..., min_dihedral_deg,\n"
-    "                           max_boundary_deviation, stage_seconds)\n"
-    "  --keep-intermediate DIR  write every flow state phi_NNNN.obj, vtstar.obj and u0.obj\n"
-    "  --binary                 binary PLY/STL surface output\n"
-    "  --allow-negative-winding report faces bounding negative winding regions instead of rejecting\n"
-    "                           (for inputs with known tiny fold-overs; such regions cannot be meshed)\n"
-    "  --time-step X            cMCF time step in unit-area units (default 1e-4)\n"
-    "  --max-steps N            give up the forward flow after N steps (default 5000)\n"
-    "  --iterations N           most local-global iterations per reverse solve (default 10)\n"
-    "  --tolerance X            ... until no vertex moves more than X mean edges (default 1e-3)\n"
-    "  --inertia X              dynamics mass, fraction of the ARAP stiffness diagonal (default 0.001)\n"
-    "  --relaxation-steps N     extra reverse steps at t = 0 (default 10)\n"
-    "  --repulsion W            repulsion force weight (default 1000)\n"
-    "  --margin F               separation margin of U_0, fraction of the mean edge length (default 0.005)\n"
-    "  --fixed-solve MODE       refactor | schur: solving with fixed vertices (default refactor)\n"
-    "  --radius-edge Q          TetGen quality bound (default 2.0); --max-volume A: TetGen -a\n"
-    "  --omega-seconds S        wall-clock budget of the omega stage (default 600)\n"
-    "  -q, --quiet              no progress bar\n"
-    "  -h, --help               this text\n"
-    "\n"
-    "exit status: 0 success, 1 invalid input or failure (no valid map: OUT.invalid.<ext>), 2 usage error.\n";
+    "         boundary vertices bit-identical to IN's, every tet positive (exact), boundary = IN's faces";
 
 int usage_error(const std::string& msg) {
   std::fprintf(stderr, "meshfix-vol: %s (see --help)\n", msg.c_str());
@@ -131,64 +94,80 @@ double homotopy_fraction(const std::string& line) {
 
 int main(int argc, char** argv) {
   using namespace meshfix_vol;
-  for (int i = 1; i < argc; ++i)
-    if (!std::strcmp(argv[i], "--check") || !std::strcmp(argv[i], "--against"))
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--check" || a == "--against" || a.rfind("--check=", 0) == 0 || a.rfind("--against=", 0) == 0)
       return meshfix_vol_map::check_main(argc, argv);
+  }
+  namespace cli = rt_resample::cli;
+  using cli::Range;
   meshfix_vol_map::MapToInputOptions map_opt;
   std::string in, out, report_path, stop_after;
   PipelineOptions opt;
   bool binary = false, quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(std::string(name) + " needs a value");
-      return argv[++i];
-    };
-    try {
-      if (a == "-h" || a == "--help") {
-        std::fputs(kHelp, stdout);
-        return 0;
-      } else if (a == "-o") out = value("-o");
-      else if (a == "--report") report_path = value("--report");
-      else if (a == "--keep-intermediate") opt.keep_intermediate = value("--keep-intermediate");
-      else if (a == "--stop-after") stop_after = value("--stop-after");
-      else if (a == "--binary") binary = true;
-      else if (a == "--allow-negative-winding") opt.allow_negative_winding = true;
-      else if (a == "-q" || a == "--quiet") quiet = true;
-      else if (a == "--time-step") opt.cmcf.time_step = std::stod(value("--time-step"));
-      else if (a == "--max-steps") opt.cmcf.max_steps = std::stoi(value("--max-steps"));
-      else if (a == "--iterations") opt.reverse.iterations = std::stoi(value("--iterations"));
-      else if (a == "--tolerance") opt.reverse.tolerance = std::stod(value("--tolerance"));
-      else if (a == "--inertia") opt.reverse.inertia = std::stod(value("--inertia"));
-      else if (a == "--relaxation-steps") opt.reverse.relaxation_steps = std::stoi(value("--relaxation-steps"));
-      else if (a == "--repulsion") opt.reverse.repulsion = std::stod(value("--repulsion"));
-      else if (a == "--margin") opt.margin_edge_fraction = std::stod(value("--margin"));
-      else if (a == "--radius-edge") opt.tets.radius_edge = std::stod(value("--radius-edge"));
-      else if (a == "--max-volume") opt.tets.max_volume = std::stod(value("--max-volume"));
-      else if (a == "--omega-seconds") map_opt.max_seconds = std::stod(value("--omega-seconds"));
-      else if (a == "--fixed-solve") {
-        const std::string m = value("--fixed-solve");
-        if (m == "refactor") opt.reverse.fixed_solve = FixedSolve::kRefactor;
-        else if (m == "schur") opt.reverse.fixed_solve = FixedSolve::kSchur;
-        else return usage_error("--fixed-solve must be refactor or schur");
-      } else if (!a.empty() && a[0] == '-') return usage_error("unknown option " + a);
-      else if (in.empty()) in = a;
-      else return usage_error("more than one input file");
-    } catch (const std::invalid_argument& e) {
-      return usage_error(std::string("bad value: ") + e.what());
-    } catch (const std::out_of_range&) {
-      return usage_error("value out of range for " + a);
-    }
-  }
+  cli::Parser p("meshfix-vol",
+                "meshfix-vol IN -o OUT [--report R.json] [--keep-intermediate DIR]\n"
+                "            [--stop-after surface|tets] [options]\n"
+                "meshfix-vol --check OUT --against IN",
+                kAbout);
+  p.positional("IN", "", [&](const std::string& v) { in = v; })
+      .text("-o", "OUT",
+            "output: the tet mesh on IN as .mesh (Medit), .msh (Gmsh 2.2), .vtk (legacy VTK) or .node/.ele "
+            "(TetGen: writes .node, .ele, .face), 17 significant digits. Vertices 0..n-1 are IN's, in IN's "
+            "order, exactly; all tets positive. If no valid map is found, nothing is written to OUT: the best "
+            "attempt goes to OUT.invalid.<ext> and the exit status is 1.\n"
+            "--stop-after surface: U_0 as .obj/.off/.ply/.stl;\n--stop-after tets: the tet mesh of U_0 (same "
+            "formats as above).",
+            &out)
+      .text("--stop-after", "STAGE", "surface | tets: stop before omega",
+            [&](const std::string& v) {
+              if (v != "surface" && v != "tets") throw std::invalid_argument("wants surface or tets, got '" + v + "'");
+              stop_after = v;
+            })
+      .flag("--check", "(with --against IN) validate a tet mesh OUT against the input IN (independent of the "
+            "pipeline): JSON verdict on stdout; exit 0 valid, 1 invalid, 2 unreadable", [] {})
+      .text("--report", "R.json",
+            "statistics (faces, intersecting_pairs, phi_seconds, psi_seconds, omega_seconds, tets, "
+            "area_log_ratio_median/_p99, hausdorff_u0, hausdorff_vtstar, flipped, ..., min_dihedral_deg, "
+            "max_boundary_deviation, stage_seconds)",
+            &report_path)
+      .text("--keep-intermediate", "DIR", "write every flow state phi_NNNN.obj, vtstar.obj and u0.obj",
+            &opt.keep_intermediate)
+      .flag("--binary", "binary PLY/STL surface output", &binary)
+      .flag("--allow-negative-winding",
+            "report faces bounding negative winding regions instead of rejecting (for inputs with known tiny "
+            "fold-overs; such regions cannot be meshed)",
+            &opt.allow_negative_winding)
+      .number("--time-step", "X", "cMCF time step in unit-area units", &opt.cmcf.time_step, Range::above(0))
+      .integer("--max-steps", "N", "give up the forward flow after N steps", &opt.cmcf.max_steps, 1, 100000000)
+      .integer("--iterations", "N", "most local-global iterations per reverse solve", &opt.reverse.iterations, 1,
+               100000000)
+      .number("--tolerance", "X", "... until no vertex moves more than X mean edges", &opt.reverse.tolerance,
+              Range::at_least(0))
+      .number("--inertia", "X", "dynamics mass, fraction of the ARAP stiffness diagonal", &opt.reverse.inertia,
+              Range::at_least(0))
+      .integer("--relaxation-steps", "N", "extra reverse steps at t = 0", &opt.reverse.relaxation_steps, 0,
+               100000000)
+      .number("--repulsion", "W", "repulsion force weight", &opt.reverse.repulsion, Range::at_least(0))
+      .number("--margin", "F", "separation margin of U_0, fraction of the mean edge length",
+              &opt.margin_edge_fraction, Range::at_least(0))
+      .text("--fixed-solve", "MODE", "refactor | schur: solving with fixed vertices",
+            [&](const std::string& m) {
+              if (m == "refactor") opt.reverse.fixed_solve = FixedSolve::kRefactor;
+              else if (m == "schur") opt.reverse.fixed_solve = FixedSolve::kSchur;
+              else throw std::invalid_argument("wants refactor or schur, got '" + m + "'");
+            },
+            "refactor")
+      .number("--radius-edge", "Q", "TetGen quality bound", &opt.tets.radius_edge, Range::at_least(0))
+      .text("--max-volume", "A", "TetGen -a: largest tet volume (0: no bound)",
+            [&](const std::string& v) { opt.tets.max_volume = cli::parse_number(v, Range::at_least(0)); })
+      .number("--omega-seconds", "S", "wall-clock budget of the omega stage", &map_opt.max_seconds, Range::above(0))
+      .flag("-q,--quiet", "no progress bar", &quiet)
+      .epilog("exit status: 0 success, 1 invalid input or failure (no valid map: OUT.invalid.<ext>), 2 usage error.");
+  if (auto rc = p.parse(argc, argv)) return *rc;
   if (in.empty()) return usage_error("no input file");
   if (out.empty()) return usage_error("no output file (-o OUT)");
   const bool omega = stop_after.empty();
-  if (!omega && stop_after != "surface" && stop_after != "tets")
-    return usage_error("--stop-after must be surface or tets");
-  if (opt.cmcf.time_step <= 0 || opt.cmcf.max_steps <= 0 || opt.reverse.iterations <= 0 ||
-      opt.reverse.repulsion < 0 || opt.margin_edge_fraction < 0 || opt.tets.radius_edge < 0 ||
-      !(map_opt.max_seconds > 0))
-    return usage_error("numeric options must be positive");
   const std::string oext = file_extension(out);
   const bool surface_ext = oext == "obj" || oext == "off" || oext == "ply" || oext == "stl";
   const bool tet_ext = oext == "mesh" || oext == "msh" || oext == "vtk" || oext == "node" || oext == "ele";

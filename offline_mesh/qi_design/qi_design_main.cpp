@@ -15,41 +15,18 @@
 #include "qi_design/kernel_set.h"
 #include "qi_design/optimize_quasi_interpolator.h"
 #include "qi_design/write_kernel_files.h"
+#include "rt_resample/cli.h"
 
 namespace {
 
-const char kHelp[] =
-    "usage: qi-design [options]\n"
-    "\n"
+const char kAbout[] =
     "Reproduces the thesis's quasi-interpolator optimization (ch. III): for each degree N it\n"
     "minimizes F(d) = int_0^d E(w)/w^2 dw over the symmetric generators phi in {N, N+1, R=-1, L=1}\n"
     "and a symmetric prefilter, by deterministic multi-start Nelder-Mead, and binary-searches the\n"
     "largest admissible d (overshoot <= 1.0025 in band, |phi_qi^| <= 0.025 for |w| >= 3/4 when\n"
     "N >= 2, stable prefilter). It emits the optimized kernels with the baselines and the thesis's\n"
     "published kernels in rt_resample's KernelDef format. Without --out-dir or --regenerate nothing\n"
-    "is written: it prints the table (a dry run).\n"
-    "\n"
-    "output\n"
-    "  --out-dir DIR     write qi_kernels.h and qi_kernels.json into the existing directory DIR\n"
-    "  --regenerate      write them into the source tree's rt_resample/generated/ (the qi-kernels\n"
-    "                    CMake target); refused with --fast or a non-default search\n"
-    "  --plots DIR       also write SVG plots and kernels.md (the docs/kernels/ material) into DIR\n"
-    "  --quiet           no progress lines\n"
-    "search\n"
-    "  --degrees LIST    comma-separated degrees to optimize, from 1..3 (default 1,2,3)\n"
-    "  --no-optimize     emit only the baselines and the published kernels\n"
-    "  --starts N        Nelder-Mead starts per bandwidth (default 40, at least 1)\n"
-    "  --seed S          seed of the deterministic start stream (default 20150601)\n"
-    "  --threads T       worker threads (default 2)\n"
-    "  --d D             optimize at this fixed bandwidth in (0, 0.5] instead of the binary search\n"
-    "  --bisection K     binary-search steps (default 9: d to 0.5/2^9)\n"
-    "  --ifir-taps K     IFIR width, odd, 0 for none (default 5, the thesis's choice)\n"
-    "  --fir-taps K      FIR width, odd (default 1: no FIR part); with --ifir-taps 0 a pure FIR\n"
-    "  --continuous      require a continuous generator (regularity R = 0 instead of -1)\n"
-    "  --fast            8 starts, 5 bisection steps, looser Nelder-Mead tolerances (tests)\n"
-    "  -h, --help        this text\n"
-    "\n"
-    "Exit status: 0 success, 1 failure during the run (nothing is overwritten), 2 bad usage.\n";
+    "is written: it prints the table (a dry run).";
 
 struct Options {
   std::string out_dir, plots_dir;
@@ -66,87 +43,71 @@ struct Options {
   std::exit(2);
 }
 
-long parse_int(const std::string& opt, const std::string& v, long lo, long hi) {
-  char* end = nullptr;
-  errno = 0;
-  const long x = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end || errno || x < lo || x > hi)
-    usage_error(opt + " needs an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + v + "'");
-  return x;
-}
-
 bool is_dir(const std::string& p) {
   struct stat st;
   return stat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
 Options parse(int argc, char** argv) {
+  namespace cli = rt_resample::cli;
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error("option " + a + " needs a value");
-      return argv[++i];
+  long long seed = static_cast<long long>(o.seed);
+  const Options defaults;
+  auto odd_width = [](bool zero_ok, int* target) {
+    return [=](const std::string& v) {
+      const int k = static_cast<int>(cli::parse_integer(v, 0, 17));
+      if (k % 2 == 0 && !(zero_ok && k == 0))
+        throw std::invalid_argument(std::string("needs an odd width") + (zero_ok ? " or 0" : "") + ", got '" + v + "'");
+      *target = k;
     };
-    if (a == "-h" || a == "--help") {
-      std::fputs(kHelp, stdout);
-      std::exit(0);
-    } else if (a == "--out-dir") {
-      o.out_dir = value();
-    } else if (a == "--plots") {
-      o.plots_dir = value();
-    } else if (a == "--regenerate") {
-      o.regenerate = true;
-    } else if (a == "--no-optimize") {
-      o.optimize = false;
-    } else if (a == "--quiet") {
-      o.quiet = true;
-    } else if (a == "--fast") {
-      o.fast = true;
-    } else if (a == "--continuous") {
-      o.continuous = true;
-      o.nondefault_search = true;
-    } else if (a == "--degrees") {
-      o.degrees.clear();
-      std::string v = value(), item;
-      for (size_t p = 0; p <= v.size(); ++p) {
-        if (p == v.size() || v[p] == ',') {
-          const int d = static_cast<int>(parse_int("--degrees", item, 1, 3));
-          for (int e : o.degrees)
-            if (e == d) usage_error("--degrees lists " + item + " twice");
-          o.degrees.push_back(d);
-          item.clear();
-        } else {
-          item += v[p];
-        }
-      }
-      o.nondefault_search = true;
-    } else if (a == "--starts") {
-      o.starts = static_cast<int>(parse_int(a, value(), 1, 100000));
-      o.nondefault_search = o.nondefault_search || o.starts != 40;
-    } else if (a == "--seed") {
-      o.seed = static_cast<unsigned long long>(parse_int(a, value(), 0, 1L << 62));
-      o.nondefault_search = true;
-    } else if (a == "--threads") {
-      o.threads = static_cast<int>(parse_int(a, value(), 1, 256));
-    } else if (a == "--bisection") {
-      o.bisection = static_cast<int>(parse_int(a, value(), 0, 40));
-      o.nondefault_search = true;
-    } else if (a == "--ifir-taps" || a == "--fir-taps") {
-      const int k = static_cast<int>(parse_int(a, value(), 0, 17));
-      if (k % 2 == 0 && !(a == "--ifir-taps" && k == 0)) usage_error(a + " needs an odd width");
-      (a == "--ifir-taps" ? o.ifir_taps : o.fir_taps) = k;
-      o.nondefault_search = true;
-    } else if (a == "--d") {
-      const std::string v = value();
-      char* end = nullptr;
-      o.fixed_d = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end || !(o.fixed_d > 0 && o.fixed_d <= 0.5)) usage_error("--d needs a number in (0, 0.5], got '" + v + "'");
-      o.nondefault_search = true;
-    } else {
-      usage_error("unknown option '" + a + "'");
-    }
-  }
+  };
+  cli::Parser p("qi-design", "qi-design [options]", kAbout);
+  p.section("output")
+      .text("--out-dir", "DIR", "write qi_kernels.h and qi_kernels.json into the existing directory DIR", &o.out_dir)
+      .flag("--regenerate",
+            "write them into the source tree's rt_resample/generated/ (the qi-kernels CMake target); refused "
+            "with --fast or a non-default search",
+            &o.regenerate)
+      .text("--plots", "DIR", "also write SVG plots and kernels.md (the docs/kernels/ material) into DIR",
+            &o.plots_dir)
+      .flag("--quiet", "no progress lines", &o.quiet)
+      .section("search")
+      .text("--degrees", "LIST", "comma-separated degrees to optimize, from 1..3",
+            [&](const std::string& v) {
+              o.degrees.clear();
+              std::size_t b = 0;
+              for (;;) {  // every item, also an empty one, is a degree
+                const std::size_t e = v.find(',', b);
+                const std::string item = v.substr(b, e == std::string::npos ? std::string::npos : e - b);
+                const int d = static_cast<int>(cli::parse_integer(item, 1, 3));
+                for (int x : o.degrees)
+                  if (x == d) throw std::invalid_argument("lists " + item + " twice");
+                o.degrees.push_back(d);
+                if (e == std::string::npos) break;
+                b = e + 1;
+              }
+            },
+            "1,2,3")
+      .flag("--no-optimize", "emit only the baselines and the published kernels", [&] { o.optimize = false; })
+      .integer("--starts", "N", "Nelder-Mead starts per bandwidth", &o.starts, 1, 100000)
+      .integer("--seed", "S", "seed of the deterministic start stream", &seed, 0, 1LL << 62)
+      .integer("--threads", "T", "worker threads", &o.threads, 1, 256)
+      .text("--d", "D", "optimize at this fixed bandwidth in (0, 0.5] instead of the binary search",
+            [&](const std::string& v) { o.fixed_d = cli::parse_number(v, {0, 0.5, true, false}); })
+      .integer("--bisection", "K", "binary-search steps (9: d to 0.5/2^9)", &o.bisection, 0, 40)
+      .text("--ifir-taps", "K", "IFIR width, odd, 0 for none (5: the thesis's choice)",
+            odd_width(true, &o.ifir_taps), std::to_string(o.ifir_taps))
+      .text("--fir-taps", "K", "FIR width, odd (1: no FIR part); with --ifir-taps 0 a pure FIR",
+            odd_width(false, &o.fir_taps), std::to_string(o.fir_taps))
+      .flag("--continuous", "require a continuous generator (regularity R = 0 instead of -1)", &o.continuous)
+      .flag("--fast", "8 starts, 5 bisection steps, looser Nelder-Mead tolerances (tests)", &o.fast)
+      .epilog("Exit status: 0 success, 1 failure during the run (nothing is overwritten), 2 bad usage.");
+  if (auto rc = p.parse(argc, argv)) std::exit(*rc);
+  o.seed = static_cast<unsigned long long>(seed);
+  // A non-default search may not overwrite the committed files (--regenerate).
+  o.nondefault_search = o.continuous || o.degrees != defaults.degrees || o.starts != defaults.starts ||
+                        o.seed != defaults.seed || o.bisection != defaults.bisection ||
+                        o.ifir_taps != defaults.ifir_taps || o.fir_taps != defaults.fir_taps || o.fixed_d > 0;
   if (o.ifir_taps == 0 && o.fir_taps == 1) usage_error("--ifir-taps 0 needs --fir-taps > 1 (a filter to optimize)");
   if (o.regenerate && !o.out_dir.empty()) usage_error("--regenerate and --out-dir exclude each other");
   if (o.regenerate && (o.fast || o.nondefault_search || !o.optimize))

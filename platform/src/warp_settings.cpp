@@ -1,12 +1,12 @@
 #include "platform/warp_settings.h"
 
-#include <cerrno>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
+#include "rt_resample/cli.h"
 #include "rt_resample/kernels.h"
 
 namespace platform {
@@ -37,16 +37,12 @@ std::string bounds_text(const WarpSettingInfo& row) {
   return shortest(row.min) + ".." + shortest(row.max);
 }
 
-// The whole text as one finite number within the row's bounds (an integer for kInt).
+// The whole text as one finite number within the row's bounds (an integer for kInt), by the
+// tools' strict number parsing (rt_resample/cli.h).
 double parse_number(const WarpSettingInfo& row, const std::string& text) {
-  const char* what = row.type == Type::kInt ? "an integer" : "a number";
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v) ||
-      (row.type == Type::kInt && v != std::floor(v)))
-    throw std::invalid_argument(std::string("wants ") + what + " in " + bounds_text(row) + ", got '" + text + "'");
-  return v;
+  if (row.type == Type::kInt)
+    return double(rt_resample::cli::parse_integer(text, std::llround(row.min), std::llround(row.max)));
+  return rt_resample::cli::parse_number(text, rt_resample::cli::Range::closed(row.min, row.max));
 }
 
 void check_bounds(const WarpSettingInfo& row, double v) {
@@ -63,7 +59,7 @@ const rt_resample::KernelDef& kernel_or_throw(const std::string& name) {
 rt_resample::Border border_or_throw(const std::string& name) {
   rt_resample::Border b;
   if (!rt_resample::parse_border(name.c_str(), &b))
-    throw std::invalid_argument("unknown border '" + name + "' (constant, half-symmetric, whole-symmetric, clamp)");
+    throw std::invalid_argument("unknown border '" + name + "' (" + rt_resample::border_names_help() + ")");
   return b;
 }
 
@@ -101,7 +97,9 @@ const std::vector<WarpSettingInfo>& warp_setting_table() {
       {"warp", Type::kString, "W",
        "undistort | rotate:DEG | translate:DX,DY | affine:A,B,C,D,E,F | homography:H1,..,H9 | resize:WxH", 0, 0},
       {"kernel", Type::kString, "NAME", "quasi-interpolator by name (rt-warp --list-kernels)", 0, 0},
-      {"border", Type::kString, "B", "constant | half-symmetric | whole-symmetric | clamp", 0, 0},
+      {"border", Type::kString, "B",
+       "constant | half-symmetric | whole-symmetric | clamp (OpenCV's names: reflect = half-symmetric, "
+       "reflect101 = whole-symmetric, replicate = clamp)", 0, 0},
       {"fill", Type::kDouble, "V", "output value outside the image with border constant (sample units)", -1e9, 1e9},
       {"model", Type::kString, "M",
        "pinhole | fisheye: the lens model when the calibration does not say (it decides 4 coefficients)", 0, 0},

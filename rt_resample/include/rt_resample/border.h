@@ -4,7 +4,7 @@
 namespace rt_resample {
 
 enum class Border {
-  kHalfSymmetric,   // ... c b a | a b c ... | c b a ...  (thesis (3.29); the default)
+  kHalfSymmetric,   // ... c b a | a b c ... | c b a ...  (thesis (3.29); BorderSpec's default)
   kWholeSymmetric,  // ... c b | a b c ... | b a ...      (mirror about the edge sample)
   kClamp,           // ... a a | a b c ... | c c ...
   kConstant,        // outside the image the output is `fill` (the inside extends half-symmetric)
@@ -21,8 +21,15 @@ struct BorderSpec {
 long extend_index(long i, long n, Border mode);
 
 // The mode's name as the CLI spells it ("half-symmetric", "whole-symmetric", "clamp", "constant"),
-// and the reverse (false for an unknown name).
+// and the reverse (false for an unknown name). parse_border also takes OpenCV's names for the same
+// extensions: "reflect" (BORDER_REFLECT) = half-symmetric, "reflect101" / "reflect_101"
+// (BORDER_REFLECT_101) = whole-symmetric, "replicate" (BORDER_REPLICATE) = clamp; border_name()
+// keeps printing the canonical names. The tools (rt-warp, rt-camera, the GStreamer element)
+// default to constant with fill 0, as OpenCV's remap / warpAffine (BORDER_CONSTANT).
 const char* border_name(Border mode);
 bool parse_border(const char* name, Border* mode);
+// The accepted names for messages and help:
+// "constant, half-symmetric (= reflect), whole-symmetric (= reflect101), clamp (= replicate)".
+const char* border_names_help();
 
 }  // namespace rt_resample

@@ -16,7 +16,7 @@ constexpr NamedFormat kNames[] = {
     {"rgba32", PixelFormat::kRgba32}, {"yuyv", PixelFormat::kYuyv},   {"nv12", PixelFormat::kNv12},
     {"gray16", PixelFormat::kGray16}, {"grey", PixelFormat::kGray8},  {"gray", PixelFormat::kGray8},
     {"grey16", PixelFormat::kGray16}, {"grayf32", PixelFormat::kGrayF32}, {"greyf32", PixelFormat::kGrayF32},
-    {"i420", PixelFormat::kI420},     {"yu12", PixelFormat::kI420},
+    {"i420", PixelFormat::kI420},     {"yu12", PixelFormat::kI420},   {"grey8", PixelFormat::kGray8},
 };
 }  // namespace
 

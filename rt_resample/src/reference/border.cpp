@@ -46,7 +46,25 @@ bool parse_border(const char* name, Border* mode) {
       return true;
     }
   }
+  // OpenCV's names for the same extensions (cv::BORDER_REFLECT, BORDER_REFLECT_101, BORDER_REPLICATE).
+  static const struct {
+    const char* name;
+    Border mode;
+  } aliases[] = {{"reflect", Border::kHalfSymmetric},
+                 {"reflect101", Border::kWholeSymmetric},
+                 {"reflect_101", Border::kWholeSymmetric},
+                 {"replicate", Border::kClamp}};
+  for (const auto& a : aliases) {
+    if (!std::strcmp(name, a.name)) {
+      *mode = a.mode;
+      return true;
+    }
+  }
   return false;
+}
+
+const char* border_names_help() {
+  return "constant, half-symmetric (= reflect), whole-symmetric (= reflect101), clamp (= replicate)";
 }
 
 }  // namespace rt_resample

@@ -5,6 +5,7 @@
 #include "meshfix_vol_map/check_volume_mesh.h"
 #include "meshfix_vol_map/read_surface_mesh.h"
 #include "meshfix_vol_map/tet_mesh_io.h"
+#include "rt_resample/cli.h"
 
 namespace meshfix_vol_map {
 
@@ -46,42 +47,28 @@ int run_check(const std::string& mesh_path, const std::string& input_path, FILE*
 }
 
 int check_main(int argc, const char* const* argv) {
-  static const char kUsage[] =
-      "usage: meshfix-check OUT --against IN\n"
-      "\n"
+  // Also `meshfix-vol --check OUT --against IN`: messages name the command that ran.
+  const std::string argv0 = argc > 0 ? argv[0] : "";
+  const bool via_meshfix_vol = argv0.size() >= 11 && argv0.compare(argv0.size() - 11, 11, "meshfix-vol") == 0;
+  std::string mesh, input;
+  rt_resample::cli::Parser p(
+      via_meshfix_vol ? "meshfix-vol --check" : "meshfix-check",
+      via_meshfix_vol ? "meshfix-vol --check OUT --against IN" : "meshfix-check OUT --against IN",
       "Independent validator of a tetrahedral mesh inside a self-intersecting surface.\n"
-      "  OUT  tet mesh: .mesh (Medit), .msh (Gmsh 2.2/4.1 ASCII), .vtk (legacy ASCII), .node (+.ele)\n"
-      "  IN   the input surface: .obj, .off, .ply, .stl\n"
       "Checks: boundary vertices 0..n-1 bit-identical to IN's, every input triangle a boundary face\n"
       "and no other boundary face, every tet positive (exact orientation), combinatorial 3-manifold.\n"
-      "Prints a JSON verdict on stdout. Exit status: 0 valid, 1 invalid, 2 unreadable or bad usage.\n";
-  std::string mesh, input;
-  for (int i = 1; i < argc; ++i) {
-    const char* a = argv[i];
-    if (!std::strcmp(a, "-h") || !std::strcmp(a, "--help")) {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (!std::strcmp(a, "--against") || !std::strcmp(a, "--check")) {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "meshfix-check: %s needs a file name\n%s", a, kUsage);
-        return 2;
-      }
-      (a[2] == 'a' ? input : mesh) = argv[++i];
-    } else if (a[0] == '-' && a[1]) {
-      std::fprintf(stderr, "meshfix-check: unknown option %s\n%s", a, kUsage);
-      return 2;
-    } else if (mesh.empty()) {
-      mesh = a;
-    } else {
-      std::fprintf(stderr, "meshfix-check: unexpected argument %s\n%s", a, kUsage);
-      return 2;
-    }
-  }
-  if (mesh.empty() || input.empty()) {
-    std::fprintf(stderr, "meshfix-check: need OUT and --against IN\n%s", kUsage);
-    return 2;
-  }
+      "Prints a JSON verdict on stdout.");
+  auto set_mesh = [&](const std::string& v) {
+    if (!mesh.empty()) throw rt_resample::cli::UsageError("unexpected argument '" + v + "' (OUT is '" + mesh + "')");
+    mesh = v;
+  };
+  p.positional("OUT", "tet mesh: .mesh (Medit), .msh (Gmsh 2.2/4.1 ASCII), .vtk (legacy ASCII), .node (+.ele)",
+               set_mesh)
+      .text("--against", "IN", "the input surface: .obj, .off, .ply, .stl", &input)
+      .text("--check", "OUT", "the tet mesh (instead of the positional OUT)", set_mesh)
+      .epilog("Exit status: 0 valid, 1 invalid, 2 unreadable or bad usage.");
+  if (auto rc = p.parse(argc, argv)) return *rc;
+  if (mesh.empty() || input.empty()) return p.usage_error("need OUT and --against IN");
   return run_check(mesh, input, stdout, stderr);
 }
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <sys/stat.h>
 #include <vector>
@@ -18,40 +19,24 @@
 #include "meshfix_vol_map/positive_winding_number_mesh.h"
 #include "meshfix_vol_map/tet_mesh_io.h"
 #include "meshfix_vol_map/tetrahedralize_surface.h"
+#include "rt_resample/cli.h"
 
 using namespace meshfix_vol_map;
 
 namespace {
 
-const char kUsage[] =
-    "usage: meshfix-vol-apps MESH -o OUT.vtk [--geodesic-from V[,V...]] [--handle V[,V...]]...\n"
-    "       meshfix-vol-apps --demo DIR\n"
-    "\n"
-    "Applications of a consistently overlapping tet mesh (thesis 5.5), as VTK point fields:\n"
-    "  MESH                 tet mesh (.mesh, .msh, .vtk, .node), e.g. meshfix-vol's output\n"
-    "  -o OUT.vtk           legacy VTK file with the mesh and the fields below\n"
-    "  --geodesic-from VS   field geodesic_distance: volumetric distance to vertices VS (heat method)\n"
-    "  --handle VS          one handle (repeat): fields biharmonic_<k>, the biharmonic weight that is 1\n"
-    "                       on handle k and 0 on the other handles (Dirichlet conditions, sparse solve)\n"
-    "  --demo DIR           bent bar whose ends interpenetrate: maps it with meshfix-vol's map, builds\n"
-    "                       the positive-winding-number mesh that glues the overlap, computes both\n"
-    "                       fields on both and writes DIR/omega.vtk, DIR/glued.vtk, DIR/bar.off,\n"
-    "                       DIR/omega.mesh; prints the distances between the ends as JSON\n"
-    "Exit status: 0 done, 1 computation failed, 2 bad usage or unreadable input.\n";
-
-bool parse_list(const char* s, std::vector<int>& out) {
-  out.clear();
-  const char* p = s;
-  while (*p) {
-    char* end = nullptr;
-    const long v = std::strtol(p, &end, 10);
-    if (end == p || v < 0) return false;
-    out.push_back(static_cast<int>(v));
-    p = end;
-    if (*p == ',') ++p;
-    else if (*p) return false;
+// "V[,V...]": vertex indices (checked against the mesh once it is read).
+std::vector<int> vertex_list(const std::string& text) {
+  std::vector<int> out;
+  std::size_t b = 0;
+  for (;;) {
+    const std::size_t e = text.find(',', b);
+    out.push_back(static_cast<int>(
+        rt_resample::cli::parse_integer(text.substr(b, e == std::string::npos ? std::string::npos : e - b), 0,
+                                        std::numeric_limits<int>::max())));
+    if (e == std::string::npos) return out;
+    b = e + 1;
   }
-  return !out.empty();
 }
 
 bool write_off(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
@@ -128,47 +113,37 @@ int demo(const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string mesh, out;
+  std::string mesh, out, demo_dir;
   std::vector<int> sources;
   std::vector<std::vector<int>> handles;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* what) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "meshfix-vol-apps: %s needs %s\n", a.c_str(), what);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--demo") {
-      return demo(value("a directory"));
-    } else if (a == "-o") {
-      out = value("a file name");
-    } else if (a == "--geodesic-from" || a == "--handle") {
-      std::vector<int> list;
-      if (!parse_list(value("vertex indices"), list)) {
-        std::fprintf(stderr, "meshfix-vol-apps: %s wants comma-separated vertex indices\n", a.c_str());
-        return 2;
-      }
-      if (a == "--handle") handles.push_back(list);
-      else sources = list;
-    } else if (a[0] == '-') {
-      std::fprintf(stderr, "meshfix-vol-apps: unknown option %s\n%s", a.c_str(), kUsage);
-      return 2;
-    } else if (mesh.empty()) {
-      mesh = a;
-    } else {
-      std::fprintf(stderr, "meshfix-vol-apps: unexpected argument %s\n", a.c_str());
-      return 2;
-    }
+  rt_resample::cli::Parser p("meshfix-vol-apps",
+                             "meshfix-vol-apps MESH -o OUT.vtk [--geodesic-from V[,V...]] [--handle V[,V...]]...\n"
+                             "meshfix-vol-apps --demo DIR",
+                             "Applications of a consistently overlapping tet mesh (thesis 5.5), as VTK point fields.");
+  p.positional("MESH", "tet mesh (.mesh, .msh, .vtk, .node), e.g. meshfix-vol's output",
+               [&](const std::string& v) { mesh = v; })
+      .text("-o", "OUT.vtk", "legacy VTK file with the mesh and the fields below", &out)
+      .text("--geodesic-from", "VS", "field geodesic_distance: volumetric distance to vertices VS (heat method)",
+            [&](const std::string& v) { sources = vertex_list(v); })
+      .text("--handle", "VS",
+            "one handle (repeat): fields biharmonic_<k>, the biharmonic weight that is 1 on handle k and 0 on "
+            "the other handles (Dirichlet conditions, sparse solve)",
+            [&](const std::string& v) { handles.push_back(vertex_list(v)); })
+      .text("--demo", "DIR",
+            "bent bar whose ends interpenetrate: maps it with meshfix-vol's map, builds the "
+            "positive-winding-number mesh that glues the overlap, computes both fields on both and writes "
+            "DIR/omega.vtk, DIR/glued.vtk, DIR/bar.off, DIR/omega.mesh; prints the distances between the ends "
+            "as JSON",
+            &demo_dir)
+      .epilog("Exit status: 0 done, 1 computation failed, 2 bad usage or unreadable input.");
+  if (auto rc = p.parse(argc, argv)) return *rc;
+  if (!demo_dir.empty()) {
+    if (!mesh.empty() || !out.empty() || !sources.empty() || !handles.empty())
+      return p.usage_error("--demo takes no MESH, -o, --geodesic-from or --handle");
+    return demo(demo_dir);
   }
-  if (mesh.empty() || out.empty() || (sources.empty() && handles.empty())) {
-    std::fprintf(stderr, "meshfix-vol-apps: need MESH, -o OUT.vtk and --geodesic-from or --handle\n%s", kUsage);
-    return 2;
-  }
+  if (mesh.empty() || out.empty() || (sources.empty() && handles.empty()))
+    return p.usage_error("need MESH, -o OUT.vtk and --geodesic-from or --handle");
   if (out == mesh) {
     std::fprintf(stderr, "meshfix-vol-apps: -o would overwrite the input %s\n", mesh.c_str());
     return 2;

@@ -27,7 +27,7 @@ enum class PixelFormat { kGray8, kRgb24, kBgr24, kRgba32, kYuyv, kNv12, kGray16,
 
 // "gray8", "rgb24", "bgr24", "rgba32", "yuyv", "nv12", "gray16", "grayf32", "i420".
 const char* pixel_format_name(PixelFormat format);
-// The names above (any case, also "grey", "gray", "grey16", "greyf32", "yu12"); false for an
+// The names above (any case, also "grey", "gray", "grey8", "grey16", "greyf32", "yu12"); false for an
 // unknown name.
 bool parse_pixel_format(std::string_view name, PixelFormat* format);
 

@@ -1,0 +1,85 @@
+# The command-line grammar every tool shares (rt_resample/cli.h): the module's suite, then one
+# CTest test per rule per tool. Every usage error must exit 2 before any file is opened (the
+# arguments name files that do not exist: opening one first would give another message), so the
+# tests are cheap and run nothing.
+qiwarp_add_doctest(NAME cli_tests PORTABLE
+  SOURCES cli_test.cpp
+  LIBS rt_resample
+  LABELS cli)
+
+# qiwarp_cli_rule(TOOL RULE REGEX ARGS...): runs TOOL ARGS, then prints "exit <status>"; the
+# combined output must match REGEX (so REGEX checks the message and the exit status).
+function(qiwarp_cli_rule tool rule regex)
+  if(NOT TARGET ${tool})
+    return()
+  endif()
+  add_test(NAME cli.${tool}.${rule}
+           COMMAND sh -c "\"$0\" \"$@\"; echo \"exit $?\"" $<TARGET_FILE:${tool}> ${ARGN})
+  set_tests_properties(cli.${tool}.${rule} PROPERTIES LABELS cli TIMEOUT 30 PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+
+set(_none /nonexistent-qiwarp-cli)
+set(_version "[0-9]+\\.[0-9]+\\.[0-9]+ \\(Highway targets: [A-Z0-9_ ]+\\)[\r\n]+exit 0")
+set(_exit2 "\\(see --help\\)[\r\n]+exit 2")
+
+# Every installed tool: --version, --help, and an unknown option is a usage error.
+foreach(tool rt-bench rt-quality qi-design meshfix-vol meshfix-check meshfix-vol-apps)
+  qiwarp_cli_rule(${tool} version "${tool} ${_version}" --version)
+  qiwarp_cli_rule(${tool} unknown_option "unknown option '--no-such-option'.*exit 2" --no-such-option)
+  qiwarp_cli_rule(${tool} help "usage: .*-h, --help .*--version .*exit 0" --help)
+endforeach()
+
+# rt-bench: --opt=value is parsed (the later error is about --maps), integers strictly.
+qiwarp_cli_rule(rt-bench equals_value "rt-bench: --maps: unknown map 'none' .*${_exit2}" --frames=3 --maps=none)
+qiwarp_cli_rule(rt-bench integer_fraction "rt-bench: --frames: wants an integer in 1..100000, got '2.7' ${_exit2}"
+  --frames 2.7)
+qiwarp_cli_rule(rt-bench trailing_text "rt-bench: --frames: wants an integer in 1..100000, got '1e-4abc' ${_exit2}"
+  --frames=1e-4abc)
+qiwarp_cli_rule(rt-bench nan "rt-bench: --threads: wants an integer in 1..256, got 'nan' ${_exit2}" --threads nan)
+qiwarp_cli_rule(rt-bench flag_value "rt-bench: --json takes no value, got '--json=1' ${_exit2}" --json=1)
+qiwarp_cli_rule(rt-bench before_files "rt-bench: --kernels: unknown kernel 'bicubic' \\(have: .*${_exit2}"
+  --quality ${_none}.png --kernel bicubic)
+qiwarp_cli_rule(rt-bench grey "rt-bench: --targets: SIMD target 'NONE' .*${_exit2}" --formats grey,gray8 --targets NONE)
+
+# rt-quality: no numbers; names and flags by the same rules, before any image is read.
+qiwarp_cli_rule(rt-quality equals_value "rt-quality: --kernels: unknown kernel 'bicubic' \\(have: .*${_exit2}"
+  --images=${_none}.png --kernels=bicubic)
+qiwarp_cli_rule(rt-quality flag_value "rt-quality: --fast takes no value, got '--fast=yes' ${_exit2}" --fast=yes)
+qiwarp_cli_rule(rt-quality compare_arity "rt-quality: --compare needs REFERENCE and IMAGE ${_exit2}"
+  --compare ${_none}.png)
+
+# qi-design: a real in (0, 0.5], integers, before any directory is looked at.
+qiwarp_cli_rule(qi-design equals_value "qi-design: --d: wants a number in \\(0, 0.5\\], got '0.7' ${_exit2}"
+  --out-dir=${_none} --d=0.7)
+qiwarp_cli_rule(qi-design trailing_text "qi-design: --d: wants a number in \\(0, 0.5\\], got '1e-4abc' ${_exit2}"
+  --d 1e-4abc)
+qiwarp_cli_rule(qi-design nan "qi-design: --d: wants a number in \\(0, 0.5\\], got 'nan' ${_exit2}" --d nan)
+qiwarp_cli_rule(qi-design integer_fraction "qi-design: --starts: wants an integer in 1..100000, got '2.7' ${_exit2}"
+  --starts=2.7)
+qiwarp_cli_rule(qi-design flag_value "qi-design: --fast takes no value, got '--fast=1' ${_exit2}" --fast=1)
+
+# meshfix-vol: positive reals and integers, checked before IN is read.
+qiwarp_cli_rule(meshfix-vol equals_value "meshfix-vol: --stop-after: wants surface or tets, got 'omega' ${_exit2}"
+  ${_none}.obj -o ${_none}.mesh --time-step=2e-4 --stop-after=omega)
+qiwarp_cli_rule(meshfix-vol trailing_text "meshfix-vol: --time-step: wants a number > 0, got '1e-4abc' ${_exit2}"
+  ${_none}.obj -o ${_none}.mesh --time-step 1e-4abc)
+qiwarp_cli_rule(meshfix-vol nan "meshfix-vol: --omega-seconds: wants a number > 0, got 'nan' ${_exit2}"
+  ${_none}.obj -o ${_none}.mesh --omega-seconds=nan)
+qiwarp_cli_rule(meshfix-vol integer_fraction "meshfix-vol: --max-steps: wants an integer in 1..100000000, got '2.7' ${_exit2}"
+  ${_none}.obj -o ${_none}.mesh --max-steps 2.7)
+qiwarp_cli_rule(meshfix-vol flag_value "meshfix-vol: --binary takes no value, got '--binary=1' ${_exit2}"
+  ${_none}.obj -o ${_none}.mesh --binary=1)
+qiwarp_cli_rule(meshfix-vol check_equals "meshfix-vol --check: unreadable: .*exit 2"
+  --check=${_none}.mesh --against=${_none}.obj)
+
+# meshfix-check: --against=IN, a second OUT refused.
+qiwarp_cli_rule(meshfix-check equals_value "meshfix-check: unexpected argument '${_none}.b' .*${_exit2}"
+  ${_none}.a --against=${_none}.obj ${_none}.b)
+qiwarp_cli_rule(meshfix-check missing_value "meshfix-check: --against needs a value \\(IN\\) ${_exit2}"
+  ${_none}.mesh --against)
+
+# meshfix-vol-apps: vertex indices are integers, before MESH is read.
+qiwarp_cli_rule(meshfix-vol-apps equals_value "meshfix-vol-apps: --handle: wants an integer in 0..2147483647, got '2.7' ${_exit2}"
+  ${_none}.mesh -o ${_none}.vtk --geodesic-from=0,1 --handle=1,2.7)
+qiwarp_cli_rule(meshfix-vol-apps trailing_text "meshfix-vol-apps: --geodesic-from: wants an integer in 0..2147483647, got '1e-4abc' ${_exit2}"
+  ${_none}.mesh -o ${_none}.vtk --geodesic-from 1e-4abc)
