@@ -269,10 +269,8 @@ HWY_INLINE void TransposeSquare(D d, hn::Vec<D>* v) {
 }
 #endif
 
-// Band rows y0..y0+nr-1 of a planar (step 1) source into transposed scratch, N x N blocks at a
-// time; returns the first column left to the caller (all of them when blocks do not apply).
-// float32 samples (bytes == 4, float path only): the blocks as TransposeLoadBand's, loaded as they
-// are. A loop of its own so the 8/16-bit loop below stays as it was.
+// TransposeLoadBand (below) for float32 samples (bytes == 4, float path only): the same blocks,
+// loaded as they are. A function of its own so the 8/16-bit one stays as it was.
 template <class A>
 HWY_INLINE int TransposeLoadBandF32(typename A::D d, const ChannelSource& in, int y0, int nr, int w,
                                     typename A::T* band) {
@@ -309,10 +307,11 @@ HWY_INLINE int TransposeLoadBandF32(typename A::D d, const ChannelSource& in, in
 #endif
 }
 
+// Band rows y0..y0+nr-1 of a planar (step 1) source into transposed scratch, N x N blocks at a
+// time; returns the first column left to the caller (all of them when blocks do not apply).
 template <class A>
 HWY_INLINE int TransposeLoadBand(typename A::D d, const ChannelSource& in, int y0, int nr, int w,
                                  int shift, typename A::T* band) {
-  if (in.bytes == 4) return TransposeLoadBandF32<A>(d, in, y0, nr, w, band);
 #if !HWY_HAVE_SCALABLE && HWY_TARGET != HWY_SCALAR
   constexpr size_t N = hn::MaxLanes(typename A::D());
   if (N < 2 || in.step != in.bytes) return 0;
@@ -458,7 +457,9 @@ struct RowRing {
 // set stays a few hundred rows instead of whole planes.
 // direct_out: when non-null, finished rows are written straight into this plane (layout
 // indexing) and row_done is not called (the float path: same type, no conversion).
-template <class A, class RowDone>
+// kFloatSamples: float32 input samples (ChannelSource::bytes == 4, the float path only), a
+// separate instantiation so that the 8/16-bit one is compiled exactly as before it existed.
+template <class A, bool kFloatSamples = false, class RowDone>
 void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                     const PlaneLayout& layout, int input_shift, typename A::T* scratch,
                     typename A::T* direct_out, RowDone&& row_done) {
@@ -486,14 +487,19 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
   // Loads and filters along x the band of rows y0.. (up to N) into buf; returns its row count.
   auto load_band = [&](int y0, T* buf) {
     const int nr = std::min(int(N), h - y0);
-    const int blocked = TransposeLoadBand<A>(d, in, y0, nr, w, input_shift, buf);
+    int blocked;
+    if constexpr (kFloatSamples) {
+      blocked = TransposeLoadBandF32<A>(d, in, y0, nr, w, buf);
+    } else {
+      blocked = TransposeLoadBand<A>(d, in, y0, nr, w, input_shift, buf);
+    }
     for (int l = 0; l < int(N); ++l) {
       if (l >= nr) {
         for (int x = blocked; x < w; ++x) buf[std::size_t(x) * N + l] = T(0);
         continue;
       }
       const uint8_t* src = in.base + std::ptrdiff_t(y0 + l) * in.row_stride;
-      if (in.bytes == 4) {  // float32 samples (float path only), taken as they are
+      if constexpr (kFloatSamples) {  // taken as they are
         for (int x = blocked; x < w; ++x) {
           float f;
           std::memcpy(&f, src + x * in.step, 4);
@@ -635,7 +641,11 @@ void FillPadding(T* plane, const PlaneLayout& l, Border mode) {
 
 void PrefilterF32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                   const PlaneLayout& layout, float* plane, float* scratch) {
-  PrefilterPlane<FloatArith>(in, rows, cols, layout, 0, scratch, plane, [](int, const float*) {});
+  if (in.bytes == 4) {
+    PrefilterPlane<FloatArith, true>(in, rows, cols, layout, 0, scratch, plane, [](int, const float*) {});
+  } else {
+    PrefilterPlane<FloatArith>(in, rows, cols, layout, 0, scratch, plane, [](int, const float*) {});
+  }
   hwy::FlushStream();  // the rows were written with streaming stores, which are weakly ordered
   FillPadding(plane, layout, rows.mode);
 }

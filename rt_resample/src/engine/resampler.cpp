@@ -190,10 +190,12 @@ struct Resampler::Impl {
     }
   }
 
+  void gather_band_f32(int task, int tasks);
+
   // Gather task t: a band of output rows of every grid.
   void gather_band(int task, int tasks) {
+    if (format == PixelFormat::kGrayF32) return gather_band_f32(task, tasks);
     Scratch& s = scratch[std::size_t(task)];
-    const int bytes = sample_bytes(format);
     for (Grid& g : grids) {
       const int H = g.map.height(), W = g.map.width();
       const int j0 = int(int64_t(H) * task / tasks), j1 = int(int64_t(H) * (task + 1) / tasks);
@@ -222,16 +224,7 @@ struct Resampler::Impl {
             const ChannelPlace& pl = g.places[c];
             uint8_t* dst = out.plane[pl.plane] + std::ptrdiff_t(j) * out.stride[pl.plane] + pl.offset +
                            std::ptrdiff_t(x0) * pl.step;
-            if (bytes == 4) {
-              // float32 samples: the gather's values as they are (no rounding, no clamping).
-              if (pl.step == 4) {
-                std::memcpy(dst, rf[c] + x0, std::size_t(n) * 4);
-              } else {
-                for (int i = 0; i < n; ++i) std::memcpy(dst + std::ptrdiff_t(i) * pl.step, rf[c] + x0 + i, 4);
-              }
-              continue;
-            }
-            if (bytes == 2) {
+            if (sample_bytes(format) == 2) {
               for (int i = 0; i < n; ++i) {
                 const float v = std::nearbyint(std::min(std::max(rf[c][x0 + i], 0.0f), 65535.0f));
                 const uint16_t u = uint16_t(v);
@@ -266,6 +259,26 @@ struct Resampler::Impl {
     }
   }
 };
+
+// gather_band for kGrayF32 (one grid, one channel, the float path): the gather's values go to the
+// output as they are, no rounding, no clamping. A function of its own so that gather_band's loop
+// for the 8/16-bit formats stays exactly as it was tuned.
+void Resampler::Impl::gather_band_f32(int task, int tasks) {
+  Scratch& s = scratch[std::size_t(task)];
+  const Grid& g = grids[0];
+  const int H = g.map.height(), W = g.map.width();
+  const int j0 = int(int64_t(H) * task / tasks), j1 = int(int64_t(H) * (task + 1) / tasks);
+  const float* pf[1] = {g.planes_f[0].get()};
+  float* rf[1] = {s.row_f.get()};
+  for (int x0 = 0; x0 < W; x0 += kGatherStrip) {
+    const int x1 = std::min(W, x0 + kGatherStrip), n = x1 - x0;
+    for (int j = j0; j < j1; ++j) {
+      gather_row_f32(pf, 1, g.map, gk, options.border, j, x0, x1, rf);
+      std::memcpy(out.plane[0] + std::ptrdiff_t(j) * out.stride[0] + std::ptrdiff_t(x0) * 4, rf[0] + x0,
+                  std::size_t(n) * 4);
+    }
+  }
+}
 
 Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, int in_height,
                      const CoordMap& map, const ResamplerOptions& options) {

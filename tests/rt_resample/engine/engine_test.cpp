@@ -760,6 +760,7 @@ TEST_CASE("grayf32: float samples through the float path, unrounded and unclampe
       raw.x[7] = kOutsideCoordinate;
       ResamplerOptions o;
       o.border = border;
+      o.threads = b == Border::kClamp ? 3 : 1;  // bands of rows: the same values
       Resampler r(k, PixelFormat::kGrayF32, w, h, raw, o);
       CHECK(r.arithmetic() == Arithmetic::kFloat);
       std::vector<float> out(std::size_t(ow) * oh);
