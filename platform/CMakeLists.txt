@@ -13,6 +13,7 @@ find_package(Threads REQUIRED)
 qiwarp_add_library(rt_platform_core
   src/pixel_format.cpp
   src/frame_decoder.cpp
+  src/frame_convert.cpp
   src/latency_stats.cpp
   src/latest_frame_queue.cpp
   src/pipeline.cpp
@@ -25,7 +26,11 @@ qiwarp_add_library(rt_platform_core
   src/warp_settings.cpp
 )
 target_include_directories(rt_platform_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(rt_platform_core PUBLIC rt_resample Threads::Threads PRIVATE PkgConfig::TURBOJPEG)
+# libyuv (Debian's libyuv-dev has no pkg-config file): the vectorized YUV/RGB conversions.
+find_path(LIBYUV_INCLUDE_DIR libyuv.h REQUIRED)
+find_library(LIBYUV_LIBRARY yuv REQUIRED)
+target_link_libraries(rt_platform_core PUBLIC rt_resample Threads::Threads PRIVATE PkgConfig::TURBOJPEG ${LIBYUV_LIBRARY})
+target_include_directories(rt_platform_core PRIVATE ${LIBYUV_INCLUDE_DIR})
 qiwarp_target_warnings(rt_platform_core)
 target_compile_definitions(rt_platform_core PRIVATE
   QIWARP_PLATFORM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

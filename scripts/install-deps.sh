@@ -27,7 +27,7 @@ fi
 # Build and products.
 native=(build-essential cmake ninja-build pkg-config
         libhwy-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libtet1.5-dev
-        libcamera-dev doctest-dev libpng-dev libturbojpeg0-dev)
+        libcamera-dev doctest-dev libpng-dev libturbojpeg0-dev libyuv-dev)
 # Benchmarks and test-only references (OpenCV is never linked into a product).
 native+=(libbenchmark-dev libopencv-dev python3-skimage)
 # Into users' pipelines: the GStreamer element (and OpenCV's cameraundistort, its peer in bench/),

@@ -1,5 +1,8 @@
 #include "platform/frame_decoder.h"
 
+#include <libyuv/convert_argb.h>
+#include <libyuv/convert.h>
+#include <libyuv/planar_functions.h>
 #include <turbojpeg.h>
 
 #include <algorithm>
@@ -221,6 +224,118 @@ void FrameDecoder::decode(const Frame& f, rt_resample::ImageView<uint8_t> out) {
         throw std::runtime_error(std::string("corrupt MJPEG frame: ") + tjGetErrorStr2(jpeg_->handle));
       break;
     }
+  }
+}
+
+void FrameDecoder::prepare_working(PixelFormat format, Size size, YuvOptions options) {
+  using EPF = rt_resample::engine::PixelFormat;
+  prepare(format, size, options);  // size checks; the MJPEG decompressor
+  passthrough_ = false;
+  work_ = {EPF::kRgb24, size.width, size.height, options.range};
+  if (const auto native = engine_format(format)) {
+    work_.format = *native;
+    passthrough_ = true;
+  } else if (format == PixelFormat::kMJPEG && size.width % 2 == 0 && size.height % 2 == 0) {
+    work_.format = EPF::kI420;
+    work_.range = YuvRange::kFull;  // JFIF
+    // Chroma of a 4:2:2 or 4:4:4 JPEG (two planes at up to full size), or the RGB of the others.
+    jpeg_scratch_.assign(size_t(size.width) * size.height * 3, 0);
+  } else if (format == PixelFormat::kMJPEG) {
+    work_.range = YuvRange::kFull;
+  }
+  if (const char* why = rt_resample::engine::frame_size_problem(work_.format, size.width, size.height); *why)
+    throw std::invalid_argument(std::string(pixel_format_name(format)) + " " + to_string(size) + ": " + why);
+}
+
+rt_resample::engine::ConstFrameView FrameDecoder::view(const Frame& f) {
+  rt_resample::engine::ConstFrameView v;
+  const auto native = engine_format(f.format);
+  if (!native) throw std::invalid_argument(std::string(pixel_format_name(f.format)) + " frames need a decode");
+  v.format = *native;
+  v.width = f.width;
+  v.height = f.height;
+  for (int p = 0; p < 3; ++p) {
+    v.plane[p] = f.plane[p];
+    v.stride[p] = std::ptrdiff_t(f.stride[p]);
+  }
+  return v;
+}
+
+void FrameDecoder::decode(const Frame& f, const rt_resample::engine::FrameView& out) {
+  using EPF = rt_resample::engine::PixelFormat;
+  const int w = size_.width, h = size_.height;
+  if (f.width != w || f.height != h || f.format != format_)
+    throw std::invalid_argument("frame does not match the prepared format");
+  if (out.format != work_.format || out.width != w || out.height != h)
+    throw std::invalid_argument("decode target does not match the working format");
+  if (format_ == PixelFormat::kYUV444) {
+    // libyuv's R,G,B order ("RAW") is its mirrored matrix with U and V swapped.
+    const auto* k = options_.range == YuvRange::kFull ? &libyuv::kYvuJPEGConstants : &libyuv::kYvuI601Constants;
+    libyuv::I444ToRGB24Matrix(f.plane[0], int(f.stride[0]), f.plane[2], int(f.stride[2]), f.plane[1], int(f.stride[1]),
+                              out.plane[0], int(out.stride[0]), k, w, h);
+    return;
+  }
+  if (format_ != PixelFormat::kMJPEG) throw std::invalid_argument("passthrough frames are not decoded");
+  int jw = 0, jh = 0, sub = 0, cs = 0;
+  auto* src = const_cast<unsigned char*>(f.plane[0]);
+  if (tjDecompressHeader3(jpeg_->handle, src, f.bytes_used, &jw, &jh, &sub, &cs) != 0)
+    throw std::runtime_error(std::string("corrupt MJPEG frame: ") + tjGetErrorStr2(jpeg_->handle));
+  if (jw != w || jh != h)
+    throw std::runtime_error("MJPEG frame is " + std::to_string(jw) + "x" + std::to_string(jh) +
+                             ", the stream was negotiated at " + to_string(size_));
+  auto failed = [&](int rc) {
+    // Warnings (a truncated but decodable frame) keep the picture, as tjDecompress2 did before.
+    if (rc != 0 && tjGetErrorCode(jpeg_->handle) == TJERR_FATAL)
+      throw std::runtime_error(std::string("corrupt MJPEG frame: ") + tjGetErrorStr2(jpeg_->handle));
+  };
+  if (out.format == EPF::kRgb24) {  // odd sizes
+    failed(tjDecompress2(jpeg_->handle, src, f.bytes_used, out.plane[0], w, int(out.stride[0]), h, TJPF_RGB,
+                         TJFLAG_FASTDCT));
+    return;
+  }
+  const int cw = w / 2, ch = h / 2;
+  unsigned char* planes[3] = {out.plane[0], out.plane[1], out.plane[2]};
+  int strides[3] = {int(out.stride[0]), int(out.stride[1]), int(out.stride[2])};
+  uint8_t* su = jpeg_scratch_.data();
+  switch (sub) {
+    case TJSAMP_420:
+      failed(tjDecompressToYUVPlanes(jpeg_->handle, src, f.bytes_used, planes, w, strides, h, TJFLAG_FASTDCT));
+      break;
+    case TJSAMP_GRAY:
+      failed(tjDecompressToYUVPlanes(jpeg_->handle, src, f.bytes_used, planes, w, strides, h, TJFLAG_FASTDCT));
+      libyuv::SetPlane(out.plane[1], strides[1], cw, ch, 128);
+      libyuv::SetPlane(out.plane[2], strides[2], cw, ch, 128);
+      break;
+    case TJSAMP_422:
+    case TJSAMP_444: {
+      const int pw = sub == TJSAMP_422 ? cw : w;  // chroma plane width as decoded
+      uint8_t* sv = su + size_t(pw) * h;
+      planes[1] = su;
+      planes[2] = sv;
+      strides[1] = strides[2] = pw;
+      failed(tjDecompressToYUVPlanes(jpeg_->handle, src, f.bytes_used, planes, w, strides, h, TJFLAG_FASTDCT));
+      for (int c = 0; c < 2; ++c) {
+        const uint8_t* p = c == 0 ? su : sv;
+        uint8_t* o = out.plane[1 + c];
+        const int os = int(out.stride[1 + c]);
+        if (sub == TJSAMP_422) {
+          // Rows 2j and 2j+1 averaged: the 4:2:0 sample centred between them (vectorized).
+          libyuv::InterpolatePlane(p, 2 * pw, p + pw, 2 * pw, o, os, cw, ch, 128);
+        } else {
+          for (int j = 0; j < ch; ++j) {
+            const uint8_t* __restrict a = p + size_t(2 * j) * pw;
+            const uint8_t* __restrict b = a + pw;
+            uint8_t* __restrict d = o + std::ptrdiff_t(j) * os;
+            for (int i = 0; i < cw; ++i) d[i] = uint8_t((a[2 * i] + a[2 * i + 1] + b[2 * i] + b[2 * i + 1] + 2) >> 2);
+          }
+        }
+      }
+      break;
+    }
+    default:  // 4:4:0, 4:1:1: through RGB
+      failed(tjDecompress2(jpeg_->handle, src, f.bytes_used, su, w, 3 * w, h, TJPF_RGB, TJFLAG_FASTDCT));
+      libyuv::RAWToJ420(su, 3 * w, out.plane[0], strides[0], out.plane[1], strides[1], out.plane[2], strides[2], w, h);
+      break;
   }
 }
 

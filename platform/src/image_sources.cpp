@@ -171,7 +171,17 @@ std::string PngSequenceSink::file_name(uint64_t index) const {
   return name_.data();
 }
 
-void PngSequenceSink::open(const ImageFormat&, double) {
+void PngSequenceSink::open(const FrameFormat& format, double) {
+  using EPF = rt_resample::engine::PixelFormat;
+  convert_ = format.format != EPF::kGray8 && format.format != EPF::kRgb24;
+  if (convert_) {
+    try {
+      converter_.prepare(format, EPF::kRgb24);
+    } catch (const std::exception& e) {
+      throw SinkError(std::string("png: ") + e.what());
+    }
+    rgb_.assign(size_t(format.width) * format.height * 3, 0);
+  }
   if (is_directory(pattern_)) pattern_ += "/frame_%05d.png";
   if (!is_index_pattern(pattern_))
     throw SinkError("png: '" + pattern_ + "' needs one integer conversion such as frame_%05d.png, or a directory");
@@ -185,7 +195,16 @@ void PngSequenceSink::open(const ImageFormat&, double) {
   written_ = 0;
 }
 
-void PngSequenceSink::write(rt_resample::ImageView<const uint8_t> image, uint64_t) {
+void PngSequenceSink::write(const rt_resample::engine::ConstFrameView& frame, uint64_t) {
+  rt_resample::ImageView<const uint8_t> image;
+  if (convert_) {
+    const rt_resample::engine::FrameView rgb =
+        rt_resample::engine::packed_frame(rt_resample::engine::PixelFormat::kRgb24, frame.width, frame.height, rgb_.data());
+    converter_.convert(frame, rgb);
+    image = image_of(rt_resample::engine::as_const(rgb));
+  } else {
+    image = image_of(frame);
+  }
   const std::string f = file_name(written_);
   if (!overwrite_ && exists(f)) throw SinkError("png: " + f + " exists; refusing to overwrite (--overwrite allows it)");
   try {

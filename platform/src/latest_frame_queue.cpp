@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "platform/frame_source.h"
+
 namespace platform {
 
 LatestFrameQueue::LatestFrameQueue(size_t raw_bytes, int depth) : depth_(depth) {
@@ -11,6 +13,14 @@ LatestFrameQueue::LatestFrameQueue(size_t raw_bytes, int depth) : depth_(depth) 
   free_.reserve(slots_.size());
   pending_.reserve(slots_.size());
   for (auto& s : slots_) free_.push_back(&s);
+}
+
+void LatestFrameQueue::recycle(Slot* s) {
+  if (s->holder) {
+    s->holder->release(s->frame);
+    s->holder = nullptr;
+  }
+  s->copy_ns = 0;
 }
 
 Slot* LatestFrameQueue::begin_write() {
@@ -24,6 +34,7 @@ Slot* LatestFrameQueue::begin_write() {
   Slot* s = pending_.front();
   pending_.erase(pending_.begin());
   ++dropped_;
+  recycle(s);
   return s;
 }
 
@@ -42,6 +53,7 @@ void LatestFrameQueue::commit_write(Slot* slot) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (int(pending_.size()) == depth_) {  // full: drop the oldest
+      recycle(pending_.front());
       free_.push_back(pending_.front());
       pending_.erase(pending_.begin());
       ++dropped_;
@@ -53,6 +65,7 @@ void LatestFrameQueue::commit_write(Slot* slot) {
 
 void LatestFrameQueue::abort_write(Slot* slot) {
   std::lock_guard<std::mutex> lock(mutex_);
+  recycle(slot);
   free_.push_back(slot);
 }
 
@@ -69,6 +82,7 @@ Slot* LatestFrameQueue::begin_read(int timeout_ms) {
 void LatestFrameQueue::end_read(Slot* slot) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    recycle(slot);
     free_.push_back(slot);
   }
   space_.notify_one();

@@ -62,16 +62,33 @@ void Pipeline::start() {
   if (!deferred) source_.start();
   try {
     const Size size = source_.size();
-    decoder_.prepare(source_.format(), size, options_.yuv);
-    work_format_ = decoder_.output_format();
+    const PixelFormat captured = source_.format();
+    decoder_.prepare_working(captured, size, options_.yuv);
+    const bool hold = source_.holdable_frames() >= LatestFrameQueue::slots_for(options_.queue_depth);
+    if (processor_.accepts(decoder_.working_format().format)) {
+      input_ = !decoder_.passthrough() ? Input::kDecode : hold ? Input::kView : Input::kCopy;
+      work_format_ = decoder_.working_format();
+    } else {
+      decoder_.prepare(captured, size, options_.yuv);  // the RGB path
+      const bool grey = decoder_.output_format().channels == 1;
+      input_ = Input::kRgbDecode;
+      if (captured == PixelFormat::kRGB24 || captured == PixelFormat::kGREY) input_ = hold ? Input::kView : Input::kCopy;
+      work_format_ = {grey ? rt_resample::engine::PixelFormat::kGray8 : rt_resample::engine::PixelFormat::kRgb24,
+                      size.width, size.height, options_.yuv.range};
+    }
+    if (input_ == Input::kDecode || input_ == Input::kRgbDecode) {
+      work_buffer_.assign(rt_resample::engine::packed_frame_bytes(work_format_.format, size.width, size.height), 0);
+      work_frame_ = rt_resample::engine::packed_frame(work_format_.format, size.width, size.height, work_buffer_.data());
+    }
     out_format_ = processor_.prepare(work_format_);
-    out_image_ = rt_resample::Image<uint8_t>(out_format_.width, out_format_.height, out_format_.channels);
-    // MJPEG frames vary; a JPEG larger than the RGB image it decodes to is not a camera's.
-    const size_t raw = source_.format() == PixelFormat::kMJPEG
-                           ? size_t(size.width) * size.height * 3
-                           : packed_frame_bytes(source_.format(), size.width, size.height);
+    out_buffer_.assign(rt_resample::engine::packed_frame_bytes(out_format_.format, out_format_.width, out_format_.height), 0);
+    out_frame_ = rt_resample::engine::packed_frame(out_format_.format, out_format_.width, out_format_.height, out_buffer_.data());
+    // Views need no room in the queue. MJPEG frames vary; a JPEG larger than the RGB image it
+    // decodes to is not a camera's.
+    const size_t raw = hold ? 0
+                       : captured == PixelFormat::kMJPEG ? size_t(size.width) * size.height * 3
+                                                         : packed_frame_bytes(captured, size.width, size.height);
     queue_ = std::make_unique<LatestFrameQueue>(raw, options_.queue_depth);
-    work_image_ = rt_resample::Image<uint8_t>(work_format_.width, work_format_.height, work_format_.channels);
     sink_.open(out_format_, options_.sink_fps);
     if (deferred) source_.start();
   } catch (...) {
@@ -168,13 +185,21 @@ void Pipeline::capture_loop() {
     last_sequence = frame.sequence;
     have_last = true;
     if (!slot) slot = queue_->begin_write();
-    const bool copied = copy_frame_packed(frame, slot->raw.data(), slot->raw.size(), &slot->frame);
-    if (!slot->frame.capture_ns) slot->frame.capture_ns = last_frame_ns;
-    source_.release(frame);
-    if (!copied) {  // an oversized compressed frame
-      queue_->abort_write(slot);
-      ++corrupt_;
-      continue;
+    if (slot->raw.empty()) {
+      // A view: the source's buffer stays with the slot until the queue recycles it.
+      slot->frame = frame;
+      slot->holder = &source_;
+      if (!slot->frame.capture_ns) slot->frame.capture_ns = last_frame_ns;
+    } else {
+      const bool copied = copy_frame_packed(frame, slot->raw.data(), slot->raw.size(), &slot->frame);
+      slot->copy_ns = monotonic_ns() - last_frame_ns;
+      if (!slot->frame.capture_ns) slot->frame.capture_ns = last_frame_ns;
+      source_.release(frame);
+      if (!copied) {  // an oversized compressed frame
+        queue_->abort_write(slot);
+        ++corrupt_;
+        continue;
+      }
     }
     queue_->commit_write(slot);
     ++captured_;
@@ -202,27 +227,31 @@ void Pipeline::process_loop() {
       continue;
     }
     try {
-      // Packed RGB24 / grey is the working image itself; the rest is decoded here, off the
+      // A working-format frame is the processor's input itself; the rest is decoded here, off the
       // capture thread, so driver buffers are never held for long.
       const Frame& f = slot->frame;
-      const int64_t t0 = monotonic_ns();
-      rt_resample::ImageView<uint8_t> work = work_image_.view();
-      if (f.format == PixelFormat::kRGB24 || f.format == PixelFormat::kGREY) {
-        work = rt_resample::interleaved_view(slot->raw.data(), f.width, f.height, work_format_.channels);
-      } else {
-        try {
-          decoder_.decode(f, work);
-        } catch (const std::runtime_error&) {
-          // A corrupt compressed frame is dropped, not fatal (webcams emit them on USB hiccups).
-          queue_->end_read(slot);
-          ++corrupt_;
-          continue;
+      const int64_t t0 = monotonic_ns() - slot->copy_ns;
+      rt_resample::engine::ConstFrameView work = rt_resample::engine::as_const(work_frame_);
+      try {
+        switch (input_) {
+          case Input::kView:
+          case Input::kCopy: work = FrameDecoder::view(f); break;
+          case Input::kDecode: decoder_.decode(f, work_frame_); break;
+          case Input::kRgbDecode:
+            decoder_.decode(f, rt_resample::interleaved_view(work_frame_.plane[0], f.width, f.height,
+                                                             work_format_.format == rt_resample::engine::PixelFormat::kGray8 ? 1 : 3));
+            break;
         }
+      } catch (const std::runtime_error&) {
+        // A corrupt compressed frame is dropped, not fatal (webcams emit them on USB hiccups).
+        queue_->end_read(slot);
+        ++corrupt_;
+        continue;
       }
       const int64_t t1 = monotonic_ns();
-      processor_.process(work, out_image_.view());
+      processor_.process(work, out_frame_);
       const int64_t t2 = monotonic_ns();
-      sink_.write(out_image_.view(), f.sequence);
+      sink_.write(rt_resample::engine::as_const(out_frame_), f.sequence);
       const int64_t t3 = monotonic_ns();
       std::lock_guard<std::mutex> lock(stats_mutex_);
       decode_ns_ += t1 - t0;
@@ -249,6 +278,16 @@ void Pipeline::process_loop() {
     if (options_.max_frames && n >= options_.max_frames) stop_.store(true);
   }
   finished_.store(true);
+}
+
+const char* Pipeline::input_name(Input input) {
+  switch (input) {
+    case Input::kView: return "view";
+    case Input::kCopy: return "copy";
+    case Input::kDecode: return "decode";
+    case Input::kRgbDecode: return "rgb-decode";
+  }
+  return "?";
 }
 
 StatsSnapshot Pipeline::take_window() {

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cstring>
 #include <ctime>
+#include <stdexcept>
 
 #include "platform/frame.h"
 
@@ -43,6 +44,87 @@ std::optional<PixelFormat> parse_pixel_format(std::string_view name) {
   if (n == "grey" || n == "gray" || n == "y8") return PixelFormat::kGREY;
   if (n == "mjpeg" || n == "mjpg" || n == "jpeg") return PixelFormat::kMJPEG;
   return std::nullopt;
+}
+
+std::string to_string(const FrameFormat& f) {
+  return std::to_string(f.width) + "x" + std::to_string(f.height) + " " +
+         rt_resample::engine::pixel_format_name(f.format);
+}
+
+std::optional<rt_resample::engine::PixelFormat> engine_format(PixelFormat format) {
+  using E = rt_resample::engine::PixelFormat;
+  switch (format) {
+    case PixelFormat::kRGB24: return E::kRgb24;
+    case PixelFormat::kBGR24: return E::kBgr24;
+    case PixelFormat::kYUYV: return E::kYuyv;
+    case PixelFormat::kNV12: return E::kNv12;
+    case PixelFormat::kI420: return E::kI420;
+    case PixelFormat::kGREY: return E::kGray8;
+    case PixelFormat::kYUV444:
+    case PixelFormat::kMJPEG: return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+std::optional<PixelFormat> platform_format(rt_resample::engine::PixelFormat format) {
+  using E = rt_resample::engine::PixelFormat;
+  switch (format) {
+    case E::kRgb24: return PixelFormat::kRGB24;
+    case E::kBgr24: return PixelFormat::kBGR24;
+    case E::kYuyv: return PixelFormat::kYUYV;
+    case E::kNv12: return PixelFormat::kNV12;
+    case E::kI420: return PixelFormat::kI420;
+    case E::kGray8: return PixelFormat::kGREY;
+    default: return std::nullopt;
+  }
+}
+
+namespace {
+int interleaved_channels(rt_resample::engine::PixelFormat f) {
+  using E = rt_resample::engine::PixelFormat;
+  return f == E::kGray8 ? 1 : f == E::kRgb24 || f == E::kBgr24 ? 3 : 0;
+}
+rt_resample::engine::PixelFormat format_for_channels(int channels) {
+  if (channels != 1 && channels != 3)
+    throw std::invalid_argument("8-bit images of 1 (grey) or 3 (RGB) channels only, not " + std::to_string(channels));
+  return channels == 1 ? rt_resample::engine::PixelFormat::kGray8 : rt_resample::engine::PixelFormat::kRgb24;
+}
+template <typename Byte>
+rt_resample::engine::BasicFrameView<Byte> frame_of_image(rt_resample::ImageView<Byte> v) {
+  rt_resample::engine::BasicFrameView<Byte> f;
+  f.format = format_for_channels(v.channels);
+  if (v.pixel_stride != v.channels || v.channel_stride != 1)
+    throw std::invalid_argument("the image must be interleaved (pixel stride = channels)");
+  f.width = v.width;
+  f.height = v.height;
+  f.plane[0] = v.data;
+  f.stride[0] = std::ptrdiff_t(v.row_stride);
+  return f;
+}
+}  // namespace
+
+FrameFormat frame_format_of(const ImageFormat& image) {
+  return {format_for_channels(image.channels), image.width, image.height, YuvRange::kLimited};
+}
+rt_resample::engine::ConstFrameView frame_of(rt_resample::ImageView<const uint8_t> image) { return frame_of_image(image); }
+rt_resample::engine::FrameView frame_of(rt_resample::ImageView<uint8_t> image) { return frame_of_image(image); }
+
+ImageFormat image_format_of(const FrameFormat& frame) {
+  const int c = interleaved_channels(frame.format);
+  if (!c)
+    throw std::invalid_argument(std::string(rt_resample::engine::pixel_format_name(frame.format)) +
+                                " frames are not interleaved 8-bit images");
+  return {frame.width, frame.height, c};
+}
+
+rt_resample::ImageView<const uint8_t> image_of(const rt_resample::engine::ConstFrameView& frame) {
+  const int c = interleaved_channels(frame.format);
+  if (!c)
+    throw std::invalid_argument(std::string(rt_resample::engine::pixel_format_name(frame.format)) +
+                                " frames are not interleaved 8-bit images");
+  rt_resample::ImageView<const uint8_t> v = rt_resample::interleaved_view(frame.plane[0], frame.width, frame.height, c);
+  v.row_stride = frame.stride[0];
+  return v;
 }
 
 int working_channels(PixelFormat format) { return format == PixelFormat::kGREY ? 1 : 3; }

@@ -74,10 +74,14 @@ void SyntheticSource::start() {
     for (int t = 0; t < tile_w; ++t)
       for (int c = 0; c < channels_; ++c)
         tile_[y * tile_stride_ + t * channels_ + c] = pattern(t % kPeriod, y, channels_ == 1 ? 1 : c);
-  frame_.assign(packed_frame_bytes(PixelFormat::kRGB24, size_.width, size_.height), 0);
-  if (format_ != PixelFormat::kRGB24 && format_ != PixelFormat::kGREY) {
+  const bool encoded = format_ != PixelFormat::kRGB24 && format_ != PixelFormat::kGREY;
+  for (int k = 0; k < kRing; ++k) {
+    frame_[k].assign(k == 0 || !encoded ? packed_frame_bytes(PixelFormat::kRGB24, size_.width, size_.height) : 0, 0);
+    encoded_[k].clear();
+  }
+  if (encoded) {
     encoder_.prepare({size_.width, size_.height, 3}, format_);
-    encoded_.assign(encoder_.frame_bytes(), 0);
+    for (auto& e : encoded_) e.assign(encoder_.frame_bytes(), 0);
   }
   next_ = 0;
   next_due_ns_ = monotonic_ns();
@@ -100,11 +104,14 @@ AcquireStatus SyntheticSource::acquire(Frame& frame, int timeout_ms) {
     if (monotonic_ns() - next_due_ns_ > 1000000000) next_due_ns_ = monotonic_ns();
   }
   const uint64_t n = next_++;
+  const bool encoded = !encoded_[0].empty();
+  std::vector<uint8_t>& rgb = frame_[encoded ? 0 : n % kRing];
+  std::vector<uint8_t>& out = encoded_[n % kRing];
   const size_t row_bytes = size_t(size_.width) * channels_;
   // Phase of pixel 0 is (-kSpeed n) mod kPeriod: start the copy that far into the tile.
   const size_t offset = size_t(phase(0, n)) * channels_;
   for (int y = 0; y < size_.height; ++y) {
-    uint8_t* dst = frame_.data() + y * row_bytes;
+    uint8_t* dst = rgb.data() + y * row_bytes;
     std::memcpy(dst, tile_.data() + y * tile_stride_ + offset, row_bytes);
     if (y < kCodeRows)
       for (int b = 0; b < kCodeBits; ++b)
@@ -116,15 +123,14 @@ AcquireStatus SyntheticSource::acquire(Frame& frame, int timeout_ms) {
   frame.width = size_.width;
   frame.height = size_.height;
   frame.sequence = n;
-  if (encoded_.empty()) {
-    frame.plane[0] = frame_.data();
+  if (!encoded) {
+    frame.plane[0] = rgb.data();
     frame.stride[0] = row_bytes;
-    frame.bytes_used = frame_.size();
+    frame.bytes_used = rgb.size();
   } else {
-    encoder_.encode(rt_resample::interleaved_view<const uint8_t>(frame_.data(), size_.width, size_.height, 3),
-                    encoded_.data());
-    set_packed_planes(frame, encoded_.data());
-    frame.bytes_used = encoded_.size();
+    encoder_.encode(rt_resample::interleaved_view<const uint8_t>(rgb.data(), size_.width, size_.height, 3), out.data());
+    set_packed_planes(frame, out.data());
+    frame.bytes_used = out.size();
   }
   frame.capture_ns = monotonic_ns();
   return AcquireStatus::kFrame;

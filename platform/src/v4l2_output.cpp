@@ -20,7 +20,46 @@ V4L2Output::~V4L2Output() {
   }
 }
 
-void V4L2Output::open(const ImageFormat& format, double fps) {
+namespace {
+// Copies a frame into a driver buffer whose rows are bytes_per_line apart (chroma rows of NV12 the
+// same, of I420 half of it, planes one after the other as V4L2's single-planar formats lay them).
+void copy_into(const rt_resample::engine::ConstFrameView& f, uint8_t* dst, size_t bytes_per_line) {
+  using EPF = rt_resample::engine::PixelFormat;
+  const size_t w = size_t(f.width), h = size_t(f.height);
+  auto plane = [](const uint8_t* s, std::ptrdiff_t ss, uint8_t* d, size_t ds, size_t row, size_t rows) {
+    for (size_t y = 0; y < rows; ++y) std::memcpy(d + y * ds, s + std::ptrdiff_t(y) * ss, row);
+  };
+  switch (f.format) {
+    case EPF::kNv12:
+      plane(f.plane[0], f.stride[0], dst, bytes_per_line, w, h);
+      plane(f.plane[1], f.stride[1], dst + bytes_per_line * h, bytes_per_line, w, h / 2);
+      break;
+    case EPF::kI420: {
+      uint8_t* u = dst + bytes_per_line * h;
+      uint8_t* v = u + bytes_per_line / 2 * (h / 2);
+      plane(f.plane[0], f.stride[0], dst, bytes_per_line, w, h);
+      plane(f.plane[1], f.stride[1], u, bytes_per_line / 2, w / 2, h / 2);
+      plane(f.plane[2], f.stride[2], v, bytes_per_line / 2, w / 2, h / 2);
+      break;
+    }
+    default:
+      plane(f.plane[0], f.stride[0], dst, bytes_per_line, packed_frame_bytes(*platform_format(f.format), f.width, 1), h);
+      break;
+  }
+}
+size_t frame_bytes_in_buffer(PixelFormat f, size_t bytes_per_line, int height) {
+  const size_t h = size_t(height);
+  if (f == PixelFormat::kNV12 || f == PixelFormat::kI420) return bytes_per_line * h + bytes_per_line * (h / 2);
+  return bytes_per_line * h;
+}
+}  // namespace
+
+void V4L2Output::open(const FrameFormat& frame_format, double fps) {
+  using EPF = rt_resample::engine::PixelFormat;
+  const std::optional<PixelFormat> own = platform_format(frame_format.format);
+  const bool image = frame_format.format == EPF::kRgb24 || frame_format.format == EPF::kGray8;
+  if (!own) throw SinkError(path_ + ": cannot write " + to_string(frame_format) + " frames");
+  const ImageFormat format{frame_format.width, frame_format.height, frame_format.format == EPF::kGray8 ? 1 : 3};
   try {
     device_ = std::make_unique<V4L2Device>(path_);
   } catch (const SourceError& e) {
@@ -38,6 +77,9 @@ void V4L2Output::open(const ImageFormat& format, double fps) {
   std::vector<PixelFormat> order = format.channels == 1
       ? std::vector<PixelFormat>{PixelFormat::kGREY, PixelFormat::kYUYV, PixelFormat::kRGB24}
       : std::vector<PixelFormat>{PixelFormat::kRGB24, PixelFormat::kBGR24, PixelFormat::kYUYV, PixelFormat::kGREY};
+  if (!image)
+    order = {*own, PixelFormat::kYUYV, PixelFormat::kNV12, PixelFormat::kI420, PixelFormat::kRGB24, PixelFormat::kBGR24,
+             PixelFormat::kGREY};
   const auto offered = dev.enumerate_formats(V4L2_BUF_TYPE_VIDEO_OUTPUT);
   std::optional<PixelFormat> chosen;
   for (PixelFormat f : order) {
@@ -45,7 +87,8 @@ void V4L2Output::open(const ImageFormat& format, double fps) {
       if (o.fourcc == fourcc_of(f)) chosen = f;
     if (chosen) break;
   }
-  if (!chosen) throw SinkError(path_ + " takes none of RGB3, BGR3, YUYV, GREY");
+  if (!chosen)
+    throw SinkError(path_ + (image ? " takes none of RGB3, BGR3, YUYV, GREY" : " takes none of YUYV, NV12, YU12, RGB3, BGR3, GREY"));
   v4l2_format fmt{};
   fmt.type = V4L2_BUF_TYPE_VIDEO_OUTPUT;
   if (dev.xioctl(VIDIOC_G_FMT, &fmt) < 0) fail("VIDIOC_G_FMT");
@@ -61,14 +104,26 @@ void V4L2Output::open(const ImageFormat& format, double fps) {
                     pixel_format_name(*chosen) + " (it offers " + std::to_string(fmt.fmt.pix.width) + "x" +
                     std::to_string(fmt.fmt.pix.height) + " " + fourcc_string(fmt.fmt.pix.pixelformat) + ")");
   size_ = {format.width, format.height};
+  const bool planar = *chosen == PixelFormat::kNV12 || *chosen == PixelFormat::kI420;
   bytes_per_line_ = fmt.fmt.pix.bytesperline ? fmt.fmt.pix.bytesperline
-                                              : packed_frame_bytes(*chosen, format.width, 1);
+                                              : planar ? size_t(format.width) : packed_frame_bytes(*chosen, format.width, 1);
+  chosen_ = *chosen;
   try {
-    encoder_.prepare(format, *chosen);
+    if (*chosen == *own) {  // as processed (for RGB24 / GREY the same bytes the encoder made)
+      mode_ = Mode::kDirect;
+      staging_.clear();
+    } else if (image) {
+      mode_ = Mode::kEncode;
+      encoder_.prepare(format, *chosen);
+      staging_.assign(encoder_.frame_bytes(), 0);
+    } else {
+      mode_ = Mode::kConvert;
+      converter_.prepare(frame_format, *engine_format(*chosen));
+      staging_.assign(packed_frame_bytes(*chosen, format.width, format.height), 0);
+    }
   } catch (const std::exception& e) {
     throw SinkError(path_ + ": " + e.what());
   }
-  staging_.assign(encoder_.frame_bytes(), 0);
   if (fps > 0) {
     v4l2_streamparm parm{};
     parm.type = V4L2_BUF_TYPE_VIDEO_OUTPUT;
@@ -92,14 +147,14 @@ void V4L2Output::open(const ImageFormat& format, double fps) {
     void* p = mmap(nullptr, b.length, PROT_READ | PROT_WRITE, MAP_SHARED, dev.fd(), b.m.offset);
     if (p == MAP_FAILED) fail("mmap");
     buffers_[i] = {p, b.length};
-    if (b.length < bytes_per_line_ * size_t(format.height))
+    if (b.length < frame_bytes_in_buffer(*chosen, bytes_per_line_, format.height))
       throw SinkError(path_ + ": output buffers are smaller than a frame");
   }
   next_free_ = 0;
   queued_ = 0;
 }
 
-void V4L2Output::write(rt_resample::ImageView<const uint8_t> image, uint64_t sequence) {
+void V4L2Output::write(const rt_resample::engine::ConstFrameView& frame, uint64_t sequence) {
   V4L2Device& dev = *device_;
   auto fail = [&](const std::string& what) {
     const int err = errno;
@@ -130,15 +185,29 @@ void V4L2Output::write(rt_resample::ImageView<const uint8_t> image, uint64_t seq
     --queued_;
     index = int(b.index);
   }
-  encoder_.encode(image, staging_.data());
-  const size_t row = packed_frame_bytes(encoder_.format(), size_.width, 1);
   auto* dst = static_cast<uint8_t*>(buffers_[size_t(index)].start);
-  for (int y = 0; y < size_.height; ++y) std::memcpy(dst + y * bytes_per_line_, staging_.data() + y * row, row);
+  switch (mode_) {
+    case Mode::kDirect: copy_into(frame, dst, bytes_per_line_); break;
+    case Mode::kEncode: {
+      encoder_.encode(image_of(frame), staging_.data());
+      const size_t row = packed_frame_bytes(encoder_.format(), size_.width, 1);
+      for (int y = 0; y < size_.height; ++y) std::memcpy(dst + y * bytes_per_line_, staging_.data() + y * row, row);
+      break;
+    }
+    case Mode::kConvert: {
+      const auto f = *engine_format(chosen_);
+      const rt_resample::engine::FrameView staged =
+          rt_resample::engine::packed_frame(f, size_.width, size_.height, staging_.data());
+      converter_.convert(frame, staged);
+      copy_into(rt_resample::engine::as_const(staged), dst, bytes_per_line_);
+      break;
+    }
+  }
   v4l2_buffer b{};
   b.type = V4L2_BUF_TYPE_VIDEO_OUTPUT;
   b.memory = V4L2_MEMORY_MMAP;
   b.index = uint32_t(index);
-  b.bytesused = uint32_t(bytes_per_line_ * size_t(size_.height));
+  b.bytesused = uint32_t(frame_bytes_in_buffer(chosen_, bytes_per_line_, size_.height));
   b.field = V4L2_FIELD_NONE;
   b.sequence = uint32_t(sequence);
   if (dev.xioctl(VIDIOC_QBUF, &b) < 0) fail("VIDIOC_QBUF");
@@ -170,7 +239,10 @@ void V4L2Output::close() {
 
 std::string V4L2Output::describe() const {
   std::string s = "v4l2:" + path_;
-  if (device_) s += " (" + device_->card() + ") " + to_string(size_) + " " + pixel_format_name(encoder_.format());
+  if (device_) {
+    s += " (" + device_->card() + ") " + to_string(size_) + " " + pixel_format_name(chosen_);
+    s += mode_ == Mode::kDirect ? " (as processed)" : " (converted)";
+  }
   return s;
 }
 

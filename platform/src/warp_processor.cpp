@@ -156,12 +156,6 @@ rt_resample::CoordMap build_warp_map(const WarpSpec& warp, const std::string& ca
   return map;
 }
 
-namespace {
-void check_channels(const ImageFormat& input) {
-  if (input.channels != 1 && input.channels != 3)
-    throw std::invalid_argument("the warp processors take 1- or 3-channel images");
-}
-}  // namespace
 
 ReferenceWarpProcessor::ReferenceWarpProcessor(const rt_resample::KernelDef& kernel, WarpProcessorOptions options)
     : kernel_(kernel), options_(std::move(options)) {}
@@ -172,8 +166,16 @@ ReferenceWarpProcessor::ReferenceWarpProcessor(const rt_resample::KernelDef& ker
   options_.border = border;
 }
 
-ImageFormat ReferenceWarpProcessor::prepare(const ImageFormat& input) {
-  check_channels(input);
+bool ReferenceWarpProcessor::accepts(rt_resample::engine::PixelFormat f) const {
+  using E = rt_resample::engine::PixelFormat;
+  return f == E::kGray8 || f == E::kRgb24 || f == E::kBgr24;
+}
+
+FrameFormat ReferenceWarpProcessor::prepare(const FrameFormat& frame) {
+  if (!accepts(frame.format))
+    throw std::invalid_argument(std::string("the reference processor takes gray8, rgb24 or bgr24 frames, not ") +
+                                rt_resample::engine::pixel_format_name(frame.format));
+  const ImageFormat input = image_format_of(frame);
   const Size size{input.width, input.height};
   if (fixed_input_) {
     if (*fixed_input_ != size)
@@ -183,10 +185,18 @@ ImageFormat ReferenceWarpProcessor::prepare(const ImageFormat& input) {
   }
   in_ = input;
   out_ = {map_.width, map_.height, input.channels};
-  return out_;
+  out_frame_ = {frame.format, map_.width, map_.height, frame.range};
+  return out_frame_;
 }
 
-void ReferenceWarpProcessor::process(rt_resample::ImageView<const uint8_t> in, rt_resample::ImageView<uint8_t> out) {
+void ReferenceWarpProcessor::process(const rt_resample::engine::ConstFrameView& in_frame,
+                                     const rt_resample::engine::FrameView& out_frame) {
+  const rt_resample::ImageView<const uint8_t> in = image_of(in_frame);
+  rt_resample::ImageView<uint8_t> out;
+  {
+    const rt_resample::ImageView<const uint8_t> o = image_of(rt_resample::engine::as_const(out_frame));
+    out = {out_frame.plane[0], o.width, o.height, o.channels, o.row_stride, o.pixel_stride, o.channel_stride};
+  }
   rt_resample::Image<double> coeffs(in_.width, in_.height, in_.channels);
   auto cv = coeffs.view();
   for (int y = 0; y < in_.height; ++y)
@@ -231,8 +241,9 @@ EngineWarpProcessor::EngineWarpProcessor(const rt_resample::KernelDef& kernel, r
 
 EngineWarpProcessor::~EngineWarpProcessor() = default;
 
-ImageFormat EngineWarpProcessor::prepare(const ImageFormat& input) {
-  check_channels(input);
+bool EngineWarpProcessor::accepts(rt_resample::engine::PixelFormat) const { return have_engine(); }
+
+FrameFormat EngineWarpProcessor::prepare(const FrameFormat& input) {
   const Size size{input.width, input.height};
   if (fixed_input_) {
     if (*fixed_input_ != size)
@@ -246,15 +257,14 @@ ImageFormat EngineWarpProcessor::prepare(const ImageFormat& input) {
   opt.border = options_.border;
   opt.threads = options_.threads;
   opt.arithmetic = options_.arithmetic;
-  impl_->resampler = std::make_unique<Resampler>(kernel_, input.channels == 1 ? rt_resample::engine::PixelFormat::kGray8 : rt_resample::engine::PixelFormat::kRgb24,
-                                                 input.width, input.height, map_, opt);
-  return {map_.width, map_.height, input.channels};
+  impl_->resampler = std::make_unique<Resampler>(kernel_, input.format, input.width, input.height, map_, opt);
+  return {input.format, map_.width, map_.height, input.range};
 #else
   throw std::invalid_argument("this build has no real-time engine");
 #endif
 }
 
-void EngineWarpProcessor::process(rt_resample::ImageView<const uint8_t> in, rt_resample::ImageView<uint8_t> out) {
+void EngineWarpProcessor::process(const rt_resample::engine::ConstFrameView& in, const rt_resample::engine::FrameView& out) {
 #ifdef QIWARP_HAVE_ENGINE
   impl_->resampler->process(in, out);
 #else

@@ -69,7 +69,7 @@ void Y4MSource::start() {
   if (request_.size.width > 0 && request_.size != header_.size)
     throw SourceError(SourceErrorKind::kUnsupported, path_ + " is " + to_string(header_.size) +
                                                          ", not the requested " + to_string(request_.size));
-  buffer_.assign(packed_frame_bytes(header_.format, header_.size.width, header_.size.height), 0);
+  for (auto& b : buffers_) b.assign(packed_frame_bytes(header_.format, header_.size.width, header_.size.height), 0);
   data_start_ = path_ == "-" ? -1 : std::ftell(file_);
   next_due_ns_ = monotonic_ns();
 }
@@ -91,6 +91,7 @@ AcquireStatus Y4MSource::acquire(Frame& frame, int timeout_ms) {
       if (std::strncmp(line, "FRAME", 5) != 0)
         throw SourceError(SourceErrorKind::kIo, path_ + ": corrupt stream (no FRAME marker at frame " +
                                                     std::to_string(next_) + ")");
+      std::vector<uint8_t>& buffer_ = buffers_[next_ % kRing];
       if (std::fread(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) return AcquireStatus::kEnd;  // truncated last frame
       frame = Frame{};
       frame.format = header_.format;
@@ -123,7 +124,8 @@ Y4MSink::Y4MSink(std::string path, bool chroma420) : path_(std::move(path)), chr
 
 Y4MSink::~Y4MSink() { close(); }
 
-void Y4MSink::open(const ImageFormat& format, double fps) {
+void Y4MSink::open(const FrameFormat& format, double fps) {
+  using EPF = rt_resample::engine::PixelFormat;
   if (path_ == "-") {
     fd_ = STDOUT_FILENO;
   } else {
@@ -133,23 +135,58 @@ void Y4MSink::open(const ImageFormat& format, double fps) {
                       (errno == EEXIST ? " (refusing to overwrite)" : ""));
     own_fd_ = true;
   }
-  const PixelFormat pf = format.channels == 1 ? PixelFormat::kGREY
-                         : chroma420_          ? PixelFormat::kI420
-                                               : PixelFormat::kYUV444;
-  YuvOptions yuv;
-  yuv.siting = ChromaSiting::kMpeg2;
+  format_ = format;
+  size_t payload = 0;
   try {
-    encoder_.prepare(format, pf, yuv);
+    switch (format.format) {
+      case EPF::kGray8:
+      case EPF::kRgb24:
+      case EPF::kBgr24: {
+        mode_ = Mode::kEncode;
+        const ImageFormat image = image_format_of(format);
+        const PixelFormat pf = image.channels == 1 ? PixelFormat::kGREY
+                               : chroma420_         ? PixelFormat::kI420
+                                                    : PixelFormat::kYUV444;
+        YuvOptions yuv;
+        yuv.siting = ChromaSiting::kMpeg2;
+        encoder_.prepare(image, pf, yuv);
+        if (format.format == EPF::kBgr24) {
+          converter_.prepare(format, EPF::kRgb24);
+          rgb_.assign(size_t(format.width) * format.height * 3, 0);
+        }
+        payload = encoder_.frame_bytes();
+        colour_ = pf == PixelFormat::kGREY ? "mono" : pf == PixelFormat::kI420 ? "420mpeg2" : "444";
+        break;
+      }
+      case EPF::kYuyv:
+        if (!chroma420_) {
+          mode_ = Mode::kYuyv422;
+          payload = size_t(format.width) * format.height * 2;
+          colour_ = "422";
+          break;
+        }
+        [[fallthrough]];
+      case EPF::kNv12:
+      case EPF::kI420:
+        mode_ = Mode::kConvert;
+        converter_.prepare(format, EPF::kI420);
+        payload = rt_resample::engine::packed_frame_bytes(EPF::kI420, format.width, format.height);
+        colour_ = "420mpeg2";
+        break;
+      default:
+        throw std::invalid_argument(std::string("cannot write ") + rt_resample::engine::pixel_format_name(format.format));
+    }
   } catch (const std::exception& e) {
     throw SinkError(std::string("y4m: ") + e.what());
   }
   // Rate as a fraction with 1/1000 resolution (Y4M wants integers).
   const long num = fps > 0 ? long(fps * 1000 + 0.5) : 30000, den = 1000;
+  const bool full = format.range == YuvRange::kFull && mode_ != Mode::kEncode;
   std::string header = "YUV4MPEG2 W" + std::to_string(format.width) + " H" + std::to_string(format.height) +
-                       " F" + std::to_string(num) + ":" + std::to_string(den) + " Ip A1:1 C" +
-                       (pf == PixelFormat::kGREY ? "mono" : pf == PixelFormat::kI420 ? "420mpeg2" : "444") + "\n";
+                       " F" + std::to_string(num) + ":" + std::to_string(den) + " Ip A1:1 C" + colour_ +
+                       (full ? " XCOLORRANGE=FULL" : "") + "\n";
   const std::string marker = "FRAME\n";
-  buffer_.assign(marker.size() + encoder_.frame_bytes(), 0);
+  buffer_.assign(marker.size() + payload, 0);
   std::memcpy(buffer_.data(), marker.data(), marker.size());
   auto* p = reinterpret_cast<const uint8_t*>(header.data());
   std::vector<uint8_t> h(p, p + header.size());
@@ -177,8 +214,25 @@ void Y4MSink::write_all() {
   }
 }
 
-void Y4MSink::write(rt_resample::ImageView<const uint8_t> image, uint64_t) {
-  encoder_.encode(image, buffer_.data() + 6);
+void Y4MSink::write(const rt_resample::engine::ConstFrameView& frame, uint64_t) {
+  using EPF = rt_resample::engine::PixelFormat;
+  uint8_t* payload = buffer_.data() + 6;
+  switch (mode_) {
+    case Mode::kEncode:
+      if (frame.format == EPF::kBgr24) {
+        const rt_resample::engine::FrameView rgb =
+            rt_resample::engine::packed_frame(EPF::kRgb24, frame.width, frame.height, rgb_.data());
+        converter_.convert(frame, rgb);
+        encoder_.encode(image_of(rt_resample::engine::as_const(rgb)), payload);
+      } else {
+        encoder_.encode(image_of(frame), payload);
+      }
+      break;
+    case Mode::kConvert:
+      converter_.convert(frame, rt_resample::engine::packed_frame(EPF::kI420, frame.width, frame.height, payload));
+      break;
+    case Mode::kYuyv422: yuyv_to_i422(frame, payload); break;
+  }
   write_all();
 }
 

@@ -264,6 +264,9 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "rt-camera: source %s\n", source->describe().c_str());
   if (!source->notes().empty()) std::fprintf(stderr, "rt-camera: note: %s\n", source->notes().c_str());
   std::fprintf(stderr, "rt-camera: warp %s\n", processor->describe().c_str());
+  std::fprintf(stderr, "rt-camera: frames %s captured, warped as %s (%s), to the sink as %s\n",
+               platform::pixel_format_name(source->format()), platform::to_string(pipeline.working_format()).c_str(),
+               platform::Pipeline::input_name(pipeline.input_mode()), platform::to_string(pipeline.output_format()).c_str());
   std::fprintf(stderr, "rt-camera: sink %s; setup (open, negotiate, maps, buffers) %.1f ms\n",
                sink->describe().c_str(), setup_ms);
 

@@ -8,11 +8,19 @@
 #include <cstdlib>
 #include <new>
 #include <thread>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <unistd.h>
 
 #include "platform/latency_stats.h"
 #include "platform/latest_frame_queue.h"
 #include "platform/pipeline.h"
 #include "platform/synthetic_source.h"
+#include "platform/warp_processor.h"
+#include "platform/y4m.h"
+#include "rt_resample/kernels.h"
+#include "rt_resample/warps.h"
 
 using namespace platform;
 
@@ -29,39 +37,150 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
-// A processor with a known output: the input with every sample inverted (255 - v).
+namespace eng = rt_resample::engine;
+
+// Bytes per row and rows of plane p of an 8-bit engine frame.
+std::pair<size_t, int> plane_extent(eng::PixelFormat f, int p, int w, int h) {
+  switch (f) {
+    case eng::PixelFormat::kRgb24:
+    case eng::PixelFormat::kBgr24: return {size_t(3 * w), h};
+    case eng::PixelFormat::kYuyv: return {size_t(2 * w), h};
+    case eng::PixelFormat::kNv12: return {size_t(w), p == 0 ? h : h / 2};
+    case eng::PixelFormat::kI420: return {size_t(p == 0 ? w : w / 2), p == 0 ? h : h / 2};
+    default: return {size_t(w), h};
+  }
+}
+
+// A processor with a known output: the input with every sample inverted (255 - v), any 8-bit format.
 class InvertProcessor : public FrameProcessor {
  public:
-  ImageFormat prepare(const ImageFormat& input) override { return input; }
-  void process(rt_resample::ImageView<const uint8_t> in, rt_resample::ImageView<uint8_t> out) override {
-    for (int y = 0; y < in.height; ++y)
-      for (int x = 0; x < in.width; ++x)
-        for (int c = 0; c < in.channels; ++c) out.at(x, y, c) = uint8_t(255 - in.at(x, y, c));
+  bool accepts(eng::PixelFormat f) const override { return eng::sample_bytes(f) == 1; }
+  FrameFormat prepare(const FrameFormat& input) override { return input; }
+  void process(const eng::ConstFrameView& in, const eng::FrameView& out) override {
+    for (int p = 0; p < eng::plane_count(in.format); ++p) {
+      const auto [row, rows] = plane_extent(in.format, p, in.width, in.height);
+      for (int y = 0; y < rows; ++y)
+        for (size_t x = 0; x < row; ++x) out.plane[p][y * out.stride[p] + std::ptrdiff_t(x)] = uint8_t(255 - in.plane[p][y * in.stride[p] + std::ptrdiff_t(x)]);
+    }
     if (delay_ms) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
   }
   std::string describe() const override { return "invert"; }
   int delay_ms = 0;
 };
 
-// Records what reaches it: the frame numbers decoded from the (inverted) code rows.
+// Records what reaches it: the frame numbers decoded from the (inverted) code rows of RGB / grey
+// frames (-1 for the other formats), and a count other threads can wait on.
 class RecordingSink : public FrameSink {
  public:
-  void open(const ImageFormat& f, double) override {
+  using FrameSink::open;
+  using FrameSink::write;
+  void open(const FrameFormat& f, double) override {
     format = f;
     numbers.reserve(100000);
-    inverted.assign(size_t(f.width) * f.channels, 0);
+    inverted.assign(size_t(f.width) * 3, 0);
   }
-  void write(rt_resample::ImageView<const uint8_t> image, uint64_t sequence) override {
-    const uint8_t* row = &image.at(0, 4);
-    for (size_t i = 0; i < inverted.size(); ++i) inverted[i] = uint8_t(255 - row[i]);
-    if (numbers.size() < numbers.capacity())
-      numbers.push_back({sequence, read_synthetic_frame_number(inverted.data(), format.width, format.channels)});
+  void write(const eng::ConstFrameView& frame, uint64_t sequence) override {
+    int64_t number = -1;
+    const int channels = frame.format == eng::PixelFormat::kGray8 ? 1 : frame.format == eng::PixelFormat::kRgb24 ? 3 : 0;
+    if (channels) {
+      const uint8_t* row = frame.plane[0] + 4 * frame.stride[0];
+      for (size_t i = 0; i < size_t(frame.width) * channels; ++i) inverted[i] = uint8_t(255 - row[i]);
+      number = read_synthetic_frame_number(inverted.data(), format.width, channels);
+    }
+    if (numbers.size() < numbers.capacity()) numbers.push_back({sequence, number});
+    written.fetch_add(1);
   }
   std::string describe() const override { return "recording"; }
-  ImageFormat format;
+  FrameFormat format;
   std::vector<std::pair<uint64_t, int64_t>> numbers;
   std::vector<uint8_t> inverted;
+  std::atomic<uint64_t> written{0};
 };
+
+// The synthetic source behind a gate: a frame is delivered only for a token the test gives, so the
+// test knows exactly which frames ran while it counted (not what passed in a time window). It
+// also counts the frames it has out (acquired, not yet released).
+class GatedSource : public FrameSource {
+ public:
+  GatedSource(SourceRequest request, bool can_hold) : inner_(request), can_hold_(can_hold) {}
+  void start() override { inner_.start(); }
+  AcquireStatus acquire(Frame& f, int timeout_ms) override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!cv_.wait_for(lock, std::chrono::milliseconds(timeout_ms), [&] { return tokens_ > 0; }))
+      return AcquireStatus::kTimeout;
+    --tokens_;
+    lock.unlock();
+    const AcquireStatus s = inner_.acquire(f, timeout_ms);
+    if (s == AcquireStatus::kFrame) {
+      const int out = ++out_;
+      int seen = max_out_.load();
+      while (out > seen && !max_out_.compare_exchange_weak(seen, out)) {
+      }
+    }
+    return s;
+  }
+  void release(const Frame& f) override {
+    --out_;
+    inner_.release(f);
+  }
+  void stop() override { inner_.stop(); }
+  PixelFormat format() const override { return inner_.format(); }
+  Size size() const override { return inner_.size(); }
+  std::string describe() const override { return "gated " + inner_.describe(); }
+  bool live() const override { return false; }
+  int holdable_frames() const override { return can_hold_ ? inner_.holdable_frames() : 0; }
+  void give(int n) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      tokens_ += n;
+    }
+    cv_.notify_all();
+  }
+  std::atomic<int> out_{0}, max_out_{0};
+
+ private:
+  SyntheticSource inner_;
+  bool can_hold_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  int tokens_ = 0;
+};
+
+// A rotation about the image centre, as rt-camera's --warp rotate:DEG builds it.
+struct CoordMap_for_test {
+  rt_resample::CoordMap map;
+};
+CoordMap_for_test rotation_map(int w, int h, double degrees) {
+  return {rt_resample::sample_map(w, h, rt_resample::projective_map(rt_resample::rotation(degrees, (w - 1) / 2.0, (h - 1) / 2.0), w, h))};
+}
+
+// Passes frames to another sink and counts them.
+class CountingSink : public FrameSink {
+ public:
+  explicit CountingSink(FrameSink& inner) : inner_(inner) {}
+  using FrameSink::open;
+  using FrameSink::write;
+  void open(const FrameFormat& f, double fps) override { inner_.open(f, fps); }
+  void write(const eng::ConstFrameView& frame, uint64_t sequence) override {
+    inner_.write(frame, sequence);
+    written.fetch_add(1);
+  }
+  void close() override { inner_.close(); }
+  std::string describe() const override { return "counting " + inner_.describe(); }
+  std::atomic<uint64_t> written{0};
+
+ private:
+  FrameSink& inner_;
+};
+
+bool wait_for_count(const std::atomic<uint64_t>& n, uint64_t want) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (n.load() < want) {
+    if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(30)) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
 
 // A source that delivers `good` frames, then fails the way the script says.
 class ScriptedSource : public FrameSource {
@@ -209,30 +328,49 @@ TEST_CASE("pipeline: a live source faster than processing drops the oldest frame
   CHECK(sink.numbers.back().second - sink.numbers.front().second > 30);
 }
 
-TEST_CASE("pipeline: no heap allocation per frame in the steady state") {
+TEST_CASE("pipeline: no heap allocation per frame in the steady state, counted over frames the test drives") {
   SourceRequest req;
   req.size = {640, 360};
-  for (PixelFormat pf : {PixelFormat::kRGB24, PixelFormat::kYUYV, PixelFormat::kNV12, PixelFormat::kGREY}) {
-    CAPTURE(pixel_format_name(pf));
-    req.format = pf;
-    SyntheticSource src(req);
-    InvertProcessor proc;
-    RecordingSink sink;
-    Pipeline p(src, proc, sink, PipelineOptions{});
-    p.start();
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // warm-up
-    const uint64_t before = p.take_window().frames;
-    g_allocations = 0;
-    g_count_allocations = true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    g_count_allocations = false;
-    const uint64_t frames = p.take_window().frames;
-    p.request_stop();
-    const PipelineResult r = p.join();
-    CHECK(!r.failed);
-    CHECK(before + frames > 10);
-    CHECK(frames > 5);
-    CHECK(g_allocations.load() == 0);
+  const CoordMap_for_test map = rotation_map(640, 360, 4.0);
+  for (PixelFormat pf : {PixelFormat::kRGB24, PixelFormat::kYUYV, PixelFormat::kNV12, PixelFormat::kI420,
+                         PixelFormat::kGREY, PixelFormat::kBGR24}) {
+    for (bool hold : {true, false}) {
+      CAPTURE(pixel_format_name(pf));
+      CAPTURE(hold);
+      req.format = pf;
+      GatedSource src(req, hold);
+      // The real engine on the YUV frames, and a Y4M sink that converts (NV12 -> I420, YUYV ->
+      // 4:2:2 planar, RGB -> 4:4:4) into a file.
+      EngineWarpProcessor proc(*rt_resample::find_kernel("sacht-quadratic"), map.map, Size{640, 360},
+                               rt_resample::BorderSpec{rt_resample::Border::kConstant, 0.0});
+      char path[] = "/tmp/qiwarp-pipeline-XXXXXX";
+      const int fd = mkstemp(path);
+      REQUIRE(fd >= 0);
+      ::close(fd);
+      std::remove(path);
+      Y4MSink y4m(path);
+      CountingSink sink(y4m);
+      Pipeline p(src, proc, sink, PipelineOptions{});
+      p.start();
+      CHECK(p.input_mode() == (hold ? Pipeline::Input::kView : Pipeline::Input::kCopy));
+      CHECK(p.working_format().format == *engine_format(pf));
+      src.give(5);  // warm-up: first-use allocations (thread-locals, lazy tables)
+      REQUIRE(wait_for_count(sink.written, 5));
+      g_allocations = 0;
+      g_count_allocations = true;
+      src.give(20);
+      const bool all = wait_for_count(sink.written, 25);
+      g_count_allocations = false;
+      CHECK(all);
+      CHECK(g_allocations.load() == 0);
+      p.request_stop();
+      const PipelineResult r = p.join();
+      CHECK(!r.failed);
+      CHECK(r.processed == 25);
+      CHECK(src.out_.load() == 0);  // every held buffer went back to the source
+      CHECK(src.max_out_.load() <= (hold ? SyntheticSource::kRing - 1 : 1));
+      std::remove(path);
+    }
   }
 }
 
@@ -312,4 +450,107 @@ TEST_CASE("pipeline: a CPU that does not exist is refused before anything starts
   opt.processing_cpu = 4000;
   Pipeline p(src, proc, sink, opt);
   CHECK_THROWS_AS(p.start(), std::invalid_argument);
+}
+
+namespace {
+// Keeps a packed copy of every frame it gets.
+class CopyingSink : public FrameSink {
+ public:
+  using FrameSink::open;
+  using FrameSink::write;
+  void open(const FrameFormat& f, double) override { format = f; }
+  void write(const eng::ConstFrameView& frame, uint64_t) override {
+    std::vector<uint8_t> bytes;
+    for (int p = 0; p < eng::plane_count(frame.format); ++p) {
+      const auto [row, rows] = plane_extent(frame.format, p, frame.width, frame.height);
+      for (int y = 0; y < rows; ++y) {
+        const uint8_t* r = frame.plane[p] + y * frame.stride[p];
+        bytes.insert(bytes.end(), r, r + row);
+      }
+    }
+    frames.push_back(std::move(bytes));
+  }
+  std::string describe() const override { return "copying"; }
+  FrameFormat format;
+  std::vector<std::vector<uint8_t>> frames;
+};
+}  // namespace
+
+TEST_CASE("pipeline: every capture format reaches the engine as it is and leaves it byte for byte as the engine makes it") {
+  const int w = 320, h = 240;
+  const CoordMap_for_test map = rotation_map(w, h, -3.0);
+  const rt_resample::KernelDef& k = *rt_resample::find_kernel("sacht-quadratic");
+  const rt_resample::BorderSpec border{rt_resample::Border::kConstant, 0.0};
+  for (PixelFormat pf : {PixelFormat::kRGB24, PixelFormat::kBGR24, PixelFormat::kYUYV, PixelFormat::kNV12,
+                         PixelFormat::kI420, PixelFormat::kGREY}) {
+    for (int queue : {1, 3}) {  // 3: more slots than the source can hold, so frames are copied
+      CAPTURE(pixel_format_name(pf));
+      CAPTURE(queue);
+      SourceRequest req;
+      req.size = {w, h};
+      req.format = pf;
+      SyntheticSource src(req);
+      EngineWarpProcessor proc(k, map.map, Size{w, h}, border);
+      CopyingSink sink;
+      PipelineOptions opt;
+      opt.max_frames = 4;
+      opt.queue_depth = queue;
+      Pipeline p(src, proc, sink, opt);
+      p.start();
+      while (!p.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      const PipelineResult r = p.join();
+      CHECK(!r.failed);
+      CHECK(p.input_mode() == (queue == 1 ? Pipeline::Input::kView : Pipeline::Input::kCopy));
+      const eng::PixelFormat ef = *engine_format(pf);
+      CHECK(sink.format == FrameFormat{ef, w, h, YuvRange::kLimited});
+      REQUIRE(sink.frames.size() == 4);
+      // The engine called directly on the same frames.
+      SyntheticSource again(req);
+      again.start();
+      eng::ResamplerOptions ro;
+      ro.border = border;
+      eng::Resampler direct(k, ef, w, h, map.map, ro);
+      std::vector<uint8_t> want(eng::packed_frame_bytes(ef, w, h));
+      for (size_t n = 0; n < 4; ++n) {
+        Frame f;
+        REQUIRE(again.acquire(f, 100) == AcquireStatus::kFrame);
+        direct.process(FrameDecoder::view(f), eng::packed_frame(ef, w, h, want.data()));
+        again.release(f);
+        CHECK(sink.frames[n] == want);
+      }
+    }
+  }
+}
+
+TEST_CASE("pipeline: a processor that takes only RGB gets the RGB path (the reference processor's)") {
+  const int w = 320, h = 240;
+  SourceRequest req;
+  req.size = {w, h};
+  req.format = PixelFormat::kNV12;
+  SyntheticSource src(req);
+  struct RgbOnly : InvertProcessor {
+    bool accepts(eng::PixelFormat f) const override { return f == eng::PixelFormat::kRgb24 || f == eng::PixelFormat::kGray8; }
+  } proc;
+  CopyingSink sink;
+  PipelineOptions opt;
+  opt.max_frames = 2;
+  Pipeline p(src, proc, sink, opt);
+  p.start();
+  while (!p.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  CHECK(!p.join().failed);
+  CHECK(p.input_mode() == Pipeline::Input::kRgbDecode);
+  CHECK(sink.format.format == eng::PixelFormat::kRgb24);
+  // What FrameDecoder's RGB path makes of the same frame, inverted.
+  SyntheticSource again(req);
+  again.start();
+  Frame f;
+  REQUIRE(again.acquire(f, 100) == AcquireStatus::kFrame);
+  FrameDecoder dec;
+  dec.prepare(PixelFormat::kNV12, {w, h});
+  rt_resample::Image<uint8_t> rgb(w, h, 3);
+  dec.decode(f, rgb.view());
+  std::vector<uint8_t> want(size_t(w) * h * 3);
+  for (size_t i = 0; i < want.size(); ++i) want[i] = uint8_t(255 - rgb.view().data[i]);
+  REQUIRE(!sink.frames.empty());
+  CHECK(sink.frames[0] == want);
 }

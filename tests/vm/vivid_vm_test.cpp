@@ -68,6 +68,8 @@ void set_vivid_control(const std::string& node, const std::string& name, int64_t
 }
 
 bool realtime = false;  // whether the last run_pipeline's capture thread ran SCHED_FIFO
+Pipeline::Input last_input = Pipeline::Input::kCopy;  // how the last run_pipeline's frames reached the engine
+FrameFormat last_working;
 
 PipelineResult run_pipeline(FrameSource& src, FrameProcessor& proc, FrameSink& sink, PipelineOptions opt,
                             double limit_s, const std::function<void(Pipeline&)>& during = {}) {
@@ -84,6 +86,8 @@ PipelineResult run_pipeline(FrameSource& src, FrameProcessor& proc, FrameSink& s
   }
   const bool timed_out = !p.finished();
   realtime = p.capture_is_realtime();
+  last_input = p.input_mode();
+  last_working = p.working_format();
   p.request_stop();
   PipelineResult r = p.join();
   CHECK_MESSAGE(!timed_out, "the pipeline did not finish within " << limit_s << " s");
@@ -92,10 +96,12 @@ PipelineResult run_pipeline(FrameSource& src, FrameProcessor& proc, FrameSink& s
 
 class CountingSink : public FrameSink {
  public:
-  void open(const ImageFormat& f, double) override { format = f; }
-  void write(rt_resample::ImageView<const uint8_t>, uint64_t) override { ++frames; }
+  using FrameSink::open;
+  using FrameSink::write;
+  void open(const FrameFormat& f, double) override { format = f; }
+  void write(const rt_resample::engine::ConstFrameView&, uint64_t) override { ++frames; }
   std::string describe() const override { return "count"; }
-  ImageFormat format;
+  FrameFormat format;
   uint64_t frames = 0;
 };
 
@@ -143,6 +149,14 @@ TEST_CASE("vivid: 640x480 YUYV through the pipeline (undistortion) into vivid's 
   std::printf("capture thread SCHED_FIFO: %s\n", realtime ? "yes" : "no");
   CHECK(src.format() == PixelFormat::kYUYV);
   CHECK(src.size() == k640x480);
+  // The driver's mmap buffers go to the engine as they are (no decode, no copy), the frames warped
+  // in YUYV and written to vivid's output in YUYV.
+  std::printf("frames: warped as %s (%s); sink %s\n", to_string(last_working).c_str(), Pipeline::input_name(last_input),
+              sink.describe().c_str());
+  CHECK(last_input == Pipeline::Input::kView);
+  CHECK(last_working.format == rt_resample::engine::PixelFormat::kYuyv);
+  CHECK(sink.device_format() == PixelFormat::kYUYV);
+  CHECK(r.decode_ms < r.process_ms);
   CHECK(r.processed == 20);
   CHECK(sink.frames_written() == 20);
   CHECK(r.captured >= 20);
@@ -325,6 +339,8 @@ TEST_CASE("vivid: a multi-planar-API device streams through the pipeline") {
               (unsigned long long)sink.frames, (unsigned long long)r.sequence_gaps);
   CHECK_MESSAGE(!r.failed, r.error);
   CHECK(src.describe().find("multi-planar") != std::string::npos);
+  CHECK(last_input == Pipeline::Input::kView);
+  CHECK(sink.format.format == rt_resample::engine::PixelFormat::kNv12);
   CHECK(sink.frames == 5);
   CHECK(r.sequence_gaps == 0);
 }

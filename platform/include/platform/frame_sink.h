@@ -1,4 +1,7 @@
-// The sink interface: where processed frames go (V4L2 output, Y4M, PNG sequence, null).
+// The sink interface: where processed frames go (V4L2 output, Y4M, PNG sequence, null). Frames are
+// the engine's; a sink takes every working format the pipeline produces (kGray8, kRgb24, kBgr24,
+// kYuyv, kNv12, kI420), as it is when its output can carry it, else converted (vectorized, see
+// frame_convert.h).
 #pragma once
 
 #include <cstdint>
@@ -6,6 +9,7 @@
 #include <string>
 
 #include "platform/pixel_format.h"
+#include "rt_resample/engine/pixel_format.h"
 #include "rt_resample/image.h"
 
 namespace platform {
@@ -24,21 +28,27 @@ class SinkClosed : public SinkError {
 class FrameSink {
  public:
   virtual ~FrameSink() = default;
-  // Called once before the first frame with the processed image format; allocates everything the
+  // Called once before the first frame with the processed frame format; allocates everything the
   // sink needs. Throws SinkError.
-  virtual void open(const ImageFormat& format, double fps) = 0;
-  // Writes one processed frame (interleaved RGB or grey, as open() announced). Throws SinkError
-  // (SinkClosed when the consumer went away).
-  virtual void write(rt_resample::ImageView<const uint8_t> image, uint64_t sequence) = 0;
+  virtual void open(const FrameFormat& format, double fps) = 0;
+  // Writes one processed frame (of the format open() announced). Throws SinkError (SinkClosed when
+  // the consumer went away). No allocation in the sinks that stream (V4L2, Y4M, null).
+  virtual void write(const rt_resample::engine::ConstFrameView& frame, uint64_t sequence) = 0;
   virtual void close() {}
   virtual std::string describe() const = 0;
+
+  // Interleaved 8-bit images: 1 channel is kGray8, 3 channels kRgb24.
+  void open(const ImageFormat& format, double fps) { open(frame_format_of(format), fps); }
+  void write(rt_resample::ImageView<const uint8_t> image, uint64_t sequence) { write(frame_of(image), sequence); }
 };
 
 // Discards frames (measures the pipeline alone).
 class NullSink : public FrameSink {
  public:
-  void open(const ImageFormat&, double) override {}
-  void write(rt_resample::ImageView<const uint8_t>, uint64_t) override {}
+  using FrameSink::open;
+  using FrameSink::write;
+  void open(const FrameFormat&, double) override {}
+  void write(const rt_resample::engine::ConstFrameView&, uint64_t) override {}
   std::string describe() const override { return "null"; }
 };
 

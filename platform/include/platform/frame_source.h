@@ -53,7 +53,8 @@ class FrameSource {
   // what was adjusted), then starts streaming. Throws SourceError.
   virtual void start() = 0;
   // Waits up to timeout_ms for the next frame. kEnd: a finite source is exhausted. Throws
-  // SourceError (e.g. kVanished). Frames must be released before the next acquire().
+  // SourceError (e.g. kVanished). Frames must be released before the next acquire(), unless the
+  // source says it can hold more (holdable_frames()).
   virtual AcquireStatus acquire(Frame& frame, int timeout_ms) = 0;
   virtual void release(const Frame& frame) = 0;
   // Stops streaming and returns every buffer; safe to call twice and after errors.
@@ -68,6 +69,11 @@ class FrameSource {
   // the oldest pending frame when processing falls behind. Unpaced synthetic/file sources are
   // pulled: capture waits for a free slot, so nothing is dropped and they run at processing speed.
   virtual bool live() const { return true; }
+  // How many acquired frames may be held unreleased at once (each stays valid until released), with
+  // release() called from another thread than acquire() (serialized among themselves by the
+  // caller). 0: every frame must be released before the next acquire(); the pipeline then copies
+  // frames out of the source instead of handing its buffers to the engine.
+  virtual int holdable_frames() const { return 0; }
   // Adjustments made while negotiating (requested MJPEG, using YUYV; ...), empty when none.
   virtual std::string notes() const { return {}; }
 };

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "platform/frame_convert.h"
 #include "platform/frame_sink.h"
 #include "platform/frame_source.h"
 
@@ -45,8 +46,12 @@ class ImageSequenceSource : public FrameSource {
 class PngSequenceSink : public FrameSink {
  public:
   PngSequenceSink(std::string pattern, bool overwrite = false);
-  void open(const ImageFormat& format, double fps) override;
-  void write(rt_resample::ImageView<const uint8_t> image, uint64_t sequence) override;
+  using FrameSink::open;
+  using FrameSink::write;
+  // Grey and RGB frames are written as they are; BGR and YUV frames are converted to RGB
+  // (FrameConverter: libyuv, BT.601 in the frame's range).
+  void open(const FrameFormat& format, double fps) override;
+  void write(const rt_resample::engine::ConstFrameView& frame, uint64_t sequence) override;
   std::string describe() const override;
   uint64_t written() const { return written_; }
 
@@ -56,6 +61,9 @@ class PngSequenceSink : public FrameSink {
   bool overwrite_;
   uint64_t written_ = 0;
   std::vector<char> name_;
+  bool convert_ = false;
+  FrameConverter converter_;
+  std::vector<uint8_t> rgb_;
 };
 
 }  // namespace platform

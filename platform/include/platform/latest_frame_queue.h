@@ -13,17 +13,26 @@
 
 namespace platform {
 
-// One captured frame, copied out of the driver's buffer (so that buffer goes straight back to
-// the driver) in its capture format; decoding happens on the processing thread.
+class FrameSource;
+
+// One captured frame in its capture format: either a view of the source's buffer, held until the
+// slot is recycled (holder set: the queue releases it to the holder when the slot is freed or
+// reused), or a copy in raw (sources that cannot hold frames; raw is empty otherwise).
+// Decoding, when the format needs it, happens on the processing thread.
 struct Slot {
   std::vector<uint8_t> raw;
-  Frame frame;  // planes point into raw
+  Frame frame;                      // planes point into raw or into the holder's buffer
+  FrameSource* holder = nullptr;    // the source to release frame to
+  int64_t copy_ns = 0;              // time the capture thread spent copying it (0 for a view)
 };
 
 class LatestFrameQueue {
  public:
-  // depth pending frames + one being filled + one being processed, each of raw_bytes.
+  // depth pending frames + one being filled + one being processed, each of raw_bytes (0 when the
+  // slots hold views of the source's buffers).
   LatestFrameQueue(size_t raw_bytes, int depth);
+  // Slots in all: depth + 2, the most frames a source must let the pipeline hold at once.
+  static int slots_for(int depth) { return depth + 2; }
 
   // Producer: a slot to fill (never blocks: recycles the oldest pending one when none is free).
   Slot* begin_write();
@@ -42,6 +51,7 @@ class LatestFrameQueue {
   int depth() const { return depth_; }
 
  private:
+  void recycle(Slot* slot);  // releases a held frame (mutex_ held)
   mutable std::mutex mutex_;
   std::condition_variable ready_;  // a frame is pending
   std::condition_variable space_;  // a slot was freed

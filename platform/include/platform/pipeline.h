@@ -1,6 +1,16 @@
-// The live pipeline: a capture thread (source -> decode -> queue) and a processing thread
-// (queue -> processor -> sink), joined by a LatestFrameQueue. Everything is allocated in start();
-// the steady state allocates nothing.
+// The live pipeline: a capture thread (source -> queue) and a processing thread (queue -> decode
+// when needed -> processor -> sink), joined by a LatestFrameQueue. Everything is allocated in
+// start(); the steady state allocates nothing.
+//
+// The working format is chosen once in start(): the capture format itself when the processor
+// takes it (RGB24, BGR24, YUYV, NV12, I420, GREY for the engine), else a decode (MJPEG -> I420,
+// YUV444 -> RGB24; for a processor that takes only RGB/grey, such as --reference: FrameDecoder's
+// RGB path). Frames of a working format are handed to the processor as views of the source's
+// buffer when the source can hold frames (FrameSource::holdable_frames() >= the queue's slots:
+// V4L2 mmap buffers, the synthetic and Y4M sources), the buffer going back to the source when the
+// frame was processed or dropped; other sources are copied into the queue on the capture thread
+// (that copy is counted in decode_ms). The processed frame keeps the working format and goes to
+// the sink, which converts only when its output needs another format.
 #pragma once
 
 #include <atomic>
@@ -8,6 +18,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "platform/frame_decoder.h"
 #include "platform/frame_processor.h"
@@ -37,7 +48,9 @@ struct PipelineResult {
   uint64_t queue_dropped = 0;  // replaced in the queue by newer frames
   uint64_t sequence_gaps = 0;  // frames missing from the source's sequence numbers
   uint64_t corrupt = 0;        // frames that failed to decode (dropped)
-  // Mean wall time per processed frame of each stage on the processing thread, in ms.
+  // Mean wall time per processed frame of each stage on the processing thread, in ms. decode_ms
+  // is all per-frame work between the frame's arrival and the processor's input being ready: the
+  // decode, or the capture thread's copy for a source that cannot hold frames (0 for a view).
   double decode_ms = 0, process_ms = 0, sink_ms = 0;
   // The source's own clock over the run: capture times and sequence numbers of the first and last
   // frame, so the source's sustained rate is (last_sequence - first_sequence) / (last - first).
@@ -73,8 +86,17 @@ class Pipeline {
 
   // The window since the previous call (for the once-a-second line).
   StatsSnapshot take_window();
-  const ImageFormat& output_format() const { return out_format_; }
-  const ImageFormat& working_format() const { return work_format_; }
+  const FrameFormat& output_format() const { return out_format_; }
+  const FrameFormat& working_format() const { return work_format_; }
+  // How frames reach the processor (valid after start()).
+  enum class Input {
+    kView,        // the source's buffer itself (no copy, no decode)
+    kCopy,        // a copy of it in the queue (the source cannot hold frames)
+    kDecode,      // decoded into the working frame (MJPEG, YUV444)
+    kRgbDecode,   // decoded to RGB24 / GREY for a processor that takes nothing else
+  };
+  Input input_mode() const { return input_; }
+  static const char* input_name(Input input);  // "view", "copy", "decode", "rgb-decode"
 
  private:
   void capture_loop();
@@ -86,9 +108,12 @@ class Pipeline {
   FrameSink& sink_;
   PipelineOptions options_;
   FrameDecoder decoder_;
-  ImageFormat work_format_, out_format_;
+  FrameFormat work_format_, out_format_;
+  Input input_ = Input::kView;
   std::unique_ptr<LatestFrameQueue> queue_;
-  rt_resample::Image<uint8_t> work_image_, out_image_;
+  // The decoded working frame (kDecode, kRgbDecode) and the processed frame, tightly packed.
+  std::vector<uint8_t> work_buffer_, out_buffer_;
+  rt_resample::engine::FrameView work_frame_, out_frame_;
   std::thread capture_thread_, process_thread_;
   std::atomic<bool> stop_{false}, finished_{false}, capture_done_{false};
   std::atomic<uint64_t> captured_{0}, processed_{0}, gaps_{0}, corrupt_{0};

@@ -8,6 +8,9 @@
 #include <string>
 #include <string_view>
 
+#include "rt_resample/engine/pixel_format.h"
+#include "rt_resample/image.h"
+
 namespace platform {
 
 // Capture / output formats. Memory layouts (V4L2 spelling in brackets):
@@ -51,7 +54,31 @@ struct Size {
 std::optional<Size> parse_size(std::string_view text);
 std::string to_string(Size size);
 
-// The interleaved 8-bit image the processing stage reads and writes: RGB (3 channels) or grey (1).
+// The frame the processing stage reads and writes and the sink receives: an engine pixel format
+// (rt_resample/engine/pixel_format.h) at a size. YUV formats say how their samples are quantised
+// (a sink converting to RGB needs it; decoded JPEG is full range).
+struct FrameFormat {
+  rt_resample::engine::PixelFormat format = rt_resample::engine::PixelFormat::kRgb24;
+  int width = 0;
+  int height = 0;
+  YuvRange range = YuvRange::kLimited;
+  bool operator==(const FrameFormat& o) const {
+    return format == o.format && width == o.width && height == o.height && range == o.range;
+  }
+  bool operator!=(const FrameFormat& o) const { return !(*this == o); }
+};
+// "1280x720 i420".
+std::string to_string(const FrameFormat& f);
+
+// The engine format a capture format is warped in as it is (a view of the captured buffer): RGB24,
+// BGR24, YUYV, NV12, I420, GREY. Empty for the formats that need a decode (YUV444, MJPEG).
+std::optional<rt_resample::engine::PixelFormat> engine_format(PixelFormat format);
+// The capture/output format of an engine format (empty for RGBA32, GRAY16, GRAYF32, which the
+// platform's devices and files do not carry).
+std::optional<PixelFormat> platform_format(rt_resample::engine::PixelFormat format);
+
+// The interleaved 8-bit image of the ImageView adapters (FrameProcessor / FrameSink for RGB24 or
+// GREY frames, FrameDecoder's RGB decode): RGB (3 channels) or grey (1).
 struct ImageFormat {
   int width = 0;
   int height = 0;
@@ -60,5 +87,14 @@ struct ImageFormat {
     return width == o.width && height == o.height && channels == o.channels;
   }
 };
+
+// Between interleaved 8-bit images and engine frames: 1 channel is kGray8, 3 channels kRgb24
+// (throws std::invalid_argument for other channel counts or a non-interleaved view).
+FrameFormat frame_format_of(const ImageFormat& image);
+rt_resample::engine::ConstFrameView frame_of(rt_resample::ImageView<const uint8_t> image);
+rt_resample::engine::FrameView frame_of(rt_resample::ImageView<uint8_t> image);
+// kGray8 / kRgb24 / kBgr24 frames as images (1 or 3 channels); throws for the other formats.
+ImageFormat image_format_of(const FrameFormat& frame);
+rt_resample::ImageView<const uint8_t> image_of(const rt_resample::engine::ConstFrameView& frame);
 
 }  // namespace platform

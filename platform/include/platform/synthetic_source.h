@@ -36,6 +36,9 @@ class SyntheticSource : public FrameSource {
   std::string describe() const override;
   std::string notes() const override { return notes_; }
   bool live() const override { return request_.fps > 0; }
+  // Frames are generated into a ring of kRing buffers: a frame stays valid for kRing - 1 more.
+  static constexpr int kRing = 4;
+  int holdable_frames() const override { return kRing - 1; }
 
  private:
   SourceRequest request_;
@@ -43,9 +46,9 @@ class SyntheticSource : public FrameSource {
   Size size_;
   int channels_ = 3;
   std::vector<uint8_t> tile_;   // the pattern, one period wider than the frame
-  std::vector<uint8_t> frame_;    // RGB24 / GREY
-  FrameEncoder encoder_;          // for the other formats
-  std::vector<uint8_t> encoded_;
+  std::vector<uint8_t> frame_[kRing];  // RGB24 / GREY (the ring, or [0] as the encoder's input)
+  FrameEncoder encoder_;               // for the other formats
+  std::vector<uint8_t> encoded_[kRing];
   size_t tile_stride_ = 0;
   uint64_t next_ = 0;
   int64_t next_due_ns_ = 0;

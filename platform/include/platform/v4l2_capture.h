@@ -31,6 +31,8 @@ class V4L2Capture : public FrameSource {
   Size size() const override { return size_; }
   std::string describe() const override;
   std::string notes() const override { return notes_; }
+  // mmap buffers stay valid until queued again; one always stays with the driver.
+  int holdable_frames() const override { return int(buffer_count_) - 1; }
 
   double fps() const { return fps_; }
   // The DMABUF fd of buffer i (-1 when the driver does not export).

@@ -70,8 +70,13 @@ class ReferenceWarpProcessor : public FrameProcessor {
   // Uses a prepared map directly (tests, the vm check).
   ReferenceWarpProcessor(const rt_resample::KernelDef& kernel, rt_resample::CoordMap map, Size input,
                          rt_resample::BorderSpec border);
-  ImageFormat prepare(const ImageFormat& input) override;
-  void process(rt_resample::ImageView<const uint8_t> in, rt_resample::ImageView<uint8_t> out) override;
+  using FrameProcessor::prepare;
+  using FrameProcessor::process;
+  // Interleaved 8-bit frames only (kGray8, kRgb24, kBgr24): the pipeline gives it RGB24 / GREY
+  // decoded by FrameDecoder's RGB path (the slow truth path stays in RGB).
+  bool accepts(rt_resample::engine::PixelFormat format) const override;
+  FrameFormat prepare(const FrameFormat& input) override;
+  void process(const rt_resample::engine::ConstFrameView& in, const rt_resample::engine::FrameView& out) override;
   std::string describe() const override;
 
  private:
@@ -81,6 +86,7 @@ class ReferenceWarpProcessor : public FrameProcessor {
   rt_resample::CoordMap map_;
   std::string description_;
   ImageFormat in_, out_;
+  FrameFormat out_frame_;
 };
 
 // True when this build has rt_resample's real-time engine.
@@ -92,12 +98,16 @@ class EngineWarpProcessor : public FrameProcessor {
   EngineWarpProcessor(const rt_resample::KernelDef& kernel, rt_resample::CoordMap map, Size input,
                       rt_resample::BorderSpec border, int threads = 1);
   ~EngineWarpProcessor() override;
-  ImageFormat prepare(const ImageFormat& input) override;
+  using FrameProcessor::prepare;
+  using FrameProcessor::process;
+  // Every format the engine warps (rt_resample/engine/pixel_format.h), YUV chroma on its own grid.
+  bool accepts(rt_resample::engine::PixelFormat format) const override;
+  FrameFormat prepare(const FrameFormat& input) override;
   // After prepare(): the map as the engine samples it (positions rounded to its 1/256-pixel grid).
   // The reference path evaluated there is what the engine must reproduce to 1 LSB.
   rt_resample::CoordMap sampled_positions() const;
   const rt_resample::CoordMap& map() const { return map_; }
-  void process(rt_resample::ImageView<const uint8_t> in, rt_resample::ImageView<uint8_t> out) override;
+  void process(const rt_resample::engine::ConstFrameView& in, const rt_resample::engine::FrameView& out) override;
   std::string describe() const override;
 
  private:

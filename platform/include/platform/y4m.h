@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "platform/frame_convert.h"
 #include "platform/frame_decoder.h"
 #include "platform/frame_sink.h"
 #include "platform/frame_source.h"
@@ -36,6 +37,9 @@ class Y4MSource : public FrameSource {
   std::string describe() const override;
   ChromaSiting siting() const { return header_.siting; }
   bool live() const override { return request_.fps > 0; }
+  // Frames are read into a ring of kRing buffers: a frame stays valid for kRing - 1 more.
+  static constexpr int kRing = 4;
+  int holdable_frames() const override { return kRing - 1; }
 
  private:
   std::string path_;
@@ -44,20 +48,30 @@ class Y4MSource : public FrameSource {
   std::FILE* file_ = nullptr;
   long data_start_ = 0;
   Y4MHeader header_;
-  std::vector<uint8_t> buffer_;
+  std::vector<uint8_t> buffers_[kRing];
   uint64_t next_ = 0;
   int64_t next_due_ns_ = 0;
 };
 
+// What the sink writes for each working format:
+//   i420, nv12   C420mpeg2 (the engine's siting; NV12's chroma deinterleaved, libyuv)
+//   yuyv         C422 (deinterleaved, libyuv), or C420mpeg2 with chroma420 (rows averaged)
+//   gray8        Cmono
+//   rgb24, bgr24 C444, or C420mpeg2 with chroma420 (FrameEncoder, scalar; BGR swapped first)
+// Full-range YUV (decoded MJPEG) is tagged XCOLORRANGE=FULL (ffmpeg's extension).
 class Y4MSink : public FrameSink {
  public:
-  // path "-" writes to stdout. chroma420: write C420mpeg2 instead of C444.
+  // path "-" writes to stdout. chroma420: RGB and YUYV frames as C420mpeg2 instead of C444 / C422.
   explicit Y4MSink(std::string path, bool chroma420 = false);
   ~Y4MSink() override;
-  void open(const ImageFormat& format, double fps) override;
-  void write(rt_resample::ImageView<const uint8_t> image, uint64_t sequence) override;
+  using FrameSink::open;
+  using FrameSink::write;
+  void open(const FrameFormat& format, double fps) override;
+  void write(const rt_resample::engine::ConstFrameView& frame, uint64_t sequence) override;
   void close() override;
   std::string describe() const override;
+  // The Y4M colour space written ("420mpeg2", "422", "444", "mono"), valid after open().
+  const std::string& colour() const { return colour_; }
 
  private:
   void write_all();  // buffer_ to fd_, retried on EINTR/short writes
@@ -65,7 +79,12 @@ class Y4MSink : public FrameSink {
   bool chroma420_;
   int fd_ = -1;
   bool own_fd_ = false;
+  enum class Mode { kEncode, kConvert, kYuyv422 } mode_ = Mode::kEncode;
+  FrameFormat format_;
   FrameEncoder encoder_;
+  FrameConverter converter_;           // YUV to I420, BGR to RGB
+  std::vector<uint8_t> rgb_;           // BGR swapped to RGB for the encoder
+  std::string colour_;
   std::vector<uint8_t> buffer_;
 };
 
