@@ -144,3 +144,24 @@ def test_read_calibration_errors():
         qiwarp.read_calibration(os.path.join(DATA, "singular.yml"))
     with pytest.raises(ValueError, match="side"):
         qiwarp.read_calibration(os.path.join(DATA, "pinhole5_512.yml"), side="middle")
+
+
+def calibration_files():
+    return sorted(os.path.relpath(os.path.join(d, f), DATA) for d, _, files in os.walk(DATA) for f in files)
+
+
+@pytest.mark.parametrize("name", calibration_files())
+def test_every_bundled_calibration_loads_or_raises_valueerror(name):
+    # Whatever the file (tests/data/calib/ and below), read_calibration returns a usable camera or
+    # raises ValueError naming the file: never a crash, never another exception. A usable one gives
+    # a finite map of its size.
+    try:
+        c = qiwarp.read_calibration(os.path.join(DATA, name))
+    except ValueError as e:
+        assert os.path.basename(name) in str(e)
+        return
+    assert c["K"].shape == (3, 3) and c["R"].shape == (3, 3) and c["P"].shape == (3, 3)
+    assert c["model"] in ("pinhole", "fisheye")
+    size = c["size"] or (64, 48)
+    mx, my = qiwarp.undistort_rectify_map(c["K"], c["D"], size, c["R"], c["P"], c["model"])
+    assert mx.shape == (size[1], size[0]) and np.isfinite(mx).all() and np.isfinite(my).all()
