@@ -41,7 +41,7 @@ std::optional<PixelFormat> parse_pixel_format(std::string_view name) {
   if (n == "nv12") return PixelFormat::kNV12;
   if (n == "i420" || n == "yu12" || n == "yuv420") return PixelFormat::kI420;
   if (n == "yuv444") return PixelFormat::kYUV444;
-  if (n == "grey" || n == "gray" || n == "y8") return PixelFormat::kGREY;
+  if (n == "grey" || n == "gray" || n == "gray8" || n == "grey8" || n == "y8") return PixelFormat::kGREY;
   if (n == "mjpeg" || n == "mjpg" || n == "jpeg") return PixelFormat::kMJPEG;
   return std::nullopt;
 }

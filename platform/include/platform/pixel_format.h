@@ -22,7 +22,8 @@ enum class PixelFormat { kRGB24, kBGR24, kYUYV, kNV12, kI420, kYUV444, kGREY, kM
 
 // Lower-case name as the command line spells it ("rgb24", "yuyv", "nv12", "grey", "mjpeg", ...).
 const char* pixel_format_name(PixelFormat format);
-// Accepts the names above in any case (plus "gray", "mjpg", "yu12", "rgb3").
+// Accepts the names above in any case (plus "gray", "gray8" / "grey8" as the engine spells it, "mjpg",
+// "yu12", "rgb3").
 std::optional<PixelFormat> parse_pixel_format(std::string_view name);
 
 // 1 for kGREY, 3 for everything else: the channel count of the working image a format decodes to.
