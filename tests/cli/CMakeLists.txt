@@ -6,6 +6,12 @@ qiwarp_add_doctest(NAME cli_tests PORTABLE
   SOURCES cli_test.cpp
   LIBS rt_resample
   LABELS cli)
+if(TARGET rt_platform)
+  qiwarp_add_doctest(NAME cli_platform_tests
+    SOURCES cli_platform_test.cpp
+    LIBS rt_platform
+    LABELS cli)
+endif()
 
 # qiwarp_cli_rule(TOOL RULE REGEX ARGS...): runs TOOL ARGS, then prints "exit <status>"; the
 # combined output must match REGEX (so REGEX checks the message and the exit status).
