@@ -21,6 +21,7 @@ void LatestFrameQueue::recycle(Slot* s) {
     s->holder = nullptr;
   }
   s->copy_ns = 0;
+  s->copy_cpu_ns = 0;
 }
 
 Slot* LatestFrameQueue::begin_write() {

@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 #include <stdexcept>
 
 namespace platform {
@@ -20,6 +21,12 @@ void pin_current_thread(int cpu) {
   CPU_SET(cpu, &set);
   if (int err = pthread_setaffinity_np(pthread_self(), sizeof set, &set); err != 0)
     throw std::invalid_argument("cannot pin to CPU " + std::to_string(cpu) + ": " + std::strerror(err));
+}
+
+int64_t thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
 // Signals go to the thread that waits for them (rt-camera's main thread), never to the workers,
@@ -191,8 +198,10 @@ void Pipeline::capture_loop() {
       slot->holder = &source_;
       if (!slot->frame.capture_ns) slot->frame.capture_ns = last_frame_ns;
     } else {
+      const int64_t cpu0 = thread_cpu_ns();
       const bool copied = copy_frame_packed(frame, slot->raw.data(), slot->raw.size(), &slot->frame);
       slot->copy_ns = monotonic_ns() - last_frame_ns;
+      slot->copy_cpu_ns = thread_cpu_ns() - cpu0;
       if (!slot->frame.capture_ns) slot->frame.capture_ns = last_frame_ns;
       source_.release(frame);
       if (!copied) {  // an oversized compressed frame
@@ -231,6 +240,7 @@ void Pipeline::process_loop() {
       // capture thread, so driver buffers are never held for long.
       const Frame& f = slot->frame;
       const int64_t t0 = monotonic_ns() - slot->copy_ns;
+      const int64_t c0 = thread_cpu_ns() - slot->copy_cpu_ns;
       rt_resample::engine::ConstFrameView work = rt_resample::engine::as_const(work_frame_);
       try {
         switch (input_) {
@@ -248,15 +258,18 @@ void Pipeline::process_loop() {
         ++corrupt_;
         continue;
       }
-      const int64_t t1 = monotonic_ns();
+      const int64_t t1 = monotonic_ns(), c1 = thread_cpu_ns();
       processor_.process(work, out_frame_);
-      const int64_t t2 = monotonic_ns();
+      const int64_t t2 = monotonic_ns(), c2 = thread_cpu_ns();
       sink_.write(rt_resample::engine::as_const(out_frame_), f.sequence);
-      const int64_t t3 = monotonic_ns();
+      const int64_t t3 = monotonic_ns(), c3 = thread_cpu_ns();
       std::lock_guard<std::mutex> lock(stats_mutex_);
       decode_ns_ += t1 - t0;
       process_ns_ += t2 - t1;
       sink_ns_ += t3 - t2;
+      decode_cpu_ns_ += c1 - c0;
+      process_cpu_ns_ += c2 - c1;
+      sink_cpu_ns_ += c3 - c2;
     } catch (const SinkClosed&) {
       queue_->end_read(slot);
       stop_.store(true);  // the consumer went away: a clean end
@@ -336,6 +349,9 @@ PipelineResult Pipeline::join() {
     result_.decode_ms = double(decode_ns_) / n;
     result_.process_ms = double(process_ns_) / n;
     result_.sink_ms = double(sink_ns_) / n;
+    result_.decode_cpu_ms = double(decode_cpu_ns_) / n;
+    result_.process_cpu_ms = double(process_cpu_ns_) / n;
+    result_.sink_cpu_ms = double(sink_cpu_ns_) / n;
   }
   return result_;
 }

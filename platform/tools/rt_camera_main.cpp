@@ -297,6 +297,9 @@ int main(int argc, char** argv) {
   if (r.processed)
     std::fprintf(stderr, "rt-camera: per frame on the processing thread: decode %.2f ms, warp %.2f ms, sink %.2f ms\n",
                  r.decode_ms, r.process_ms, r.sink_ms);
+  if (r.processed)
+    std::fprintf(stderr, "rt-camera: the same in CPU time: decode %.2f ms, warp %.2f ms, sink %.2f ms\n",
+                 r.decode_cpu_ms, r.process_cpu_ms, r.sink_cpu_ms);
   if (r.failed) {
     std::fprintf(stderr, "rt-camera: error: %s\n", r.error.c_str());
     return 1;

@@ -24,6 +24,7 @@ struct Slot {
   Frame frame;                      // planes point into raw or into the holder's buffer
   FrameSource* holder = nullptr;    // the source to release frame to
   int64_t copy_ns = 0;              // time the capture thread spent copying it (0 for a view)
+  int64_t copy_cpu_ns = 0;          // the same in the capture thread's CPU time
 };
 
 class LatestFrameQueue {

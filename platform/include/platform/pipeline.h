@@ -52,6 +52,9 @@ struct PipelineResult {
   // is all per-frame work between the frame's arrival and the processor's input being ready: the
   // decode, or the capture thread's copy for a source that cannot hold frames (0 for a view).
   double decode_ms = 0, process_ms = 0, sink_ms = 0;
+  // The same stages in CPU time of the threads that ran them (the capture thread for a copy): with
+  // one engine thread, what the stages cost without the time other processes held the core.
+  double decode_cpu_ms = 0, process_cpu_ms = 0, sink_cpu_ms = 0;
   // The source's own clock over the run: capture times and sequence numbers of the first and last
   // frame, so the source's sustained rate is (last_sequence - first_sequence) / (last - first).
   int64_t first_capture_ns = 0, last_capture_ns = 0;
@@ -121,6 +124,7 @@ class Pipeline {
   std::mutex stats_mutex_;
   LatencyHistogram window_, total_;
   int64_t decode_ns_ = 0, process_ns_ = 0, sink_ns_ = 0;  // sums over processed frames
+  int64_t decode_cpu_ns_ = 0, process_cpu_ns_ = 0, sink_cpu_ns_ = 0;
   uint64_t window_frames_ = 0;
   int64_t window_start_ns_ = 0, run_start_ns_ = 0;
 
