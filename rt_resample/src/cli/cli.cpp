@@ -199,12 +199,25 @@ Parser& Parser::epilog(const std::string& text) {
 
 std::string Parser::help() const {
   constexpr std::size_t kWidth = 100, kMaxIndent = 28;
+  // "-q, --quiet", "--calib FILE": the short names and the canonical long name; further long
+  // names (aliases) are named in the help text.
   auto lhs = [](const Option& o) {
     std::string s = " ";
-    for (std::size_t i = 0; i < o.names.size(); ++i) s += (i ? ", " : " ") + o.names[i];
+    bool first = true;
+    for (const std::string& n : o.names) {
+      if (n.rfind("--", 0) == 0 && n != canonical(o)) continue;
+      s += (first ? " " : ", ") + n;
+      first = false;
+    }
     if (o.arg == Option::Arg::kRequired) s += " " + o.value_name;
     if (o.arg == Option::Arg::kOptional) s += " [" + o.value_name + "]";
     return s;
+  };
+  auto aliases = [](const Option& o) {
+    std::string s;
+    for (const std::string& n : o.names)
+      if (n.rfind("--", 0) == 0 && n != canonical(o)) s += (s.empty() ? " (also " : ", ") + n;
+    return s.empty() ? s : s + ")";
   };
   std::vector<Option> all;
   for (const Row& r : rows_)
@@ -233,11 +246,12 @@ std::string Parser::help() const {
     if (!p.help.empty()) row("  " + p.value_name, p.help);
   for (const Row& r : rows_) {
     if (r.is_section) {
+      if (out.size() < 2 || out.compare(out.size() - 2, 2, "\n\n") != 0) out += "\n";
       out += r.title + "\n";
       continue;
     }
     const Option& o = r.option;
-    row(lhs(o), o.help + (o.default_text.empty() ? "" : " [" + o.default_text + "]"));
+    row(lhs(o), o.help + aliases(o) + (o.default_text.empty() ? "" : " [" + o.default_text + "]"));
   }
   row("  -h, --help", "this text");
   row("  --version", "the version and the Highway targets compiled in");
