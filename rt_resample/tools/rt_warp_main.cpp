@@ -19,6 +19,7 @@
 #include "rt_resample/calibration.h"
 #include "rt_resample/image_convert.h"
 #include "rt_resample/kernels.h"
+#include "rt_resample/map_file.h"
 #include "rt_resample/reference.h"
 #include "rt_resample/simd_targets.h"
 #include "rt_resample/warps.h"
@@ -45,13 +46,20 @@ const char kHelp[] =
     "  --resize WxH          output size WxH (pixel areas aligned); downscaling averages the\n"
     "                        reconstruction over each output pixel (antialiasing)\n"
     "  --no-antialias        point-sample when downscaling\n"
-    "  --remap MAP.pfm      a per-pixel map like OpenCV remap: a 3-channel PFM whose channels 0 and\n"
-    "                        1 hold the input x and y of each output pixel (channel 2 is ignored);\n"
-    "                        the output has the map's size; not combinable with other warps\n"
-    "  --undistort CALIB     undistort / rectify with a calibration: OpenCV FileStorage YAML or\n"
-    "                        JSON, ROS camera_info YAML; stereo files: CALIB as FILE:left|right\n"
+    "  --remap MAP           a per-pixel map like OpenCV remap (the input x and y of each output\n"
+    "                        pixel): MAP.npy, numpy float32 (H, W, 2), x then y; MAP.pfm, 3-channel\n"
+    "                        PFM x, y, 0; or X,Y: two single-channel .npy (H, W) / PFM files. The\n"
+    "                        output has the map's size; not combinable with other warps\n"
+    "  --undistort CALIB     undistort / rectify with a calibration: OpenCV FileStorage YAML, JSON\n"
+    "                        or XML, ROS camera_info YAML, ROS camera_calibration INI (ost.txt);\n"
+    "                        stereo: CALIB as FILE:left|right or INTRINSICS,EXTRINSICS:left|right\n"
     "  --calib CALIB         the same as --undistort\n"
     "  --model pinhole|fisheye  lens model when the file does not say (decides 4 coefficients)\n"
+    "  --alpha A             new camera matrix for 0 <= A <= 1 as cv2.getOptimalNewCameraMatrix (0:\n"
+    "                        only valid pixels, 1: every source pixel) or, fisheye, as\n"
+    "                        cv2.fisheye.estimateNewCameraMatrixForUndistortRectify's balance;\n"
+    "                        default: the file's P, else K\n"
+    "  --balance B           the fisheye name of --alpha (refused for a pinhole calibration)\n"
     "  --repeat N            apply the warp N times, unclipped and unquantized in between\n"
     "  --border MODE         half-symmetric (default) | whole-symmetric | clamp | constant\n"
     "  --fill V              value outside the image with --border constant (default 0)\n"
@@ -146,6 +154,7 @@ struct Op {
 struct Plan {
   std::vector<Op> ops;
   CoordMap remap;  // --remap (then the only op)
+  double alpha = -1;  // --alpha / --balance: < 0 keeps the calibration's P
   // For an output size, the map to the input of a w x h image, plus the box for antialiasing.
   PointMap build(int in_w, int in_h, int* out_w, int* out_h, double* box_x, double* box_y,
                  bool antialias) const {
@@ -183,7 +192,13 @@ struct Plan {
             throw std::runtime_error("the calibration is for " + std::to_string(op.camera.width) + "x" +
                                      std::to_string(op.camera.height) + " images, this one is " +
                                      std::to_string(w) + "x" + std::to_string(h));
-          stages.push_back(undistort_rectify_map(op.camera));
+          if (alpha >= 0) {
+            CameraModel cam = op.camera;  // a file without an image size is taken to be for this one
+            if (!cam.width || !cam.height) cam.width = w, cam.height = h;
+            stages.push_back(undistort_rectify_map(with_alpha(cam, alpha)));
+          } else {
+            stages.push_back(undistort_rectify_map(op.camera));
+          }
           break;
       }
     }
@@ -215,6 +230,7 @@ int run(int argc, char** argv) {
   if (args.empty()) throw UsageError("missing IN and OUT (see --help)");
   std::string kernel_name, calib_arg;
   std::optional<LensModel> model;
+  std::optional<std::string> alpha_option;  // "--alpha" or "--balance"
   Plan plan;
   int repeat = 1, depth = 0;
   bool quiet = false, antialias = true;
@@ -255,22 +271,18 @@ int run(int argc, char** argv) {
       parse_size(value(), &op.width, &op.height);
       plan.ops.push_back(op);
     } else if (a == "--remap") {
-      const platform::ImageFile m = platform::read_image(value());
-      if (m.format != platform::SampleFormat::kF32 || m.channels() != 3)
-        throw std::runtime_error("--remap: " + args[i] + " must be a 3-channel PFM (x, y, unused)");
-      plan.remap.width = m.width();
-      plan.remap.height = m.height();
-      for (int y = 0; y < m.height(); ++y)
-        for (int x = 0; x < m.width(); ++x) {
-          plan.remap.x.push_back(m.f32.view().at(x, y, 0));
-          plan.remap.y.push_back(m.f32.view().at(x, y, 1));
-        }
+      plan.remap = read_map_file(value());  // .npy (H, W, 2), PFM x y 0, or X,Y
       validate_map(plan.remap);  // non-finite coordinates are refused here
       plan.ops.push_back({Op::kRemap, {}, 0, 0, 0, {}});
     } else if (a == "--undistort" || a == "--calib") {
       if (!calib_arg.empty()) throw UsageError("--undistort / --calib given twice");
       calib_arg = value();
       plan.ops.push_back({Op::kUndistort, {}, 0, 0, 0, {}});
+    } else if (a == "--alpha" || a == "--balance") {
+      if (alpha_option) throw UsageError(a + ": --alpha / --balance given twice");
+      alpha_option = a;
+      plan.alpha = parse_number(value(), a.c_str());
+      if (plan.alpha < 0 || plan.alpha > 1) throw UsageError(a + ": expected a number from 0 to 1, got '" + args[i] + "'");
     } else if (a == "--model") {
       const std::string& m = value();
       if (m == "pinhole") model = LensModel::kPinhole;
@@ -303,6 +315,7 @@ int run(int argc, char** argv) {
   if (files.size() != 2) throw UsageError("expected IN and OUT, got " + std::to_string(files.size()) + " file argument(s)");
   if (fill_given && border.mode != Border::kConstant) throw UsageError("--fill only applies with --border constant");
   if (model && calib_arg.empty()) throw UsageError("--model only applies with --undistort");
+  if (alpha_option && calib_arg.empty()) throw UsageError(*alpha_option + " only applies with --undistort");
   for (const Op& op : plan.ops)
     if (op.kind == Op::kRemap && plan.ops.size() > 1)
       throw UsageError("--remap cannot be combined with other warps (apply them in separate runs)");
@@ -326,6 +339,8 @@ int run(int argc, char** argv) {
     req.model = model;
     Calibration cal = read_calibration(path, req);
     for (const auto& note : cal.notes) std::fprintf(stderr, "rt-warp: note: %s\n", note.c_str());
+    if (alpha_option && *alpha_option == "--balance" && cal.camera.model != LensModel::kFisheye)
+      throw UsageError("--balance is the fisheye name of --alpha and " + path + " is a pinhole calibration: use --alpha");
     for (Op& op : plan.ops)
       if (op.kind == Op::kUndistort) op.camera = cal.camera;
     log("rt-warp: calibration %s: %s, %zu coefficients\n", path.c_str(), lens_model_name(cal.camera.model),

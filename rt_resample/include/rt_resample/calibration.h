@@ -1,10 +1,19 @@
 // Camera calibration files, read without OpenCV:
-// - OpenCV FileStorage YAML (%YAML:1.0, !!opencv-matrix with rows/cols/dt/data) and its JSON form
-//   ("type_id": "opencv-matrix"): camera_matrix, distortion_coefficients, optional R, P,
-//   image_width, image_height, distortion_model; stereo files with M1 D1 [R1 P1] / M2 D2 [R2 P2];
+// - OpenCV FileStorage YAML (%YAML:1.0, !!opencv-matrix with rows/cols/dt/data), JSON
+//   ("type_id": "opencv-matrix", with FileStorage::writeComment's "// ..." lines) and XML
+//   (<opencv_storage>, type_id="opencv-matrix"), base64 data (FileStorage::BASE64) included:
+//   camera_matrix | cameraMatrix | K, distortion_coefficients | distCoeffs | D, optional R, P,
+//   image_width, image_height, distortion_model, fisheye_model (OpenCV's calibration sample: 1 =
+//   fisheye); stereo files with M1 D1 [R1 P1] / M2 D2 [R2 P2];
+// - OpenCV's stereo sample's two files, intrinsics.yml (M1 D1 M2 D2) and extrinsics.yml (R T R1 R2
+//   P1 P2 Q), given as "INTRINSICS,EXTRINSICS" (then :left / :right);
 // - ROS camera_info YAML: camera_matrix, distortion_model (plumb_bob | rational_polynomial |
-//   equidistant), distortion_coefficients, rectification_matrix, projection_matrix.
-// The file kind is detected from the content (JSON when it starts with '{').
+//   equidistant), distortion_coefficients, rectification_matrix, projection_matrix;
+// - ROS camera_calibration INI (ost.txt, camera_calibration_parsers' .ini): [image] width height,
+//   a camera section with camera matrix, distortion, rectification, projection; the stereo ost.txt's
+//   two sections .../left and .../right are a stereo file.
+// The file kind is detected from the content ('<' XML, '{' JSON, a first "[section]" line INI, else
+// YAML); images, archives and other binary data are named as such, with what is supported.
 #pragma once
 
 #include <optional>
@@ -35,7 +44,8 @@ void split_calibration_argument(const std::string& arg, std::string* path, Stere
 Calibration parse_calibration(const std::string& text, const std::string& origin,
                               const CalibrationRequest& request);
 
-// Reads and parses a file.
+// Reads and parses a file; "INTRINSICS,EXTRINSICS" (when no file has that name) reads both and
+// takes the entries of the two together (a key in both is an error).
 Calibration read_calibration(const std::string& path, const CalibrationRequest& request);
 
 }  // namespace rt_resample

@@ -1,6 +1,8 @@
 #include "config_tree.h"
 
 #include <cctype>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -66,6 +68,8 @@ class FlowParser {
     }
     if (c == '"' || c == '\'') {
       n.scalar = quoted();
+      // FileStorage::BASE64 in JSON: "$base64$<header and data>".
+      if (json_ && n.scalar.rfind("$base64$", 0) == 0) return decode_base64_data(n.scalar.substr(8), n.line);
       return n;
     }
     if (c == '!' && !json_) {  // a tag such as !!opencv-matrix before the value
@@ -85,6 +89,10 @@ class FlowParser {
       if (c == '\n') { ++line_; ++i_; }
       else if (std::isspace(static_cast<unsigned char>(c))) ++i_;
       else if (c == '#' && !json_) { while (i_ < s_.size() && s_[i_] != '\n') ++i_; }
+      // FileStorage::writeComment in JSON writes "// text" to the end of the line.
+      else if (c == '/' && json_ && i_ + 1 < s_.size() && s_[i_ + 1] == '/') {
+        while (i_ < s_.size() && s_[i_] != '\n') ++i_;
+      }
       else break;
     }
   }
@@ -227,8 +235,10 @@ class YamlParser {
   // nothing, in which case a more indented block follows.
   Node inline_or_nested(std::string rest, std::size_t offset, int number, int indent) {
     std::size_t b = rest.find_first_not_of(' ');
+    std::string tag;
     if (b != std::string::npos && rest[b] == '!') {  // drop a tag
       const std::size_t e = rest.find(' ', b);
+      tag = rest.substr(b, e == std::string::npos ? std::string::npos : e - b);
       offset += e == std::string::npos ? rest.size() : e;
       rest = e == std::string::npos ? "" : rest.substr(e);
       b = rest.find_first_not_of(' ');
@@ -242,6 +252,14 @@ class YamlParser {
       Node empty;
       empty.line = number;
       return empty;
+    }
+    if (rest[b] == '|' || rest[b] == '>') {
+      // A block scalar: FileStorage::BASE64 writes "data: !!binary |" and indented base64 lines.
+      if (tag != "!!binary")
+        fail(number, "block scalars ('|', '>') are only supported for !!binary (FileStorage base64) data");
+      std::string b64;
+      while (k_ < lines_.size() && lines_[k_].indent > indent) b64 += lines_[k_++].text;
+      return decode_base64_data(b64, number);
     }
     if (rest[b] == '[' || rest[b] == '{') {
       FlowParser p(text_, offset + b, number, false);
@@ -265,6 +283,98 @@ class YamlParser {
 };
 
 }  // namespace
+
+Node decode_base64_data(const std::string& text, int line) {
+  // Decode, ignoring whitespace; '=' padding may end each encoded chunk.
+  std::vector<unsigned char> bytes;
+  unsigned int acc = 0;
+  int bits = 0;
+  for (const char ch : text) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    int v;
+    if (c >= 'A' && c <= 'Z') v = c - 'A';
+    else if (c >= 'a' && c <= 'z') v = c - 'a' + 26;
+    else if (c >= '0' && c <= '9') v = c - '0' + 52;
+    else if (c == '+') v = 62;
+    else if (c == '/') v = 63;
+    else if (c == '=') { acc = 0; bits = 0; continue; }
+    else if (std::isspace(c)) continue;
+    else fail(line, std::string("base64 data: unexpected character '") + ch + "'");
+    acc = (acc << 6) | unsigned(v);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      bytes.push_back(static_cast<unsigned char>((acc >> bits) & 0xff));
+    }
+  }
+  constexpr std::size_t kHeader = 24;  // OpenCV's base64 header: the element types, space padded
+  if (bytes.size() < kHeader) fail(line, "base64 data: shorter than OpenCV's 24-byte header");
+  const std::string header(bytes.begin(), bytes.begin() + kHeader);
+  // The header: [count]type ... (u c w s i f d h), e.g. "1d" or "2i1f".
+  std::vector<char> types;
+  std::size_t i = 0;
+  while (i < header.size() && header[i] != ' ') {
+    int count = 0;
+    while (i < header.size() && std::isdigit(static_cast<unsigned char>(header[i]))) {
+      count = count * 10 + (header[i++] - '0');
+      if (count > 4096) fail(line, "base64 data: bad header '" + header + "'");
+    }
+    if (count == 0) count = 1;
+    if (i >= header.size() || !std::strchr("ucwsifd", header[i]) || header[i] == '\0')
+      fail(line, "base64 data: header '" + header.substr(0, header.find(' ')) +
+                     "' is not an OpenCV element type list (u c w s i f d)");
+    for (int k = 0; k < count; ++k) types.push_back(header[i]);
+    ++i;
+  }
+  if (types.empty()) fail(line, "base64 data: empty header");
+  if (header.find_first_not_of(' ', i) != std::string::npos) fail(line, "base64 data: bad header '" + header + "'");
+  auto size_of = [](char t) -> std::size_t {
+    switch (t) {
+      case 'u': case 'c': return 1;
+      case 'w': case 's': return 2;
+      case 'i': case 'f': return 4;
+      default: return 8;
+    }
+  };
+  Node out;
+  out.kind = Node::kSequence;
+  out.line = line;
+  std::size_t pos = kHeader, k = 0;
+  while (pos < bytes.size()) {
+    const char t = types[k++ % types.size()];
+    const std::size_t n = size_of(t);
+    if (pos + n > bytes.size()) fail(line, "base64 data: truncated (the data ends inside an element)");
+    std::uint64_t u = 0;
+    for (std::size_t b = 0; b < n; ++b) u |= std::uint64_t(bytes[pos + b]) << (8 * b);  // little-endian
+    pos += n;
+    char buf[40];
+    switch (t) {
+      case 'u': std::snprintf(buf, sizeof buf, "%u", unsigned(u)); break;
+      case 'c': std::snprintf(buf, sizeof buf, "%d", int(std::int8_t(u))); break;
+      case 'w': std::snprintf(buf, sizeof buf, "%u", unsigned(u)); break;
+      case 's': std::snprintf(buf, sizeof buf, "%d", int(std::int16_t(u))); break;
+      case 'i': std::snprintf(buf, sizeof buf, "%d", int(std::int32_t(std::uint32_t(u)))); break;
+      case 'f': {
+        const std::uint32_t w = std::uint32_t(u);
+        float f;
+        std::memcpy(&f, &w, 4);
+        std::snprintf(buf, sizeof buf, "%.9g", double(f));
+        break;
+      }
+      default: {
+        double d;
+        std::memcpy(&d, &u, 8);
+        std::snprintf(buf, sizeof buf, "%.17g", d);
+        break;
+      }
+    }
+    Node e;
+    e.line = line;
+    e.scalar = buf;
+    out.items.push_back(std::move(e));
+  }
+  return out;
+}
 
 Node parse_yaml(const std::string& text) { return YamlParser(text).document(); }
 

@@ -1,6 +1,9 @@
 // A small tree of maps, sequences and scalars read from the YAML subset OpenCV's FileStorage and
 // ROS camera_info write (%YAML directives, "---", block mappings by indentation, block sequences
-// of scalars, flow [..] / {..} spanning lines, !!tags ignored, # comments) or from JSON.
+// of scalars, flow [..] / {..} spanning lines, !!tags ignored, # comments), from JSON (with the
+// "// ..." line comments FileStorage::writeComment puts there), or from OpenCV FileStorage XML.
+// FileStorage base64 data (FileStorage::BASE64: YAML "!!binary |" blocks, XML type_id="binary",
+// JSON "$base64$..." strings) is decoded into a sequence of number scalars.
 // Private to rt_resample: the calibration reader is its only user.
 #pragma once
 
@@ -21,9 +24,18 @@ struct Node {
   const Node* find(const std::string& key) const;
 };
 
-// Both throw std::runtime_error("line N: what") on malformed text.
+// Throw std::runtime_error("line N: what") on malformed text.
 Node parse_yaml(const std::string& text);
 Node parse_json(const std::string& text);
+// OpenCV FileStorage XML (<opencv_storage> root). Text without child elements is a scalar (one
+// token) or a sequence (several); elements named "_" are sequence items; type_id="binary" is
+// base64. Throws "XML ..., not an OpenCV FileStorage" for other XML documents.
+Node parse_xml(const std::string& text);
+
+// OpenCV's base64 matrix data: a 24-byte header naming the element types ("1d", "3f", ...), then
+// the little-endian elements. Returns a sequence of scalars (floats and doubles written with %.17g,
+// so they read back exactly); throws std::runtime_error("line N: ...") on malformed data.
+Node decode_base64_data(const std::string& base64, int line);
 
 }  // namespace config
 }  // namespace rt_resample

@@ -5,6 +5,14 @@ qiwarp_add_doctest(NAME rt_resample_reference_tests PORTABLE
   LIBS rt_resample
   LABELS rt_resample)
 
+# Calibration files written by cv2.FileStorage and ROS camera_calibration, map files (numpy, PFM).
+qiwarp_add_doctest(NAME rt_resample_calibration_formats_tests
+  SOURCES calibration_formats_test.cpp
+  LIBS rt_resample
+  LABELS rt_resample)
+target_compile_definitions(rt_resample_calibration_formats_tests PRIVATE
+  QIWARP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
 if(NOT TARGET rt_platform)  # image files and rt-warp need the platform
   return()
 endif()
@@ -18,6 +26,11 @@ target_compile_definitions(rt_warp_cli_tests PRIVATE
   RT_WARP_EXE="$<TARGET_FILE:rt-warp>"
   QIWARP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 add_dependencies(rt_warp_cli_tests rt-warp)
+
+# rt-warp --alpha / --balance / --remap .npy against cv2 (test-only reference; skipped without it).
+add_test(NAME rt_warp_alpha_vs_cv2
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/rt_warp_alpha_vs_cv2.py $<TARGET_FILE:rt-warp>)
+set_tests_properties(rt_warp_alpha_vs_cv2 PROPERTIES LABELS rt_resample SKIP_RETURN_CODE 77)
 
 # The published PSNR numbers of the 30 x 12-degree rotation experiment (a few seconds).
 qiwarp_add_doctest(NAME rt_resample_quality_tests
