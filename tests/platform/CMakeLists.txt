@@ -5,7 +5,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TURBOJPEG_TEST REQUIRED IMPORTED_TARGET libturbojpeg)  # encodes MJPEG test frames
 qiwarp_add_doctest(NAME platform_tests
   SOURCES libcamera_smoke_test.cpp formats_test.cpp sources_sinks_test.cpp warp_processor_test.cpp
-          warp_settings_test.cpp
+          warp_settings_test.cpp live_path_test.cpp
   LIBS rt_platform PkgConfig::TURBOJPEG_TEST
   LABELS platform)
 # Its own executable: it replaces the global operator new to count allocations.
