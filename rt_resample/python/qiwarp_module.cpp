@@ -252,8 +252,7 @@ const rr::KernelDef& kernel_by_name(const std::string& name) {
 rr::BorderSpec border_spec(const std::string& name, double fill) {
   rr::BorderSpec b;
   if (!rr::parse_border(name.c_str(), &b.mode))
-    throw std::invalid_argument("unknown border '" + name +
-                                "'; borders: half-symmetric, whole-symmetric, clamp, constant");
+    throw std::invalid_argument("unknown border '" + name + "'; borders: " + rr::border_names_help());
   if (!std::isfinite(fill)) throw std::invalid_argument("fill must be finite");
   b.fill = fill;
   return b;

@@ -171,6 +171,15 @@ def test_non_contiguous_views_give_the_contiguous_result(dtype, channels):
         assert np.array_equal(got, want), name
 
 
+def test_opencv_border_names_are_the_same_borders():
+    src = textured(30, 40, 3, np.uint8)
+    mx, my = affine_maps(30, 40, 30, 40, degrees=25.0, scale=0.8)
+    for ours, cv in [("half-symmetric", "reflect"), ("whole-symmetric", "reflect101"), ("clamp", "replicate")]:
+        assert np.array_equal(qiwarp.remap(src, mx, my, border=ours), qiwarp.remap(src, mx, my, border=cv))
+    r = qiwarp.Resampler("bspline3", src.shape, np.uint8, mx, my, border="reflect101")
+    assert r.border == "whole-symmetric"  # the canonical name
+
+
 def test_hxwx1_equals_hxw():
     src = textured(33, 45, 1, np.uint8)
     mx, my = affine_maps(31, 40, 33, 45)
@@ -228,7 +237,7 @@ def test_bad_input_raises_with_a_message():
         qiwarp.remap(src, bad, my)
     with pytest.raises(ValueError, match="unknown kernel 'lanczos9'.*sacht-quadratic"):
         qiwarp.remap(src, mx, my, kernel="lanczos9")
-    with pytest.raises(ValueError, match="unknown border"):
+    with pytest.raises(ValueError, match="unknown border 'wrap'; borders: .*half-symmetric"):
         qiwarp.remap(src, mx, my, border="wrap")
     with pytest.raises(ValueError, match="fill must be finite"):
         qiwarp.remap(src, mx, my, border="constant", fill=float("nan"))

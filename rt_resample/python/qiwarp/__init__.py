@@ -55,9 +55,10 @@ def remap(src, map_x, map_y, kernel=_DEFAULT_KERNEL, border=_DEFAULT_BORDER, fil
     src: uint8, uint16 or float32 array, (H, W) or (H, W, C) with C in (1, 3, 4); any strides.
     map_x, map_y: float32 or float64 arrays of the output's shape (Ho, Wo), in source pixel
     coordinates (pixel centres at integers), all finite.
-    kernel: any name of kernels(). border: "half-symmetric" (default), "whole-symmetric",
-    "clamp" or "constant"; fill: the value of output pixels outside the image with "constant"
-    (in output sample units).
+    kernel: any name of kernels(). border: "half-symmetric" (default; cv2's BORDER_REFLECT),
+    "whole-symmetric" (BORDER_REFLECT_101), "clamp" (BORDER_REPLICATE) or "constant" (OpenCV's
+    names "reflect", "reflect101", "replicate" work too); fill: the value of output pixels
+    outside the image with "constant" (in output sample units).
     Returns a new C-contiguous array (Ho, Wo) or (Ho, Wo, C) of src's dtype.
 
     For video (the same map for every frame) use Resampler: remap() prepares the map each call.
