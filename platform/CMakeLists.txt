@@ -54,7 +54,7 @@ qiwarp_add_library(rt_platform
   src/image_sources.cpp
   src/image_file.cpp          # still-image files (owned by the core issue, used by rt-warp)
 )
-target_link_libraries(rt_platform PRIVATE PkgConfig::LIBPNG)
+target_link_libraries(rt_platform PRIVATE PkgConfig::LIBPNG PkgConfig::TURBOJPEG)  # image_file.cpp: PNG, JPEG
 target_include_directories(rt_platform PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(rt_platform PUBLIC rt_platform_core rt_resample)
 if(LIBCAMERA_FOUND)

@@ -1,7 +1,9 @@
 #include "platform/image_file.h"
 
 #include <png.h>
+#include <turbojpeg.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <cctype>
 #include <cerrno>
@@ -9,6 +11,7 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -115,7 +118,7 @@ ImageFile read_png(const std::string& path, std::FILE* f) {
 }
 
 void write_png(const std::string& path, std::FILE* f, const void* samples, int w, int h, int c,
-               int depth) {
+               int depth, int level) {
   PngErr err;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, png_error_fn, png_warning_fn);
   if (!png) fail(path, "out of memory");
@@ -128,6 +131,15 @@ void write_png(const std::string& path, std::FILE* f, const void* samples, int w
   static const int kColor[] = {0, PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
                                PNG_COLOR_TYPE_RGB_ALPHA};
   png_init_io(png, f);
+  if (level < 0) {
+    // OpenCV imwrite's default: fast (zlib level 1, the Sub filter only, run-length matches).
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+    png_set_compression_level(png, Z_BEST_SPEED);
+    png_set_compression_strategy(png, Z_RLE);
+  } else {
+    png_set_compression_level(png, level);
+    png_set_compression_strategy(png, Z_DEFAULT_STRATEGY);
+  }
   png_set_IHDR(png, info, w, h, depth, kColor[c], PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
@@ -138,6 +150,61 @@ void write_png(const std::string& path, std::FILE* f, const void* samples, int w
   png_write_image(png, rows.data());
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
+}
+
+// ---- JPEG (libturbojpeg) ----
+
+struct TjHandle {
+  tjhandle h;
+  explicit TjHandle(tjhandle handle) : h(handle) {}
+  ~TjHandle() {
+    if (h) tjDestroy(h);
+  }
+  TjHandle(const TjHandle&) = delete;
+  TjHandle& operator=(const TjHandle&) = delete;
+};
+
+ImageFile read_jpeg(const std::string& path, std::FILE* f) {
+  if (std::fseek(f, 0, SEEK_END) != 0) fail(path, "cannot seek");
+  const long size = std::ftell(f);
+  if (size <= 0) fail(path, "file is empty");
+  std::rewind(f);
+  std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
+  if (std::fread(bytes.data(), 1, bytes.size(), f) != bytes.size()) fail(path, "read failed");
+  TjHandle tj(tjInitDecompress());
+  if (!tj.h) fail(path, "cannot initialize libturbojpeg");
+  int w = 0, h = 0, sub = 0, cs = 0;
+  if (tjDecompressHeader3(tj.h, bytes.data(), static_cast<unsigned long>(bytes.size()), &w, &h, &sub, &cs) != 0)
+    fail(path, std::string("bad JPEG: ") + tjGetErrorStr2(tj.h));
+  if (cs == TJCS_CMYK || cs == TJCS_YCCK) fail(path, "CMYK JPEG files are not supported (gray or colour only)");
+  const int channels = cs == TJCS_GRAY ? 1 : 3;
+  check_size(path, w, h, channels);
+  ImageFile out;
+  out.format = SampleFormat::kU8;
+  out.u8 = rt_resample::Image<uint8_t>(w, h, channels);
+  // Straight into the interleaved image; a warning (truncated or corrupt data, which libjpeg
+  // would fill with gray) is an error too: the file's pixels are not all there.
+  if (tjDecompress2(tj.h, bytes.data(), static_cast<unsigned long>(bytes.size()), out.u8.samples().data(), w,
+                    w * channels, h, channels == 1 ? TJPF_GRAY : TJPF_RGB, TJFLAG_STOPONWARNING) != 0)
+    fail(path, std::string("bad JPEG: ") + tjGetErrorStr2(tj.h));
+  return out;
+}
+
+void write_jpeg(const std::string& path, std::FILE* f, const uint8_t* samples, int w, int h, int c,
+                const WriteOptions& o) {
+  TjHandle tj(tjInitCompress());
+  if (!tj.h) fail(path, "cannot initialize libturbojpeg");
+  const int sub = c == 1 ? TJSAMP_GRAY
+                  : o.jpeg_subsampling == JpegSubsampling::k444 ? TJSAMP_444
+                  : o.jpeg_subsampling == JpegSubsampling::k422 ? TJSAMP_422
+                                                                : TJSAMP_420;
+  unsigned char* buf = nullptr;
+  unsigned long size = 0;
+  const int rc = tjCompress2(tj.h, samples, w, w * c, h, c == 1 ? TJPF_GRAY : TJPF_RGB, &buf, &size, sub,
+                             o.jpeg_quality, 0);
+  std::unique_ptr<unsigned char, void (*)(unsigned char*)> owned(buf, [](unsigned char* p) { tjFree(p); });
+  if (rc != 0) fail(path, std::string("JPEG encoding failed: ") + tjGetErrorStr2(tj.h));
+  if (std::fwrite(buf, 1, size, f) != size) fail(path, "write failed");
 }
 
 // ---- PNM / PFM headers ----
@@ -250,14 +317,26 @@ void write_atomically(const std::string& path, Fn&& write_body) {
   }
 }
 
+// The samples of a view, interleaved and tightly packed: the view's own memory when it already is,
+// else a copy in `store`.
 template <typename T>
-std::vector<T> packed(rt_resample::ImageView<const T> v) {
-  std::vector<T> out(std::size_t(v.width) * v.height * v.channels);
+const T* packed(rt_resample::ImageView<const T> v, std::vector<T>* store) {
+  if (v.channel_stride == 1 && v.pixel_stride == v.channels && v.row_stride == std::ptrdiff_t(v.width) * v.channels)
+    return v.data;
+  std::vector<T>& out = *store;
+  out.resize(std::size_t(v.width) * v.height * v.channels);
   std::size_t i = 0;
   for (int y = 0; y < v.height; ++y)
     for (int x = 0; x < v.width; ++x)
       for (int c = 0; c < v.channels; ++c) out[i++] = v.at(x, y, c);
-  return out;
+  return out.data();
+}
+
+void check_options(const WriteOptions& o) {
+  if (o.png_level < -1 || o.png_level > 9)
+    throw std::invalid_argument("PNG compression level " + std::to_string(o.png_level) + " is not 0..9");
+  if (o.jpeg_quality < 1 || o.jpeg_quality > 100)
+    throw std::invalid_argument("JPEG quality " + std::to_string(o.jpeg_quality) + " is not 1..100");
 }
 
 template <typename T>
@@ -277,18 +356,30 @@ void write_pfm(const std::string& path, rt_resample::ImageView<const T> v) {
 }
 
 template <typename T>
-void write_integer(const std::string& path, rt_resample::ImageView<const T> v) {
+void write_integer(const std::string& path, rt_resample::ImageView<const T> v, const WriteOptions& o) {
+  check_options(o);
   if (v.empty()) fail(path, "nothing to write: empty image");
   check_size(path, v.width, v.height, v.channels);
   const int depth = sizeof(T) * 8;
+  std::vector<T> store;
   switch (file_format_for(path)) {
     case FileFormat::kPfm:
       write_pfm(path, v);
       return;
     case FileFormat::kPng: {
       if (v.channels < 1 || v.channels > 4) fail(path, "PNG holds 1 to 4 channels");
-      const std::vector<T> s = packed(v);
-      write_atomically(path, [&](std::FILE* f) { write_png(path, f, s.data(), v.width, v.height, v.channels, depth); });
+      const T* s = packed(v, &store);
+      write_atomically(path, [&](std::FILE* f) { write_png(path, f, s, v.width, v.height, v.channels, depth, o.png_level); });
+      return;
+    }
+    case FileFormat::kJpeg: {
+      if (depth != 8) fail(path, "JPEG holds 8-bit samples only (write 8-bit samples, e.g. rt-warp --depth 8)");
+      if (v.channels != 1 && v.channels != 3)
+        fail(path, "JPEG holds 1 (gray) or 3 (RGB) channels, not " + std::to_string(v.channels));
+      const T* s = packed(v, &store);
+      write_atomically(path, [&](std::FILE* f) {
+        write_jpeg(path, f, reinterpret_cast<const uint8_t*>(s), v.width, v.height, v.channels, o);
+      });
       return;
     }
     case FileFormat::kPnm: {
@@ -297,15 +388,21 @@ void write_integer(const std::string& path, rt_resample::ImageView<const T> v) {
       if ((e == "pgm" && v.channels != 1) || (e == "ppm" && v.channels != 3))
         fail(path, "." + e + " cannot hold " + std::to_string(v.channels) + " channels (use ." +
                        (v.channels == 1 ? "pgm" : "ppm") + ")");
-      const std::vector<T> s = packed(v);
+      const T* s = packed(v, &store);
+      const std::size_t n = std::size_t(v.width) * v.height * v.channels;
       write_atomically(path, [&](std::FILE* f) {
         std::fprintf(f, "P%c\n%d %d\n%d\n", v.channels == 1 ? '5' : '6', v.width, v.height, depth == 8 ? 255 : 65535);
-        std::vector<unsigned char> raw(s.size() * sizeof(T));
-        for (std::size_t i = 0; i < s.size(); ++i) {
-          if (depth == 8) raw[i] = static_cast<unsigned char>(s[i]);
-          else raw[2 * i] = static_cast<unsigned char>(s[i] >> 8), raw[2 * i + 1] = static_cast<unsigned char>(s[i] & 255);
+        if (depth == 8) {
+          if (std::fwrite(s, 1, n, f) != n) fail(path, "write failed");
+          return;
         }
-        if (std::fwrite(raw.data(), 1, raw.size(), f) != raw.size()) fail(path, "write failed");
+        std::vector<unsigned char> raw(std::size_t(v.width) * v.channels * 2);  // one big-endian row at a time
+        for (int y = 0; y < v.height; ++y) {
+          const T* row = s + std::size_t(y) * v.width * v.channels;
+          for (std::size_t i = 0; i < raw.size() / 2; ++i)
+            raw[2 * i] = static_cast<unsigned char>(row[i] >> 8), raw[2 * i + 1] = static_cast<unsigned char>(row[i] & 255);
+          if (std::fwrite(raw.data(), 1, raw.size(), f) != raw.size()) fail(path, "write failed");
+        }
       });
       return;
     }
@@ -319,7 +416,17 @@ FileFormat file_format_for(const std::string& path) {
   if (e == "png") return FileFormat::kPng;
   if (e == "pgm" || e == "ppm" || e == "pnm") return FileFormat::kPnm;
   if (e == "pfm") return FileFormat::kPfm;
-  fail(path, "unknown image format '." + e + "' (use .png, .pgm, .ppm or .pfm)");
+  if (e == "jpg" || e == "jpeg") return FileFormat::kJpeg;
+  fail(path, "unknown image format '." + e + "' (use .png, .jpg, .pgm, .ppm or .pfm)");
+}
+
+const char* jpeg_subsampling_name(JpegSubsampling s) {
+  switch (s) {
+    case JpegSubsampling::k420: return "420";
+    case JpegSubsampling::k422: return "422";
+    case JpegSubsampling::k444: return "444";
+  }
+  return "?";
 }
 
 int ImageFile::width() const {
@@ -341,6 +448,7 @@ ImageFile read_image(const std::string& path) {
     std::rewind(f.f);
     return read_png(path, f.f);
   }
+  if (got >= 3 && magic[0] == 0xFF && magic[1] == 0xD8 && magic[2] == 0xFF) return read_jpeg(path, f.f);
   if (got >= 2 && magic[0] == 'P') {
     std::fseek(f.f, 2, SEEK_SET);
     switch (magic[1]) {
@@ -352,20 +460,49 @@ ImageFile read_image(const std::string& path) {
     }
   }
   if (got == 0) fail(path, "file is empty");
-  fail(path, "not a PNG, binary PGM/PPM (P5/P6) or PFM file");
+  fail(path, "not a PNG, JPEG, binary PGM/PPM (P5/P6) or PFM file");
 }
 
-void write_image(const std::string& path, rt_resample::ImageView<const uint8_t> image) {
-  write_integer(path, image);
+bool read_image_size(const std::string& path, int* width, int* height) {
+  File f(path, "rb");
+  if (!f.f) return false;
+  unsigned char head[24] = {};
+  const std::size_t got = std::fread(head, 1, sizeof head, f.f);
+  if (got == sizeof head && !png_sig_cmp(head, 0, 8) && std::memcmp(head + 12, "IHDR", 4) == 0) {
+    auto be32 = [&](int o) { return (uint32_t(head[o]) << 24) | (uint32_t(head[o + 1]) << 16) | (uint32_t(head[o + 2]) << 8) | head[o + 3]; };
+    const uint32_t w = be32(16), h = be32(20);
+    if (w == 0 || h == 0 || w > (1u << 24) || h > (1u << 24)) return false;
+    *width = int(w), *height = int(h);
+    return true;
+  }
+  if (got >= 3 && head[0] == 0xFF && head[1] == 0xD8 && head[2] == 0xFF) {
+    // The header up to the frame marker: the first 1 MB holds it unless the metadata is huge.
+    std::rewind(f.f);
+    std::vector<unsigned char> bytes(std::size_t(1) << 20);
+    bytes.resize(std::fread(bytes.data(), 1, bytes.size(), f.f));
+    TjHandle tj(tjInitDecompress());
+    int w = 0, h = 0, sub = 0, cs = 0;
+    if (!tj.h || tjDecompressHeader3(tj.h, bytes.data(), static_cast<unsigned long>(bytes.size()), &w, &h, &sub, &cs) != 0)
+      return false;
+    if (w <= 0 || h <= 0) return false;
+    *width = w, *height = h;
+    return true;
+  }
+  return false;
 }
-void write_image(const std::string& path, rt_resample::ImageView<const uint16_t> image) {
-  write_integer(path, image);
+
+void write_image(const std::string& path, rt_resample::ImageView<const uint8_t> image, const WriteOptions& options) {
+  write_integer(path, image, options);
 }
-void write_image(const std::string& path, rt_resample::ImageView<const float> image) {
+void write_image(const std::string& path, rt_resample::ImageView<const uint16_t> image, const WriteOptions& options) {
+  write_integer(path, image, options);
+}
+void write_image(const std::string& path, rt_resample::ImageView<const float> image, const WriteOptions& options) {
+  check_options(options);
   if (image.empty()) fail(path, "nothing to write: empty image");
   check_size(path, image.width, image.height, image.channels);
   if (file_format_for(path) != FileFormat::kPfm)
-    fail(path, "float samples can only be written as .pfm (convert to u8/u16 for PNG/PNM)");
+    fail(path, "float samples can only be written as .pfm (convert to u8/u16 for PNG/PNM/JPEG)");
   write_pfm(path, image);
 }
 

@@ -1,5 +1,7 @@
-// rt-warp: file in, file out resampling with the quasi-interpolating kernels (double reference
-// path): rotation, translation, affine, homography, resize, lens undistortion / rectification.
+// rt-warp: file in, file out resampling with the quasi-interpolating kernels: rotation,
+// translation, affine, homography, resize, remap, lens undistortion / rectification. By default on
+// the real-time engine's float path (rt_warp_engine.h, threads); --reference selects the double
+// precision reference path (and antialiased downscaling always runs there).
 #include <sys/stat.h>
 
 #include <array>
@@ -13,6 +15,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "platform/image_file.h"
@@ -23,6 +26,7 @@
 #include "rt_resample/reference.h"
 #include "rt_resample/simd_targets.h"
 #include "rt_resample/warps.h"
+#include "rt_warp_engine.h"
 
 namespace {
 
@@ -33,9 +37,12 @@ const char kHelp[] =
     "       rt-warp --list-kernels | --simd-targets\n"
     "\n"
     "Resamples an image through a geometric warp with a quasi-interpolator: prefilter q, then the\n"
-    "piecewise-polynomial generator phi (double precision reference path). Warps given several\n"
-    "times are applied in command-line order. Files: PNG (8/16-bit), PGM/PPM (P5/P6), PFM (float32,\n"
-    "unclipped), chosen by extension.\n"
+    "piecewise-polynomial generator phi. Runs on the real-time engine (float32, SIMD, --threads;\n"
+    "positions rounded to 1/256 pixel) unless --reference selects the double precision reference\n"
+    "path; antialiased downscaling (--resize to a smaller size) is not a point map and always runs\n"
+    "on the reference path. Warps given several times are applied in command-line order. Files:\n"
+    "PNG (8/16-bit), JPEG (8-bit gray/RGB), PGM/PPM (P5/P6), PFM (float32, unclipped), written by\n"
+    "extension, read by content.\n"
     "\n"
     "Conventions: pixel centres at integers 0..W-1; y points down.\n"
     "  --kernel NAME         kernel by its JSON name (--list-kernels); default sacht-quadratic\n"
@@ -66,7 +73,15 @@ const char kHelp[] =
     "  --depth 8|16          sample depth of PNG/PGM/PPM output (default: 16 for 16-bit input, else\n"
     "                        8); an integer input's range is scaled onto it; PFM output is float\n"
     "                        in the input's units\n"
-    "  --quiet               no progress on stderr\n"
+    "  --reference           the double precision reference path (what the published quality\n"
+    "                        numbers use); default: the engine\n"
+    "  --threads N           engine threads (default: all cores, here %u); the output is the same\n"
+    "                        for every N\n"
+    "  --png-level N         PNG zlib level 0..9 (default: OpenCV's fast setting: level 1, Sub filter,\n"
+    "                        Z_RLE; an explicit N uses zlib's default strategy and adaptive filters)\n"
+    "  --jpeg-quality Q      JPEG quality 1..100 (default 95)\n"
+    "  --jpeg-subsampling S  420 (default) | 422 | 444: chroma subsampling of colour JPEG output\n"
+    "  --quiet               no progress on stderr (default: a line per step with its time)\n"
     "  --list-kernels        the kernels of this build\n"
     "  --simd-targets        the build architecture and the Highway SIMD targets this CPU runs\n"
     "  -h, --help            this text\n"
@@ -204,7 +219,8 @@ struct Plan {
     }
     *out_w = w;
     *out_h = h;
-    // Output -> input: the last stage first.
+    // Output -> input: the last stage first (a single stage as it is: one call less per pixel).
+    if (stages.size() == 1) return stages[0];
     return [stages](Point2 p) {
       for (auto it = stages.rbegin(); it != stages.rend(); ++it) {
         if (p.x == kOutsideCoordinate && p.y == kOutsideCoordinate) break;
@@ -221,8 +237,201 @@ bool same_file(const std::string& a, const std::string& b) {
   return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
+unsigned default_threads() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n ? n : 1;
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The result of the warp, in the sample type it is written as.
+struct Output {
+  int depth = 8;     // PNG/PNM/JPEG sample depth
+  bool pfm = false;  // float32 output (unclipped, the input's units)
+  int width = 0, height = 0;
+  Image<uint8_t> u8;
+  Image<uint16_t> u16;
+  Image<float> f32;
+};
+
+// Integer output: an integer input's range (its maxval) maps onto the output's; float input is
+// taken as already in the output's units. The factor applied to the samples (1: none).
+template <typename Log>
+double output_scale(const platform::ImageFile& in, const Output& out, const Log& log) {
+  if (out.pfm || in.format == platform::SampleFormat::kF32) return 1.0;
+  const double out_max = out.depth == 16 ? 65535.0 : 255.0;
+  if (in.max_value == out_max) return 1.0;
+  const double scale = out_max / in.max_value;
+  log("rt-warp: samples scaled by %g (input range 0..%d, output 0..%g)\n", scale, in.max_value, out_max);
+  return scale;
+}
+
+// The double precision reference path: prefilter and reconstruction in double, rounded once at
+// the end (the published quality numbers, --reference).
+template <typename Log>
+void run_reference(platform::ImageFile in, const Plan& plan, const KernelDef& kernel, const BorderSpec& border,
+                   int repeat, bool antialias, const Log& log, Output* out) {
+  const double scale = output_scale(in, *out, log);
+  Image<double> img;
+  switch (in.format) {
+    case platform::SampleFormat::kU8: img = convert_image<double>(in.u8.view()); break;
+    case platform::SampleFormat::kU16: img = convert_image<double>(in.u16.view()); break;
+    case platform::SampleFormat::kF32: img = convert_image<double>(in.f32.view()); break;
+  }
+  in = platform::ImageFile();
+  CoordMap map;
+  int map_in_w = -1, map_in_h = -1;
+  double box_x = 0, box_y = 0;
+  for (int step = 0; step < repeat; ++step) {
+    auto ts = std::chrono::steady_clock::now();
+    if (img.width() != map_in_w || img.height() != map_in_h) {
+      int ow, oh;
+      const PointMap f = plan.build(img.width(), img.height(), &ow, &oh, &box_x, &box_y, antialias);
+      map = sample_map(ow, oh, f);
+      map_in_w = img.width();
+      map_in_h = img.height();
+      log("rt-warp: map %dx%d -> %dx%d (%.3f s)\n", map_in_w, map_in_h, ow, oh, seconds_since(ts));
+      ts = std::chrono::steady_clock::now();
+    }
+    Image<double> coeffs = img;
+    reference::prefilter(coeffs.view(), kernel, border);
+    const double t_pre = seconds_since(ts);
+    Image<double> next(map.width, map.height, img.channels());
+    if (box_x > 0 || box_y > 0) {
+      reference::resample_box(coeffs.view(), map, box_x, box_y, kernel, border, next.view());
+    } else {
+      reference::resample(coeffs.view(), map, kernel, border, next.view());
+    }
+    img = std::move(next);
+    log("rt-warp: step %d/%d: prefilter %.3f s, reconstruction %.3f s\n", step + 1, repeat, t_pre,
+        seconds_since(ts) - t_pre);
+  }
+  out->width = img.width();
+  out->height = img.height();
+  if (out->pfm) {
+    out->f32 = convert_image<float>(ImageView<const double>(img.view()));
+    return;
+  }
+  if (scale != 1.0)
+    for (double& v : img.samples()) v *= scale;
+  if (out->depth == 16) out->u16 = convert_image<uint16_t>(ImageView<const double>(img.view()));
+  else out->u8 = convert_image<uint8_t>(ImageView<const double>(img.view()));
+}
+
+// The real-time engine's float path (rt_warp_engine.h): float32 prefilter and gather at positions
+// rounded to 1/256 pixel; between --repeat steps the float planes as they are (unclipped); at the
+// end rounded (half to even) and saturated to the output depth, or float32 for PFM.
+// eng: prepared for prepared_w x prepared_h (or -1: not prepared), planned output ow x oh.
+template <typename Log>
+void run_engine(platform::ImageFile in, const Plan& plan, rt_warp::EngineWarp& eng, int prepared_w, int prepared_h,
+                int ow, int oh, int repeat, const Log& log, Output* out) {
+  const float scale = float(output_scale(in, *out, log));
+  const int nc = in.channels();
+  int w = in.width(), h = in.height();
+  std::vector<float> cur, next;  // planar float images between steps
+  int map_w = prepared_w, map_h = prepared_h;
+  for (int step = 0; step < repeat; ++step) {
+    auto ts = std::chrono::steady_clock::now();
+    if (w != map_w || h != map_h) {
+      double bx, by;
+      PointMap f = plan.build(w, h, &ow, &oh, &bx, &by, false);
+      eng.prepare(w, h, ow, oh, std::move(f), repeat > 1);
+      map_w = w, map_h = h;
+    }
+    // Channel sources: the decoded image (planar copies per channel), then the float planes.
+    eng.prefilter(nc, [&](int c, int, rt_warp::AlignedArray<uint8_t>* buf) {
+      engine::ChannelSource src;
+      if (step > 0) {
+        src.base = reinterpret_cast<const uint8_t*>(cur.data() + std::size_t(c) * w * h);
+        src.row_stride = std::ptrdiff_t(w) * 4;
+        src.step = src.bytes = 4;
+        return src;
+      }
+      const int bytes = in.format == platform::SampleFormat::kU8 ? 1 : in.format == platform::SampleFormat::kU16 ? 2 : 4;
+      const uint8_t* data = bytes == 1 ? in.u8.samples().data()
+                            : bytes == 2 ? reinterpret_cast<const uint8_t*>(in.u16.samples().data())
+                                         : reinterpret_cast<const uint8_t*>(in.f32.samples().data());
+      src.bytes = bytes;
+      src.step = bytes;
+      src.row_stride = std::ptrdiff_t(w) * bytes;
+      if (nc == 1) {
+        src.base = data;
+        return src;
+      }
+      if (buf->size() < std::size_t(w) * h * bytes) buf->reset(std::size_t(w) * h * bytes);
+      uint8_t* dst = buf->get();
+      if (bytes == 1) {
+        const int offset = c;
+        for (int y = 0; y < h; ++y) {
+          uint8_t* d = dst + std::size_t(y) * w;
+          engine::unpack_row(data + std::size_t(y) * w * nc, nc, &offset, 1, w, &d);
+        }
+      } else {
+        const std::size_t n = std::size_t(w) * h;
+        for (std::size_t i = 0; i < n; ++i) std::memcpy(dst + i * bytes, data + (i * nc + c) * bytes, bytes);
+      }
+      src.base = dst;
+      return src;
+    });
+    const double t_pre = seconds_since(ts);
+    const bool last = step + 1 == repeat;
+    // The coefficient planes hold everything from here: the decoded image's memory becomes the
+    // output when it has the output's size and type (no second 36 MB buffer for a 12 MP photo).
+    if (step == 0 && last && !out->pfm && ow == w && oh == h) {
+      if (out->depth == 8 && in.format == platform::SampleFormat::kU8) out->u8 = std::move(in.u8);
+      if (out->depth == 16 && in.format == platform::SampleFormat::kU16) out->u16 = std::move(in.u16);
+    }
+    if (step == 0) in = platform::ImageFile();
+    const std::size_t plane = std::size_t(ow) * oh;
+    std::function<void(int, float* const*, int)> sink;
+    if (!last) {
+      next.assign(plane * nc, 0.0f);
+      sink = [&](int j, float* const* rows, int) {
+        for (int c = 0; c < nc; ++c) std::memcpy(next.data() + c * plane + std::size_t(j) * ow, rows[c], std::size_t(ow) * 4);
+      };
+    } else if (out->pfm) {
+      out->f32 = Image<float>(ow, oh, nc);
+      sink = [&](int j, float* const* rows, int) {
+        float* d = out->f32.samples().data() + std::size_t(j) * ow * nc;
+        for (int i = 0; i < ow; ++i)
+          for (int c = 0; c < nc; ++c) d[std::size_t(i) * nc + c] = rows[c][i];
+      };
+    } else if (out->depth == 16) {
+      if (out->u16.width() != ow || out->u16.height() != oh) out->u16 = Image<uint16_t>(ow, oh, nc);
+      sink = [&](int j, float* const* rows, int) {
+        uint16_t* d = out->u16.samples().data() + std::size_t(j) * ow * nc;
+        for (int i = 0; i < ow; ++i)
+          for (int c = 0; c < nc; ++c)
+            d[std::size_t(i) * nc + c] = uint16_t(std::nearbyint(std::min(std::max(rows[c][i] * scale, 0.0f), 65535.0f)));
+      };
+    } else {
+      if (out->u8.width() != ow || out->u8.height() != oh) out->u8 = Image<uint8_t>(ow, oh, nc);
+      sink = [&](int j, float* const* rows, int) {
+        if (scale != 1.0f)
+          for (int c = 0; c < nc; ++c)
+            for (int i = 0; i < ow; ++i) rows[c][i] *= scale;
+        engine::pack_row_f32(rows, nc, ow, out->u8.samples().data() + std::size_t(j) * ow * nc);
+      };
+    }
+    const bool new_map = !eng.has_maps();
+    const auto tg = std::chrono::steady_clock::now();
+    eng.gather(sink);
+    if (step == 0)
+      log("rt-warp: engine planes %.0f MB%s\n", eng.plane_bytes() / 1e6,
+          repeat > 1 ? (", map kept for the repeats " + std::to_string(eng.kept_map_bytes() / 1000000) + " MB").c_str() : "");
+    log("rt-warp: step %d/%d: prefilter %.3f s, %s%.3f s (thread time: %smap %.3f s, reconstruction %.3f s)\n", step + 1,
+        repeat, t_pre, new_map ? "map + reconstruction " : "reconstruction ", seconds_since(tg), "",
+        eng.map_thread_s, eng.gather_thread_s);
+    if (!last) {
+      cur.swap(next);
+      w = ow, h = oh;
+    }
+  }
+  eng.release_planes();
+  out->width = ow;
+  out->height = oh;
 }
 
 int run(int argc, char** argv) {
@@ -233,7 +442,9 @@ int run(int argc, char** argv) {
   std::optional<std::string> alpha_option;  // "--alpha" or "--balance"
   Plan plan;
   int repeat = 1, depth = 0;
-  bool quiet = false, antialias = true;
+  bool quiet = false, antialias = true, reference_path = false;
+  int threads = int(default_threads());
+  platform::WriteOptions write_options;
   BorderSpec border;
   bool fill_given = false;
   std::vector<std::string> files;
@@ -244,7 +455,7 @@ int run(int argc, char** argv) {
       return args[++i];
     };
     if (a == "-h" || a == "--help") {
-      std::fputs(kHelp, stdout);
+      std::printf(kHelp, default_threads());
       return 0;
     } else if (a == "--list-kernels") {
       return list_kernels();
@@ -306,6 +517,26 @@ int run(int argc, char** argv) {
       antialias = false;
     } else if (a == "--quiet") {
       quiet = true;
+    } else if (a == "--reference") {
+      reference_path = true;
+    } else if (a == "--threads") {
+      const double n = parse_number(value(), "--threads");
+      if (n < 1 || n > 256 || n != std::floor(n)) throw UsageError("--threads: expected an integer 1..256");
+      threads = int(n);
+    } else if (a == "--png-level") {
+      const double n = parse_number(value(), "--png-level");
+      if (n < 0 || n > 9 || n != std::floor(n)) throw UsageError("--png-level: expected an integer 0..9");
+      write_options.png_level = int(n);
+    } else if (a == "--jpeg-quality") {
+      const double n = parse_number(value(), "--jpeg-quality");
+      if (n < 1 || n > 100 || n != std::floor(n)) throw UsageError("--jpeg-quality: expected an integer 1..100");
+      write_options.jpeg_quality = int(n);
+    } else if (a == "--jpeg-subsampling") {
+      const std::string& v = value();
+      if (v == "420") write_options.jpeg_subsampling = platform::JpegSubsampling::k420;
+      else if (v == "422") write_options.jpeg_subsampling = platform::JpegSubsampling::k422;
+      else if (v == "444") write_options.jpeg_subsampling = platform::JpegSubsampling::k444;
+      else throw UsageError("--jpeg-subsampling: expected 420, 422 or 444, got '" + v + "'");
     } else if (a.size() > 1 && a[0] == '-' && !(a.size() > 1 && (std::isdigit((unsigned char)a[1]) || a[1] == '.'))) {
       throw UsageError("unknown option '" + a + "' (see --help)");
     } else {
@@ -320,7 +551,8 @@ int run(int argc, char** argv) {
     if (op.kind == Op::kRemap && plan.ops.size() > 1)
       throw UsageError("--remap cannot be combined with other warps (apply them in separate runs)");
   const std::string &in_path = files[0], &out_path = files[1];
-  platform::file_format_for(out_path);  // fail before any work on an unknown output extension
+  const platform::FileFormat out_format = platform::file_format_for(out_path);  // fail before any work
+  if (out_format == platform::FileFormat::kJpeg && depth == 16) throw UsageError("--depth 16: JPEG holds 8-bit samples");
   if (same_file(in_path, out_path)) throw UsageError("OUT is the same file as IN: refusing to overwrite the input");
 
   const KernelDef* kernel = kernel_name.empty() ? default_kernel() : find_kernel(kernel_name);
@@ -347,19 +579,38 @@ int run(int argc, char** argv) {
         cal.camera.distortion.size());
   }
 
+  // Engine path: the grids, line plans and map sample for the input's size (from its header) are
+  // prepared on a second thread while the image decodes.
   auto t0 = std::chrono::steady_clock::now();
-  const platform::ImageFile in = platform::read_image(in_path);
-  Image<double> img;
-  switch (in.format) {
-    case platform::SampleFormat::kU8: img = convert_image<double>(in.u8.view()); break;
-    case platform::SampleFormat::kU16: img = convert_image<double>(in.u16.view()); break;
-    case platform::SampleFormat::kF32: img = convert_image<double>(in.f32.view()); break;
+  rt_warp::EngineWarp eng(*kernel, border, threads);
+  int prep_w = -1, prep_h = -1, prep_ow = 0, prep_oh = 0;
+  bool prep_ok = false;
+  struct Joiner {
+    std::thread t;
+    ~Joiner() {
+      if (t.joinable()) t.join();
+    }
+  } preparer;
+  if (!reference_path && platform::read_image_size(in_path, &prep_w, &prep_h)) {
+    preparer.t = std::thread([&] {
+      try {
+        double bx, by;
+        PointMap f = plan.build(prep_w, prep_h, &prep_ow, &prep_oh, &bx, &by, antialias);
+        if (bx > 0 || by > 0) return;
+        eng.prepare(prep_w, prep_h, prep_ow, prep_oh, std::move(f), repeat > 1);
+        prep_ok = true;
+      } catch (const std::exception&) {
+        // The same error comes again on the main thread's path, with its context.
+      }
+    });
   }
-  for (double v : img.samples())
-    if (!std::isfinite(v)) throw std::runtime_error(in_path + ": contains non-finite samples");
-  log("rt-warp: read %s: %dx%d, %d channel(s) (%.3f s)\n", in_path.c_str(), img.width(), img.height(),
-      img.channels(), seconds_since(t0));
-  log("rt-warp: kernel %s, border %s\n", kernel->name, border_name(border.mode));
+  platform::ImageFile in = platform::read_image(in_path);
+  if (preparer.t.joinable()) preparer.t.join();
+  if (in.format == platform::SampleFormat::kF32)
+    for (float v : in.f32.samples())
+      if (!std::isfinite(v)) throw std::runtime_error(in_path + ": contains non-finite samples");
+  log("rt-warp: read %s: %dx%d, %d channel(s) (%.3f s)\n", in_path.c_str(), in.width(), in.height(), in.channels(),
+      seconds_since(t0));
   if (plan.ops.empty()) log("rt-warp: no warp given: identity (the reconstruction at the samples)\n");
   bool antialias_note = false;
   for (const Op& op : plan.ops)
@@ -367,56 +618,48 @@ int run(int argc, char** argv) {
   if (antialias_note && antialias)
     std::fprintf(stderr, "rt-warp: note: --resize combined with other warps is point-sampled (no antialiasing)\n");
 
-  CoordMap map;
-  int map_in_w = -1, map_in_h = -1;
-  double box_x = 0, box_y = 0;
-  for (int step = 0; step < repeat; ++step) {
-    auto ts = std::chrono::steady_clock::now();
-    if (img.width() != map_in_w || img.height() != map_in_h) {
-      int ow, oh;
-      const PointMap f = plan.build(img.width(), img.height(), &ow, &oh, &box_x, &box_y, antialias);
-      map = sample_map(ow, oh, f);
-      map_in_w = img.width();
-      map_in_h = img.height();
-      log("rt-warp: map %dx%d -> %dx%d (%.3f s)\n", map_in_w, map_in_h, ow, oh, seconds_since(ts));
-      ts = std::chrono::steady_clock::now();
+  // The path: the engine unless --reference, a box-integrated (antialiased) downscale, or a warp
+  // the engine cannot take.
+  Output out;
+  out.depth = depth ? depth : (in.format == platform::SampleFormat::kU16 && out_format != platform::FileFormat::kJpeg) ? 16 : 8;
+  out.pfm = out_format == platform::FileFormat::kPfm;
+  int ow, oh;
+  {
+    double bx, by;
+    plan.build(in.width(), in.height(), &ow, &oh, &bx, &by, antialias);
+    if (!reference_path && (bx > 0 || by > 0)) {
+      log("rt-warp: note: antialiased downscaling (box-integrated weights) is not a point map: it runs on the "
+          "reference path (--no-antialias point-samples on the engine)\n");
+      reference_path = true;
     }
-    Image<double> coeffs = img;
-    reference::prefilter(coeffs.view(), *kernel, border);
-    const double t_pre = seconds_since(ts);
-    Image<double> out(map.width, map.height, img.channels());
-    if (box_x > 0 || box_y > 0) {
-      reference::resample_box(coeffs.view(), map, box_x, box_y, *kernel, border, out.view());
-    } else {
-      reference::resample(coeffs.view(), map, *kernel, border, out.view());
+    if (!reference_path) {
+      const std::string why = rt_warp::engine_refusal(*kernel, in.width(), in.height(), ow, oh, in.channels());
+      if (!why.empty()) {
+        std::fprintf(stderr, "rt-warp: note: the engine takes %s: running on the reference path\n", why.c_str());
+        reference_path = true;
+      }
     }
-    img = std::move(out);
-    log("rt-warp: step %d/%d: prefilter %.3f s, reconstruction %.3f s\n", step + 1, repeat, t_pre,
-        seconds_since(ts) - t_pre);
+  }
+  log("rt-warp: kernel %s, border %s, %s\n", kernel->name, border_name(border.mode),
+      reference_path ? "reference path (double precision)"
+                     : ("engine (float32, " + active_simd_target() + ", " + std::to_string(threads) +
+                        (threads == 1 ? " thread)" : " threads)")).c_str());
+  if (reference_path) {
+    run_reference(std::move(in), plan, *kernel, border, repeat, antialias, log, &out);
+  } else {
+    const bool prepared = prep_ok && prep_w == in.width() && prep_h == in.height();
+    run_engine(std::move(in), plan, eng, prepared ? prep_w : -1, prepared ? prep_h : -1, ow, oh, repeat, log, &out);
   }
 
   t0 = std::chrono::steady_clock::now();
-  const int out_depth = depth ? depth : in.format == platform::SampleFormat::kU16 ? 16 : 8;
-  const bool pfm = platform::file_format_for(out_path) == platform::FileFormat::kPfm;
-  if (pfm) {
-    platform::write_image(out_path, convert_image<float>(ImageView<const double>(img.view())).view());
+  if (out.pfm) {
+    platform::write_image(out_path, out.f32.view(), write_options);
+  } else if (out.depth == 16) {
+    platform::write_image(out_path, out.u16.view(), write_options);
   } else {
-    // Integer output: an integer input's range (its maxval) maps onto the output's; float input is
-    // taken as already in the output's units.
-    const double out_max = out_depth == 16 ? 65535.0 : 255.0;
-    if (in.format != platform::SampleFormat::kF32 && in.max_value != out_max) {
-      const double scale = out_max / in.max_value;
-      for (double& v : img.samples()) v *= scale;
-      log("rt-warp: samples scaled by %g (input range 0..%d, output 0..%g)\n", scale, in.max_value, out_max);
-    }
+    platform::write_image(out_path, out.u8.view(), write_options);
   }
-  if (pfm) {
-  } else if (out_depth == 16) {
-    platform::write_image(out_path, convert_image<uint16_t>(ImageView<const double>(img.view())).view());
-  } else {
-    platform::write_image(out_path, convert_image<uint8_t>(ImageView<const double>(img.view())).view());
-  }
-  log("rt-warp: wrote %s: %dx%d (%.3f s)\n", out_path.c_str(), img.width(), img.height(), seconds_since(t0));
+  log("rt-warp: wrote %s: %dx%d (%.3f s)\n", out_path.c_str(), out.width, out.height, seconds_since(t0));
   return 0;
 }
 

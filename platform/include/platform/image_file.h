@@ -1,5 +1,6 @@
 // Still-image files: PNG (8/16-bit gray, gray+alpha, RGB, RGBA; palette and low bit depths are
-// expanded to 8-bit), PGM/PPM (binary P5/P6, 8/16-bit) and PFM (float32 Pf/PF, unclipped).
+// expanded to 8-bit), PGM/PPM (binary P5/P6, 8/16-bit), PFM (float32 Pf/PF, unclipped) and JPEG
+// (8-bit gray or RGB, through libturbojpeg; CMYK is refused; EXIF orientation is not applied).
 // Samples keep their stored values (no gamma, no rescaling); images are interleaved.
 //
 // Errors (unreadable, truncated, unsupported, bad sizes) throw std::runtime_error naming the path
@@ -15,9 +16,10 @@
 namespace platform {
 
 enum class SampleFormat { kU8, kU16, kF32 };
-enum class FileFormat { kPng, kPnm, kPfm };
+enum class FileFormat { kPng, kPnm, kPfm, kJpeg };
 
-// The format of a path by its extension (.png, .pgm/.ppm/.pnm, .pfm); throws for anything else.
+// The format of a path by its extension (.png, .pgm/.ppm/.pnm, .pfm, .jpg/.jpeg); throws for
+// anything else.
 FileFormat file_format_for(const std::string& path);
 
 // An image read from a file: exactly the member of `format` holds the samples.
@@ -33,13 +35,38 @@ struct ImageFile {
   int channels() const;
 };
 
+// Reads by content (PNG, JPEG, PNM or PFM signature), whatever the extension.
 ImageFile read_image(const std::string& path);
 
+// The width and height from a PNG or JPEG file's header, without decoding it (lets a caller
+// prepare work for the size while the image decodes); false when the file is not one of those or
+// its header is unreadable (read_image then gives the reason).
+bool read_image_size(const std::string& path, int* width, int* height);
+
+enum class JpegSubsampling { k420, k422, k444 };
+const char* jpeg_subsampling_name(JpegSubsampling s);  // "420", "422", "444"
+
+struct WriteOptions {
+  // PNG: -1 (default) is OpenCV imwrite's fast setting: zlib level 1, the Sub filter on every row,
+  // the Z_RLE strategy. 0..9: that zlib level with zlib's default strategy and libpng's adaptive
+  // filter choice (what OpenCV does when IMWRITE_PNG_COMPRESSION is given).
+  int png_level = -1;
+  // JPEG (8-bit, 1 or 3 channels): quality 1..100 (default 95, as OpenCV) and chroma subsampling
+  // of colour images (default 4:2:0, as OpenCV and libjpeg); gray images have no chroma.
+  int jpeg_quality = 95;
+  JpegSubsampling jpeg_subsampling = JpegSubsampling::k420;
+};
+
 // Writes by the path's extension. PNG and PNM take u8 or u16 samples (1 or 3 channels for PNM;
-// 1..4 for PNG); PFM takes 1 or 3 channels of any type, stored as float32.
-void write_image(const std::string& path, rt_resample::ImageView<const uint8_t> image);
-void write_image(const std::string& path, rt_resample::ImageView<const uint16_t> image);
-void write_image(const std::string& path, rt_resample::ImageView<const float> image);
+// 1..4 for PNG); JPEG takes u8 samples, 1 or 3 channels; PFM takes 1 or 3 channels of any type,
+// stored as float32. Interleaved, tightly packed views are written without a copy. Throws
+// std::invalid_argument for options out of range.
+void write_image(const std::string& path, rt_resample::ImageView<const uint8_t> image,
+                 const WriteOptions& options = {});
+void write_image(const std::string& path, rt_resample::ImageView<const uint16_t> image,
+                 const WriteOptions& options = {});
+void write_image(const std::string& path, rt_resample::ImageView<const float> image,
+                 const WriteOptions& options = {});
 
 // Largest accepted width * height * channels (1 GiB of float samples).
 constexpr long long kMaxImageSamples = 1LL << 28;
