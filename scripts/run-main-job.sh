@@ -24,8 +24,8 @@ mkdir -p "$out"
 data=/usr/lib/python3/dist-packages/skimage/data   # python3-skimage's images (install-deps.sh)
 
 step "SIMD targets of this build" "$bin/rt-warp" --simd-targets
-step "rt-warp: 30 compounded 12-degree rotations of astronaut (sacht-quadratic)" \
-  "$bin/rt-warp" --rotate 12 --repeat 30 --border half-symmetric "$data/astronaut.png" "$out/astronaut-rot30x12.pfm"
+step "rt-warp: 30 compounded 12-degree rotations of astronaut (sacht-quadratic, double reference path)" \
+  "$bin/rt-warp" --reference --rotate 12 --repeat 30 --border half-symmetric "$data/astronaut.png" "$out/astronaut-rot30x12.pfm"
 step "rt-quality: PSNR/SSIM of that result over the central disc" \
   "$bin/rt-quality" --compare "$data/astronaut.png" "$out/astronaut-rot30x12.pfm"
 step "rt-warp: undistort camera.png with the bundled pinhole calibration" \

@@ -9,7 +9,7 @@ data=/usr/lib/python3/dist-packages/skimage/data
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for img in camera astronaut; do
-  "$warp" --quiet --kernel omoms3 --rotate 12 --repeat 30 --border half-symmetric "$data/$img.png" "$tmp/$img.pfm"
+  "$warp" --quiet --reference --kernel omoms3 --rotate 12 --repeat 30 --border half-symmetric "$data/$img.png" "$tmp/$img.pfm"
   ours=$("$quality" --compare "$data/$img.png" "$tmp/$img.pfm")
   theirs=$(/usr/bin/python3 - "$data/$img.png" "$tmp/$img.pfm" <<'PY'
 import sys
