@@ -55,7 +55,7 @@ def main():
     failures = []
     # rt-warp with the real-time engine has --reference; before it, rt-warp is the reference path.
     helptext = subprocess.run([rt_warp, "--help"], capture_output=True, text=True).stdout
-    ref = ["--reference"] if "--reference" in helptext else []
+    ref_path = ["--reference"] if "--reference" in helptext else []
     with tempfile.TemporaryDirectory() as tmp:
         src = os.path.join(tmp, "in.pfm")
         cv2.imwrite(src, img)
@@ -83,8 +83,8 @@ def main():
             # The reference path (exact positions; the engine rounds them to 1/256 pixel).
             p = os.path.join(tmp, "cv2map.npy")
             np.save(p, np.dstack((m1, m2)).astype(np.float32))
-            ours = warp(*ref, *args)
-            if compare(name + " vs --remap cv2 map", ours, warp(*ref, "--remap", p), inside(m1, m2)) > TIGHT:
+            ours = warp(*ref_path, *args)
+            if compare(name + " vs --remap cv2 map", ours, warp(*ref_path, "--remap", p), inside(m1, m2)) > TIGHT:
                 failures.append(name + ": not cv2's map")
 
         # Pinhole, barrel distortion.
