@@ -36,9 +36,11 @@ native+=(libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-tools
          gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-opencv
          pybind11-dev python3-dev python3-numpy python3-pytest python3-opencv)
 # ROS calibration tools (test data only: tests/rt_resample/reference/calib_format_files.py writes
-# tests/data/calib/formats' ost.txt files with camera_calibration's writer, checks them with
-# camera_calibration_parsers' reader; cv_bridge and image_geometry are imported by the former).
-native+=(python3-camera-calibration python3-camera-calibration-parsers python3-cv-bridge python3-image-geometry)
+# tests/data/calib/formats' ost.txt files with camera_calibration's writer, .ini and camera_info
+# YAML with camera_calibration_parsers' convert, checks them with its reader; cv_bridge and
+# image_geometry are imported by camera_calibration).
+native+=(python3-camera-calibration python3-camera-calibration-parsers python3-cv-bridge python3-image-geometry
+         camera-calibration-parsers-tools)
 # Public test meshes (bull.off, elephant.off in /usr/share/doc/libcgal-dev/data.tar.gz).
 native+=(libcgal-demo)
 # Real V4L2 driver test: a Debian kernel with vivid, booted under software emulation.

@@ -13,20 +13,24 @@ Writers (all run here, nothing typed by hand):
     cv2.stereoRectify; no image size, as in the sample);
   - ROS camera_calibration (python3-camera-calibration 1.17): Calibrator.lrost, the ost.txt of a mono
     (MonoCalibrator.ost: [narrow_stereo]) and of a stereo calibration (StereoCalibrator.ost:
-    narrow_stereo/left + narrow_stereo/right).
+    narrow_stereo/left + narrow_stereo/right);
+  - ROS camera_calibration_parsers' convert (camera-calibration-parsers-tools 1.12): the mono ost.txt
+    as .ini (writeCalibrationIni: 5 decimals) and as camera_info YAML (writeCalibrationYml).
   - numpy.save: map files for rt-warp --remap; cv2.imwrite: a map PFM in cv2's BGR order.
 Expectations are what cv2.FileStorage reads back (FileNode.mat(), float32 widened exactly); for
-the ost.txt files float() of their text, checked here against what ROS
+the ost.txt / .ini files float() of their text, checked here against what ROS
 camera_calibration_parsers.readCalibration reads from the first camera section (to 1e-15: its
-boost::spirit number parser is not always correctly rounded).
+boost::spirit number parser is not always correctly rounded); for the ROS YAML what readCalibration
+reads (yaml-cpp, exact).
 
 One expected.txt line per case:
   FILE SIDE MODEL W H K <9> D <n> <n values> R <9> P <9>     (%.17g; SIDE none|left|right; P 3x3)
 Regenerate (once; the outputs are committed, the tests do not need cv2 or ROS):
-  scripts/install-deps.sh   # python3-opencv, python3-camera-calibration(-parsers)
+  scripts/install-deps.sh   # python3-opencv, python3-camera-calibration(-parsers), camera-calibration-parsers-tools
   /usr/bin/python3 tests/rt_resample/reference/calib_format_files.py
 """
 import os
+import subprocess
 import sys
 import tempfile
 
@@ -36,6 +40,7 @@ from camera_calibration.calibrator import Calibrator
 import camera_calibration_parsers
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+CONVERT = "/usr/lib/camera_calibration_parsers/convert"  # camera-calibration-parsers-tools
 OUT = os.path.join(HERE, "..", "..", "data", "calib", "formats")
 W, H = 640, 480
 
@@ -204,6 +209,28 @@ def main():
                     assert np.allclose(b[key], ros, rtol=1e-15, atol=1e-18), (name, key, b[key], ros)
             expect(name, side, "pinhole", W, H, np.reshape(b["camera matrix"], (3, 3)), b["distortion"],
                    np.reshape(b["rectification"], (3, 3)), np.reshape(b["projection"], (3, 4)))
+
+    # camera_calibration_parsers' convert (camera-calibration-parsers-tools): ost.txt -> .ini
+    # (writeCalibrationIni) and -> camera_info YAML (writeCalibrationYml).
+    with tempfile.TemporaryDirectory() as tmp:
+        src = os.path.join(tmp, "ost.ini")
+        with open(src, "w") as f:
+            f.write(mono)
+        for name in ("ros_convert.ini", "ros_convert.yaml"):
+            path = os.path.join(OUT, name)
+            subprocess.run([CONVERT, src, path], check=True, capture_output=True)
+            cam_name, info = camera_calibration_parsers.readCalibration(path)
+            assert cam_name == "narrow_stereo" and info.width == W and info.height == H, (name, cam_name)
+            if name.endswith(".ini"):
+                with open(path) as f:
+                    b = ost_blocks(f.read(), "narrow_stereo")
+                for key, ros in (("camera matrix", info.K), ("distortion", info.D), ("rectification", info.R),
+                                 ("projection", info.P)):
+                    assert np.allclose(b[key], ros, rtol=1e-15, atol=1e-18), (name, key, b[key], ros)
+                K, D, R, P = b["camera matrix"], b["distortion"], b["rectification"], b["projection"]
+            else:  # yaml-cpp reads its numbers exactly
+                K, D, R, P = info.K, info.D, info.R, info.P
+            expect(name, "none", "pinhole", W, H, np.reshape(K, (3, 3)), D, np.reshape(R, (3, 3)), np.reshape(P, (3, 4)))
 
     with open(os.path.join(OUT, "expected.txt"), "w") as f:
         f.write("# written by tests/rt_resample/reference/calib_format_files.py (cv2 %s); see there\n" % cv2.__version__)

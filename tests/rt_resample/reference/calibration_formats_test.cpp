@@ -120,7 +120,7 @@ bool has(const std::string& s, const char* what) { return s.find(what) != std::s
 
 TEST_CASE("calibration formats: every file as its tool wrote it, the numbers exactly as the tool reads them") {
   const std::vector<Expected> cases = expected_cases();
-  REQUIRE(cases.size() == 16);
+  REQUIRE(cases.size() == 18);
   for (const Expected& e : cases) {
     CAPTURE(e.file);
     CAPTURE(e.side);
@@ -149,6 +149,8 @@ TEST_CASE("calibration formats: every file as its tool wrote it, the numbers exa
   CHECK(has(slurp(kFormats + "/base64.json"), "\"$base64$"));
   CHECK(has(slurp(kFormats + "/float32.xml"), "<dt>f</dt>"));
   CHECK(has(slurp(kFormats + "/ost_stereo.txt"), "[narrow_stereo/right]"));
+  CHECK(has(slurp(kFormats + "/ros_convert.ini"), "# Camera intrinsics"));  // writeCalibrationIni
+  CHECK(has(slurp(kFormats + "/ros_convert.yaml"), "distortion_model: plumb_bob"));
   // The fisheye flag decides 4 coefficients; --model must agree with it.
   CalibrationRequest pin;
   pin.model = LensModel::kPinhole;
@@ -163,7 +165,8 @@ TEST_CASE("calibration formats: every file as its tool wrote it, the numbers exa
 
 TEST_CASE("calibration formats: every prefix of every file is read or refused, never a crash") {
   for (const char* f : {"out_camera_data.xml", "out_camera_data.json", "out_camera_data.yml", "base64.xml",
-                        "base64.yml", "base64.json", "ost_stereo.txt", "interactive_calibration.xml"}) {
+                        "base64.yml", "base64.json", "ost_stereo.txt", "interactive_calibration.xml", "ros_convert.ini",
+                        "ros_convert.yaml"}) {
     CAPTURE(f);
     const std::string text = slurp(kFormats + "/" + f);
     std::size_t refused = 0;
