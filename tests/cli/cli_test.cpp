@@ -96,6 +96,8 @@ TEST_CASE("parser: --opt=value and --opt value, flags, positionals, errors exit 
   CHECK(f);
   CHECK(s == "a=b");  // only the first '=' splits
   CHECK(pos == std::vector<std::string>{"in", "-", "out"});
+  CHECK(run(p, {"-2.5", "-.5"}) == -1);  // negative numbers are positional
+  CHECK(pos.back() == "-.5");
   CHECK(run(p, {"-n", "7", "--", "--count"}) == -1);
   CHECK(n == 7);
   CHECK(pos.back() == "--count");  // after "--" everything is positional

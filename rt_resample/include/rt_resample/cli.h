@@ -3,7 +3,8 @@
 // platform's warp settings (rt-camera's options, the GStreamer element's properties) use too.
 //
 // Rules, the same in every tool:
-//   --opt value and --opt=value both; a flag refuses "=value"; "--" ends the options;
+//   --opt value and --opt=value both; a flag refuses "=value"; "--" ends the options; "-" and
+//   negative numbers ("-1.5") are positional arguments; an option's value may start with '-';
 //   numbers are the whole text, finite and within the option's range ("1e-4abc", "2.7" for an
 //   integer, "nan" are refused); a usage error prints "TOOL: MESSAGE (see --help)" naming the
 //   option and exits 2 before any file is opened; --help prints the help generated from the same

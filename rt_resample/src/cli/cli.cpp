@@ -4,6 +4,7 @@
 #include <hwy/targets.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -284,7 +285,10 @@ void Parser::parse_or_throw(int argc, const char* const* argv, bool* done) const
   };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (options_end || a.size() < 2 || a[0] != '-') {
+    // "-", and "-1.5" or "-.5" (a negative number), are positional arguments.
+    const bool negative_number =
+        a.size() >= 2 && a[0] == '-' && (std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.');
+    if (options_end || a.size() < 2 || a[0] != '-' || negative_number) {
       take_positional(a);
       continue;
     }
