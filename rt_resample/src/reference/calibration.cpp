@@ -400,7 +400,10 @@ Node parse_ini(const std::string& text, const Reader& rd) {
   return root;
 }
 
-Node parse_tree(const std::string& text, Reader* rd) {
+Node parse_tree(const std::string& file_text, Reader* rd) {
+  // A UTF-8 byte order mark (editors on Windows add one) is not content.
+  const bool bom = file_text.compare(0, 3, "\xEF\xBB\xBF") == 0;
+  const std::string& text = bom ? file_text.substr(3) : file_text;
   const Syntax syntax = identify(text, *rd);
   rd->kind = syntax_kind(syntax, text);
   Node root;

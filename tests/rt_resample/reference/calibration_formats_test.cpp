@@ -151,6 +151,9 @@ TEST_CASE("calibration formats: every file as its tool wrote it, the numbers exa
   CHECK(has(slurp(kFormats + "/ost_stereo.txt"), "[narrow_stereo/right]"));
   CHECK(has(slurp(kFormats + "/ros_convert.ini"), "# Camera intrinsics"));  // writeCalibrationIni
   CHECK(has(slurp(kFormats + "/ros_convert.yaml"), "distortion_model: plumb_bob"));
+  // A UTF-8 byte order mark in front changes nothing.
+  const std::string xml = slurp(kFormats + "/out_camera_data.xml");
+  CHECK(parse_calibration("\xEF\xBB\xBF" + xml, "bom", {}).camera.K == read_calibration(kFormats + "/out_camera_data.xml", {}).camera.K);
   // The fisheye flag decides 4 coefficients; --model must agree with it.
   CalibrationRequest pin;
   pin.model = LensModel::kPinhole;
