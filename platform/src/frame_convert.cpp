@@ -38,6 +38,7 @@ int row_bytes(EPF f, int p, int w) {
     case EPF::kYuyv: return 2 * w;
     case EPF::kNv12: return w;  // Y, and w/2 U,V pairs
     case EPF::kI420: return p == 0 ? w : w / 2;
+    case EPF::kGray16: return 2 * w;
     default: return w;
   }
 }
@@ -58,7 +59,10 @@ const libyuv::YuvConstants* yuv_constants(YuvRange range, bool rgb_order) {
 }
 }  // namespace
 
-bool FrameConverter::can_convert(EPF from, EPF to) { return convertible(from) && convertible(to); }
+bool FrameConverter::can_convert(EPF from, EPF to) {
+  if (from == EPF::kGray16) return to == EPF::kGray16 || to == EPF::kGray8;
+  return convertible(from) && convertible(to);
+}
 
 void FrameConverter::prepare(const FrameFormat& input, EPF output) {
   if (!can_convert(input.format, output))
@@ -163,6 +167,10 @@ void FrameConverter::convert(const ConstFrameView& in, const FrameView& out) {
     }
     case EPF::kGray8:
       switch (in.format) {
+        case EPF::kGray16:  // the high byte, as libyuv scales 16 -> 8 bits (scale 256: v >> 8)
+          libyuv::Convert16To8Plane(reinterpret_cast<const uint16_t*>(in.plane[0]), S(in.stride[0] / 2), out.plane[0],
+                                    S(out.stride[0]), 256, w, h);
+          break;
         case EPF::kYuyv: libyuv::YUY2ToY(in.plane[0], S(in.stride[0]), out.plane[0], S(out.stride[0]), w, h); break;
         case EPF::kRgb24: libyuv::RAWToJ400(in.plane[0], S(in.stride[0]), out.plane[0], S(out.stride[0]), w, h); break;
         case EPF::kBgr24: libyuv::RGB24ToJ400(in.plane[0], S(in.stride[0]), out.plane[0], S(out.stride[0]), w, h); break;

@@ -170,6 +170,17 @@ void FrameDecoder::decode(const Frame& f, rt_resample::ImageView<uint8_t> out) {
       for (int r = 0; r < h; ++r)
         std::memcpy(&out.at(0, r), f.plane[0] + r * f.stride[0], size_t(w) * out_.channels);
       break;
+    case PixelFormat::kGREY16:
+      for (int r = 0; r < h; ++r) {
+        const uint8_t* s = f.plane[0] + r * f.stride[0];
+        uint8_t* o = &out.at(0, r);
+        for (int x = 0; x < w; ++x) {
+          uint16_t v;
+          std::memcpy(&v, s + 2 * x, 2);
+          o[x] = uint8_t((uint32_t(v) * 255 + 32767) / 65535);  // v * 255 / 65535, rounded
+        }
+      }
+      break;
     case PixelFormat::kBGR24:
       for (int r = 0; r < h; ++r) {
         const uint8_t* s = f.plane[0] + r * f.stride[0];

@@ -46,8 +46,10 @@ std::string format_index(const std::string& pattern, uint64_t index) {
 
 // A still image as 8-bit grey or RGB: alpha is dropped, 16-bit samples are scaled by
 // 255 / maxval, float samples (PFM) are taken as 0..1, all rounded to nearest.
+// 16-bit grey (and grey+alpha) images stay 16-bit: native-endian samples as stored (GREY16).
 struct Image8 {
   int width = 0, height = 0, channels = 0;
+  bool grey16 = false;
   std::vector<uint8_t> pixels;
 };
 Image8 read_image_8bit(const std::string& path) {
@@ -56,6 +58,18 @@ Image8 read_image_8bit(const std::string& path) {
   out.width = f.width();
   out.height = f.height();
   const int in_ch = f.channels();
+  if (f.format == SampleFormat::kU16 && in_ch <= 2) {
+    out.channels = 1;
+    out.grey16 = true;
+    out.pixels.resize(size_t(out.width) * out.height * 2);
+    size_t o = 0;
+    for (int y = 0; y < out.height; ++y)
+      for (int x = 0; x < out.width; ++x, o += 2) {
+        const uint16_t v = f.u16.view().at(x, y, 0);
+        std::memcpy(out.pixels.data() + o, &v, 2);
+      }
+    return out;
+  }
   out.channels = in_ch >= 3 ? 3 : 1;  // grey+alpha -> grey, RGBA -> RGB
   out.pixels.resize(size_t(out.width) * out.height * out.channels);
   size_t o = 0;
@@ -91,8 +105,9 @@ void ImageSequenceSource::load(const std::string& file) {
   const Size size{img.width, img.height};
   if (size_.width == 0) {
     size_ = size;
-    format_ = img.channels == 1 ? PixelFormat::kGREY : PixelFormat::kRGB24;
-  } else if (size != size_ || (img.channels == 1) != (format_ == PixelFormat::kGREY)) {
+    format_ = img.grey16 ? PixelFormat::kGREY16 : img.channels == 1 ? PixelFormat::kGREY : PixelFormat::kRGB24;
+  } else if (size != size_ || img.grey16 != (format_ == PixelFormat::kGREY16) ||
+             (img.channels == 1 && !img.grey16) != (format_ == PixelFormat::kGREY)) {
     throw SourceError(SourceErrorKind::kUnsupported, file + " is " + to_string(size) + " with " +
                                                          std::to_string(img.channels) +
                                                          " channel(s), unlike the first image of the sequence");
@@ -173,7 +188,7 @@ std::string PngSequenceSink::file_name(uint64_t index) const {
 
 void PngSequenceSink::open(const FrameFormat& format, double) {
   using EPF = rt_resample::engine::PixelFormat;
-  convert_ = format.format != EPF::kGray8 && format.format != EPF::kRgb24;
+  convert_ = format.format != EPF::kGray8 && format.format != EPF::kRgb24 && format.format != EPF::kGray16;
   if (convert_) {
     try {
       converter_.prepare(format, EPF::kRgb24);
@@ -196,6 +211,19 @@ void PngSequenceSink::open(const FrameFormat& format, double) {
 }
 
 void PngSequenceSink::write(const rt_resample::engine::ConstFrameView& frame, uint64_t) {
+  if (frame.format == rt_resample::engine::PixelFormat::kGray16) {  // a 16-bit grey PNG
+    const std::string f = file_name(written_);
+    if (!overwrite_ && exists(f)) throw SinkError("png: " + f + " exists; refusing to overwrite (--overwrite allows it)");
+    rt_resample::ImageView<const uint16_t> v{reinterpret_cast<const uint16_t*>(frame.plane[0]), frame.width, frame.height, 1,
+                                             frame.stride[0] / 2, 1, 1};
+    try {
+      write_image(f, v);
+    } catch (const std::exception& e) {
+      throw SinkError(std::string("png: ") + e.what());
+    }
+    ++written_;
+    return;
+  }
   rt_resample::ImageView<const uint8_t> image;
   if (convert_) {
     const rt_resample::engine::FrameView rgb =

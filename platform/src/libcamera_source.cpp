@@ -39,7 +39,8 @@ std::optional<lc::PixelFormat> to_libcamera(PixelFormat f) {
     case PixelFormat::kI420: return lc::formats::YUV420;
     case PixelFormat::kGREY: return lc::formats::R8;
     case PixelFormat::kMJPEG: return lc::formats::MJPEG;
-    case PixelFormat::kYUV444: return std::nullopt;
+    case PixelFormat::kYUV444:
+    case PixelFormat::kGREY16: return std::nullopt;
   }
   return std::nullopt;
 }

@@ -29,6 +29,7 @@ const char* pixel_format_name(PixelFormat format) {
     case PixelFormat::kYUV444: return "yuv444";
     case PixelFormat::kGREY: return "grey";
     case PixelFormat::kMJPEG: return "mjpeg";
+    case PixelFormat::kGREY16: return "grey16";
   }
   return "?";
 }
@@ -43,6 +44,7 @@ std::optional<PixelFormat> parse_pixel_format(std::string_view name) {
   if (n == "yuv444") return PixelFormat::kYUV444;
   if (n == "grey" || n == "gray" || n == "gray8" || n == "grey8" || n == "y8") return PixelFormat::kGREY;
   if (n == "mjpeg" || n == "mjpg" || n == "jpeg") return PixelFormat::kMJPEG;
+  if (n == "grey16" || n == "gray16" || n == "y16") return PixelFormat::kGREY16;
   return std::nullopt;
 }
 
@@ -60,6 +62,7 @@ std::optional<rt_resample::engine::PixelFormat> engine_format(PixelFormat format
     case PixelFormat::kNV12: return E::kNv12;
     case PixelFormat::kI420: return E::kI420;
     case PixelFormat::kGREY: return E::kGray8;
+    case PixelFormat::kGREY16: return E::kGray16;
     case PixelFormat::kYUV444:
     case PixelFormat::kMJPEG: return std::nullopt;
   }
@@ -75,6 +78,7 @@ std::optional<PixelFormat> platform_format(rt_resample::engine::PixelFormat form
     case E::kNv12: return PixelFormat::kNV12;
     case E::kI420: return PixelFormat::kI420;
     case E::kGray8: return PixelFormat::kGREY;
+    case E::kGray16: return PixelFormat::kGREY16;
     default: return std::nullopt;
   }
 }
@@ -127,7 +131,9 @@ rt_resample::ImageView<const uint8_t> image_of(const rt_resample::engine::ConstF
   return v;
 }
 
-int working_channels(PixelFormat format) { return format == PixelFormat::kGREY ? 1 : 3; }
+int working_channels(PixelFormat format) {
+  return format == PixelFormat::kGREY || format == PixelFormat::kGREY16 ? 1 : 3;
+}
 
 size_t packed_frame_bytes(PixelFormat format, int width, int height) {
   const size_t n = size_t(width) * size_t(height);
@@ -139,6 +145,7 @@ size_t packed_frame_bytes(PixelFormat format, int width, int height) {
     case PixelFormat::kNV12:
     case PixelFormat::kI420: return n + 2 * (size_t((width + 1) / 2) * size_t((height + 1) / 2));
     case PixelFormat::kGREY: return n;
+    case PixelFormat::kGREY16: return 2 * n;
     case PixelFormat::kMJPEG: return 0;
   }
   return 0;
@@ -188,6 +195,7 @@ void set_packed_planes(Frame& f, const uint8_t* data) {
     case PixelFormat::kBGR24: f.stride[0] = 3 * w; break;
     case PixelFormat::kYUYV: f.stride[0] = 2 * w; break;
     case PixelFormat::kGREY: f.stride[0] = w; break;
+    case PixelFormat::kGREY16: f.stride[0] = 2 * w; break;
     case PixelFormat::kMJPEG: f.stride[0] = 0; break;
     case PixelFormat::kNV12:
       f.stride[0] = w;

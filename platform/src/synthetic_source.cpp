@@ -79,7 +79,9 @@ void SyntheticSource::start() {
     frame_[k].assign(k == 0 || !encoded ? packed_frame_bytes(PixelFormat::kRGB24, size_.width, size_.height) : 0, 0);
     encoded_[k].clear();
   }
-  if (encoded) {
+  if (format_ == PixelFormat::kGREY16) {  // the grey pattern scaled to 16 bits (v * 257)
+    for (auto& e : encoded_) e.assign(packed_frame_bytes(format_, size_.width, size_.height), 0);
+  } else if (encoded) {
     encoder_.prepare({size_.width, size_.height, 3}, format_);
     for (auto& e : encoded_) e.assign(encoder_.frame_bytes(), 0);
   }
@@ -128,7 +130,14 @@ AcquireStatus SyntheticSource::acquire(Frame& frame, int timeout_ms) {
     frame.stride[0] = row_bytes;
     frame.bytes_used = rgb.size();
   } else {
-    encoder_.encode(rt_resample::interleaved_view<const uint8_t>(rgb.data(), size_.width, size_.height, 3), out.data());
+    if (format_ == PixelFormat::kGREY16) {
+      for (size_t i = 0; i < size_t(size_.width) * size_.height; ++i) {
+        const uint16_t v = uint16_t(rgb[i] * 257);
+        std::memcpy(out.data() + 2 * i, &v, 2);
+      }
+    } else {
+      encoder_.encode(rt_resample::interleaved_view<const uint8_t>(rgb.data(), size_.width, size_.height, 3), out.data());
+    }
     set_packed_planes(frame, out.data());
     frame.bytes_used = out.size();
   }

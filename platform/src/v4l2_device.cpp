@@ -22,6 +22,7 @@ uint32_t fourcc_of(PixelFormat format) {
     case PixelFormat::kI420: return V4L2_PIX_FMT_YUV420;
     case PixelFormat::kGREY: return V4L2_PIX_FMT_GREY;
     case PixelFormat::kMJPEG: return V4L2_PIX_FMT_MJPEG;
+    case PixelFormat::kGREY16: return V4L2_PIX_FMT_Y16;
     case PixelFormat::kYUV444: return 0;
   }
   return 0;
@@ -35,6 +36,7 @@ std::optional<PixelFormat> from_v4l2_fourcc(uint32_t fourcc) {
     case V4L2_PIX_FMT_NV12: return PixelFormat::kNV12;
     case V4L2_PIX_FMT_YUV420: return PixelFormat::kI420;
     case V4L2_PIX_FMT_GREY: return PixelFormat::kGREY;
+    case V4L2_PIX_FMT_Y16: return PixelFormat::kGREY16;
     case V4L2_PIX_FMT_MJPEG:
     case V4L2_PIX_FMT_JPEG: return PixelFormat::kMJPEG;
     default: return std::nullopt;

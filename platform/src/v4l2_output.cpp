@@ -77,7 +77,9 @@ void V4L2Output::open(const FrameFormat& frame_format, double fps) {
   std::vector<PixelFormat> order = format.channels == 1
       ? std::vector<PixelFormat>{PixelFormat::kGREY, PixelFormat::kYUYV, PixelFormat::kRGB24}
       : std::vector<PixelFormat>{PixelFormat::kRGB24, PixelFormat::kBGR24, PixelFormat::kYUYV, PixelFormat::kGREY};
-  if (!image)
+  if (frame_format.format == EPF::kGray16)
+    order = {PixelFormat::kGREY16, PixelFormat::kGREY};
+  else if (!image)
     order = {*own, PixelFormat::kYUYV, PixelFormat::kNV12, PixelFormat::kI420, PixelFormat::kRGB24, PixelFormat::kBGR24,
              PixelFormat::kGREY};
   const auto offered = dev.enumerate_formats(V4L2_BUF_TYPE_VIDEO_OUTPUT);
@@ -88,7 +90,9 @@ void V4L2Output::open(const FrameFormat& frame_format, double fps) {
     if (chosen) break;
   }
   if (!chosen)
-    throw SinkError(path_ + (image ? " takes none of RGB3, BGR3, YUYV, GREY" : " takes none of YUYV, NV12, YU12, RGB3, BGR3, GREY"));
+    throw SinkError(path_ + (image ? " takes none of RGB3, BGR3, YUYV, GREY"
+                             : frame_format.format == EPF::kGray16 ? " takes neither Y16 nor GREY"
+                                                                    : " takes none of YUYV, NV12, YU12, RGB3, BGR3, GREY"));
   v4l2_format fmt{};
   fmt.type = V4L2_BUF_TYPE_VIDEO_OUTPUT;
   if (dev.xioctl(VIDIOC_G_FMT, &fmt) < 0) fail("VIDIOC_G_FMT");

@@ -39,7 +39,8 @@ Y4MHeader Y4MHeader::parse(const std::string& line) {
   else if (colour == "420paldv") { h.format = PixelFormat::kI420; h.siting = ChromaSiting::kTopLeft; }
   else if (colour == "444") h.format = PixelFormat::kYUV444;
   else if (colour == "mono") h.format = PixelFormat::kGREY;
-  else throw std::runtime_error("Y4M: colour space C" + colour + " is not supported (420jpeg, 420mpeg2, 420paldv, 444, mono are)");
+  else if (colour == "mono16") h.format = PixelFormat::kGREY16;  // little-endian (ffmpeg's gray16le)
+  else throw std::runtime_error("Y4M: colour space C" + colour + " is not supported (420jpeg, 420mpeg2, 420paldv, 444, mono, mono16 are)");
   return h;
 }
 
@@ -173,6 +174,12 @@ void Y4MSink::open(const FrameFormat& format, double fps) {
         payload = rt_resample::engine::packed_frame_bytes(EPF::kI420, format.width, format.height);
         colour_ = "420mpeg2";
         break;
+      case EPF::kGray16:
+        mode_ = Mode::kCopy;
+        converter_.prepare(format, EPF::kGray16);
+        payload = rt_resample::engine::packed_frame_bytes(EPF::kGray16, format.width, format.height);
+        colour_ = "mono16";
+        break;
       default:
         throw std::invalid_argument(std::string("cannot write ") + rt_resample::engine::pixel_format_name(format.format));
     }
@@ -232,6 +239,9 @@ void Y4MSink::write(const rt_resample::engine::ConstFrameView& frame, uint64_t) 
       converter_.convert(frame, rt_resample::engine::packed_frame(EPF::kI420, frame.width, frame.height, payload));
       break;
     case Mode::kYuyv422: yuyv_to_i422(frame, payload); break;
+    case Mode::kCopy:
+      converter_.convert(frame, rt_resample::engine::packed_frame(frame.format, frame.width, frame.height, payload));
+      break;
   }
   write_all();
 }

@@ -43,8 +43,8 @@ const char kHelp[] =
     "  --size WxH        capture size (V4L2/libcamera: the nearest the device offers, reported)\n"
     "                    [synthetic: 1280x720, devices: their current size]\n"
     "  --fps N           capture rate; the synthetic and file sources are unpaced without it\n"
-    "  --format F        capture format: rgb24 bgr24 yuyv nv12 i420 grey mjpeg   [rgb24, or the\n"
-    "                    nearest the device offers, reported]\n"
+    "  --format F        capture format: rgb24 bgr24 yuyv nv12 i420 grey grey16 mjpeg   [rgb24, or\n"
+    "                    the nearest the device offers, reported]\n"
     "  --chroma-siting S 4:2:0 chroma siting: mpeg2 (co-sited horizontally, centred vertically),\n"
     "                    center (JPEG), topleft   [mpeg2]\n"
     "  --yuv-range R     limited | full   [limited]\n"
@@ -130,7 +130,7 @@ Options parse(int argc, char** argv) {
     } else if (a == "--format") {
       const std::string v = value();
       const auto f = platform::parse_pixel_format(v);
-      if (!f || *f == platform::PixelFormat::kYUV444) usage_error("unknown --format '" + v + "' (rgb24 bgr24 yuyv nv12 i420 grey mjpeg)");
+      if (!f || *f == platform::PixelFormat::kYUV444) usage_error("unknown --format '" + v + "' (rgb24 bgr24 yuyv nv12 i420 grey grey16 mjpeg)");
       o.request.format = *f;
     } else if (a == "--chroma-siting") {
       const std::string v = value();

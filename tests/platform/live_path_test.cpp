@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "platform/frame_convert.h"
+#include "platform/image_sources.h"
 #include "platform/frame_decoder.h"
 #include "platform/pipeline.h"
 #include "platform/synthetic_source.h"
@@ -242,6 +244,56 @@ TEST_CASE("Y4M sink: I420 and NV12 as C420mpeg2, YUYV as C422 (or 4:2:0 on reque
     CHECK(header.find(std::string(" ") + c.colour) != std::string::npos);
     CHECK(header.find("XCOLORRANGE") == std::string::npos);
   }
+}
+
+TEST_CASE("GREY16: Y4M Cmono16 and 16-bit PNG/PGM round trips keep every sample; the synthetic pattern scaled by 257") {
+  const int w = 256, h = 16;
+  const OwnedFrame f = synthetic(PixelFormat::kGREY16, w, h, 2);
+  const OwnedFrame g = synthetic(PixelFormat::kGREY, w, h, 2);
+  int bad = 0;
+  for (size_t i = 0; i < size_t(w) * h; ++i) {
+    uint16_t v;
+    std::memcpy(&v, f.bytes.data() + 2 * i, 2);
+    bad += v != g.bytes[i] * 257;
+  }
+  CHECK(bad == 0);
+  // Y4M: written as Cmono16, read back as GREY16.
+  const std::string path = temp_path() + ".y4m";
+  {
+    Y4MSink sink(path);
+    sink.open(FrameFormat{eng::PixelFormat::kGray16, w, h}, 25);
+    sink.write(eng::as_const(f.view), 0);
+    CHECK(sink.colour() == "mono16");
+  }
+  Y4MSource src(path, SourceRequest{});
+  src.start();
+  CHECK(src.format() == PixelFormat::kGREY16);
+  Frame fr;
+  REQUIRE(src.acquire(fr, 100) == AcquireStatus::kFrame);
+  CHECK(std::vector<uint8_t>(fr.plane[0], fr.plane[0] + f.bytes.size()) == f.bytes);
+  src.stop();
+  std::remove(path.c_str());
+  // A 16-bit PNG sequence, written by the PNG sink and read by the image source as GREY16.
+  char dir[] = "/tmp/qiwarp-g16-XXXXXX";
+  REQUIRE(mkdtemp(dir));
+  {
+    PngSequenceSink png(dir);
+    png.open(FrameFormat{eng::PixelFormat::kGray16, w, h}, 0);
+    png.write(eng::as_const(f.view), 0);
+  }
+  ImageSequenceSource images(std::string(dir) + "/frame_00000.png", SourceRequest{}, 1);
+  images.start();
+  CHECK(images.format() == PixelFormat::kGREY16);
+  REQUIRE(images.acquire(fr, 100) == AcquireStatus::kFrame);
+  CHECK(std::vector<uint8_t>(fr.plane[0], fr.plane[0] + f.bytes.size()) == f.bytes);
+  std::remove((std::string(dir) + "/frame_00000.png").c_str());
+  rmdir(dir);
+  // To 8 bits (V4L2 output without Y16): the high byte.
+  FrameConverter to8;
+  to8.prepare({eng::PixelFormat::kGray16, w, h}, eng::PixelFormat::kGray8);
+  std::vector<uint8_t> g8(size_t(w) * h);
+  to8.convert(eng::as_const(f.view), eng::packed_frame(eng::PixelFormat::kGray8, w, h, g8.data()));
+  CHECK(g8 == g.bytes);  // v * 257 >> 8 == v
 }
 
 TEST_CASE("Y4M sink: a BGR24 frame writes exactly what the RGB24 frame wrote (C444 and C420mpeg2)") {

@@ -47,6 +47,7 @@ std::pair<size_t, int> plane_extent(eng::PixelFormat f, int p, int w, int h) {
     case eng::PixelFormat::kYuyv: return {size_t(2 * w), h};
     case eng::PixelFormat::kNv12: return {size_t(w), p == 0 ? h : h / 2};
     case eng::PixelFormat::kI420: return {size_t(p == 0 ? w : w / 2), p == 0 ? h : h / 2};
+    case eng::PixelFormat::kGray16: return {size_t(2 * w), h};
     default: return {size_t(w), h};
   }
 }
@@ -333,7 +334,7 @@ TEST_CASE("pipeline: no heap allocation per frame in the steady state, counted o
   req.size = {640, 360};
   const CoordMap_for_test map = rotation_map(640, 360, 4.0);
   for (PixelFormat pf : {PixelFormat::kRGB24, PixelFormat::kYUYV, PixelFormat::kNV12, PixelFormat::kI420,
-                         PixelFormat::kGREY, PixelFormat::kBGR24}) {
+                         PixelFormat::kGREY, PixelFormat::kBGR24, PixelFormat::kGREY16}) {
     for (bool hold : {true, false}) {
       CAPTURE(pixel_format_name(pf));
       CAPTURE(hold);
@@ -482,7 +483,7 @@ TEST_CASE("pipeline: every capture format reaches the engine as it is and leaves
   const rt_resample::KernelDef& k = *rt_resample::find_kernel("sacht-quadratic");
   const rt_resample::BorderSpec border{rt_resample::Border::kConstant, 0.0};
   for (PixelFormat pf : {PixelFormat::kRGB24, PixelFormat::kBGR24, PixelFormat::kYUYV, PixelFormat::kNV12,
-                         PixelFormat::kI420, PixelFormat::kGREY}) {
+                         PixelFormat::kI420, PixelFormat::kGREY, PixelFormat::kGREY16}) {
     for (int queue : {1, 3}) {  // 3: more slots than the source can hold, so frames are copied
       CAPTURE(pixel_format_name(pf));
       CAPTURE(queue);

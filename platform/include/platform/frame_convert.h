@@ -19,7 +19,8 @@ namespace platform {
 class FrameConverter {
  public:
   // From and to kGray8, kRgb24, kBgr24, kYuyv, kNv12, kI420 (any pair; gray to YUV gives neutral
-  // chroma, YUV to gray keeps Y, RGB to gray is full-range BT.601 luma).
+  // chroma, YUV to gray keeps Y, RGB to gray is full-range BT.601 luma); kGray16 to itself and to
+  // kGray8 (the high byte).
   static bool can_convert(rt_resample::engine::PixelFormat from, rt_resample::engine::PixelFormat to);
   // Throws std::invalid_argument for a pair it cannot convert or a size the target refuses.
   void prepare(const FrameFormat& input, rt_resample::engine::PixelFormat output);

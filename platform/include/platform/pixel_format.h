@@ -17,8 +17,10 @@ namespace platform {
 //   kRGB24 R,G,B bytes [RGB3]; kBGR24 B,G,R bytes [BGR3] (libcamera's formats::RGB888);
 //   kYUYV  Y0 U Y1 V, 4:2:2 [YUYV]; kNV12 Y plane then interleaved U,V 4:2:0 [NV12];
 //   kI420  Y, U, V planes 4:2:0 [YU12, Y4M 420]; kYUV444 Y, U, V planes [Y4M 444];
-//   kGREY  8-bit luma [GREY]; kMJPEG one JPEG image per frame [MJPG, JPEG].
-enum class PixelFormat { kRGB24, kBGR24, kYUYV, kNV12, kI420, kYUV444, kGREY, kMJPEG };
+//   kGREY  8-bit luma [GREY]; kMJPEG one JPEG image per frame [MJPG, JPEG];
+//   kGREY16 16-bit luma, native-endian uint16 [Y16, Y4M mono16, 16-bit PNG/PGM].
+// New formats are appended.
+enum class PixelFormat { kRGB24, kBGR24, kYUYV, kNV12, kI420, kYUV444, kGREY, kMJPEG, kGREY16 };
 
 // Lower-case name as the command line spells it ("rgb24", "yuyv", "nv12", "grey", "mjpeg", ...).
 const char* pixel_format_name(PixelFormat format);
@@ -26,7 +28,8 @@ const char* pixel_format_name(PixelFormat format);
 // "yu12", "rgb3").
 std::optional<PixelFormat> parse_pixel_format(std::string_view name);
 
-// 1 for kGREY, 3 for everything else: the channel count of the working image a format decodes to.
+// 1 for kGREY and kGREY16, 3 for everything else: the channel count of the 8-bit image the RGB
+// path (FrameDecoder::prepare/decode) decodes a format to.
 int working_channels(PixelFormat format);
 
 // Bytes of one tightly packed frame (0 for kMJPEG, whose size varies).
@@ -72,9 +75,10 @@ struct FrameFormat {
 std::string to_string(const FrameFormat& f);
 
 // The engine format a capture format is warped in as it is (a view of the captured buffer): RGB24,
-// BGR24, YUYV, NV12, I420, GREY. Empty for the formats that need a decode (YUV444, MJPEG).
+// BGR24, YUYV, NV12, I420, GREY, GREY16 (gray16). Empty for the formats that need a decode
+// (YUV444, MJPEG).
 std::optional<rt_resample::engine::PixelFormat> engine_format(PixelFormat format);
-// The capture/output format of an engine format (empty for RGBA32, GRAY16, GRAYF32, which the
+// The capture/output format of an engine format (empty for RGBA32 and GRAYF32, which the
 // platform's devices and files do not carry).
 std::optional<PixelFormat> platform_format(rt_resample::engine::PixelFormat format);
 

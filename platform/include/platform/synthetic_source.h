@@ -17,7 +17,8 @@
 
 namespace platform {
 
-// The value the source writes at (x, y, c) of frame n (RGB order; GREY uses channel 1).
+// The value the source writes at (x, y, c) of frame n (RGB order; GREY uses channel 1, GREY16 that
+// value * 257).
 uint8_t synthetic_pattern_value(int x, int y, int c, uint64_t n);
 // Reads a frame number back from the code in rows 0..7 of an RGB or grey image (-1 when the cells
 // are not clearly black and white).

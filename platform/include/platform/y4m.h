@@ -17,7 +17,7 @@ namespace platform {
 struct Y4MHeader {
   Size size;
   double fps = 0;
-  PixelFormat format = PixelFormat::kI420;  // kI420, kYUV444 or kGREY
+  PixelFormat format = PixelFormat::kI420;  // kI420, kYUV444, kGREY or kGREY16 (Cmono16)
   ChromaSiting siting = ChromaSiting::kCenter;
   // Parses "YUV4MPEG2 W.. H.. F..:.. C..." (one line without '\n'). Throws std::runtime_error.
   static Y4MHeader parse(const std::string& line);
@@ -57,6 +57,7 @@ class Y4MSource : public FrameSource {
 //   i420, nv12   C420mpeg2 (the engine's siting; NV12's chroma deinterleaved, libyuv)
 //   yuyv         C422 (deinterleaved, libyuv), or C420mpeg2 with chroma420 (rows averaged)
 //   gray8        Cmono
+//   gray16       Cmono16 (native-endian uint16: little-endian on the targets, as ffmpeg reads it)
 //   rgb24, bgr24 C444, or C420mpeg2 with chroma420 (FrameEncoder, scalar; BGR swapped first)
 // Full-range YUV (decoded MJPEG) is tagged XCOLORRANGE=FULL (ffmpeg's extension).
 class Y4MSink : public FrameSink {
@@ -79,7 +80,7 @@ class Y4MSink : public FrameSink {
   bool chroma420_;
   int fd_ = -1;
   bool own_fd_ = false;
-  enum class Mode { kEncode, kConvert, kYuyv422 } mode_ = Mode::kEncode;
+  enum class Mode { kEncode, kConvert, kYuyv422, kCopy } mode_ = Mode::kEncode;
   FrameFormat format_;
   FrameEncoder encoder_;
   FrameConverter converter_;           // YUV to I420, BGR to RGB
