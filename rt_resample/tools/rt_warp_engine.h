@@ -132,6 +132,9 @@ class EngineWarp {
     f_ = std::move(f);
     keep_maps_ = keep_maps;
     maps_.clear();
+    maps_.resize(std::size_t((out_h + kBandRows - 1) / kBandRows));
+    have_maps_ = false;
+    next_prebuild_ = 0;
     // Sparse sample for the padding: every 16th row, the last row, and the end columns of all rows.
     rt_resample::CoordMap sample;
     auto add = [&](int i, int j) {
@@ -166,6 +169,18 @@ class EngineWarp {
     lanes_ = rt_resample::engine::vector_lanes32();
   }
 
+  // Builds the static maps of the first bands, in order, until `stop` is set or all are built
+  // (work for a core that would idle: while the image decodes, or while the last channels are
+  // prefiltered). Any number of threads may call it at once; gather() uses what was built.
+  void prebuild_maps(const std::atomic<bool>& stop) {
+    while (!stop.load(std::memory_order_relaxed)) {
+      const int b = next_prebuild_.fetch_add(1);
+      if (b >= int(maps_.size())) return;
+      const int j0 = b * kBandRows;
+      maps_[std::size_t(b)] = build_band(j0, std::min(out_h_, j0 + kBandRows));
+    }
+  }
+
   // Prefilters `channels` channels into coefficient planes. source(c, worker, buffer) returns channel
   // c's samples; it may copy them into *buffer (the worker's, grown as needed) and point there.
   void prefilter(int channels,
@@ -173,12 +188,22 @@ class EngineWarp {
     planes_.clear();
     for (int c = 0; c < channels; ++c) planes_.emplace_back(layout_.elements());
     const std::size_t scratch = rt_resample::engine::prefilter_scratch_elements(layout_, cols_, lanes_);
-    std::vector<AlignedArray<float>> work(std::size_t(std::min(threads_, channels)));
+    // Per worker (any worker may take a channel), allocated by the first channel it takes.
+    std::vector<AlignedArray<float>> work(static_cast<std::size_t>(threads_));
     std::vector<AlignedArray<uint8_t>> buffers(work.size());
-    parallel_for(channels, threads_, [&](int c, int w) {
+    // A worker left without a channel builds maps until the last channel is done.
+    std::atomic<int> left{channels};
+    std::atomic<bool> all_done{false};
+    const int workers = std::min(threads_, channels);
+    parallel_for(channels + (have_maps_ ? 0 : workers), threads_, [&](int t, int w) {
+      if (t >= channels) {
+        prebuild_maps(all_done);
+        return;
+      }
       if (!work[w].get()) work[w].reset(scratch);
-      const rt_resample::engine::ChannelSource src = source(c, w, &buffers[w]);
-      rt_resample::engine::prefilter_f32(src, rows_, cols_, layout_, planes_[c].get(), work[w].get());
+      const rt_resample::engine::ChannelSource src = source(t, w, &buffers[w]);
+      rt_resample::engine::prefilter_f32(src, rows_, cols_, layout_, planes_[t].get(), work[w].get());
+      if (left.fetch_sub(1) == 1) all_done.store(true);
     });
   }
 
@@ -191,8 +216,6 @@ class EngineWarp {
     const std::size_t row_cap = std::size_t(out_w_) + 64;
     std::vector<AlignedArray<float>> rowbuf(std::size_t(workers) * channels);
     for (auto& r : rowbuf) r.reset(row_cap);
-    const bool have_maps = !maps_.empty();
-    if (keep_maps_ && !have_maps) maps_.resize(std::size_t(bands));
     std::vector<double> map_s(std::size_t(workers), 0.0), gather_s(std::size_t(workers), 0.0);
     const float* planes[8];
     for (int c = 0; c < channels; ++c) planes[c] = planes_[c].get();
@@ -200,15 +223,10 @@ class EngineWarp {
       using Clock = std::chrono::steady_clock;
       const auto t0 = Clock::now();
       const int j0 = b * kBandRows, j1 = std::min(out_h_, j0 + kBandRows);
-      rt_resample::engine::StaticMap local;
-      const rt_resample::engine::StaticMap* map = have_maps ? &maps_[std::size_t(b)] : &local;
-      if (!have_maps) {
-        local = build_band(j0, j1);
-        if (keep_maps_) {
-          maps_[std::size_t(b)] = std::move(local);
-          map = &maps_[std::size_t(b)];
-        }
-      }
+      // The band's map: built before (kept, or prebuilt while a core was idle) or now.
+      rt_resample::engine::StaticMap& slot = maps_[std::size_t(b)];
+      if (slot.width() == 0) slot = build_band(j0, j1);
+      const rt_resample::engine::StaticMap* map = &slot;
       const auto t1 = Clock::now();
       float* rows[8];
       for (int c = 0; c < channels; ++c) rows[c] = rowbuf[std::size_t(w) * channels + c].get();
@@ -216,9 +234,11 @@ class EngineWarp {
         rt_resample::engine::gather_row_f32(planes, channels, *map, gk_, border_, j - j0, rows);
         sink(j, rows, w);
       }
+      if (!keep_maps_) slot = rt_resample::engine::StaticMap();  // a single use: free it now
       map_s[std::size_t(w)] += std::chrono::duration<double>(t1 - t0).count();
       gather_s[std::size_t(w)] += std::chrono::duration<double>(Clock::now() - t1).count();
     });
+    have_maps_ = keep_maps_;
     map_thread_s = gather_thread_s = 0;
     for (int w = 0; w < workers; ++w) map_thread_s += map_s[std::size_t(w)], gather_thread_s += gather_s[std::size_t(w)];
   }
@@ -231,7 +251,7 @@ class EngineWarp {
     return b;
   }
   int threads() const { return threads_; }
-  bool has_maps() const { return !maps_.empty(); }
+  bool has_maps() const { return have_maps_; }
 
   // Thread time of the last gather() (summed over the workers): building the band maps, and the
   // gather-and-weight with the sink.
@@ -269,7 +289,9 @@ class EngineWarp {
   rt_resample::engine::PlaneLayout layout_;
   rt_resample::engine::LinePlan rows_, cols_;
   std::vector<AlignedArray<float>> planes_;
-  std::vector<rt_resample::engine::StaticMap> maps_;
+  std::vector<rt_resample::engine::StaticMap> maps_;  // per band; width() == 0: not built
+  bool have_maps_ = false;                             // every band's map is kept from before
+  std::atomic<int> next_prebuild_{0};
 };
 
 }  // namespace rt_warp

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include <array>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
@@ -585,12 +586,15 @@ int run(int argc, char** argv) {
   rt_warp::EngineWarp eng(*kernel, border, threads);
   int prep_w = -1, prep_h = -1, prep_ow = 0, prep_oh = 0;
   bool prep_ok = false;
+  std::atomic<bool> decoded{false};
   struct Joiner {
     std::thread t;
+    std::atomic<bool>* done;
     ~Joiner() {
+      done->store(true);
       if (t.joinable()) t.join();
     }
-  } preparer;
+  } preparer{std::thread(), &decoded};
   if (!reference_path && platform::read_image_size(in_path, &prep_w, &prep_h)) {
     preparer.t = std::thread([&] {
       try {
@@ -599,12 +603,14 @@ int run(int argc, char** argv) {
         if (bx > 0 || by > 0) return;
         eng.prepare(prep_w, prep_h, prep_ow, prep_oh, std::move(f), repeat > 1);
         prep_ok = true;
+        eng.prebuild_maps(decoded);  // the first bands' maps while the image still decodes
       } catch (const std::exception&) {
         // The same error comes again on the main thread's path, with its context.
       }
     });
   }
   platform::ImageFile in = platform::read_image(in_path);
+  decoded.store(true);
   if (preparer.t.joinable()) preparer.t.join();
   if (in.format == platform::SampleFormat::kF32)
     for (float v : in.f32.samples())
