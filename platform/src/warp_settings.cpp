@@ -92,8 +92,9 @@ void check_string(const std::string& name, const std::string& value) {
 const std::vector<WarpSettingInfo>& warp_setting_table() {
   static const std::vector<WarpSettingInfo> table = {
       {"calib", Type::kString, "FILE[:left|right]",
-       "OpenCV FileStorage / ROS camera_info calibration; FILE:left|right for a stereo file (empty: the "
-       "bundled 1280x720 calibration)", 0, 0},
+       "calibration: OpenCV FileStorage (YAML, JSON, XML), ROS camera_info YAML or .ini/ost.txt; "
+       "FILE:left|right for a stereo file, INTRINSICS,EXTRINSICS[:left|right] for OpenCV's split stereo "
+       "files (empty: the bundled 1280x720 calibration)", 0, 0},
       {"warp", Type::kString, "W",
        "undistort | rotate:DEG | translate:DX,DY | affine:A,B,C,D,E,F | homography:H1,..,H9 | resize:WxH", 0, 0},
       {"kernel", Type::kString, "NAME", "quasi-interpolator by name (rt-warp --list-kernels)", 0, 0},
