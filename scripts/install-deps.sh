@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package the project builds, tests and benchmarks with.
 # Idempotent: packages already present are not touched and nothing is printed for them.
-# Usage: scripts/install-deps.sh [--no-arm64]
+# Usage: scripts/install-deps.sh [--no-arm64] [--with-ros]
 #   --no-arm64  skip the aarch64 cross toolchain (the main job does not need it).
+#   --with-ros  also ROS's calibration tools, to regenerate tests/data/calib/formats (no test needs them).
 set -euo pipefail
 
 want_arm64=1
+want_ros=0
 for a in "$@"; do
   case "$a" in
     --no-arm64) want_arm64=0 ;;
+    --with-ros) want_ros=1 ;;
     -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
     *) echo "install-deps: unknown option '$a'" >&2; exit 2 ;;
   esac
@@ -35,12 +38,14 @@ native+=(libbenchmark-dev libopencv-dev python3-skimage)
 native+=(libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-tools
          gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-opencv
          pybind11-dev python3-dev python3-numpy python3-pytest python3-opencv)
-# ROS calibration tools (test data only: tests/rt_resample/reference/calib_format_files.py writes
-# tests/data/calib/formats' ost.txt files with camera_calibration's writer, .ini and camera_info
-# YAML with camera_calibration_parsers' convert, checks them with its reader; cv_bridge and
-# image_geometry are imported by camera_calibration).
-native+=(python3-camera-calibration python3-camera-calibration-parsers python3-cv-bridge python3-image-geometry
-         camera-calibration-parsers-tools)
+# ROS calibration tools, only with --with-ros: no test needs them. They regenerate the committed
+# test data (tests/rt_resample/reference/calib_format_files.py writes tests/data/calib/formats'
+# ost.txt files with camera_calibration's writer, .ini and camera_info YAML with
+# camera_calibration_parsers' convert, and checks them with its reader; cv_bridge and image_geometry
+# are imported by camera_calibration).
+ros=(python3-camera-calibration python3-camera-calibration-parsers python3-cv-bridge python3-image-geometry
+     camera-calibration-parsers-tools)
+[ "$want_ros" = 1 ] && native+=("${ros[@]}")
 # Public test meshes (bull.off, elephant.off in /usr/share/doc/libcgal-dev/data.tar.gz).
 native+=(libcgal-demo)
 # Real V4L2 driver test: a Debian kernel with vivid, booted under software emulation.

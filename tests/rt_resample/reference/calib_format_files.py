@@ -26,7 +26,7 @@ reads (yaml-cpp, exact).
 One expected.txt line per case:
   FILE SIDE MODEL W H K <9> D <n> <n values> R <9> P <9>     (%.17g; SIDE none|left|right; P 3x3)
 Regenerate (once; the outputs are committed, the tests do not need cv2 or ROS):
-  scripts/install-deps.sh   # python3-opencv, python3-camera-calibration(-parsers), camera-calibration-parsers-tools
+  scripts/install-deps.sh --with-ros   # python3-opencv, python3-camera-calibration(-parsers), camera-calibration-parsers-tools
   /usr/bin/python3 tests/rt_resample/reference/calib_format_files.py
 """
 import os
