@@ -86,6 +86,7 @@ void SyntheticSource::start() {
     for (auto& e : encoded_) e.assign(encoder_.frame_bytes(), 0);
   }
   next_ = 0;
+  held_.reset();
   next_due_ns_ = monotonic_ns();
 }
 
@@ -107,8 +108,9 @@ AcquireStatus SyntheticSource::acquire(Frame& frame, int timeout_ms) {
   }
   const uint64_t n = next_++;
   const bool encoded = !encoded_[0].empty();
-  std::vector<uint8_t>& rgb = frame_[encoded ? 0 : n % kRing];
-  std::vector<uint8_t>& out = encoded_[n % kRing];
+  const int k = held_.take(n);
+  std::vector<uint8_t>& rgb = frame_[encoded ? 0 : k];
+  std::vector<uint8_t>& out = encoded_[k];
   const size_t row_bytes = size_t(size_.width) * channels_;
   // Phase of pixel 0 is (-kSpeed n) mod kPeriod: start the copy that far into the tile.
   const size_t offset = size_t(phase(0, n)) * channels_;
@@ -125,6 +127,7 @@ AcquireStatus SyntheticSource::acquire(Frame& frame, int timeout_ms) {
   frame.width = size_.width;
   frame.height = size_.height;
   frame.sequence = n;
+  frame.buffer_index = k;
   if (!encoded) {
     frame.plane[0] = rgb.data();
     frame.stride[0] = row_bytes;

@@ -92,14 +92,19 @@ AcquireStatus Y4MSource::acquire(Frame& frame, int timeout_ms) {
       if (std::strncmp(line, "FRAME", 5) != 0)
         throw SourceError(SourceErrorKind::kIo, path_ + ": corrupt stream (no FRAME marker at frame " +
                                                     std::to_string(next_) + ")");
-      std::vector<uint8_t>& buffer_ = buffers_[next_ % kRing];
-      if (std::fread(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) return AcquireStatus::kEnd;  // truncated last frame
+      const int k = held_.take(next_);
+      std::vector<uint8_t>& buffer_ = buffers_[k];
+      if (std::fread(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {  // truncated last frame
+        held_.give(k);
+        return AcquireStatus::kEnd;
+      }
       frame = Frame{};
       frame.format = header_.format;
       frame.width = header_.size.width;
       frame.height = header_.size.height;
       set_packed_planes(frame, buffer_.data());
       frame.bytes_used = buffer_.size();
+      frame.buffer_index = k;
       frame.sequence = next_++;
       frame.capture_ns = monotonic_ns();
       return AcquireStatus::kFrame;

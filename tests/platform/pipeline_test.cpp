@@ -555,3 +555,27 @@ TEST_CASE("pipeline: a processor that takes only RGB gets the RGB path (the refe
   REQUIRE(!sink.frames.empty());
   CHECK(sink.frames[0] == want);
 }
+
+TEST_CASE("synthetic source: a held frame is never overwritten, however many frames pass meanwhile") {
+  SourceRequest req;
+  req.size = {320, 64};
+  SyntheticSource src(req);
+  src.start();
+  Frame held;
+  REQUIRE(src.acquire(held, 100) == AcquireStatus::kFrame);
+  const std::vector<uint8_t> copy(held.plane[0], held.plane[0] + held.stride[0] * 64);
+  Frame other;
+  REQUIRE(src.acquire(other, 100) == AcquireStatus::kFrame);  // a second one held too
+  for (int n = 0; n < 12; ++n) {
+    Frame f;
+    REQUIRE(src.acquire(f, 100) == AcquireStatus::kFrame);
+    CHECK(f.plane[0] != held.plane[0]);
+    CHECK(f.plane[0] != other.plane[0]);
+    CHECK(read_synthetic_frame_number(f.plane[0] + 2 * f.stride[0], 320, 3) == int64_t(n + 2));
+    src.release(f);
+  }
+  CHECK(std::vector<uint8_t>(held.plane[0], held.plane[0] + held.stride[0] * 64) == copy);
+  CHECK(read_synthetic_frame_number(other.plane[0] + 2 * other.stride[0], 320, 3) == 1);
+  src.release(held);
+  src.release(other);
+}

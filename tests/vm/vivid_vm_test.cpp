@@ -67,6 +67,9 @@ void set_vivid_control(const std::string& node, const std::string& name, int64_t
   d.set_control(*id, value);
 }
 
+// Line-buffered stdout: the guest's output reaches the console log even if the test dies.
+const int kLineBuffered = setvbuf(stdout, nullptr, _IOLBF, 0);
+
 bool realtime = false;  // whether the last run_pipeline's capture thread ran SCHED_FIFO
 Pipeline::Input last_input = Pipeline::Input::kCopy;  // how the last run_pipeline's frames reached the engine
 FrameFormat last_working;
@@ -77,8 +80,14 @@ PipelineResult run_pipeline(FrameSource& src, FrameProcessor& proc, FrameSink& s
   p.start();
   const auto t0 = std::chrono::steady_clock::now();
   bool acted = false;
+  double next_report = 10;
+  (void)kLineBuffered;
   while (!p.finished() && seconds_since(t0) < limit_s) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (seconds_since(t0) > next_report) {  // progress, for a run that does not finish in time
+      std::printf("  %.0f s: %s\n", next_report, format_stats(p.take_window()).c_str());
+      next_report += 10;
+    }
     if (during && !acted && seconds_since(t0) > 1.0) {
       during(p);
       acted = true;
@@ -132,21 +141,24 @@ TEST_CASE("vivid: 640x480 YUYV through the pipeline (undistortion) into vivid's 
   auto proc = make_warp_processor(kernel(), wopt);
   V4L2Output sink(out);
   PipelineOptions opt;
-  opt.max_frames = 20;
+  // Under software emulation a 640x480 YUYV warp takes 3-7 s of the guest's time (measured; the
+  // host's load decides): 8 frames keep the run near a minute.
+  opt.max_frames = 8;
   opt.queue_depth = 2;
   // The guest has 2 CPUs: processing (the busy thread) on the second leaves the first to vivid's
   // frame generator thread and the capture thread. vivid numbers frames by wall time, so a
   // generator starved for a frame period skips sequence numbers.
   opt.processing_cpu = 1;
   const auto t0 = std::chrono::steady_clock::now();
-  const PipelineResult r = run_pipeline(src, *proc, sink, opt, 60);
+  const PipelineResult r = run_pipeline(src, *proc, sink, opt, 120);
   const double s = seconds_since(t0);
   std::printf("vivid pipeline: %s; %s\n  %llu frames captured, %llu processed, %llu queue drops, %llu sequence gaps in %.2f s: %s\n",
               src.describe().c_str(), proc->describe().c_str(), (unsigned long long)r.captured,
               (unsigned long long)r.processed, (unsigned long long)r.queue_dropped,
               (unsigned long long)r.sequence_gaps, s, format_stats(r.total).c_str());
   CHECK_MESSAGE(!r.failed, r.error);
-  std::printf("capture thread SCHED_FIFO: %s\n", realtime ? "yes" : "no");
+  std::printf("capture thread SCHED_FIFO: %s; per frame on the processing thread: decode %.2f ms, warp %.2f ms, sink %.2f ms\n",
+              realtime ? "yes" : "no", r.decode_ms, r.process_ms, r.sink_ms);
   CHECK(src.format() == PixelFormat::kYUYV);
   CHECK(src.size() == k640x480);
   // The driver's mmap buffers go to the engine as they are (no decode, no copy), the frames warped
@@ -157,9 +169,9 @@ TEST_CASE("vivid: 640x480 YUYV through the pipeline (undistortion) into vivid's 
   CHECK(last_working.format == rt_resample::engine::PixelFormat::kYuyv);
   CHECK(sink.device_format() == PixelFormat::kYUYV);
   CHECK(r.decode_ms < r.process_ms);
-  CHECK(r.processed == 20);
-  CHECK(sink.frames_written() == 20);
-  CHECK(r.captured >= 20);
+  CHECK(r.processed == 8);
+  CHECK(sink.frames_written() == 8);
+  CHECK(r.captured >= 8);
   CHECK(r.sequence_gaps == 0);  // the driver's sequence numbers are contiguous
   // Capture sustains vivid's rate: at least 90 % of the requested rate over the run (processing is
   // slower under emulation: the queue drops frames, latest wins, but the driver loses none).
@@ -334,7 +346,7 @@ TEST_CASE("vivid: a multi-planar-API device streams through the pipeline") {
   CountingSink sink;
   PipelineOptions opt;
   opt.max_frames = 5;
-  const PipelineResult r = run_pipeline(src, *proc, sink, opt, 30);
+  const PipelineResult r = run_pipeline(src, *proc, sink, opt, 90);
   std::printf("multi-planar: %s: %llu frames, %llu sequence gaps\n", src.describe().c_str(),
               (unsigned long long)sink.frames, (unsigned long long)r.sequence_gaps);
   CHECK_MESSAGE(!r.failed, r.error);

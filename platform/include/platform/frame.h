@@ -2,6 +2,7 @@
 // released back to it.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 
@@ -30,6 +31,31 @@ void set_packed_planes(Frame& frame, const uint8_t* data);
 // (same format, size, sequence, time; planes into dst). MJPEG copies bytes_used. Returns false when
 // the frame does not fit.
 bool copy_frame_packed(const Frame& frame, uint8_t* dst, size_t capacity, Frame* out);
+
+// The buffers of a source that fills a ring of N and lets its caller hold up to N - 1 frames
+// (FrameSource::holdable_frames()): take() picks a buffer nobody holds, give() (from release(),
+// any thread) frees it again. A caller that holds more than N - 1 gets the buffer of frame n % N.
+template <int N>
+class HeldBuffers {
+ public:
+  int take(uint64_t n) {
+    for (int i = 0; i < N; ++i) {
+      const int k = int((n + uint64_t(i)) % N);
+      bool free = false;
+      if (held_[k].compare_exchange_strong(free, true)) return k;
+    }
+    return int(n % N);
+  }
+  void give(int k) {
+    if (k >= 0 && k < N) held_[k].store(false);
+  }
+  void reset() {
+    for (auto& h : held_) h.store(false);
+  }
+
+ private:
+  std::atomic<bool> held_[N]{};
+};
 
 // Nanoseconds on CLOCK_MONOTONIC (the clock V4L2 and libcamera timestamp frames with).
 int64_t monotonic_ns();

@@ -30,14 +30,14 @@ class SyntheticSource : public FrameSource {
   explicit SyntheticSource(SourceRequest request);
   void start() override;
   AcquireStatus acquire(Frame& frame, int timeout_ms) override;
-  void release(const Frame&) override {}
+  void release(const Frame& frame) override { held_.give(frame.buffer_index); }
   void stop() override {}
   PixelFormat format() const override { return format_; }
   Size size() const override { return size_; }
   std::string describe() const override;
   std::string notes() const override { return notes_; }
   bool live() const override { return request_.fps > 0; }
-  // Frames are generated into a ring of kRing buffers: a frame stays valid for kRing - 1 more.
+  // Frames are generated into a ring of kRing buffers, each reused only once released.
   static constexpr int kRing = 4;
   int holdable_frames() const override { return kRing - 1; }
 
@@ -50,6 +50,7 @@ class SyntheticSource : public FrameSource {
   std::vector<uint8_t> frame_[kRing];  // RGB24 / GREY (the ring, or [0] as the encoder's input)
   FrameEncoder encoder_;               // for the other formats
   std::vector<uint8_t> encoded_[kRing];
+  HeldBuffers<kRing> held_;
   size_t tile_stride_ = 0;
   uint64_t next_ = 0;
   int64_t next_due_ns_ = 0;

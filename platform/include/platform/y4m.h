@@ -30,14 +30,14 @@ class Y4MSource : public FrameSource {
   ~Y4MSource() override;
   void start() override;
   AcquireStatus acquire(Frame& frame, int timeout_ms) override;
-  void release(const Frame&) override {}
+  void release(const Frame& frame) override { held_.give(frame.buffer_index); }
   void stop() override;
   PixelFormat format() const override { return header_.format; }
   Size size() const override { return header_.size; }
   std::string describe() const override;
   ChromaSiting siting() const { return header_.siting; }
   bool live() const override { return request_.fps > 0; }
-  // Frames are read into a ring of kRing buffers: a frame stays valid for kRing - 1 more.
+  // Frames are read into a ring of kRing buffers, each reused only once released.
   static constexpr int kRing = 4;
   int holdable_frames() const override { return kRing - 1; }
 
@@ -49,6 +49,7 @@ class Y4MSource : public FrameSource {
   long data_start_ = 0;
   Y4MHeader header_;
   std::vector<uint8_t> buffers_[kRing];
+  HeldBuffers<kRing> held_;
   uint64_t next_ = 0;
   int64_t next_due_ns_ = 0;
 };
