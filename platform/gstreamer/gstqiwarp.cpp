@@ -187,6 +187,7 @@ platform::WarpSettings snapshot(GstQiwarp* self, guint64* generation) {
 // only place that allocates: once per caps or property change, never per frame.
 void rebuild(GstQiwarp* self, const platform::WarpSettings& s, guint64 generation) {
   GstQiwarpPrivate* p = self->priv;
+  const gint64 start_us = g_get_monotonic_time();
   const platform::ResolvedWarp r = platform::resolve(s);
   std::string description;
   const rt_resample::CoordMap map = platform::build_warp_map(r, p->in, &description);
@@ -202,7 +203,9 @@ void rebuild(GstQiwarp* self, const platform::WarpSettings& s, guint64 generatio
   // The old engine (and its worker pool) goes only once the new one is complete.
   p->resampler = std::move(next);
   p->built_generation = generation;
-  GST_INFO_OBJECT(self, "%s: %s", description.c_str(), p->resampler->describe().c_str());
+  // The preparation time is what a live change costs the frame that applies it.
+  GST_INFO_OBJECT(self, "%s: %s, prepared in %.1f ms", description.c_str(), p->resampler->describe().c_str(),
+                  (g_get_monotonic_time() - start_us) / 1000.0);
 }
 
 // When caps name only formats qiwarp cannot process, say which and what it takes, on the bus:

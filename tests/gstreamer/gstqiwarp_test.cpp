@@ -438,6 +438,22 @@ TEST_CASE("a calibration that cannot be read: an element error naming the file, 
   CHECK_MESSAGE(log.has(log.errors, "w", "/nonexistent/qiwarp-cam.yml"), log.text());
 }
 
+TEST_CASE("a calibration that cannot be read, set while PLAYING: an element error at the next frame, no crash") {
+  Pipeline p("appsrc name=src format=time caps=" + caps_text("GRAY8", kW, kH) + " ! qiwarp name=w calib=" + kCalib +
+             " ! appsink name=out sync=false");
+  GstElement* src = p.get("src");
+  REQUIRE(p.play() != GST_STATE_CHANGE_FAILURE);
+  const Frame in = test_frame(PixelFormat::kGray8, kW, kH, 7);
+  REQUIRE(gst_app_src_push_buffer(GST_APP_SRC(src), to_buffer(in, "GRAY8", 0)) == GST_FLOW_OK);
+  auto first = p.pull("out");
+  REQUIRE(first);
+  check_same(from_sample(first.get()), engine_warp(in, {{"calib", kCalib}}));
+  g_object_set(p.get("w"), "calib", "/nonexistent/qiwarp-live.yml", nullptr);
+  gst_app_src_push_buffer(GST_APP_SRC(src), to_buffer(in, "GRAY8", 1));
+  const BusLog& log = p.drain();
+  CHECK_MESSAGE(log.has(log.errors, "w", "/nonexistent/qiwarp-live.yml"), log.text());
+}
+
 TEST_CASE("caps of another size than the calibration are refused with a message naming both sizes") {
   Pipeline p("videotestsrc num-buffers=1 ! " + caps_text("RGB", 320, 240) + " ! qiwarp name=w calib=" + kCalib +
              " ! fakesink");
