@@ -17,6 +17,8 @@
 
 #include <cstdint>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <utility>
@@ -351,6 +353,16 @@ TEST_CASE("qiwarp's properties are the warp settings table: names, types, bounds
   g_free(kernel);
   g_free(warp);
   gst_object_unref(e);
+}
+
+TEST_CASE("docs/gstreamer.md has a row for every property of the table") {
+  std::ifstream in(QIWARP_GST_DOCS);
+  REQUIRE(in);
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const auto& row : platform::warp_setting_table()) {
+    CAPTURE(row.name);
+    CHECK(doc.find(std::string("| `") + row.name + "` |") != std::string::npos);
+  }
 }
 
 TEST_CASE("every format from videotestsrc: the element's frames equal the engine's on the same input") {
