@@ -14,6 +14,7 @@ target_compile_definitions(gstreamer_tests PRIVATE
   QIWARP_GST_PLUGIN_DIR="${QIWARP_GST_PLUGIN_DIR}"
   QIWARP_GST_TEST_REGISTRY="${CMAKE_CURRENT_BINARY_DIR}/registry-tests.bin"
   QIWARP_GST_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  QIWARP_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
   QIWARP_GST_DOCS="${PROJECT_SOURCE_DIR}/docs/gstreamer.md")
 set_tests_properties(gstreamer_tests PROPERTIES TIMEOUT 300)
 

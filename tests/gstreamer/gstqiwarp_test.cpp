@@ -375,6 +375,10 @@ TEST_CASE("settings reach the engine: kernel, border, fill, warp, threads, arith
   check_videotestsrc("YUY2", {{"warp", "homography:1.02,0.03,-4,0.01,0.98,3,0.00002,0.00001,1"}, {"kernel", "omoms3"}});
   check_videotestsrc("GRAY8", {{"calib", kCalib}, {"arithmetic", "fixed"}, {"kernel", "keys"}});
   check_videotestsrc("BGRx", {{"calib", kCalib}, {"alpha", "0.5"}});
+  // A stereo file: each side rectified with its own R and the common P (640x480).
+  const std::string stereo = std::string(QIWARP_TEST_DATA) + "/calib/formats/ost_stereo.txt";
+  check_videotestsrc("NV12", {{"calib", stereo + ":left"}}, 640, 480);
+  check_videotestsrc("RGB", {{"calib", stereo + ":right"}}, 640, 480);
   // No calib: the bundled 1280x720 calibration.
   check_videotestsrc("RGB", {}, 1280, 720);
 }
