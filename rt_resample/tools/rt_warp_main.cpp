@@ -389,7 +389,8 @@ void run_engine(platform::ImageFile in, const Plan& plan, rt_warp::EngineWarp& e
     const std::size_t plane = std::size_t(ow) * oh;
     std::function<void(int, float* const*, int)> sink;
     if (!last) {
-      next.assign(plane * nc, 0.0f);
+      next.swap(cur);  // the previous step's image is in the planes now: reuse its memory
+      next.resize(plane * nc);
       sink = [&](int j, float* const* rows, int) {
         for (int c = 0; c < nc; ++c) std::memcpy(next.data() + c * plane + std::size_t(j) * ow, rows[c], std::size_t(ow) * 4);
       };
