@@ -275,8 +275,14 @@ static void gst_qiwarp_set_property(GObject* object, guint prop_id, const GValue
       changed = true;
       size_may_change = std::string(row->name) == "warp";
     }
-  } catch (const std::exception& e) {
-    error = e.what();
+  } catch (...) {
+    try {
+      throw;
+    } catch (const std::exception& e) {
+      error = e.what();
+    } catch (...) {
+      error = "unknown exception";
+    }
     if (GST_STATE(self) < GST_STATE_PAUSED && GST_STATE_PENDING(self) < GST_STATE_PAUSED)
       p->rejected[row->name] = error;
   }
@@ -307,6 +313,8 @@ static void gst_qiwarp_get_property(GObject* object, guint prop_id, GValue* valu
       number = numeric_value(self->priv->settings, row->name);
   } catch (const std::exception& e) {
     GST_ERROR_OBJECT(self, "%s: %s", row->name, e.what());
+  } catch (...) {
+    GST_ERROR_OBJECT(self, "%s: unknown exception", row->name);
   }
   GST_OBJECT_UNLOCK(self);
   switch (row->type) {
@@ -342,6 +350,8 @@ static GstCaps* gst_qiwarp_transform_caps(GstBaseTransform* trans, GstPadDirecti
     warp = platform::WarpSpec::parse(s.warp);
   } catch (const std::exception& e) {
     GST_WARNING_OBJECT(self, "warp %s: %s", s.warp.c_str(), e.what());
+    return gst_caps_new_empty();
+  } catch (...) {
     return gst_caps_new_empty();
   }
   GstCaps* out;
@@ -394,7 +404,7 @@ static gboolean gst_qiwarp_accept_caps(GstBaseTransform* trans, GstPadDirection 
 
 static gboolean gst_qiwarp_query(GstBaseTransform* trans, GstPadDirection direction, GstQuery* query) {
   const gboolean ok = GST_BASE_TRANSFORM_CLASS(gst_qiwarp_parent_class)->query(trans, direction, query);
-  // Upstream asking with a filter of unsupported formats only (e.g. a capsfilter format=I420).
+  // Upstream asking with a filter of unsupported formats only (e.g. a capsfilter format=UYVY).
   if (ok && direction == GST_PAD_SINK && GST_QUERY_TYPE(query) == GST_QUERY_CAPS) {
     GstCaps *filter = nullptr, *result = nullptr;
     gst_query_parse_caps(query, &filter);
@@ -446,6 +456,9 @@ static gboolean gst_qiwarp_set_info(GstVideoFilter* filter, GstCaps* incaps, Gst
   } catch (const std::exception& e) {
     post_error(self, e, "preparing the warp for the negotiated caps");
     return FALSE;
+  } catch (...) {
+    GST_ELEMENT_ERROR(self, LIBRARY, FAILED, ("unknown exception preparing the warp"), (nullptr));
+    return FALSE;
   }
   return TRUE;
 }
@@ -490,6 +503,9 @@ static GstFlowReturn gst_qiwarp_transform_frame(GstVideoFilter* filter, GstVideo
     p->resampler->process(frame_view<const uint8_t>(inframe, p->format), frame_view<uint8_t>(outframe, p->format));
   } catch (const std::exception& e) {
     post_error(self, e, "processing a frame");
+    return GST_FLOW_ERROR;
+  } catch (...) {
+    GST_ELEMENT_ERROR(self, LIBRARY, FAILED, ("unknown exception processing a frame"), (nullptr));
     return GST_FLOW_ERROR;
   }
   return GST_FLOW_OK;
