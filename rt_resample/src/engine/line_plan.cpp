@@ -44,10 +44,15 @@ void solve_line(const LinePlan& p, std::vector<double>& g, bool forward_only) {
 }
 
 // max_i sum_j |M_ij| of the line operator M (the plan, or its FIR + forward part), from its
-// columns; lines longer than 1024 are measured on 1024 samples (the rows far from the ends are
-// the steady state's, the end rows are included), which is exact to rounding.
+// columns. The inverse's impulse response falls below 1e-10 within settle_rows samples, so every
+// row farther than settle_rows + the FIR's radius from both ends is the steady state's row to
+// rounding, and the end rows depend only on their own end: a line longer than a few settling
+// lengths is measured on a probe of that length (end rows included), which is exact to rounding.
+// (Each column costs a solve of the whole probe: measuring a 1920-sample line itself made the
+// gains most of a Resampler's preparation.)
 double operator_gain(const KernelDef& kernel, const LinePlan& p, bool forward_only) {
-  const int n = std::min(p.n, 1024);
+  const int probe_length = std::max(64, 4 * (p.settle_rows + int(p.fir.size()) / 2) + 16);
+  const int n = std::min(p.n, probe_length);
   const LinePlan probe = n == p.n ? p : LinePlan(kernel, n, p.mode);
   std::vector<double> rows(n, 0.0), col(n);
   for (int j = 0; j < n; ++j) {

@@ -146,6 +146,51 @@ TEST_CASE("LinePlan solves the IFIR system exactly for every border rule and sho
   }
 }
 
+TEST_CASE("LinePlan gains, measured on a short probe, equal the whole line's operator norm") {
+  // The fixed-point headroom comes from forward_gain and line_gain (max row sum of |M| of the FIR +
+  // forward part, and of the whole plan). LinePlan measures them on a probe a few settling lengths
+  // long; here they are measured on the whole line, column by column.
+  for (const char* name : {"sacht-quadratic", "sacht-cubic", "sacht-published-quadratic", "bspline5", "omoms3"}) {
+    const KernelDef& k = kernel(name);
+    for (Border b : {Border::kHalfSymmetric, Border::kWholeSymmetric, Border::kClamp}) {
+      for (int n : {90, 700, 1500, 1920}) {
+        CAPTURE(std::string(name));
+        CAPTURE(int(b));
+        CAPTURE(n);
+        const LinePlan p(k, n, b);
+        const int r = int(p.fir.size()) / 2;
+        std::vector<double> fwd_rows(n, 0.0), all_rows(n, 0.0), col(n), t(n);
+        for (int j = 0; j < n; ++j) {
+          std::fill(col.begin(), col.end(), 0.0);
+          col[j] = 1.0;
+          if (!p.fir.empty()) {
+            t = col;
+            for (int i = 0; i < n; ++i) {
+              double s = 0;
+              for (int q = -r; q <= r; ++q) s += p.fir[r + q] * t[extend_index(i + q, n, p.mode)];
+              col[i] = s;
+            }
+          }
+          for (int i = 0; i < n; ++i)
+            for (int l = 1; l <= p.m && l <= i; ++l) col[i] -= p.lower[std::size_t(i) * p.m + l - 1] * col[i - l];
+          for (int i = 0; i < n; ++i) fwd_rows[i] += std::fabs(col[i]);
+          for (int i = n - 1; i >= 0; --i) {
+            double s = p.inv_diag[i] * col[i];
+            for (int l = 1; l <= p.m && i + l < n; ++l) s -= p.upper[std::size_t(i) * p.m + l - 1] * col[i + l];
+            col[i] = s;
+          }
+          for (int i = 0; i < n; ++i) all_rows[i] += std::fabs(col[i]);
+        }
+        double fir_gain = 0;
+        for (double v : p.fir) fir_gain += std::fabs(v);
+        const double forward = std::max(*std::max_element(fwd_rows.begin(), fwd_rows.end()), fir_gain);
+        CHECK(p.forward_gain == doctest::Approx(forward).epsilon(1e-9));
+        CHECK(p.line_gain == doctest::Approx(*std::max_element(all_rows.begin(), all_rows.end())).epsilon(1e-9));
+      }
+    }
+  }
+}
+
 TEST_CASE("float prefilter: SIMD equals its scalar definition and the double reference") {
   const int w = 53, h = 37;
   const auto img = test_image(w, h, 1, 255, 3);
