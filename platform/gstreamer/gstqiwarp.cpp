@@ -149,20 +149,12 @@ const platform::WarpSettingInfo* property_row(guint prop_id) {
   return prop_id >= 1 && prop_id <= table.size() ? &table[prop_id - 1] : nullptr;
 }
 
-// The numeric settings as numbers: get_warp_setting() gives text with 6 significant digits
-// (right for --help), which would lose precision in get_property and hide small changes.
-double numeric_value(const platform::WarpSettings& s, const std::string& name) {
-  if (name == "fill") return s.fill;
-  if (name == "alpha") return s.alpha;
-  if (name == "threads") return s.threads;
-  return g_ascii_strtod(platform::get_warp_setting(s, name).c_str(), nullptr);  // a row added later
-}
-
 bool same_value(const platform::WarpSettingInfo& row, const platform::WarpSettings& a,
                 const platform::WarpSettings& b) {
   if (row.type == platform::WarpSettingInfo::Type::kString)
     return platform::get_warp_setting(a, row.name) == platform::get_warp_setting(b, row.name);
-  return numeric_value(a, row.name) == numeric_value(b, row.name);
+  // Numbers compared exactly: get_warp_setting's text (6 significant digits) would hide small changes.
+  return platform::get_warp_number(a, row.name) == platform::get_warp_number(b, row.name);
 }
 
 // Posts the exception's message as an element error. A runtime_error comes from reading or
@@ -310,7 +302,7 @@ static void gst_qiwarp_get_property(GObject* object, guint prop_id, GValue* valu
     if (row->type == platform::WarpSettingInfo::Type::kString)
       text = platform::get_warp_setting(self->priv->settings, row->name);
     else
-      number = numeric_value(self->priv->settings, row->name);
+      number = platform::get_warp_number(self->priv->settings, row->name);
   } catch (const std::exception& e) {
     GST_ERROR_OBJECT(self, "%s: %s", row->name, e.what());
   } catch (...) {

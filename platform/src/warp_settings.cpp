@@ -116,16 +116,22 @@ const std::vector<WarpSettingInfo>& warp_setting_table() {
 
 std::string warp_setting_default(const char* name) { return get_warp_setting(WarpSettings{}, name); }
 
+double get_warp_number(const WarpSettings& s, const std::string& name) {
+  if (row_or_throw(name).type == Type::kString) throw std::invalid_argument(name + ": is text, not a number");
+  if (name == "fill") return s.fill;
+  if (name == "alpha") return s.alpha;
+  return s.threads;
+}
+
 std::string get_warp_setting(const WarpSettings& s, const std::string& name) {
-  (void)row_or_throw(name);
+  const WarpSettingInfo& row = row_or_throw(name);
+  if (row.type == Type::kInt) return std::to_string(int(get_warp_number(s, name)));
+  if (row.type == Type::kDouble) return shortest(get_warp_number(s, name));
   if (name == "calib") return s.calib;
   if (name == "warp") return s.warp;
   if (name == "kernel") return s.kernel;
   if (name == "border") return s.border;
-  if (name == "fill") return shortest(s.fill);
   if (name == "model") return s.model;
-  if (name == "alpha") return shortest(s.alpha);
-  if (name == "threads") return std::to_string(s.threads);
   return s.arithmetic;
 }
 

@@ -48,8 +48,10 @@ const std::vector<WarpSettingInfo>& warp_setting_table();
 
 // The default value of `name` as text (what --help shows in brackets).
 std::string warp_setting_default(const char* name);
-// The current value of `name` in `s` as text.
+// The current value of `name` in `s` as text (numbers to 6 significant digits, as --help shows them).
 std::string get_warp_setting(const WarpSettings& s, const std::string& name);
+// The exact value of a kDouble / kInt setting (std::invalid_argument for a text setting).
+double get_warp_number(const WarpSettings& s, const std::string& name);
 // Parses `value` strictly (numbers: the whole text, finite, within bounds; names: known ones) into
 // `s`. Throws std::invalid_argument naming the setting and the accepted values.
 void set_warp_setting(WarpSettings& s, const std::string& name, const std::string& value);
