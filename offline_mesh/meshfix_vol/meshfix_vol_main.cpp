@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
   std::string in, out, report_path, stop_after;
   PipelineOptions opt;
   bool binary = false, quiet = false;
+  long long max_elements = kDefaultMaxElements;
   cli::Parser p("meshfix-vol",
                 "meshfix-vol IN -o OUT [--report R.json] [--keep-intermediate DIR]\n"
                 "            [--stop-after surface|tets] [options]\n"
@@ -162,6 +163,10 @@ int main(int argc, char** argv) {
       .text("--max-volume", "A", "TetGen -a: largest tet volume (0: no bound)",
             [&](const std::string& v) { opt.tets.max_volume = cli::parse_number(v, Range::at_least(0)); })
       .number("--omega-seconds", "S", "wall-clock budget of the omega stage", &map_opt.max_seconds, Range::above(0))
+      .integer("--max-elements", "N",
+               "largest number of vertices or triangles IN may have or declare (header counts are also "
+               "checked against the file size before anything is read)",
+               &max_elements, 1, kMaxElementsCap)
       .flag("-q,--quiet", "no progress bar", &quiet)
       .epilog("exit status: 0 success, 1 invalid input or failure (no valid map: OUT.invalid.<ext>), 2 usage error.");
   if (auto rc = p.parse(argc, argv)) return *rc;
@@ -186,7 +191,7 @@ int main(int argc, char** argv) {
 
   PipelineState state;
   try {
-    read_mesh(in, state.V0, state.F);
+    read_mesh(in, state.V0, state.F, max_elements);
   } catch (const MeshIoError& e) {
     std::fprintf(stderr, "meshfix-vol: %s\n", e.what());
     return 1;

@@ -81,3 +81,31 @@ set_tests_properties(meshfix_vol_cli_decimated_cow meshfix_vol_cli_bull750_ill_p
 add_executable(meshfix-vol-decimate decimate_main.cpp)
 target_link_libraries(meshfix-vol-decimate PRIVATE meshfix_vol)
 qiwarp_target_warnings(meshfix-vol-decimate)
+
+# Issue #17: a header declaring more elements than --max-elements (default 50M) or than the file
+# holds fails at once with a message, within 300 MB of address space (ulimit -v), leaving no
+# output; an element with 4e18 entries and no properties does not loop (meshfix-check skips it).
+set(_mf_bad ${CMAKE_CURRENT_SOURCE_DIR}/malformed)
+foreach(_f huge_count.ply huge_count.off empty_element.ply)
+  string(MAKE_C_IDENTIFIER ${_f} _id)
+  add_test(NAME meshfix_vol_cli_bounded_${_id}
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> "-DARGS=${_mf_bad}/${_f};-o;${_mf_data}/bounded_${_id}.mesh;-q"
+            -DEXPECT=1 "-DEXPECT_MESSAGE=declared, more than the limit of 50000000 (--max-elements)"
+            "-DABSENT=${_mf_data}/bounded_${_id}.mesh;${_mf_data}/bounded_${_id}.invalid.mesh"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bounded.cmake)
+  set_tests_properties(meshfix_vol_cli_bounded_${_id} PROPERTIES LABELS meshfix_vol)
+endforeach()
+add_test(NAME meshfix_vol_cli_max_elements_option
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol>
+          "-DARGS=${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj;-o;${_mf_data}/maxel.mesh;-q;--max-elements=100"
+          -DEXPECT=1 "-DEXPECT_MESSAGE=more than the limit of 100 (--max-elements)" "-DABSENT=${_mf_data}/maxel.mesh"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bounded.cmake)
+add_test(NAME meshfix_check_cli_bounded_huge_ply
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-check> "-DARGS=${_mf_bad}/one_tet.mesh;--against;${_mf_bad}/huge_count.ply"
+          -DEXPECT=2 "-DEXPECT_MESSAGE=the PLY header declares more data than the file holds"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bounded.cmake)
+add_test(NAME meshfix_check_cli_bounded_empty_element
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-check> "-DARGS=${_mf_bad}/one_tet.mesh;--against;${_mf_bad}/empty_element.ply"
+          -DEXPECT=1 "-DEXPECT_MESSAGE=INVALID" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bounded.cmake)
+set_tests_properties(meshfix_vol_cli_max_elements_option meshfix_check_cli_bounded_huge_ply
+  meshfix_check_cli_bounded_empty_element PROPERTIES LABELS meshfix_vol)

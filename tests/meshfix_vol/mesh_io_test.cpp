@@ -109,5 +109,72 @@ TEST_CASE("malformed files are rejected with the file's name") {
   CHECK_THROWS_AS(read_mesh(tmp("t.obj"), V, F), MeshIoError);
   write_file(tmp("trunc.ply"), "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\n"
                                "property double y\nproperty double z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n\x01\x02");
-  CHECK_THROWS_WITH_AS(read_mesh(tmp("trunc.ply"), V, F), doctest::Contains("ends inside"), MeshIoError);
+  // The declared size is checked against the file before reading (it used to fail inside).
+  CHECK_THROWS_WITH_AS(read_mesh(tmp("trunc.ply"), V, F), doctest::Contains("declares data of at least 72 bytes"),
+                       MeshIoError);
+}
+
+// Issue #17: counts a header declares are checked against the element limit and the file size
+// before anything is allocated (1e12 or 4e18 PLY elements threw bad_alloc / length_error, and
+// 3 * count overflowed; an element with a huge count and no properties looped forever).
+TEST_CASE("declared counts are checked against the element limit and the file size") {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  const std::string tri_ply_tail =
+      "property float x\nproperty float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  for (const char* count : {"1000000000000", "4000000000000000000", "9223372036854775807"}) {
+    INFO(count);
+    write_file(tmp("huge.ply"), std::string("ply\nformat ascii 1.0\nelement vertex ") + count + "\n" + tri_ply_tail);
+    CHECK_THROWS_WITH_AS(read_mesh(tmp("huge.ply"), V, F), doctest::Contains("more than the limit of 50000000"),
+                         MeshIoError);
+    write_file(tmp("huge_bin.ply"), std::string("ply\nformat binary_little_endian 1.0\nelement vertex ") + count +
+                                        "\n" + tri_ply_tail);
+    CHECK_THROWS_WITH_AS(read_mesh(tmp("huge_bin.ply"), V, F), doctest::Contains("(--max-elements)"), MeshIoError);
+    write_file(tmp("huge.off"), std::string("OFF\n") + count + " 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    CHECK_THROWS_WITH_AS(read_mesh(tmp("huge.off"), V, F), doctest::Contains("more than the limit"), MeshIoError);
+  }
+  // Beyond INT64_MAX, negative or not an integer: refused as a count.
+  for (const char* count : {"99999999999999999999", "-1", "1e12", "3.5"}) {
+    INFO(count);
+    write_file(tmp("bad.ply"), std::string("ply\nformat ascii 1.0\nelement vertex ") + count + "\n" + tri_ply_tail);
+    CHECK_THROWS_WITH_AS(read_mesh(tmp("bad.ply"), V, F), doctest::Contains("bad PLY element count"), MeshIoError);
+    write_file(tmp("bad.off"), std::string("OFF\n3 ") + count + " 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    CHECK_THROWS_WITH_AS(read_mesh(tmp("bad.off"), V, F), doctest::Contains("bad counts"), MeshIoError);
+  }
+  // Within the limit but more than the file holds: refused before reading.
+  write_file(tmp("short.ply"), "ply\nformat ascii 1.0\nelement vertex 40000000\n" + tri_ply_tail);
+  CHECK_THROWS_WITH_AS(read_mesh(tmp("short.ply"), V, F), doctest::Contains("the PLY header declares data"),
+                       MeshIoError);
+  write_file(tmp("short.off"), "OFF\n40000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  CHECK_THROWS_WITH_AS(read_mesh(tmp("short.off"), V, F), doctest::Contains("bytes; the file has"), MeshIoError);
+  // An element without properties holds no data: skipped whatever its count (within the limit),
+  // refused above the limit (it used to loop 10^18 times).
+  write_file(tmp("empty_elem.ply"), "ply\nformat ascii 1.0\nelement junk 49000000\nelement vertex 3\n" + tri_ply_tail);
+  read_mesh(tmp("empty_elem.ply"), V, F);
+  CHECK(V.rows() == 3);
+  CHECK(F.rows() == 1);
+  write_file(tmp("empty_elem2.ply"),
+             "ply\nformat ascii 1.0\nelement junk 1000000000000000000\nelement vertex 3\n" + tri_ply_tail);
+  CHECK_THROWS_WITH_AS(read_mesh(tmp("empty_elem2.ply"), V, F), doctest::Contains("'junk' elements declared"),
+                       MeshIoError);
+  // List lengths and indices stored as floating point must be whole and in range.
+  write_file(tmp("float_index.ply"),
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+             "element face 1\nproperty list float float vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+             "3 0 1 1e300\n");
+  CHECK_THROWS_WITH_AS(read_mesh(tmp("float_index.ply"), V, F), doctest::Contains("bad PLY vertex index"),
+                       MeshIoError);
+  // The limit is a parameter (meshfix-vol --max-elements): vertices, triangles, binary STL count.
+  Eigen::MatrixXd V1;
+  Eigen::MatrixXi F1;
+  coiled_capsule(1.0, 0.3, 1.2, 0.35, 8, 4, V1, F1);
+  for (const auto& [name, binary] : {std::pair{"lim.obj", false}, {"lim.off", false}, {"lim.ply", false},
+                                     {"limb.ply", true}, {"lim.stl", false}, {"limb.stl", true}}) {
+    INFO(name);
+    write_mesh(tmp(name), V1, F1, binary);
+    CHECK_NOTHROW(read_mesh(tmp(name), V, F, F1.rows()));
+    CHECK_THROWS_WITH_AS(read_mesh(tmp(name), V, F, F1.rows() - 1), doctest::Contains("more than the limit"),
+                         MeshIoError);
+  }
 }

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
+#include <cstdio>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -27,11 +29,40 @@ std::string read_all(const std::string& path) {
   return ss.str();
 }
 
+// A count declared by a file (or reached while reading one) above the element limit.
+[[noreturn]] void too_many(const std::string& path, const std::string& what, long double n,
+                           long long limit) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.0Lf", n);
+  fail(path, std::string(buf) + " " + what + ", more than the limit of " + std::to_string(limit) +
+                 " (--max-elements)");
+}
+
+// Whole-token decimal integer in [0, INT64_MAX] ("1e12", "-1", "12x", "" are refused).
+bool parse_count(const std::string& s, long long& out) {
+  if (s.empty() || s.size() > 19) return false;
+  for (char c : s)
+    if (c < '0' || c > '9') return false;
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtoll(s.c_str(), &end, 10);
+  return errno == 0 && *end == '\0';
+}
+
 struct Builder {
+  long long max_elements = kDefaultMaxElements;
   std::vector<double> xyz;
   std::vector<int> tri;
+  void add_vertex(const std::string& path, const double* c) {
+    if (static_cast<long long>(xyz.size() / 3) >= max_elements)
+      too_many(path, "vertices or more", static_cast<long double>(max_elements) + 1, max_elements);
+    xyz.insert(xyz.end(), c, c + 3);
+  }
   void add_polygon(const std::string& path, const std::vector<long long>& poly) {
     if (poly.size() < 3) fail(path, "face with fewer than 3 vertices");
+    if (static_cast<long long>(tri.size() / 3 + poly.size() - 2) > max_elements)
+      too_many(path, "triangles or more", static_cast<long double>(tri.size() / 3 + poly.size() - 2),
+               max_elements);
     const long long n = static_cast<long long>(xyz.size() / 3);
     for (long long v : poly)
       if (v < 0 || v >= n) fail(path, "face index " + std::to_string(v) + " out of range [0," +
@@ -75,7 +106,7 @@ void read_obj(const std::string& path, Builder& b) {
       for (int k = 0; k < 3; ++k)
         if (!(ls >> t[k]) || !parse_double(t[k], c[k]))
           fail(path, "line " + std::to_string(lineno) + ": bad vertex");
-      b.xyz.insert(b.xyz.end(), c, c + 3);
+      b.add_vertex(path, c);
     } else if (tag == "f") {
       std::vector<long long> poly;
       std::string tok;
@@ -83,8 +114,9 @@ void read_obj(const std::string& path, Builder& b) {
       while (ls >> tok) {
         const std::string first = tok.substr(0, tok.find('/'));
         char* end = nullptr;
+        errno = 0;
         const long long idx = std::strtoll(first.c_str(), &end, 10);
-        if (end == first.c_str() || *end != '\0' || idx == 0)
+        if (end == first.c_str() || *end != '\0' || idx == 0 || errno == ERANGE || idx < -n)
           fail(path, "line " + std::to_string(lineno) + ": bad face index '" + tok + "'");
         poly.push_back(idx > 0 ? idx - 1 : n + idx);  // negative: relative to the end
       }
@@ -97,7 +129,8 @@ void read_obj(const std::string& path, Builder& b) {
 // Tokenizer over a text buffer that skips '#' comments (OFF allows them anywhere).
 struct Tokens {
   std::istringstream in;
-  explicit Tokens(const std::string& s) : in(s) {}
+  size_t size;
+  explicit Tokens(const std::string& s) : in(s), size(s.size()) {}
   bool next(std::string& tok) {
     while (in >> tok) {
       if (tok[0] != '#') return true;
@@ -122,13 +155,17 @@ void read_off(const std::string& path, Builder& b) {
   long long nv = 0, nf = 0, ne = 0;
   std::string a, c, d;
   if (!t.next(a) || !t.next(c) || !t.next(d)) fail(path, "missing counts");
-  try {
-    nv = std::stoll(a), nf = std::stoll(c), ne = std::stoll(d);
-  } catch (...) {
-    fail(path, "bad counts");
-  }
-  (void)ne;
+  if (!parse_count(a, nv) || !parse_count(c, nf) || !parse_count(d, ne))
+    fail(path, "bad counts '" + a + " " + c + " " + d + "' (three non-negative integers expected)");
   if (nv <= 0 || nf <= 0) fail(path, "no vertices or no faces");
+  if (nv > b.max_elements) too_many(path, "vertices declared", static_cast<long double>(nv), b.max_elements);
+  if (nf > b.max_elements) too_many(path, "faces declared", static_cast<long double>(nf), b.max_elements);
+  // The shortest vertex line is "0 0 0\n" (6 bytes), the shortest face "3 0 1 2\n" (8).
+  const long double need = 6.0L * nv + 8.0L * nf - 1;
+  if (need > static_cast<long double>(t.size))
+    fail(path, "declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+                   " faces, which need at least " + std::to_string(static_cast<long long>(need)) +
+                   " bytes; the file has " + std::to_string(t.size));
   const int extra = (has_normal ? 3 : 0) + (has_color ? 4 : 0) + (has_tex ? 2 : 0);
   // Per-vertex colors may be 3 or 4 numbers; read the rest of the line instead of counting.
   std::string rest;
@@ -146,27 +183,20 @@ void read_off(const std::string& path, Builder& b) {
     for (int k = 0; k < 3; ++k)
       if (!(ls >> s[k]) || !parse_double(s[k], x[k]))
         fail(path, "bad vertex " + std::to_string(i));
-    b.xyz.insert(b.xyz.end(), x, x + 3);
+    b.add_vertex(path, x);
   }
   (void)extra;
   for (long long i = 0; i < nf; ++i) {
     std::string s;
     if (!t.next(s)) fail(path, "file ends inside the face list");
     long long k = 0;
-    try {
-      k = std::stoll(s);
-    } catch (...) {
-      fail(path, "bad face " + std::to_string(i));
-    }
-    if (k < 3 || k > 1000000) fail(path, "bad face size in face " + std::to_string(i));
+    if (!parse_count(s, k)) fail(path, "bad face " + std::to_string(i));
+    if (k < 3 || k > 1000000 || 2 * k > static_cast<long long>(t.size))
+      fail(path, "bad face size in face " + std::to_string(i));
     std::vector<long long> poly(static_cast<size_t>(k));
     for (auto& v : poly) {
       if (!t.next(s)) fail(path, "file ends inside face " + std::to_string(i));
-      try {
-        v = std::stoll(s);
-      } catch (...) {
-        fail(path, "bad index in face " + std::to_string(i));
-      }
+      if (!parse_count(s, v)) fail(path, "bad index in face " + std::to_string(i));
     }
     std::string line;
     std::getline(t.in, line);  // face colors, if any
@@ -276,8 +306,12 @@ void read_ply(const std::string& path, Builder& b) {
       if (format < 0) fail(path, "unknown PLY format '" + f + "'");
     } else if (w == "element") {
       PlyElement e;
-      ls >> e.name >> e.count;
-      if (e.count < 0) fail(path, "negative PLY element count");
+      std::string count;
+      ls >> e.name >> count;
+      if (!parse_count(count, e.count))
+        fail(path, "bad PLY element count '" + count + "' for '" + e.name + "' (a non-negative integer expected)");
+      if (e.count > b.max_elements)
+        too_many(path, "'" + e.name + "' elements declared", static_cast<long double>(e.count), b.max_elements);
       elements.push_back(e);
     } else if (w == "property") {
       if (elements.empty()) fail(path, "PLY property before any element");
@@ -298,7 +332,30 @@ void read_ply(const std::string& path, Builder& b) {
     }
   }
   if (format < 0) fail(path, "PLY header has no format line");
+  // Every declared element needs bytes in the body: at least its fixed-size values (binary) or
+  // one character and one separator per value (ascii; a list holds at least its count). Checked
+  // before anything is allocated or read, so a header declaring 10^12 elements fails at once.
+  long double need = 0;
+  for (const PlyElement& e : elements) {
+    long double per = 0;
+    for (const PlyProperty& p : e.props)
+      per += format == 0 ? 2 : ply_size(p.is_list ? p.count_type : p.type);
+    need += per * static_cast<long double>(e.count);
+  }
+  if (format == 0 && need > 0) need -= 1;  // no separator after the last value
+  const long double have = static_cast<long double>(data.size() - body);
+  if (need > have) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "the PLY header declares data of at least %.0Lf bytes; the file has %.0Lf",
+                  need, have);
+    fail(path, buf);
+  }
   PlyReader r(path, data, body, format);
+  // A list's length, read as a double from the file: a whole number that fits in what is left.
+  auto list_length = [&](double n) {
+    if (!(n >= 0 && n <= 1e6) || n != std::floor(n)) fail(path, "bad PLY list length");
+    return static_cast<long long>(n);
+  };
   bool have_vertices = false, have_faces = false;
   for (const PlyElement& e : elements) {
     if (e.name == "vertex") {
@@ -309,13 +366,13 @@ void read_ply(const std::string& path, Builder& b) {
         if (e.props[k].name == "z") ix[2] = static_cast<int>(k);
       }
       if (ix[0] < 0 || ix[1] < 0 || ix[2] < 0) fail(path, "PLY vertex element lacks x, y or z");
-      b.xyz.reserve(static_cast<size_t>(3 * e.count));
+      b.xyz.reserve(static_cast<size_t>(3 * e.count));  // e.count <= max_elements and the file size
       for (long long i = 0; i < e.count; ++i) {
         double xyz[3] = {0, 0, 0};
         for (size_t k = 0; k < e.props.size(); ++k) {
           const PlyProperty& p = e.props[k];
           if (p.is_list) {
-            const long long n = static_cast<long long>(r.read(p.count_type));
+            const long long n = list_length(r.read(p.count_type));
             for (long long j = 0; j < n; ++j) r.read(p.type);
             continue;
           }
@@ -323,7 +380,7 @@ void read_ply(const std::string& path, Builder& b) {
           for (int c = 0; c < 3; ++c)
             if (ix[c] == static_cast<int>(k)) xyz[c] = v;
         }
-        b.xyz.insert(b.xyz.end(), xyz, xyz + 3);
+        b.add_vertex(path, xyz);
       }
       have_vertices = true;
     } else if (e.name == "face") {
@@ -340,21 +397,22 @@ void read_ply(const std::string& path, Builder& b) {
             r.read(p.type);
             continue;
           }
-          const double n = r.read(p.count_type);
-          if (n < 0 || n > 1e6) fail(path, "bad PLY face size");
-          for (long long j = 0; j < static_cast<long long>(n); ++j) {
+          const long long n = list_length(r.read(p.count_type));
+          for (long long j = 0; j < n; ++j) {
             const double v = r.read(p.type);
-            if (static_cast<int>(k) == li) poly.push_back(static_cast<long long>(v));
+            if (static_cast<int>(k) != li) continue;
+            if (!(v >= -1 && v <= 9.2e18) || v != std::floor(v)) fail(path, "bad PLY vertex index");
+            poly.push_back(static_cast<long long>(v));
           }
         }
         b.add_polygon(path, poly);
       }
       have_faces = true;
-    } else {
+    } else if (!e.props.empty()) {  // an element without properties has no data
       for (long long i = 0; i < e.count; ++i)
         for (const PlyProperty& p : e.props) {
           if (p.is_list) {
-            const long long n = static_cast<long long>(r.read(p.count_type));
+            const long long n = list_length(r.read(p.count_type));
             for (long long j = 0; j < n; ++j) r.read(p.type);
           } else {
             r.read(p.type);
@@ -366,17 +424,19 @@ void read_ply(const std::string& path, Builder& b) {
 }
 
 // ---- STL ----
-void add_stl_triangle(Builder& b, std::map<std::array<double, 3>, int>& index, const double p[9]) {
+void add_stl_triangle(const std::string& path, Builder& b, std::map<std::array<double, 3>, int>& index, const double p[9]) {
   std::vector<long long> tri(3);
   for (int k = 0; k < 3; ++k) {
     const std::array<double, 3> key{p[3 * k], p[3 * k + 1], p[3 * k + 2]};
     auto it = index.find(key);
     if (it == index.end()) {
       it = index.emplace(key, static_cast<int>(b.xyz.size() / 3)).first;
-      b.xyz.insert(b.xyz.end(), key.begin(), key.end());
+      b.add_vertex(path, key.data());
     }
     tri[k] = it->second;
   }
+  if (static_cast<long long>(b.tri.size() / 3) >= b.max_elements)
+    too_many(path, "triangles or more", static_cast<long double>(b.max_elements) + 1, b.max_elements);
   b.tri.insert(b.tri.end(), {static_cast<int>(tri[0]), static_cast<int>(tri[1]), static_cast<int>(tri[2])});
 }
 
@@ -389,6 +449,8 @@ void read_stl(const std::string& path, Builder& b) {
   if (data.size() >= 84) {
     std::memcpy(&n, data.data() + 80, 4);
     binary = data.size() == 84 + 50ull * n;
+    if (binary && n > static_cast<uint64_t>(b.max_elements))
+      too_many(path, "triangles declared", n, b.max_elements);
   } else {
     binary = false;
   }
@@ -402,7 +464,7 @@ void read_stl(const std::string& path, Builder& b) {
         std::memcpy(&f, rec + 12 + 4 * k, 4);
         p[k] = f;
       }
-      add_stl_triangle(b, index, p);
+      add_stl_triangle(path, b, index, p);
     }
     return;
   }
@@ -419,7 +481,7 @@ void read_stl(const std::string& path, Builder& b) {
       }
     } else if (w == "endloop") {
       if (corners.size() != 9) fail(path, "STL facet without exactly 3 vertices");
-      add_stl_triangle(b, index, corners.data());
+      add_stl_triangle(path, b, index, corners.data());
       corners.clear();
     }
   }
@@ -459,9 +521,10 @@ std::string file_extension(const std::string& path) {
   return e;
 }
 
-void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F) {
+void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F, long long max_elements) {
   const std::string ext = file_extension(path);
   Builder b;
+  b.max_elements = std::max(1LL, std::min(max_elements, kMaxElementsCap));
   if (ext == "obj") read_obj(path, b);
   else if (ext == "off") read_off(path, b);
   else if (ext == "ply") read_ply(path, b);

@@ -16,7 +16,13 @@ struct MeshIoError : std::runtime_error {
 // V: #V x 3 positions in file order. F: #F x 3 zero-based vertex indices; polygons with more
 // than three corners are fan-triangulated (vertices are never added or reordered). STL stores
 // no connectivity: corners with bit-identical coordinates become one vertex, in first-seen order.
-void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F);
+// max_elements bounds the vertices and the triangles (after fan triangulation), and every count a
+// header declares (OFF, PLY, binary STL); declared counts are also checked against the file size
+// before anything is allocated. Either failure is a MeshIoError naming the count and the limit.
+constexpr long long kDefaultMaxElements = 50'000'000;
+constexpr long long kMaxElementsCap = 2'000'000'000;  // indices are int
+void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F,
+               long long max_elements = kDefaultMaxElements);
 
 // Writes a triangle mesh in the format of the extension. binary selects binary PLY (little
 // endian) or binary STL; OBJ and OFF are always text. Coordinates are written round-trip exact.

@@ -1,6 +1,7 @@
 #include "meshfix_vol_map/read_surface_mesh.h"
 
 #include <array>
+#include <cerrno>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -191,7 +192,14 @@ bool read_ply(const std::string& path, const std::string& text, Eigen::MatrixXd&
     if (k == "format") ls >> format;
     else if (k == "element") {
       Element e;
-      ls >> e.name >> e.count;
+      std::string count;
+      ls >> e.name >> count;
+      // A whole decimal integer ("1e12", "-1", "" refused), checked against the file size below.
+      char* end = nullptr;
+      errno = 0;
+      e.count = std::strtoll(count.c_str(), &end, 10);
+      if (count.empty() || count.find_first_not_of("0123456789") != std::string::npos || errno == ERANGE)
+        return fail("bad element count '" + count + "' for '" + e.name + "'");
       elems.push_back(e);
     } else if (k == "property") {
       if (elems.empty()) return fail("property before element");
@@ -220,6 +228,18 @@ bool read_ply(const std::string& path, const std::string& text, Eigen::MatrixXd&
     for (const auto& p : e.props)
       if (!size_of(p.type) || (!p.count_type.empty() && !size_of(p.count_type)))
         return fail("unknown PLY property type in '" + p.name + "'");
+  // Each declared element needs bytes: its fixed-size values (binary; a list at least its count)
+  // or a character and a separator per value (ascii). Checked before any element is read.
+  long double need = 0;
+  for (const auto& e : elems) {
+    long double per = 0;
+    for (const auto& p : e.props) per += ascii ? 2 : size_of(p.count_type.empty() ? p.type : p.count_type);
+    need += per * static_cast<long double>(e.count);
+  }
+  if (ascii && need > 0) need -= 1;
+  if (need > static_cast<long double>(text.size() - body))
+    return fail("the PLY header declares more data than the file holds (" + std::to_string(text.size() - body) +
+                " bytes)");
   size_t pos = body;
   auto bin = [&](const std::string& t, double& out) {
     const int s = size_of(t);
@@ -247,6 +267,7 @@ bool read_ply(const std::string& path, const std::string& text, Eigen::MatrixXd&
   std::vector<double> xyz;
   std::vector<long long> faces;
   for (const auto& e : elems) {
+    if (e.props.empty()) continue;  // no data
     for (long long i = 0; i < e.count; ++i) {
       double p[3] = {0, 0, 0};
       int have = 0;
@@ -261,11 +282,14 @@ bool read_ply(const std::string& path, const std::string& text, Eigen::MatrixXd&
           }
         } else {
           double c;
-          if (!value(pr.count_type, c) || c < 0 || c > 1e6) return fail("bad list in '" + e.name + "'");
+          if (!value(pr.count_type, c) || !(c >= 0 && c <= 1e6) || c != static_cast<double>(static_cast<long long>(c)))
+            return fail("bad list in '" + e.name + "'");
           std::vector<long long> poly(static_cast<size_t>(c));
           for (auto& x : poly) {
             double v;
             if (!value(pr.type, v)) return fail("truncated list in '" + e.name + "'");
+            if (!(v >= -1 && v <= 9.2e18) || v != static_cast<double>(static_cast<long long>(v)))
+              return fail("bad index in '" + e.name + "'");
             x = static_cast<long long>(v);
           }
           if (e.name == "face" && (pr.name == "vertex_indices" || pr.name == "vertex_index")) {
