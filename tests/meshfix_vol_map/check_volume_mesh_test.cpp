@@ -302,6 +302,107 @@ TEST_CASE("run_check: unreadable inputs answer 2 with a JSON error") {
   CHECK(check_main(2, argv_help) == 0);
 }
 
+namespace {
+// Strict UTF-8 (RFC 3629): no overlong forms, surrogates or code points above U+10FFFF.
+bool is_valid_utf8(const std::string& s) {
+  for (size_t i = 0; i < s.size();) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    size_t len = c < 0x80 ? 1 : (c >= 0xC2 && c <= 0xDF) ? 2 : (c >= 0xE0 && c <= 0xEF) ? 3
+               : (c >= 0xF0 && c <= 0xF4) ? 4 : 0;
+    if (!len || i + len > s.size()) return false;
+    for (size_t k = 1; k < len; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return false;
+    const unsigned char d = len > 1 ? static_cast<unsigned char>(s[i + 1]) : 0;
+    if ((c == 0xE0 && d < 0xA0) || (c == 0xED && d > 0x9F) || (c == 0xF0 && d < 0x90) || (c == 0xF4 && d > 0x8F))
+      return false;
+    i += len;
+  }
+  return true;
+}
+}  // namespace
+
+// Issue #17: hostile headers (counts near INT64_MAX, INT64_MIN indices, an attribute count that
+// wrapped `nattr + 1`) made the readers overflow, abort, or read a TetGen file as VALID. Every
+// header field is now validated before it is used; a file not fully understood is unreadable (2).
+TEST_CASE("tet mesh readers: hostile headers are unreadable (2), never VALID") {
+  const std::string dir = tmp_dir();
+  write_text(dir + "/tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  const std::string vtk_head = "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n"
+                               "0 0 0 1 0 0 0 1 0 0 0 1\n";
+  const std::string node = "4 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n";
+  const std::string ele = "1 4 0\n1 1 2 3 4\n";
+  struct Case {
+    const char* name;
+    std::string text, ele;  // ele: the .ele beside a .node
+  };
+  const Case cases[] = {
+      {"cells_max.vtk", vtk_head + "CELLS 9223372036854775807 9223372036854775807\n4 0 1 2 3\nCELL_TYPES 1\n10\n", ""},
+      {"cells_sum.vtk", vtk_head + "CELLS 1 9223372036854775800\n4 0 1 2 3\nCELL_TYPES 1\n10\n", ""},
+      {"record_max.vtk", vtk_head + "CELLS 1 5\n9223372036854775807 0 1 2 3\nCELL_TYPES 1\n10\n", ""},
+      {"record_long.vtk", vtk_head + "CELLS 1 6\n4 0 1 2 3 7\nCELL_TYPES 1\n10\n", ""},
+      {"points_type.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 garbage\n"
+                          "0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n", ""},
+      {"offsets0.vtk", vtk_head + "CELLS 2 4\nOFFSETS vtktypeint64\n1 4\nCONNECTIVITY vtktypeint64\n0 1 2 3\n"
+                                  "CELL_TYPES 1\n10\n", ""},
+      {"attr_max.node", "4 3 9223372036854775807 1\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n", ele},
+      {"attr_neg.node", "4 3 -1 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n", ele},
+      {"markers2.node", "4 3 0 2\n1 0 0 0 0 0\n2 1 0 0 0 0\n3 0 1 0 0 0\n4 0 0 1 0 0\n", ele},
+      {"base5.node", "4 3 0 0\n5 0 0 0\n6 1 0 0\n7 0 1 0\n8 0 0 1\n", "1 4 0\n1 5 6 7 8\n"},
+      {"trailing.node", node + "5 9 9 9\n", ele},
+      {"ele_attr_max.node", node, "1 4 9223372036854775807\n1 1 2 3 4\n"},
+      {"ele_trailing.node", node, ele + "2 1 2 3 4\n"},
+      {"ele_sequence.node", node, "1 4 0\n7 1 2 3 4\n"},
+      {"index_min.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\n"
+                         "Tetrahedra\n1\n-9223372036854775808 2 3 4 0\nEnd\n", ""},
+      {"index_max.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\n"
+                         "Tetrahedra\n1\n9223372036854775807 2 3 4 0\nEnd\n", ""},
+      {"ntags.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n$EndNodes\n"
+                    "$Elements\n1\n1 4 -1 1 2 3 4\n$EndElements\n", ""},
+      {"blocks.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 4 1 4\n3 1 0 4\n1\n2\n3\n4\n0 0 0\n1 0 0\n0 1 0\n"
+                     "0 0 1\n$EndNodes\n$Elements\n1 7 1 7\n3 1 4 1\n1 1 2 3 4\n$EndElements\n", ""},
+      {"blocks_max.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n9223372036854775807 4 1 4\n$EndNodes\n", ""},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.name);
+    write_text(dir + "/" + c.name, c.text);
+    if (!c.ele.empty()) {
+      const std::string stem = std::string(c.name).substr(0, std::string(c.name).size() - 5);
+      write_text(dir + "/" + stem + ".ele", c.ele);
+    }
+    std::string json;
+    CHECK(check_files(dir + "/" + c.name, dir + "/tet.off", &json) == 2);
+    CHECK(json.find("\"readable\": false") != std::string::npos);
+  }
+  // The well-formed variants of the same files stay valid (0).
+  write_text(dir + "/good.node", node);
+  write_text(dir + "/good.ele", ele);
+  CHECK(check_files(dir + "/good.node", dir + "/tet.off") == 0);
+  write_text(dir + "/good.vtk", vtk_head + "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n");
+  CHECK(check_files(dir + "/good.vtk", dir + "/tet.off") == 0);
+}
+
+// Issue #17: raw non-UTF-8 bytes of a bad file (or path) were copied into the JSON verdict.
+TEST_CASE("run_check: the JSON verdict is valid UTF-8 whatever the file holds") {
+  const std::string dir = tmp_dir();
+  write_text(dir + "/tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  write_text(dir + "/raw.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n1\n1 0 \xff\xfe\xc3 0\n");
+  write_text(dir + "/bad\xe9name.mesh", "junk\n");
+  write_text(dir + "/ok\xc3\xa9.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n"
+                                       "0 1 0 0\n0 0 1 0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n");
+  write_text(dir + "/surr\xed\xa0\x80.mesh", "x\n");
+  for (const std::string f : {"raw.mesh", "bad\xe9name.mesh", "surr\xed\xa0\x80.mesh"}) {
+    CAPTURE(f);
+    std::string json;
+    CHECK(check_files(dir + "/" + f, dir + "/tet.off", &json) == 2);
+    CHECK(is_valid_utf8(json));
+    CHECK(json.find("\xef\xbf\xbd") != std::string::npos);  // U+FFFD in place of the bad bytes
+  }
+  std::string json;
+  CHECK(check_files(dir + "/ok\xc3\xa9.mesh", dir + "/tet.off", &json) == 0);
+  CHECK(is_valid_utf8(json));
+  CHECK(json.find("ok\xc3\xa9.mesh") != std::string::npos);  // valid UTF-8 is kept as is
+}
+
 TEST_CASE("surface readers agree: OBJ, OFF, PLY (ASCII and binary), STL (welded)") {
   const std::string dir = tmp_dir();
   write_text(dir + "/s.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");

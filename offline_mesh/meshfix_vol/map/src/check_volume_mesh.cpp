@@ -17,6 +17,8 @@
 #include <unordered_map>
 #include <utility>
 
+#include "text_tokens.h"
+
 namespace meshfix_vol_map {
 namespace {
 
@@ -309,7 +311,7 @@ VolumeMeshCheck check_volume_mesh(const Eigen::MatrixXd& TV, const Eigen::Matrix
 namespace {
 std::string json_string(const std::string& s) {
   std::string o = "\"";
-  for (char ch : s) {
+  for (char ch : detail::to_valid_utf8(s)) {  // a path or message may hold a bad file's bytes
     if (ch == '"' || ch == '\\') o += '\\', o += ch;
     else if (static_cast<unsigned char>(ch) < 0x20) {
       char buf[8];

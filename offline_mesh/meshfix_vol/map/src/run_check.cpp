@@ -6,13 +6,16 @@
 #include "meshfix_vol_map/read_surface_mesh.h"
 #include "meshfix_vol_map/tet_mesh_io.h"
 #include "rt_resample/cli.h"
+#include "text_tokens.h"
 
 namespace meshfix_vol_map {
 
 namespace {
+// JSON string contents: quotes and backslashes escaped, control characters dropped, invalid
+// UTF-8 (raw bytes of a bad file in the error message) replaced by U+FFFD.
 std::string escape(const std::string& s) {
   std::string o;
-  for (char c : s) {
+  for (char c : detail::to_valid_utf8(s)) {
     if (c == '"' || c == '\\') o += '\\';
     if (static_cast<unsigned char>(c) >= 0x20) o += c;
   }

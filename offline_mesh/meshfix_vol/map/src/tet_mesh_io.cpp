@@ -28,13 +28,14 @@ bool fill(const std::vector<double>& xyz, const std::vector<long long>& tet, lon
   T.resize(nt, 4);
   for (long long t = 0; t < nt; ++t) {
     for (int k = 0; k < 4; ++k) {
-      const long long v = tet[4 * t + k] - base;
-      if (v < 0 || v > 2147483647LL) {
-        error = path + ": tetrahedron " + std::to_string(t) + " has vertex index " +
-                std::to_string(tet[4 * t + k]) + " below the first index " + std::to_string(base);
+      // base is 0 or 1, so the comparisons cannot overflow (an index of INT64_MIN did).
+      const long long x = tet[4 * t + k];
+      if (x < base || x - base > 2147483647LL) {
+        error = path + ": tetrahedron " + std::to_string(t) + " has vertex index " + std::to_string(x) +
+                (x < base ? " below the first index " + std::to_string(base) : std::string(" out of range"));
         return false;
       }
-      T(t, k) = static_cast<int>(v);
+      T(t, k) = static_cast<int>(x - base);
     }
   }
   if (nt == 0) {
@@ -175,6 +176,8 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
             !tok.next_int(n, error, "node count") || !tok.next_int(mn, error, "min tag") ||
             !tok.next_int(mx, error, "max tag"))
           return fail(error);
+        if (blocks < 0 || blocks > tok.remaining() / 4 || n < 0 || n > tok.remaining() / 4)
+          return fail("bad $Nodes header (" + std::to_string(blocks) + " blocks, " + std::to_string(n) + " nodes)");
         for (long long b = 0; b < blocks; ++b) {
           long long dim = 0, ent = 0, param = 0, cnt = 0;
           if (!tok.next_int(dim, error, "entity dimension") ||
@@ -208,15 +211,17 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
       if (version < 3) {
         long long n = 0;
         if (!tok.next_int(n, error, "element count")) return fail(error);
+        if (n < 0 || n > tok.remaining() / 4) return fail("bad element count " + std::to_string(n));
         for (long long e = 0; e < n; ++e) {
           long long id = 0, type = 0, ntags = 0, x = 0;
           if (!tok.next_int(id, error, "element id") || !tok.next_int(type, error, "element type") ||
               !tok.next_int(ntags, error, "tag count"))
             return fail(error);
+          if (ntags < 0 || ntags > tok.remaining()) return fail("bad tag count " + std::to_string(ntags));
           for (long long k = 0; k < ntags; ++k)
             if (!tok.next_int(x, error, "element tag")) return fail(error);
           const long long k = nn(type);
-          if (k < 0) return fail("unknown element type " + std::to_string(type));
+          if (k <= 0) return fail("unknown element type " + std::to_string(type));
           for (long long i = 0; i < k; ++i) {
             if (!tok.next_int(x, error, "element node")) return fail(error);
             if (type == 4) tet.push_back(x);
@@ -228,6 +233,10 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
             !tok.next_int(n, error, "element count") || !tok.next_int(mn, error, "min tag") ||
             !tok.next_int(mx, error, "max tag"))
           return fail(error);
+        if (blocks < 0 || blocks > tok.remaining() / 4 || n < 0 || n > tok.remaining() / 2)
+          return fail("bad $Elements header (" + std::to_string(blocks) + " blocks, " + std::to_string(n) +
+                      " elements)");
+        long long total = 0;
         for (long long b = 0; b < blocks; ++b) {
           long long dim = 0, ent = 0, type = 0, cnt = 0, x = 0;
           if (!tok.next_int(dim, error, "entity dimension") ||
@@ -235,7 +244,9 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
               !tok.next_int(cnt, error, "block element count"))
             return fail(error);
           const long long k = nn(type);
-          if (k < 0) return fail("unknown element type " + std::to_string(type));
+          if (k <= 0) return fail("unknown element type " + std::to_string(type));
+          if (cnt < 0 || cnt > tok.remaining() / (1 + k)) return fail("bad block element count " + std::to_string(cnt));
+          total += cnt;
           for (long long e = 0; e < cnt; ++e) {
             if (!tok.next_int(x, error, "element tag")) return fail(error);
             for (long long i = 0; i < k; ++i) {
@@ -244,6 +255,8 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
             }
           }
         }
+        if (total != n)
+          return fail("element blocks hold " + std::to_string(total) + " elements, header says " + std::to_string(n));
       }
       if (tok.next() != "$EndElements") return fail("missing $EndElements");
       have_elements = true;
@@ -298,7 +311,9 @@ bool read_vtk(const std::string& path, const std::string& text, Eigen::MatrixXd&
       long long n = 0;
       if (!tok.next_int(n, error, "point count")) return fail(error);
       if (n < 0 || n > tok.remaining() / 3) return fail("bad point count");
-      tok.next();  // data type
+      const std::string type = lower(tok.next());
+      if (type != "float" && type != "double")
+        return fail("POINTS data type '" + type + "' (float or double expected)");
       xyz.resize(3 * n);
       for (long long i = 0; i < 3 * n; ++i)
         if (!tok.next_double(xyz[i], error, "point coordinate")) return fail(error);
@@ -306,19 +321,27 @@ bool read_vtk(const std::string& path, const std::string& text, Eigen::MatrixXd&
       long long a = 0, b = 0;
       if (!tok.next_int(a, error, "cell count") || !tok.next_int(b, error, "cell list size"))
         return fail(error);
-      if (a < 0 || b < 0 || a + b > tok.remaining()) return fail("bad CELLS counts");
+      // Each count alone first: a + b overflowed for counts near INT64_MAX.
+      if (a < 0 || b < 0 || a > tok.remaining() || b > tok.remaining() - a)
+        return fail("bad CELLS counts " + std::to_string(a) + " " + std::to_string(b));
       if (lower(tok.peek()) == "offsets") {  // VTK 5.x: OFFSETS a values, CONNECTIVITY b values
         modern = true;
         tok.next();
-        tok.next();
+        const std::string otype = lower(tok.next());
+        if (otype != "vtktypeint64" && otype != "vtktypeint32")
+          return fail("OFFSETS data type '" + otype + "' (vtktypeint64 or vtktypeint32 expected)");
+        if (a < 1) return fail("OFFSETS needs at least one value");
         offsets.resize(a);
         for (long long i = 0; i < a; ++i)
           if (!tok.next_int(offsets[i], error, "cell offset")) return fail(error);
         if (lower(tok.next()) != "connectivity") return fail("CONNECTIVITY expected after OFFSETS");
-        tok.next();
+        const std::string ctype = lower(tok.next());
+        if (ctype != "vtktypeint64" && ctype != "vtktypeint32")
+          return fail("CONNECTIVITY data type '" + ctype + "' (vtktypeint64 or vtktypeint32 expected)");
         conn.resize(b);
         for (long long i = 0; i < b; ++i)
           if (!tok.next_int(conn[i], error, "cell connectivity")) return fail(error);
+        if (offsets[0] != 0 || offsets[a - 1] != b) return fail("OFFSETS must run from 0 to the CONNECTIVITY size");
         for (long long i = 0; i < a; ++i)
           if (offsets[i] < (i ? offsets[i - 1] : 0) || offsets[i] > b)
             return fail("malformed OFFSETS at cell " + std::to_string(i));
@@ -332,10 +355,11 @@ bool read_vtk(const std::string& path, const std::string& text, Eigen::MatrixXd&
         for (long long i = 0, c = 0; c < a; ++c) {
           if (i >= b) return fail("CELLS list shorter than its cell count");
           const long long k = conn[i];
-          if (k < 0 || i + 1 + k > b) return fail("malformed CELLS record " + std::to_string(c));
+          if (k < 0 || k > b - i - 1) return fail("malformed CELLS record " + std::to_string(c));
           flat.insert(flat.end(), conn.begin() + i + 1, conn.begin() + i + 1 + k);
           offsets.push_back(static_cast<long long>(flat.size()));
           i += 1 + k;
+          if (c + 1 == a && i != b) return fail("CELLS list longer than its " + std::to_string(a) + " records");
         }
         conn.swap(flat);
       }
@@ -380,7 +404,15 @@ bool read_node_ele(const std::string& path, Eigen::MatrixXd& TV, Eigen::MatrixXi
       !nt.next_int(nattr, error, "attribute count") || !nt.next_int(nbm, error, "marker count"))
     return error = node_path + ": " + error, false;
   if (dim != 3) return error = node_path + ": dimension " + std::to_string(dim) + ", 3 expected", false;
-  if (n < 0 || nattr < 0 || n > nt.remaining() / 4) return error = node_path + ": bad node count", false;
+  // Every header field checked, each alone, before it is used in arithmetic: an attribute count
+  // near INT64_MAX made `nattr + 1` wrap, the attribute loop read nothing and the file was VALID.
+  if (nattr < 0 || nattr > nt.remaining())
+    return error = node_path + ": bad attribute count " + std::to_string(nattr), false;
+  if (nbm != 0 && nbm != 1)
+    return error = node_path + ": boundary marker count " + std::to_string(nbm) + " (0 or 1 expected)", false;
+  const long long node_values = 4 + nattr + nbm;
+  if (n < 0 || n > nt.remaining() / node_values)
+    return error = node_path + ": bad node count " + std::to_string(n), false;
   std::vector<double> xyz(3 * n);
   long long base = 0;
   for (long long i = 0; i < n; ++i) {
@@ -388,14 +420,20 @@ bool read_node_ele(const std::string& path, Eigen::MatrixXd& TV, Eigen::MatrixXi
     double d = 0;
     if (!nt.next_int(id, error, "node index")) return error = node_path + ": " + error, false;
     if (i == 0) base = id;
+    if (base != 0 && base != 1)
+      return error = node_path + ": first node index " + std::to_string(id) + " (0 or 1 expected)", false;
     if (id != base + i)
       return error = node_path + ": node " + std::to_string(id) + " out of sequence", false;
     for (int k = 0; k < 3; ++k)
       if (!nt.next_double(xyz[3 * i + k], error, "node coordinate"))
         return error = node_path + ": " + error, false;
-    for (long long k = 0; k < nattr + (nbm ? 1 : 0); ++k)
+    for (long long k = 0; k < nattr + nbm; ++k)
       if (!nt.next_double(d, error, "node attribute")) return error = node_path + ": " + error, false;
   }
+  if (!nt.done())
+    return error = node_path + ": unexpected '" + nt.peek() + "' at line " + std::to_string(nt.line()) +
+                   " after the " + std::to_string(n) + " nodes",
+           false;
   TextTokens et(ele_text, '#');
   long long m = 0, per = 0, eattr = 0;
   if (!et.next_int(m, error, "tetrahedron count") || !et.next_int(per, error, "nodes per tet") ||
@@ -403,12 +441,19 @@ bool read_node_ele(const std::string& path, Eigen::MatrixXd& TV, Eigen::MatrixXi
     return error = ele_path + ": " + error, false;
   if (per != 4 && per != 10)
     return error = ele_path + ": " + std::to_string(per) + " nodes per tetrahedron", false;
-  if (m < 0 || eattr < 0 || m > et.remaining() / 5) return error = ele_path + ": bad tetrahedron count", false;
+  if (eattr < 0 || eattr > et.remaining())
+    return error = ele_path + ": bad attribute count " + std::to_string(eattr), false;
+  if (m < 0 || m > et.remaining() / (1 + per + eattr))
+    return error = ele_path + ": bad tetrahedron count " + std::to_string(m), false;
   std::vector<long long> tet(4 * m);
+  long long ebase = 0;
   for (long long t = 0; t < m; ++t) {
     long long id = 0, x = 0;
     double d = 0;
     if (!et.next_int(id, error, "tetrahedron index")) return error = ele_path + ": " + error, false;
+    if (t == 0) ebase = id;
+    if ((ebase != 0 && ebase != 1) || id != ebase + t)
+      return error = ele_path + ": tetrahedron " + std::to_string(id) + " out of sequence", false;
     for (long long k = 0; k < per; ++k) {
       if (!et.next_int(x, error, "tetrahedron node")) return error = ele_path + ": " + error, false;
       if (k < 4) tet[4 * t + k] = x;
@@ -417,6 +462,10 @@ bool read_node_ele(const std::string& path, Eigen::MatrixXd& TV, Eigen::MatrixXi
       if (!et.next_double(d, error, "tetrahedron attribute"))
         return error = ele_path + ": " + error, false;
   }
+  if (!et.done())
+    return error = ele_path + ": unexpected '" + et.peek() + "' at line " + std::to_string(et.line()) +
+                   " after the " + std::to_string(m) + " tetrahedra",
+           false;
   return fill(xyz, tet, base, TV, T, error, ele_path);
 }
 

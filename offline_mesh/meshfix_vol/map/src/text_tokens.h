@@ -36,6 +36,11 @@ class TextTokens {
 // Reads a whole file; false when it cannot be opened.
 bool read_file(const std::string& path, std::string& text);
 
+// `s` with every byte that is not part of a well-formed UTF-8 sequence (stray continuation
+// bytes, overlong forms, surrogates, code points above U+10FFFF, truncated sequences) replaced
+// by U+FFFD, so that text copied from a bad file into JSON stays valid JSON.
+std::string to_valid_utf8(const std::string& s);
+
 // Lower-cased extension without the dot ("" when none).
 std::string extension_of(const std::string& path);
 
