@@ -109,3 +109,32 @@ add_test(NAME meshfix_check_cli_bounded_empty_element
           -DEXPECT=1 "-DEXPECT_MESSAGE=INVALID" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bounded.cmake)
 set_tests_properties(meshfix_vol_cli_max_elements_option meshfix_check_cli_bounded_huge_ply
   meshfix_check_cli_bounded_empty_element PROPERTIES LABELS meshfix_vol)
+
+# Issue #17: nan, infinite, negative and partly numeric option values are usage errors (exit 2,
+# the option named), before any input is read (the shared CLI module's strict numbers).
+set(_mf_bad_opts
+  "--time-step=nan|--time-step: wants a number > 0, got 'nan'"
+  "--time-step=0|--time-step: wants a number > 0, got '0'"
+  "--tolerance=-1|--tolerance: wants a number >= 0, got '-1'"
+  "--max-volume=nan|--max-volume: wants a number >= 0, got 'nan'"
+  "--relaxation-steps=-5|--relaxation-steps: wants an integer in 0..100000000, got '-5'"
+  "--omega-seconds=inf|--omega-seconds: wants a number > 0, got 'inf'"
+  "--inertia=nan|--inertia: wants a number >= 0, got 'nan'"
+  "--repulsion=-inf|--repulsion: wants a number >= 0, got '-inf'"
+  "--margin=1e-4abc|--margin: wants a number >= 0, got '1e-4abc'"
+  "--max-steps=2.5|--max-steps: wants an integer in 1..100000000, got '2.5'"
+  "--radius-edge=nan|--radius-edge: wants a number >= 0, got 'nan'"
+  "--max-elements=0|--max-elements: wants an integer in 1..2000000000, got '0'")
+set(_mf_i 0)
+foreach(_case ${_mf_bad_opts})
+  string(REPLACE "|" ";" _pair "${_case}")
+  list(GET _pair 0 _opt)
+  list(GET _pair 1 _msg)
+  math(EXPR _mf_i "${_mf_i} + 1")
+  add_test(NAME meshfix_vol_cli_bad_option_${_mf_i}
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol>
+            "-DARGS=${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj;-o;${_mf_data}/badopt.mesh;${_opt}"
+            -DEXPECT=2 "-DEXPECT_MESSAGE=${_msg}" "-DABSENT=${_mf_data}/badopt.mesh"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bounded.cmake)
+  set_tests_properties(meshfix_vol_cli_bad_option_${_mf_i} PROPERTIES LABELS meshfix_vol)
+endforeach()
