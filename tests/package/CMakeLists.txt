@@ -16,4 +16,16 @@ add_test(NAME package_install_consumers
           ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_GENERATOR}
           ${CMAKE_MAKE_PROGRAM} ${CMAKE_CXX_COMPILER} ${CMAKE_INSTALL_LIBDIR} ${_pkg_shared}
           "${_pkg_libs}" "${_pkg_tools}" "${CMAKE_CXX_COMPILER_LAUNCHER}")
-set_tests_properties(package_install_consumers PROPERTIES LABELS package RUN_SERIAL TRUE TIMEOUT 1200)
+# The installed GStreamer plugin and Python module, when this build has them, are run from the
+# prefix too (their folders relative to it).
+set(_pkg_env "")
+if(TARGET gstqiwarp)
+  list(APPEND _pkg_env "QIWARP_PACKAGE_GST_DIR=${CMAKE_INSTALL_LIBDIR}/gstreamer-1.0")
+endif()
+if(TARGET qiwarp_python)
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  list(APPEND _pkg_env "QIWARP_PACKAGE_PYTHON_DIR=${QIWARP_PYTHON_INSTALL_DIR}"
+                       "QIWARP_PACKAGE_PYTHON=${Python3_EXECUTABLE}")
+endif()
+set_tests_properties(package_install_consumers PROPERTIES LABELS package RUN_SERIAL TRUE TIMEOUT 1200
+                     ENVIRONMENT "${_pkg_env}")

@@ -4,12 +4,15 @@
 #  1. the installed layout: headers as in the tree, the generated kernel header, data, docs, the
 #     CMake package, qiwarp.pc, shared libraries with their SONAME;
 #  2. every installed ELF file that needs a qiwarp library has a RUNPATH starting with $ORIGIN;
-#     the tools run (--help, a tiny real warp), also after the prefix has been moved;
+#     the tools run (--help, a tiny real warp), and so do the GStreamer plugin (gst-inspect, a
+#     pipeline) and the Python module (a remap) when installed, also after the prefix has moved;
 #  3. tests/package/consumer built with find_package(qiwarp CONFIG) and run;
 #  4. resample_consumer.cpp built with `pkg-config --cflags --libs qiwarp` and run;
 #  5. the consumer built with add_subdirectory(<source tree>) (static core only) and run.
 # Usage: run-package-test.sh BUILD SOURCE CMAKE GENERATOR MAKE_PROGRAM CXX LIBDIR SHARED
 #                            "COMPONENTS" "TOOLS" [LAUNCHER]
+# QIWARP_PACKAGE_GST_DIR / QIWARP_PACKAGE_PYTHON_DIR (relative to the prefix) and
+# QIWARP_PACKAGE_PYTHON (the interpreter) name the installed plugin and module, when built.
 # QIWARP_PACKAGE_TEST_KEEP=1 keeps the temporary folder (prefix, consumer builds, logs) for a look.
 set -euo pipefail
 [ -n "${QIWARP_PACKAGE_TEST_KEEP:-}" ] && keep=1 || keep=
@@ -113,6 +116,37 @@ sys.exit(1 if bad else 0)
 PY
     ;;
   esac
+  if [ -n "${QIWARP_PACKAGE_GST_DIR:-}" ]; then
+    local plugin=$p/$QIWARP_PACKAGE_GST_DIR
+    [ -f "$plugin/libgstqiwarp.so" ] || fail "$QIWARP_PACKAGE_GST_DIR/libgstqiwarp.so is not installed"
+    # A registry of its own: the user's is neither read nor written.
+    GST_PLUGIN_PATH=$plugin GST_REGISTRY=$tmp/gst-registry.bin gst-inspect-1.0 qiwarp >"$tmp/inspect.txt" 2>&1 ||
+      fail "gst-inspect-1.0 qiwarp from the prefix: $(head -c 600 "$tmp/inspect.txt")"
+    grep -q "$plugin/libgstqiwarp.so" "$tmp/inspect.txt" || fail "gst-inspect-1.0 did not load the installed plugin"
+    GST_PLUGIN_PATH=$plugin GST_REGISTRY=$tmp/gst-registry.bin gst-launch-1.0 -q videotestsrc num-buffers=3 ! \
+      video/x-raw,format=GRAY8,width=64,height=48 ! qiwarp warp=rotate:5 ! fakesink >"$tmp/launch.txt" 2>&1 ||
+      fail "a pipeline with the installed qiwarp element: $(head -c 600 "$tmp/launch.txt")"
+    echo "  GStreamer: qiwarp from $plugin"
+  fi
+  if [ -n "${QIWARP_PACKAGE_PYTHON_DIR:-}" ]; then
+    PYTHONPATH=$p/$QIWARP_PACKAGE_PYTHON_DIR PYTHONDONTWRITEBYTECODE=1 "$QIWARP_PACKAGE_PYTHON" - "$p" <<'PY' ||
+import sys
+import numpy as np
+import qiwarp
+assert qiwarp.__file__.startswith(sys.argv[1]), qiwarp.__file__
+img = np.arange(48 * 64, dtype=np.float32).reshape(48, 64) % 17
+yy, xx = np.mgrid[0:48, 0:64].astype(np.float32)
+# A whole-pixel translation is the identity warp shifted (the kernels approximate, they need not
+# interpolate: compare with the identity output), away from the borders the kernel reaches.
+same = qiwarp.remap(img, xx, yy, kernel="sacht-cubic", border="clamp")
+moved = qiwarp.remap(img, xx + 2, yy + 1, kernel="sacht-cubic", border="clamp")
+assert np.abs(same - img).max() > 0.01, "the identity warp is not a copy (the engine ran)"
+d = np.abs(moved[8:-8, 8:-8] - same[9:-7, 10:-6]).max()
+assert d < 1e-3, "whole-pixel translation: %g" % d
+print("  Python: qiwarp %s from %s" % (qiwarp.__version__, qiwarp.__file__))
+PY
+      fail "the installed Python module"
+  fi
 }
 step "installed tools ($tools)"
 run_tools "$prefix"
