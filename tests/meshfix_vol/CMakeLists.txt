@@ -138,3 +138,12 @@ foreach(_case ${_mf_bad_opts})
             -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bounded.cmake)
   set_tests_properties(meshfix_vol_cli_bad_option_${_mf_i} PROPERTIES LABELS meshfix_vol)
 endforeach()
+
+# Issue #17: a vertex at 1e9 beside unit edges crashed TetGen after the flows, blamed on the
+# reverse flow; now refused at the check (exit 1) with the reason, and nothing is written.
+add_test(NAME meshfix_vol_cli_far_vertex
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> "-DARGS=${_mf_bad}/far_vertex.off;-o;${_mf_data}/far.mesh;-q"
+          -DEXPECT=1 "-DEXPECT_MESSAGE=below TetGen's relative tolerance of 1e-08"
+          "-DABSENT=${_mf_data}/far.mesh;${_mf_data}/far.invalid.mesh"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bounded.cmake)
+set_tests_properties(meshfix_vol_cli_far_vertex PROPERTIES LABELS meshfix_vol)

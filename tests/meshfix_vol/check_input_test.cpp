@@ -10,6 +10,7 @@
 #include "solid_angle_winding.h"
 #include "meshfix_vol/check_input.h"
 #include "meshfix_vol/shapes.h"
+#include "meshfix_vol/tetrahedralize.h"
 #include "meshfix_vol/winding_number.h"
 #include "test_meshes.h"
 
@@ -184,4 +185,32 @@ TEST_CASE("negative winding: a side pulled through the other, or inward orientat
   torus(1.0, 0.4, 16, 8, V, F);
   F.col(1).swap(F.col(2));
   CHECK_THROWS_WITH_AS(check_input(V, F), doctest::Contains("oriented inward"), InvalidInput);
+}
+
+// Issue #17: a coordinate of 1e9 beside unit edges crashed TetGen (SEGV in its memory pool) after
+// both flows, and the message blamed the reverse flow. Such a surface is below TetGen's relative
+// tolerance whatever its scale, so it is rejected at the check with that reason, and
+// tetrahedralize() refuses it without running TetGen.
+TEST_CASE("a surface with a vertex far beyond its edge lengths is rejected before TetGen") {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  octahedron(1.0, Eigen::RowVector3d::Zero(), V, F);
+  CHECK_NOTHROW(check_input(V, F));
+  CHECK(edge_extent_ratio(V, F) > kMinEdgeExtentRatio);
+  for (const double far : {1e9, -1e12}) {
+    CAPTURE(far);
+    Eigen::MatrixXd W = V;
+    W(0, 0) = far;
+    CHECK(edge_extent_ratio(W, F) < kMinEdgeExtentRatio);
+    CHECK_THROWS_WITH_AS(check_input(W, F), doctest::Contains("below TetGen's relative tolerance"), InvalidInput);
+    Eigen::MatrixXd TV;
+    Eigen::MatrixXi TT;
+    CHECK_THROWS_WITH_AS(tetrahedralize(W, F, {}, TV, TT), doctest::Contains("not run: the shortest edge"),
+                         TetGenError);
+    // Scale invariant: the same shape scaled by 1e-9 is refused too (rescaling would not help).
+    CHECK_THROWS_AS(check_input((W * 1e-9).eval(), F), InvalidInput);
+  }
+  // A whole mesh far from the origin or very large is fine (the ratio is what TetGen needs).
+  CHECK_NOTHROW(check_input((V * 1e9).eval(), F));
+  CHECK_NOTHROW(check_input((V.array() + 1e9).matrix().eval(), F));
 }

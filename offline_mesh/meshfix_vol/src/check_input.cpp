@@ -1,5 +1,6 @@
 #include <Eigen/Dense>
 #include "meshfix_vol/check_input.h"
+#include "meshfix_vol/tetrahedralize.h"
 
 #include <algorithm>
 #include <array>
@@ -58,6 +59,9 @@ InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool
   for (Eigen::Index i = 0; i < V.rows(); ++i)
     if (uses[static_cast<size_t>(i)] == 0)
       reject("vertex " + std::to_string(i) + " is used by no face (remove unreferenced vertices)");
+  // Before any flow: a surface TetGen cannot mesh at the end (issue #17: a coordinate of 1e9 beside
+  // unit edges crashed it after the flows, and the message blamed the reverse flow).
+  if (const std::string why = edge_extent_problem(V, F); !why.empty()) reject(why);
 
   // Duplicate faces: the same vertex set, whatever the order or orientation.
   {

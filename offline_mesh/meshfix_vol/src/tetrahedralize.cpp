@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -131,7 +132,9 @@ int run_tetgen_isolated(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, cons
   }
   if (WIFSIGNALED(status))
     throw TetGenError("TetGen crashed (signal " + std::to_string(WTERMSIG(status)) +
-                      ") on this surface; the reverse flow's U_0 is probably badly distorted (see the report's area statistics)");
+                      ") on this surface (shortest edge / bounding box diagonal " +
+                      std::to_string(edge_extent_ratio(V, F)) +
+                      "); if the flows moved it, see the report's area statistics for distortion");
   const size_t head = sizeof(int32_t) + 2 * sizeof(int64_t);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || data.size() < head)
     throw TetGenError("TetGen's worker process failed");
@@ -154,8 +157,34 @@ int run_tetgen_isolated(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, cons
 
 }  // namespace
 
+double edge_extent_ratio(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double* shortest, double* diagonal) {
+  if (V.rows() == 0 || F.rows() == 0) return 0;
+  const double diag = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+  double e = HUGE_VAL;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) e = std::min(e, (V.row(F(f, k)) - V.row(F(f, (k + 1) % 3))).norm());
+  if (shortest) *shortest = e;
+  if (diagonal) *diagonal = diag;
+  return diag > 0 ? e / diag : 0;
+}
+
+std::string edge_extent_problem(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  double e = 0, d = 0;
+  const double r = edge_extent_ratio(V, F, &e, &d);
+  if (!(r < kMinEdgeExtentRatio)) return "";
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "the shortest edge (%.3g) is %.3g of the bounding box diagonal (%.3g), below TetGen's relative "
+                "tolerance of %.0e: TetGen cannot mesh it (it merges vertices or crashes) and rescaling does not "
+                "change the ratio; remove the far-away vertices or split the mesh into parts of similar size",
+                e, r, d, kMinEdgeExtentRatio);
+  return buf;
+}
+
 void tetrahedralize(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const TetrahedralizeOptions& options,
                     Eigen::MatrixXd& TV, Eigen::MatrixXi& TT) {
+  const std::string badly_conditioned = edge_extent_problem(V, F);
+  if (!badly_conditioned.empty()) throw TetGenError("not run: " + badly_conditioned);
   const int code = run_tetgen_isolated(V, F, options, TV, TT);
   if (code != 0) {
     // TetGen's terminatetetgen codes: 1 out of memory, 2 internal error, 3 self-intersection,

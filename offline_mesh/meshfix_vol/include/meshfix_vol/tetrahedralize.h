@@ -25,6 +25,17 @@ struct TetrahedralizeOptions {
 void tetrahedralize(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const TetrahedralizeOptions& options,
                     Eigen::MatrixXd& TV, Eigen::MatrixXi& TT);
 
+// Shortest edge of F over the bounding box diagonal of V (0 for an empty mesh). TetGen works to a
+// relative tolerance of 1e-8 of the bounding box (its -T default): below kMinEdgeExtentRatio it
+// merges, drops or crashes (SEGV in its memory pool on a vertex at 1e9 beside unit edges). The
+// ratio does not change under scaling, so rescaling the input cannot help: such surfaces are
+// rejected, by check_input and again before TetGen, with this reason.
+constexpr double kMinEdgeExtentRatio = 1e-8;
+double edge_extent_ratio(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double* shortest = nullptr,
+                         double* diagonal = nullptr);
+// "" when the ratio is acceptable, otherwise the reason (names the values and the limit).
+std::string edge_extent_problem(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+
 // Requirement checks of thesis §5.4 on a tet mesh whose boundary should be F (vertex ids shared).
 struct TetMeshCheck {
   int non_positive = 0;           // tets with det <= 0 (exact)
