@@ -8,15 +8,30 @@
 // Threads and state:
 // - The settings live under the object lock: set_property() (any thread) parses a value into a
 //   copy and, when it is valid and differs, bumps `generation`.
-// - The prepared engine (map + Resampler) belongs to the streaming thread: set_info() (caps) and
-//   transform_frame() build it; stop() drops it once streaming has ended. A frame whose
-//   generation differs from the built one rebuilds first, so a change made while PLAYING applies
-//   to the next frame, and no frame ever runs on a half-built engine. Every frame without a
-//   change runs Resampler::process() straight from the input buffer into the output buffer: no
+// - The engine in use (map + Resampler) belongs to the streaming thread: set_info() (caps) builds
+//   it synchronously (no frame flows yet), stop() drops it once streaming has ended. Every frame
+//   runs Resampler::process() straight from the input buffer into the output buffer: no
 //   allocation, no copy.
+// - A change that keeps the output size, made while PLAYING, is prepared on a background thread
+//   owned by the element (the "worker", started at the first such change, joined by stop() and
+//   finalize()): the frame that sees the new generation hands a copy of the settings to the worker
+//   and is processed with the current engine, like every frame after it until the new engine is
+//   ready; the first frame after that swaps it in (streaming thread, under worker_lock: two
+//   pointer moves). So each frame comes entirely from the old or entirely from the new settings,
+//   and no frame waits for a preparation. At most one preparation runs, plus one pending job: a
+//   change made meanwhile replaces the pending job (the latest settings win). The engine the swap
+//   replaced is handed back to the worker to free (freeing a 1080p engine takes milliseconds).
+// - A change made while the element is not PLAYING (READY, PAUSED, the preroll) or before the
+//   first frame is applied synchronously by the next frame: nothing is streaming in real time, and
+//   it makes the frame it applies to deterministic.
+// - A preparation that fails on the worker (a calibration that cannot be read or is for another
+//   size) posts GST_ELEMENT_ERROR from the worker, unless a newer change is already pending; the
+//   next frame returns GST_FLOW_ERROR (the stream stops, as a failure in set_info does).
 // - A warp that changes the output size cannot be written into the buffer negotiated for the
 //   old size: set_property() asks for renegotiation (gst_base_transform_reconfigure_src), the
-//   base class renegotiates before the next buffer and set_info() rebuilds for the new caps.
+//   base class renegotiates before the next buffer and set_info() rebuilds for the new caps
+//   (synchronously; results of older caps still on the worker are dropped by `epoch`).
+// - Lock order: worker_lock is never taken with the object lock held.
 // - No C++ exception crosses into GStreamer: every entry point catches, posts GST_ELEMENT_ERROR
 //   with the exception's message and returns FALSE / GST_FLOW_ERROR.
 #include <gst/base/gstbasetransform.h>
@@ -25,13 +40,19 @@
 #include <gst/video/video.h>
 
 #include <algorithm>
+#include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <system_error>
+#include <thread>
 
 #include "platform/warp_settings.h"
 #include "rt_resample/engine/pixel_format.h"
@@ -105,6 +126,33 @@ platform::Size output_size(const platform::WarpSpec& warp, platform::Size in) {
   return warp.kind == platform::WarpSpec::Kind::kResize ? warp.resize_to : in;
 }
 
+using Engine = std::unique_ptr<rt_resample::engine::Resampler>;
+
+// What one preparation needs: the settings and the negotiated format and sizes.
+struct Job {
+  platform::WarpSettings settings;
+  guint64 generation = 0;  // of `settings`
+  guint64 epoch = 0;       // of the caps (see GstQiwarpPrivate::epoch)
+  PixelFormat format = PixelFormat::kGray8;
+  platform::Size in, out;
+};
+
+// Builds the map and the engine for `job` (throws with the reason). This is the only place that
+// allocates: once per caps or property change, never per frame.
+Engine prepare(const Job& job, std::string* description) {
+  const platform::ResolvedWarp r = platform::resolve(job.settings);
+  const rt_resample::CoordMap map = platform::build_warp_map(r, job.in, description);
+  if (map.width != job.out.width || map.height != job.out.height)
+    throw std::invalid_argument("warp " + job.settings.warp + " gives " + size_text(map.width, map.height) +
+                                " frames but the output caps are " + size_text(job.out.width, job.out.height));
+  rt_resample::engine::ResamplerOptions opt;
+  opt.border = r.border;
+  opt.arithmetic = r.arithmetic;
+  opt.threads = r.threads;
+  return std::make_unique<rt_resample::engine::Resampler>(*r.kernel, job.format, job.in.width, job.in.height, map,
+                                                          opt);
+}
+
 }  // namespace
 
 // C++ state of one element, created in instance_init and destroyed in finalize.
@@ -112,16 +160,37 @@ struct GstQiwarpPrivate {
   // Under the object lock.
   platform::WarpSettings settings;
   guint64 generation = 1;  // bumped by every effective property change
+  bool sync_next = false;  // a change made while not PLAYING: the next frame applies it itself
   // Values rejected before streaming started, by property: start() fails with them (see
   // gst_qiwarp_set_property). A later valid value of the same property removes its entry.
   std::map<std::string, std::string> rejected;
   std::string warned_formats;  // the unsupported formats last warned about (once, not per query)
 
-  // Streaming thread only.
-  std::unique_ptr<rt_resample::engine::Resampler> resampler;
-  guint64 built_generation = 0;
+  // Streaming thread only (and stop(), once streaming has ended).
+  Engine resampler;
+  guint64 built_generation = 0;      // the settings `resampler` was built from
+  guint64 requested_generation = 0;  // the newest settings built or handed to the worker
+  bool streamed = false;             // a frame was processed since start()
   PixelFormat format = PixelFormat::kGray8;
   platform::Size in, out;  // the negotiated sizes
+
+  // The background preparation. The thread is started by the streaming thread, joined by stop()
+  // and finalize(); the rest is under worker_lock.
+  std::thread worker;
+  std::mutex worker_lock;
+  std::condition_variable worker_wake;
+  bool worker_quit = false;
+  guint64 worker_serial = 1;   // of the current worker thread
+  std::optional<Job> pending;  // the next job (a newer change replaces it)
+  guint64 epoch = 1;           // bumped by set_info() and stop(): jobs of older caps are dropped
+  // The finished preparation, until a frame takes it.
+  Engine ready;
+  bool ready_failed = false;   // the preparation failed (the worker posted the error)
+  guint64 ready_generation = 0, ready_epoch = 0;
+  std::string ready_description;
+  double ready_ms = 0;
+  std::atomic<bool> has_ready{false};  // read without the lock by every frame
+  Engine retired;                      // replaced by a swap, freed by the worker
 };
 
 struct GstQiwarp {
@@ -166,38 +235,235 @@ void post_error(GstQiwarp* self, const std::exception& e, const char* where) {
     GST_ELEMENT_ERROR(self, STREAM, FORMAT, ("%s", e.what()), ("%s", where));
 }
 
-// The settings and their generation, copied under the object lock.
-platform::WarpSettings snapshot(GstQiwarp* self, guint64* generation) {
+// The settings and their generation, copied under the object lock. With `sync`: whether a change
+// made while not PLAYING asks the caller to apply them synchronously, a request this settles.
+platform::WarpSettings snapshot(GstQiwarp* self, guint64* generation, bool* sync = nullptr) {
   GST_OBJECT_LOCK(self);
   platform::WarpSettings s = self->priv->settings;
   *generation = self->priv->generation;
+  if (sync) *sync = self->priv->sync_next;
+  if (sync) self->priv->sync_next = false;
   GST_OBJECT_UNLOCK(self);
   return s;
 }
 
-// Builds the map and the engine for the negotiated sizes (throws with the reason). This is the
-// only place that allocates: once per caps or property change, never per frame.
+Job job_for(GstQiwarpPrivate* p, platform::WarpSettings s, guint64 generation) {
+  Job job;
+  job.settings = std::move(s);
+  job.generation = generation;
+  job.format = p->format;
+  job.in = p->in;
+  job.out = p->out;
+  return job;
+}
+
+// Builds the engine for `s` on the calling (streaming) thread and makes it the current one.
 void rebuild(GstQiwarp* self, const platform::WarpSettings& s, guint64 generation) {
   GstQiwarpPrivate* p = self->priv;
   const gint64 start_us = g_get_monotonic_time();
-  const platform::ResolvedWarp r = platform::resolve(s);
   std::string description;
-  const rt_resample::CoordMap map = platform::build_warp_map(r, p->in, &description);
-  if (map.width != p->out.width || map.height != p->out.height)
-    throw std::invalid_argument("warp " + s.warp + " gives " + size_text(map.width, map.height) +
-                                " frames but the output caps are " + size_text(p->out.width, p->out.height));
-  rt_resample::engine::ResamplerOptions opt;
-  opt.border = r.border;
-  opt.arithmetic = r.arithmetic;
-  opt.threads = r.threads;
-  auto next = std::make_unique<rt_resample::engine::Resampler>(*r.kernel, p->format, p->in.width, p->in.height,
-                                                               map, opt);
+  Engine next = prepare(job_for(p, s, generation), &description);
   // The old engine (and its worker pool) goes only once the new one is complete.
   p->resampler = std::move(next);
   p->built_generation = generation;
-  // The preparation time is what a live change costs the frame that applies it.
-  GST_INFO_OBJECT(self, "%s: %s, prepared in %.1f ms", description.c_str(), p->resampler->describe().c_str(),
-                  (g_get_monotonic_time() - start_us) / 1000.0);
+  p->requested_generation = std::max(p->requested_generation, generation);
+  GST_INFO_OBJECT(self, "%s: %s, prepared in %.1f ms (synchronously)", description.c_str(),
+                  p->resampler->describe().c_str(), (g_get_monotonic_time() - start_us) / 1000.0);
+}
+
+// The worker's loop: frees retired engines, builds the pending job, publishes the result.
+void worker_main(GstQiwarp* self, guint64 serial) {
+  GstQiwarpPrivate* p = self->priv;
+  std::unique_lock<std::mutex> lock(p->worker_lock);
+  const auto quit = [p, serial] { return p->worker_quit || p->worker_serial != serial; };
+  for (;;) {
+    p->worker_wake.wait(lock, [&] { return quit() || p->pending || p->retired; });
+    if (quit()) return;
+    Engine retired = std::move(p->retired);
+    std::optional<Job> job = std::move(p->pending);
+    p->pending.reset();
+    lock.unlock();
+    retired.reset();
+    if (!job) {
+      lock.lock();
+      continue;
+    }
+    const gint64 start_us = g_get_monotonic_time();
+    std::string description, failure;
+    bool resource = false;
+    Engine built;
+    try {
+      built = prepare(*job, &description);
+    } catch (const std::exception& e) {
+      failure = e.what();
+      resource = dynamic_cast<const std::runtime_error*>(&e) != nullptr;
+    } catch (...) {
+      failure = "unknown exception preparing the warp";
+    }
+    const double ms = (g_get_monotonic_time() - start_us) / 1000.0;
+    if (!failure.empty()) {
+      lock.lock();
+      // Superseded by a newer change, or for caps / a stream that are gone: nobody needs it.
+      const bool wanted = !quit() && !p->pending && job->epoch == p->epoch;
+      lock.unlock();
+      if (wanted) {
+        // Posted from here, outside the lock, before the frame that stops the stream.
+        if (resource)
+          GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("%s", failure.c_str()),
+                            ("preparing the warp for a property change"));
+        else
+          GST_ELEMENT_ERROR(self, STREAM, FORMAT, ("%s", failure.c_str()), ("preparing the warp for a property change"));
+      }
+      lock.lock();
+      if (quit()) return;
+      if (wanted && job->epoch == p->epoch) {
+        Engine dropped = std::move(p->ready);
+        p->ready_failed = true;
+        p->ready_generation = job->generation;
+        p->ready_epoch = job->epoch;
+        p->has_ready.store(true, std::memory_order_release);
+        lock.unlock();
+        dropped.reset();
+        lock.lock();
+      }
+      continue;
+    }
+    lock.lock();
+    if (quit()) return;  // `built` is freed on the way out
+    if (job->epoch != p->epoch) {
+      lock.unlock();
+      built.reset();
+      lock.lock();
+      continue;
+    }
+    // A result no frame took yet is replaced by this newer one.
+    Engine dropped = std::move(p->ready);
+    Engine retired_meanwhile = std::move(p->retired);
+    p->ready = std::move(built);
+    p->ready_failed = false;
+    p->ready_generation = job->generation;
+    p->ready_epoch = job->epoch;
+    p->ready_description = std::move(description);
+    p->ready_ms = ms;
+    p->has_ready.store(true, std::memory_order_release);
+    lock.unlock();
+    dropped.reset();
+    retired_meanwhile.reset();
+    lock.lock();
+  }
+}
+
+// Hands `job` to the worker (started here the first time). False if the thread cannot be started.
+bool submit(GstQiwarp* self, Job job) {
+  GstQiwarpPrivate* p = self->priv;
+  {
+    std::lock_guard<std::mutex> lock(p->worker_lock);
+    job.epoch = p->epoch;
+    p->pending = std::move(job);
+  }
+  if (!p->worker.joinable()) {
+    try {
+      p->worker = std::thread(worker_main, self, p->worker_serial);
+    } catch (const std::system_error& e) {
+      GST_WARNING_OBJECT(self, "cannot start the preparation thread (%s): preparing synchronously", e.what());
+      std::lock_guard<std::mutex> lock(p->worker_lock);
+      p->pending.reset();
+      return false;
+    }
+  }
+  p->worker_wake.notify_one();
+  return true;
+}
+
+// The engine a swap replaced (or a result that came too late) goes to the worker to free; without
+// a worker it is freed here.
+void retire(GstQiwarpPrivate* p, Engine old) {
+  if (!old) return;
+  Engine here;
+  {
+    std::lock_guard<std::mutex> lock(p->worker_lock);
+    if (!p->worker.joinable() || p->worker_quit) {
+      here = std::move(old);
+    } else {
+      here = std::move(p->retired);  // normally empty: the worker emptied it when publishing
+      p->retired = std::move(old);
+    }
+  }
+  p->worker_wake.notify_one();
+  here.reset();
+}
+
+// Drops whatever the worker has or will produce for the current caps (a new caps or a
+// synchronous rebuild makes it obsolete).
+void invalidate_worker(GstQiwarpPrivate* p) {
+  Engine dropped;
+  {
+    std::lock_guard<std::mutex> lock(p->worker_lock);
+    ++p->epoch;
+    p->pending.reset();
+    dropped = std::move(p->ready);
+    p->ready_failed = false;
+    p->has_ready.store(false, std::memory_order_relaxed);
+  }
+  dropped.reset();
+}
+
+// Stops and joins the worker and frees everything it held. Streaming has ended (stop) or the
+// element is being finalized.
+void shut_down_worker(GstQiwarpPrivate* p) {
+  {
+    std::lock_guard<std::mutex> lock(p->worker_lock);
+    p->worker_quit = true;
+    ++p->worker_serial;  // a detached worker (below) sees it is not the current one
+    ++p->epoch;
+    p->pending.reset();
+  }
+  p->worker_wake.notify_one();
+  if (p->worker.joinable()) {
+    // A bus sync handler in the worker (it posts errors) could set the element to NULL.
+    if (p->worker.get_id() == std::this_thread::get_id()) p->worker.detach();
+    else p->worker.join();
+  }
+  std::lock_guard<std::mutex> lock(p->worker_lock);
+  p->ready.reset();
+  p->retired.reset();
+  p->ready_failed = false;
+  p->has_ready.store(false, std::memory_order_relaxed);
+  p->worker_quit = false;
+}
+
+// At a frame boundary: takes the worker's result. A newer engine for the current caps replaces the
+// current one; false when the preparation failed (its error is already on the bus).
+bool take_ready(GstQiwarp* self) {
+  GstQiwarpPrivate* p = self->priv;
+  Engine next;
+  bool failed, current;
+  guint64 generation;
+  std::string description;
+  double ms;
+  {
+    std::lock_guard<std::mutex> lock(p->worker_lock);
+    next = std::move(p->ready);
+    failed = p->ready_failed;
+    generation = p->ready_generation;
+    current = p->ready_epoch == p->epoch && generation > p->built_generation;
+    description = std::move(p->ready_description);  // moved: no allocation
+    ms = p->ready_ms;
+    p->ready_failed = false;
+    p->has_ready.store(false, std::memory_order_relaxed);
+  }
+  if (!current) {
+    retire(p, std::move(next));
+    return true;
+  }
+  if (failed) return false;
+  Engine old = std::move(p->resampler);
+  p->resampler = std::move(next);
+  p->built_generation = generation;
+  GST_INFO_OBJECT(self, "%s: %s, prepared in %.1f ms in the background, in use from this frame", description.c_str(),
+                  p->resampler->describe().c_str(), ms);
+  retire(p, std::move(old));
+  return true;
 }
 
 // When caps name only formats qiwarp cannot process, say which and what it takes, on the bus:
@@ -264,6 +530,8 @@ static void gst_qiwarp_set_property(GObject* object, guint prop_id, const GValue
     if (!same_value(*row, next, p->settings)) {
       p->settings = std::move(next);
       ++p->generation;
+      // Not streaming in real time (READY, PAUSED, the preroll): the next frame applies it itself.
+      if (GST_STATE(self) != GST_STATE_PLAYING) p->sync_next = true;
       changed = true;
       size_may_change = std::string(row->name) == "warp";
     }
@@ -324,6 +592,7 @@ static void gst_qiwarp_get_property(GObject* object, guint prop_id, GValue* valu
 
 static void gst_qiwarp_finalize(GObject* object) {
   GstQiwarp* self = GST_QIWARP(object);
+  shut_down_worker(self->priv);  // normally done by stop(): no thread outlives the element
   delete self->priv;
   self->priv = nullptr;
   G_OBJECT_CLASS(gst_qiwarp_parent_class)->finalize(object);
@@ -421,8 +690,14 @@ static gboolean gst_qiwarp_start(GstBaseTransform* trans) {
 
 static gboolean gst_qiwarp_stop(GstBaseTransform* trans) {
   GstQiwarp* self = GST_QIWARP(trans);
-  self->priv->resampler.reset();  // streaming has stopped: nothing else touches it
-  self->priv->built_generation = 0;
+  GstQiwarpPrivate* p = self->priv;
+  // Streaming has stopped: nothing else touches the engine. A preparation still running is
+  // waited for (it cannot be interrupted; at 1920x1080 it takes up to a few hundred ms).
+  shut_down_worker(p);
+  p->resampler.reset();
+  p->built_generation = 0;
+  p->requested_generation = 0;
+  p->streamed = false;
   return TRUE;
 }
 
@@ -441,10 +716,13 @@ static gboolean gst_qiwarp_set_info(GstVideoFilter* filter, GstCaps* incaps, Gst
   p->in = {GST_VIDEO_INFO_WIDTH(in_info), GST_VIDEO_INFO_HEIGHT(in_info)};
   p->out = {GST_VIDEO_INFO_WIDTH(out_info), GST_VIDEO_INFO_HEIGHT(out_info)};
   p->resampler.reset();
+  invalidate_worker(p);  // a preparation for the old caps is of no use
   try {
     guint64 generation = 0;
-    const platform::WarpSettings s = snapshot(self, &generation);
+    bool sync = false;
+    const platform::WarpSettings s = snapshot(self, &generation, &sync);  // built right here
     rebuild(self, s, generation);
+    p->requested_generation = generation;
   } catch (const std::exception& e) {
     post_error(self, e, "preparing the warp for the negotiated caps");
     return FALSE;
@@ -477,11 +755,12 @@ static GstFlowReturn gst_qiwarp_transform_frame(GstVideoFilter* filter, GstVideo
   GstQiwarpPrivate* p = self->priv;
   try {
     GST_OBJECT_LOCK(self);
-    const bool stale = p->generation != p->built_generation;
+    const bool changed = p->generation != p->requested_generation;
     GST_OBJECT_UNLOCK(self);
-    if (stale || !p->resampler) {
+    if (changed || !p->resampler) {
       guint64 generation = 0;
-      const platform::WarpSettings s = snapshot(self, &generation);
+      bool sync = false;
+      const platform::WarpSettings s = snapshot(self, &generation, &sync);
       if (output_size(platform::WarpSpec::parse(s.warp), p->in) != p->out) {
         // The new warp needs other caps: renegotiation (asked for by set_property, re-asked here
         // in case it raced with this buffer) rebuilds before the next buffer. This frame still
@@ -489,10 +768,22 @@ static GstFlowReturn gst_qiwarp_transform_frame(GstVideoFilter* filter, GstVideo
         gst_base_transform_reconfigure_src(GST_BASE_TRANSFORM(self));
         if (!p->resampler) return GST_BASE_TRANSFORM_FLOW_DROPPED;
       } else {
-        rebuild(self, s, generation);
+        if (sync || !p->streamed || !p->resampler) {
+          // Nothing streams in real time yet: this frame applies the change itself.
+          invalidate_worker(p);
+          rebuild(self, s, generation);
+        } else if (submit(self, job_for(p, s, generation))) {
+          // This frame and the next ones use the current engine until the new one is ready.
+          p->requested_generation = generation;
+        } else {
+          rebuild(self, s, generation);
+        }
       }
     }
+    if (p->has_ready.load(std::memory_order_acquire) && !take_ready(self))
+      return GST_FLOW_ERROR;  // the worker posted the error
     p->resampler->process(frame_view<const uint8_t>(inframe, p->format), frame_view<uint8_t>(outframe, p->format));
+    p->streamed = true;
   } catch (const std::exception& e) {
     post_error(self, e, "processing a frame");
     return GST_FLOW_ERROR;

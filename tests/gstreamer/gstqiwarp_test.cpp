@@ -15,7 +15,9 @@
 #include <gst/gst.h>
 #include <gst/video/video.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -149,21 +151,36 @@ std::string props_text(const Props& props) {
   return s;
 }
 
-// The expectation: the engine called directly with the settings the element was given.
+// The expectation: the engine called directly with the settings the element was given, prepared
+// once for frames of one format and size.
+class Reference {
+ public:
+  Reference(const Props& props, PixelFormat format, int w, int h) : props_(props_text(props)) {
+    platform::WarpSettings s;
+    for (const auto& [k, v] : props) platform::set_warp_setting(s, k, v);
+    const platform::ResolvedWarp r = platform::resolve(s);
+    std::string description;
+    const rt_resample::CoordMap map = platform::build_warp_map(r, {w, h}, &description);
+    rt_resample::engine::ResamplerOptions opt;
+    opt.border = r.border;
+    opt.arithmetic = r.arithmetic;
+    opt.threads = r.threads;
+    resampler_ = std::make_unique<rt_resample::engine::Resampler>(*r.kernel, format, w, h, map, opt);
+  }
+  Frame warp(const Frame& in) const {
+    Frame out(in.format, resampler_->out_width(), resampler_->out_height());
+    resampler_->process(in.view(), out.view());
+    return out;
+  }
+  const std::string& props() const { return props_; }
+
+ private:
+  std::string props_;
+  std::unique_ptr<rt_resample::engine::Resampler> resampler_;
+};
+
 Frame engine_warp(const Frame& in, const Props& props) {
-  platform::WarpSettings s;
-  for (const auto& [k, v] : props) platform::set_warp_setting(s, k, v);
-  const platform::ResolvedWarp r = platform::resolve(s);
-  std::string description;
-  const rt_resample::CoordMap map = platform::build_warp_map(r, {in.width, in.height}, &description);
-  rt_resample::engine::ResamplerOptions opt;
-  opt.border = r.border;
-  opt.arithmetic = r.arithmetic;
-  opt.threads = r.threads;
-  rt_resample::engine::Resampler resampler(*r.kernel, in.format, in.width, in.height, map, opt);
-  Frame out(in.format, map.width, map.height);
-  resampler.process(in.view(), out.view());
-  return out;
+  return Reference(props, in.format, in.width, in.height).warp(in);
 }
 
 std::size_t differing_bytes(const Frame& a, const Frame& b) {
@@ -227,6 +244,18 @@ class Pipeline {
   std::unique_ptr<GstSample, decltype(&gst_sample_unref)> pull(const char* sink) {
     return {gst_app_sink_try_pull_sample(GST_APP_SINK(get(sink)), kPull), &gst_sample_unref};
   }
+  // The next sample, or nullptr once an error is on the bus (the log has it) or after kPull.
+  std::unique_ptr<GstSample, decltype(&gst_sample_unref)> pull_or_error(const char* sink) {
+    const gint64 end = g_get_monotonic_time() + gint64(kPull / GST_USECOND);
+    while (g_get_monotonic_time() < end) {
+      if (GstSample* s = gst_app_sink_try_pull_sample(GST_APP_SINK(get(sink)), 20 * GST_MSECOND))
+        return {s, &gst_sample_unref};
+      drain(false);
+      if (!log_.errors.empty()) break;
+    }
+    return {nullptr, &gst_sample_unref};
+  }
+  GstElement* element() { return pipeline_; }
   // Reads the bus until EOS or an error (or, with stop_at_error false, only what is pending).
   const BusLog& drain(bool wait = true) {
     GstBus* bus = gst_element_get_bus(pipeline_);
@@ -288,6 +317,129 @@ void check_videotestsrc(const std::string& format, const Props& props, int w = k
   const BusLog& log = p.drain();
   CHECK_MESSAGE(log.errors.empty(), log.text());
   CHECK(log.eos);
+}
+
+// appsrc ! qiwarp name=w ! appsink: frames pushed one at a time, each output pulled before the next.
+class Live {
+ public:
+  Live(const char* gst_format, int w, int h, const Props& props)
+      : p_("appsrc name=src format=time caps=" + caps_text(gst_format, w, h) + " ! qiwarp name=w" +
+           props_text(props) + " ! appsink name=out sync=false"),
+        gst_format_(gst_format),
+        format_(engine_format(gst_format)),
+        w_(w),
+        h_(h) {}
+  Pipeline& pipeline() { return p_; }
+  GstElement* qiwarp() { return p_.get("w"); }
+  // A new input frame (another one each call).
+  Frame input() { return test_frame(format_, w_, h_, uint32_t(index_ * 7919 + 1)); }
+  // Pushes `in` and returns qiwarp's frame for it; false once an error is on the bus.
+  bool process(const Frame& in, Frame* out) {
+    if (gst_app_src_push_buffer(GST_APP_SRC(p_.get("src")), to_buffer(in, gst_format_, index_++)) != GST_FLOW_OK)
+      return false;
+    auto sample = p_.pull_or_error("out");
+    if (!sample) return false;
+    *out = from_sample(sample.get());
+    return true;
+  }
+  Frame process(const Frame& in) {
+    Frame out;
+    if (!process(in, &out)) FAIL("no output frame:\n" << p_.drain(false).text());
+    return out;
+  }
+  Reference reference(const Props& props) const { return Reference(props, format_, w_, h_); }
+  // PLAYING with one frame through (equal to `first`'s engine), and the state change complete: a
+  // property set after this is a change while PLAYING (before it, qiwarp may still be PAUSED
+  // waiting for the sink's preroll, and changes made then apply synchronously).
+  void play_and_prime(const Reference& first) {
+    REQUIRE(p_.play() != GST_STATE_CHANGE_FAILURE);
+    const Frame in = input();
+    check_same(process(in), first.warp(in));
+    GstState state = GST_STATE_VOID_PENDING;
+    REQUIRE(gst_element_get_state(p_.element(), &state, nullptr, kPull) == GST_STATE_CHANGE_SUCCESS);
+    REQUIRE(state == GST_STATE_PLAYING);
+  }
+  void finish() {
+    REQUIRE(gst_app_src_end_of_stream(GST_APP_SRC(p_.get("src"))) == GST_FLOW_OK);
+    const BusLog& log = p_.drain();
+    CHECK_MESSAGE(log.errors.empty(), log.text());
+    CHECK(log.eos);
+  }
+
+ private:
+  Pipeline p_;
+  const char* gst_format_;
+  PixelFormat format_;
+  int w_, h_;
+  int index_ = 0;
+};
+
+// Frames through live changes, checked against the settings they went through: states[0] is
+// what the element ran before the first change, states[k] the settings after the k-th. Every frame
+// must equal bit for bit the engine of one state, and the state never goes back: no frame mixes
+// settings, none returns to older ones (a change made while another is being prepared may skip
+// the intermediate state).
+class Sequence {
+ public:
+  Sequence(Live& live, const Props& props) : live_(live) { add(props); }
+  // The settings after one more change.
+  void add(const Props& props) { states_.push_back(std::make_unique<Reference>(live_.reference(props))); }
+  const Reference& state(std::size_t k) const { return *states_[k]; }
+  // One frame; returns the state it came from.
+  std::size_t step() {
+    const Frame in = live_.input();
+    const Frame got = live_.process(in);
+    std::size_t match = states_.size();
+    // The current state first, then the later ones: a frame equal to several counts as the
+    // earliest possible, so a switch is never claimed before it is seen.
+    for (std::size_t k = state_; k < states_.size() && match == states_.size(); ++k)
+      if (differing_bytes(got, states_[k]->warp(in)) == 0) match = k;
+    if (match == states_.size()) {
+      for (std::size_t k = 0; k < state_; ++k)
+        if (differing_bytes(got, states_[k]->warp(in)) == 0)
+          FAIL("frame " << frames_ << " went back from" << states_[state_]->props() << " to" << states_[k]->props());
+      std::string diffs;
+      for (const auto& st : states_) diffs += " " + std::to_string(differing_bytes(got, st->warp(in)));
+      FAIL("frame " << frames_ << " equals the engine of no state (it was on" << states_[state_]->props()
+                    << "; differing bytes from each state:" << diffs << ")");
+    }
+    if (match != state_) ++switches_;
+    state_ = match;
+    ++frames_;
+    return state_;
+  }
+  // Frames until `settle` in a row come from the last state; fails after `cap` frames (a frame
+  // count, not a time: the preparation runs on a background thread at the machine's pace).
+  // Returns how many frames came before the first one of the last state.
+  int settle(int cap = 2000, int settle = 8) {
+    const int start = frames_;
+    int before_last = -1, in_last = 0;
+    while (in_last < settle) {
+      if (frames_ - start >= cap)
+        FAIL("still on" << states_[state_]->props() << " after " << cap << " frames, not on" << states_.back()->props());
+      const int index = frames_ - start;
+      if (step() + 1 == states_.size()) {
+        if (before_last < 0) before_last = index;
+        ++in_last;
+      } else {
+        REQUIRE_MESSAGE(before_last < 0, "a frame of an older state after the last state's first");
+      }
+    }
+    return before_last;
+  }
+  int switches() const { return switches_; }
+
+ private:
+  Live& live_;
+  std::vector<std::unique_ptr<Reference>> states_;
+  std::size_t state_ = 0;
+  int frames_ = 0, switches_ = 0;
+};
+
+bool is_finalized(const GWeakRef& ref) {
+  auto* o = static_cast<GObject*>(g_weak_ref_get(const_cast<GWeakRef*>(&ref)));
+  if (o) g_object_unref(o);
+  return o == nullptr;
 }
 
 }  // namespace
@@ -404,46 +556,98 @@ TEST_CASE("a resize warp sets the output caps to its size") {
   }
 }
 
-TEST_CASE("property changes while PLAYING apply to the next frame, a size change renegotiates") {
-  Pipeline p("appsrc name=src format=time caps=" + caps_text("RGB", kW, kH) + " ! qiwarp name=w calib=" + kCalib +
-             " ! appsink name=out sync=false");
-  GstElement* src = p.get("src");
-  GstElement* w = p.get("w");
-  REQUIRE(p.play() != GST_STATE_CHANGE_FAILURE);
+TEST_CASE("property changes while PLAYING: the same size switches between two frames, a new size renegotiates") {
   Props props = {{"calib", kCalib}};
-  int index = 0;
-  // Pushes a new frame and requires the element's output to equal the engine with `props`.
-  auto step = [&](const char* what) {
-    CAPTURE(what);
-    const Frame in = test_frame(PixelFormat::kRgb24, kW, kH, uint32_t(index));
-    REQUIRE(gst_app_src_push_buffer(GST_APP_SRC(src), to_buffer(in, "RGB", index++)) == GST_FLOW_OK);
-    auto out = p.pull("out");
-    if (!out) FAIL(p.drain(false).text());
-    check_same(from_sample(out.get()), engine_warp(in, props));
+  Live live("RGB", kW, kH, props);
+  GstElement* w = live.qiwarp();
+  Sequence seq(live, props);
+  live.play_and_prime(seq.state(0));
+  // Sizes kept: prepared in the background, old frames until it is ready, then new ones.
+  auto change = [&](const char* name, const char* value) {
+    CAPTURE(name);
+    CAPTURE(value);
+    g_object_set(w, name, value, nullptr);
+    props.push_back({name, value});
+    seq.add(props);
+    const int frames = seq.settle();
+    MESSAGE(std::string(name) << "=" << std::string(value) << ": " << frames << " frame(s) on the old settings");
   };
-  step("defaults");
-  g_object_set(w, "kernel", "sacht-cubic", nullptr);
-  props.push_back({"kernel", "sacht-cubic"});
-  step("kernel=sacht-cubic");
-  g_object_set(w, "warp", "rotate:5", nullptr);
-  props.push_back({"warp", "rotate:5"});
-  step("warp=rotate:5");
+  change("kernel", "sacht-cubic");
+  change("warp", "rotate:5");
+  // A new size: renegotiated before the next buffer, prepared synchronously (set_info), so the
+  // very next frame has it.
   g_object_set(w, "warp", "resize:200x100", "threads", 2, nullptr);
   props.push_back({"warp", "resize:200x100"});
   props.push_back({"threads", "2"});
-  step("warp=resize:200x100 threads=2");
+  {
+    const Frame in = live.input();
+    check_same(live.process(in), engine_warp(in, props));
+  }
   // A bad value while PLAYING: a warning, the stream goes on with the previous settings.
   g_object_set(w, "kernel", "no-such-kernel", nullptr);
-  step("kernel=no-such-kernel (rejected)");
+  {
+    const Frame in = live.input();
+    check_same(live.process(in), engine_warp(in, props));
+  }
   g_object_set(w, "warp", "rotate:-3", nullptr);
   props.push_back({"warp", "rotate:-3"});
-  step("back to the input size: warp=rotate:-3");
-
-  REQUIRE(gst_app_src_end_of_stream(GST_APP_SRC(src)) == GST_FLOW_OK);
-  const BusLog& log = p.drain();
-  CHECK_MESSAGE(log.errors.empty(), log.text());
-  CHECK(log.eos);
+  {
+    const Frame in = live.input();
+    check_same(live.process(in), engine_warp(in, props));
+  }
+  live.finish();
+  const BusLog& log = live.pipeline().drain(false);
   CHECK_MESSAGE(log.has(log.warnings, "w", "no-such-kernel"), log.text());
+}
+
+TEST_CASE("a kernel change while PLAYING: every frame entirely old or entirely new, one switch, never back") {
+  for (const char* format : {"RGB", "NV12", "GRAY8"}) {
+    CAPTURE(format);
+    Props props = {{"calib", kCalib}};
+    Live live(format, kW, kH, props);
+    Sequence seq(live, props);
+    live.play_and_prime(seq.state(0));
+    g_object_set(live.qiwarp(), "kernel", "sacht-cubic", nullptr);
+    props.push_back({"kernel", "sacht-cubic"});
+    seq.add(props);
+    {
+      // The two settings differ on these frames, or the test would prove nothing.
+      const Frame in = live.input();
+      CHECK(differing_bytes(seq.state(0).warp(in), seq.state(1).warp(in)) > 0);
+    }
+    const int old_frames = seq.settle(2000, 20);
+    MESSAGE(std::string(format) << ": " << old_frames << " frame(s) on the old kernel after the change");
+    CHECK(seq.switches() == 1);
+    live.finish();
+  }
+}
+
+TEST_CASE("rapid changes while PLAYING: frames step forward through them and end on the last settings") {
+  Props props = {{"calib", kCalib}};
+  Live live("RGB", kW, kH, props);
+  GstElement* w = live.qiwarp();
+  Sequence seq(live, props);
+  live.play_and_prime(seq.state(0));
+  auto set = [&](const char* name, const char* value) {
+    gst_util_set_object_arg(G_OBJECT(w), name, value);  // the text parsed as the property's type
+    props.push_back({name, value});
+    seq.add(props);
+  };
+  // Changes with no frame between them, one frame between, and again while a preparation may run.
+  set("kernel", "sacht-cubic");
+  set("border", "half-symmetric");
+  seq.step();
+  set("kernel", "keys");
+  seq.step();
+  set("border", "constant");
+  set("fill", "40");
+  set("kernel", "omoms3");
+  seq.step();
+  set("warp", "rotate:4");
+  set("threads", "2");
+  set("kernel", "sacht-quadratic");
+  seq.settle(2000, 20);
+  live.finish();
 }
 
 TEST_CASE("a calibration that cannot be read: an element error naming the file, no crash") {
@@ -454,20 +658,81 @@ TEST_CASE("a calibration that cannot be read: an element error naming the file, 
   CHECK_MESSAGE(log.has(log.errors, "w", "/nonexistent/qiwarp-cam.yml"), log.text());
 }
 
-TEST_CASE("a calibration that cannot be read, set while PLAYING: an element error at the next frame, no crash") {
-  Pipeline p("appsrc name=src format=time caps=" + caps_text("GRAY8", kW, kH) + " ! qiwarp name=w calib=" + kCalib +
-             " ! appsink name=out sync=false");
-  GstElement* src = p.get("src");
-  REQUIRE(p.play() != GST_STATE_CHANGE_FAILURE);
-  const Frame in = test_frame(PixelFormat::kGray8, kW, kH, 7);
-  REQUIRE(gst_app_src_push_buffer(GST_APP_SRC(src), to_buffer(in, "GRAY8", 0)) == GST_FLOW_OK);
-  auto first = p.pull("out");
-  REQUIRE(first);
-  check_same(from_sample(first.get()), engine_warp(in, {{"calib", kCalib}}));
-  g_object_set(p.get("w"), "calib", "/nonexistent/qiwarp-live.yml", nullptr);
-  gst_app_src_push_buffer(GST_APP_SRC(src), to_buffer(in, "GRAY8", 1));
-  const BusLog& log = p.drain();
-  CHECK_MESSAGE(log.has(log.errors, "w", "/nonexistent/qiwarp-live.yml"), log.text());
+TEST_CASE("a preparation that fails while PLAYING: old frames until then, an element error naming the problem, no crash") {
+  const std::string stereo = std::string(QIWARP_TEST_DATA) + "/calib/formats/ost_stereo.txt";  // 640x480
+  struct Case {
+    const char* calib;
+    std::string needle;
+  };
+  for (const Case& c : {Case{"/nonexistent/qiwarp-live.yml", "/nonexistent/qiwarp-live.yml"},
+                        Case{nullptr, "640x480"}}) {
+    const std::string calib = c.calib ? c.calib : stereo + ":left";
+    CAPTURE(calib);
+    Live live("GRAY8", kW, kH, {{"calib", kCalib}});
+    const Reference old = live.reference({{"calib", kCalib}});
+    live.play_and_prime(old);
+    g_object_set(live.qiwarp(), "calib", calib.c_str(), nullptr);
+    // Frames go on with the old settings until the failure is known; then the stream stops.
+    bool failed = false;
+    for (int frame = 0; frame < 2000 && !failed; ++frame) {
+      const Frame in = live.input();
+      Frame got;
+      if (!live.process(in, &got)) failed = true;
+      else check_same(got, old.warp(in));
+    }
+    CHECK(failed);
+    const BusLog& log = live.pipeline().drain(false);
+    CHECK_MESSAGE(log.has(log.errors, "w", c.needle), log.text());
+  }
+}
+
+TEST_CASE("set to NULL right after a change, while a preparation may run: clean, the element is finalized") {
+  // 1280x720 with the bundled calibration: a preparation of tens of milliseconds.
+  for (int run = 0; run < 6; ++run) {
+    CAPTURE(run);
+    GWeakRef ref;
+    {
+      Live live("RGB", 1280, 720, {});
+      g_weak_ref_init(&ref, live.qiwarp());
+      live.play_and_prime(live.reference({}));
+      g_object_set(live.qiwarp(), "kernel", run % 2 ? "sacht-cubic" : "keys", "threads", 1 + run % 3, nullptr);
+      if (run % 3 >= 1) live.process(live.input());  // the frame that starts the preparation
+      if (run % 3 == 2)                                // and one more in flight, not pulled
+        REQUIRE(gst_app_src_push_buffer(GST_APP_SRC(live.pipeline().get("src")), to_buffer(live.input(), "RGB", 99)) ==
+                GST_FLOW_OK);
+      CHECK(gst_element_set_state(live.pipeline().element(), GST_STATE_NULL) == GST_STATE_CHANGE_SUCCESS);
+      if (run == 5) {
+        // And back to PLAYING after that: a fresh start.
+        live.play_and_prime(live.reference({{"kernel", "sacht-cubic"}, {"threads", "3"}}));
+      }
+    }
+    CHECK(is_finalized(ref));
+    g_weak_ref_clear(&ref);
+  }
+}
+
+TEST_CASE("changes made before the first frame or while not PLAYING apply to the very next frame") {
+  Props props = {{"calib", kCalib}};
+  Live live("RGB", kW, kH, props);
+  GstElement* w = live.qiwarp();
+  REQUIRE(live.pipeline().play() != GST_STATE_CHANGE_FAILURE);
+  g_object_set(w, "kernel", "sacht-cubic", nullptr);
+  props.push_back({"kernel", "sacht-cubic"});
+  for (int i = 0; i < 3; ++i) {
+    const Frame in = live.input();
+    check_same(live.process(in), engine_warp(in, props));
+  }
+  REQUIRE(gst_element_get_state(live.pipeline().element(), nullptr, nullptr, kPull) == GST_STATE_CHANGE_SUCCESS);
+  gst_element_set_state(live.pipeline().element(), GST_STATE_PAUSED);
+  g_object_set(w, "kernel", "keys", "border", "half-symmetric", nullptr);
+  props.push_back({"kernel", "keys"});
+  props.push_back({"border", "half-symmetric"});
+  REQUIRE(live.pipeline().play() != GST_STATE_CHANGE_FAILURE);
+  for (int i = 0; i < 3; ++i) {
+    const Frame in = live.input();
+    check_same(live.process(in), engine_warp(in, props));
+  }
+  live.finish();
 }
 
 TEST_CASE("caps of another size than the calibration are refused with a message naming both sizes") {
@@ -513,4 +778,101 @@ TEST_CASE("a bad property value given before the start fails the start with an e
   CHECK(p.play() == GST_STATE_CHANGE_FAILURE);
   const BusLog& log = p.drain();
   CHECK_MESSAGE(log.has(log.errors, "w", "no-such-kernel"), log.text());
+}
+
+// Not a test: a measurement, run by hand (skipped by default):
+//   build/<dir>/bin/gstreamer_tests --no-skip -tc='measure*'
+// A 1920x1080 RGB stream pushed as fast as qiwarp takes it (one input frame, so the output
+// changes exactly when the engine does); the kernel changes after `kBefore` frames. It prints the
+// gaps between qiwarp's output buffers (a pad probe on its src pad, so each gap is one
+// transform_frame plus the base class's bookkeeping) and where the new engine took over.
+TEST_CASE("measure: the longest gap between qiwarp's frames around a live change at 1920x1080 RGB" *
+          doctest::skip()) {
+  constexpr int kW1080 = 1920, kH1080 = 1080, kBefore = 40, kTotal = 120;
+  const std::size_t frame_bytes = std::size_t(kW1080) * kH1080 * 3;
+  Pipeline p("appsrc name=src format=time block=true max-bytes=" + std::to_string(2 * frame_bytes) +
+             " caps=" + caps_text("RGB", kW1080, kH1080) + " ! qiwarp name=w warp=rotate:5" +
+             " ! appsink name=out sync=false max-buffers=2 drop=true");
+  struct Probe {
+    GMutex lock;
+    std::vector<gint64> times;
+    std::vector<uint64_t> sums;  // a sample of the output's bytes
+  } probe;
+  g_mutex_init(&probe.lock);
+  probe.times.reserve(kTotal);
+  probe.sums.reserve(kTotal);
+  GstPad* pad = gst_element_get_static_pad(p.get("w"), "src");
+  gst_pad_add_probe(
+      pad, GST_PAD_PROBE_TYPE_BUFFER,
+      [](GstPad*, GstPadProbeInfo* info, gpointer data) -> GstPadProbeReturn {
+        auto* pr = static_cast<Probe*>(data);
+        const gint64 t = g_get_monotonic_time();
+        GstMapInfo map;
+        uint64_t sum = 0;
+        if (gst_buffer_map(GST_PAD_PROBE_INFO_BUFFER(info), &map, GST_MAP_READ)) {
+          for (std::size_t i = 0; i < map.size; i += 4099) sum = sum * 1099511628211ull + map.data[i];
+          gst_buffer_unmap(GST_PAD_PROBE_INFO_BUFFER(info), &map);
+        }
+        g_mutex_lock(&pr->lock);
+        pr->times.push_back(t);
+        pr->sums.push_back(sum);
+        g_mutex_unlock(&pr->lock);
+        return GST_PAD_PROBE_OK;
+      },
+      &probe, nullptr);
+  gst_object_unref(pad);
+  auto outputs = [&] {
+    g_mutex_lock(&probe.lock);
+    const std::size_t n = probe.times.size();
+    g_mutex_unlock(&probe.lock);
+    return int(n);
+  };
+  REQUIRE(p.play() != GST_STATE_CHANGE_FAILURE);
+  GstBuffer* frame = to_buffer(test_frame(PixelFormat::kRgb24, kW1080, kH1080, 3), "RGB", 0);
+  int change_at = -1;
+  gint64 change_time = 0;
+  for (int i = 0; i < kTotal; ++i) {
+    GstBuffer* b = gst_buffer_copy(frame);  // shares the memory: no 6 MB copy per frame
+    GST_BUFFER_PTS(b) = GstClockTime(i) * GST_SECOND / 30;
+    REQUIRE(gst_app_src_push_buffer(GST_APP_SRC(p.get("src")), b) == GST_FLOW_OK);
+    if (change_at < 0 && outputs() >= kBefore) {
+      change_at = outputs();
+      change_time = g_get_monotonic_time();
+      g_object_set(p.get("w"), "kernel", "sacht-cubic", nullptr);
+    }
+  }
+  gst_buffer_unref(frame);
+  REQUIRE(gst_app_src_end_of_stream(GST_APP_SRC(p.get("src"))) == GST_FLOW_OK);
+  const BusLog& log = p.drain();
+  CHECK_MESSAGE(log.errors.empty(), log.text());
+  REQUIRE(int(probe.times.size()) == kTotal);
+  REQUIRE(change_at > 5);
+  // Gap i: from output i-1 to output i.
+  std::vector<double> gaps(kTotal, 0.0);
+  for (int i = 1; i < kTotal; ++i) gaps[i] = (probe.times[i] - probe.times[i - 1]) / 1000.0;
+  int switch_at = -1;
+  for (int i = change_at; i < kTotal && switch_at < 0; ++i)
+    if (probe.sums[i] != probe.sums[i - 1]) switch_at = i;
+  std::vector<double> steady(gaps.begin() + 5, gaps.begin() + change_at);
+  std::sort(steady.begin(), steady.end());
+  const double median = steady[steady.size() / 2];
+  const double max_before = steady.back();
+  int worst = change_at;
+  for (int i = change_at; i < kTotal; ++i)
+    if (gaps[i] > gaps[worst]) worst = i;
+  std::printf("[measure] 1920x1080 RGB rotate:5, kernel sacht-quadratic -> sacht-cubic after output %d\n", change_at);
+  std::printf("[measure] gaps before the change: median %.1f ms, max %.1f ms (outputs 5..%d)\n", median, max_before,
+              change_at - 1);
+  std::printf("[measure] longest gap from the change on: %.1f ms (output %d)\n", gaps[worst], worst);
+  if (switch_at >= 0)
+    std::printf("[measure] first new-kernel output: %d (%d frame(s) after the change, %.1f ms after the set)\n",
+                switch_at, switch_at - change_at, (probe.times[switch_at] - change_time) / 1000.0);
+  else
+    std::printf("[measure] the output never changed after the change\n");
+  std::printf("[measure] gaps around it (ms):");
+  for (int i = std::max(1, change_at - 3); i < std::min(kTotal, std::max(switch_at, change_at) + 4); ++i)
+    std::printf(" %d:%.1f", i, gaps[i]);
+  std::printf("\n");
+  g_mutex_clear(&probe.lock);
+  CHECK(switch_at >= 0);
 }
