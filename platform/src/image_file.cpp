@@ -1,6 +1,7 @@
 #include "platform/image_file.h"
 
 #include <png.h>
+#include <sys/stat.h>
 #include <turbojpeg.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -38,6 +39,30 @@ void check_size(const std::string& path, long long w, long long h, long long c) 
     fail(path, "image size " + std::to_string(w) + "x" + std::to_string(h) + " is too large");
 }
 
+// A declared size against the reader's limits, before anything is allocated.
+void check_read_size(const std::string& path, long long w, long long h, const ReadLimits& limits) {
+  if (w <= 0 || h <= 0) fail(path, "image size " + std::to_string(w) + "x" + std::to_string(h) + " is empty");
+  if (w > (1 << 24) || h > (1 << 24) || w * h > limits.max_pixels)
+    fail(path, "image size " + std::to_string(w) + "x" + std::to_string(h) + " is too large: over the limit of " +
+                   std::to_string(limits.max_pixels) + " pixels (--max-pixels raises it)");
+}
+
+// The bytes from the current position to the end of a regular file; -1 for pipes and devices.
+long long bytes_left(std::FILE* f) {
+  struct stat st {};
+  if (::fstat(::fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) return -1;
+  const long here = std::ftell(f);
+  return here < 0 ? -1 : (long long)st.st_size - here;
+}
+
+void check_data_size(const std::string& path, std::FILE* f, long long w, long long h, int channels, int bytes) {
+  const long long need = w * h * channels * bytes, have = bytes_left(f);
+  if (have >= 0 && have < need)
+    fail(path, "truncated pixel data: the header declares " + std::to_string(w) + "x" + std::to_string(h) + "x" +
+                   std::to_string(channels) + " samples (" + std::to_string(need) + " bytes), the file holds " +
+                   std::to_string(have) + " after the header");
+}
+
 struct File {
   std::FILE* f = nullptr;
   File(const std::string& path, const char* mode) : f(std::fopen(path.c_str(), mode)) {}
@@ -71,7 +96,8 @@ void png_error_fn(png_structp png, png_const_charp msg) {
 }
 void png_warning_fn(png_structp, png_const_charp) {}
 
-ImageFile read_png(const std::string& path, std::FILE* f) {
+ImageFile read_png(const std::string& path, std::FILE* f, const ReadLimits& limits) {
+  const long long file_bytes = bytes_left(f);
   PngErr err;
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, png_error_fn, png_warning_fn);
   if (!png) fail(path, "out of memory");
@@ -84,10 +110,25 @@ ImageFile read_png(const std::string& path, std::FILE* f) {
     fail(path, std::string("bad PNG: ") + err.message);
   }
   png_init_io(png, f);
+  png_set_user_limits(png, 1u << 24, 1u << 24);
+  png_set_chunk_malloc_max(png, 16u << 20);  // metadata chunks (text, ICC profiles)
   png_read_info(png, info);
   png_uint_32 w = 0, h = 0;
-  int depth = 0, color = 0;
-  png_get_IHDR(png, info, &w, &h, &depth, &color, nullptr, nullptr, nullptr);
+  int depth = 0, color = 0, interlace = 0;
+  png_get_IHDR(png, info, &w, &h, &depth, &color, &interlace, nullptr, nullptr);
+  // Before any transform or allocation: the pixel limit, and whether the file can hold the image
+  // at all. zlib inflates at most 1032:1, so a file smaller than its filtered rows / 1032 is
+  // truncated (a header alone declaring 100000x100000 fails here at once).
+  if (w > (1u << 24) || h > (1u << 24) || (long long)w * h > limits.max_pixels) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    check_read_size(path, w, h, limits);
+  }
+  const long long stream_bytes = (long long)h * (((long long)w * depth * png_get_channels(png, info) + 7) / 8 + 1);
+  if (file_bytes >= 0 && interlace == PNG_INTERLACE_NONE && stream_bytes > 1032 * file_bytes + 4096) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    fail(path, "truncated: a " + std::to_string(w) + "x" + std::to_string(h) + " PNG cannot be held in " +
+                   std::to_string(file_bytes) + " bytes");
+  }
   if (color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
   if (color == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
   if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
@@ -95,10 +136,6 @@ ImageFile read_png(const std::string& path, std::FILE* f) {
   png_read_update_info(png, info);
   const int channels = png_get_channels(png, info);
   const int out_depth = png_get_bit_depth(png, info);
-  if (w > (1u << 24) || h > (1u << 24) || (long long)w * h * channels > kMaxImageSamples) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    check_size(path, w, h, channels);
-  }
   rows.resize(h);
   if (out_depth == 16) {
     out.format = SampleFormat::kU16;
@@ -164,10 +201,15 @@ struct TjHandle {
   TjHandle& operator=(const TjHandle&) = delete;
 };
 
-ImageFile read_jpeg(const std::string& path, std::FILE* f) {
+ImageFile read_jpeg(const std::string& path, std::FILE* f, const ReadLimits& limits) {
   if (std::fseek(f, 0, SEEK_END) != 0) fail(path, "cannot seek");
   const long size = std::ftell(f);
   if (size <= 0) fail(path, "file is empty");
+  // Compressed data is smaller than the pixels; what is beyond that and 64 MB of metadata is not
+  // a photo (and would be read into memory whole).
+  if (size > (64LL << 20) + 3 * limits.max_pixels)
+    fail(path, "a " + std::to_string(size) + "-byte JPEG file is larger than any image within the limit of " +
+                   std::to_string(limits.max_pixels) + " pixels (--max-pixels raises it)");
   std::rewind(f);
   std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
   if (std::fread(bytes.data(), 1, bytes.size(), f) != bytes.size()) fail(path, "read failed");
@@ -178,14 +220,14 @@ ImageFile read_jpeg(const std::string& path, std::FILE* f) {
     fail(path, std::string("bad JPEG: ") + tjGetErrorStr2(tj.h));
   if (cs == TJCS_CMYK || cs == TJCS_YCCK) fail(path, "CMYK JPEG files are not supported (gray or colour only)");
   const int channels = cs == TJCS_GRAY ? 1 : 3;
-  check_size(path, w, h, channels);
+  check_read_size(path, w, h, limits);
   ImageFile out;
   out.format = SampleFormat::kU8;
   out.u8 = rt_resample::Image<uint8_t>(w, h, channels);
   // Straight into the interleaved image; a warning (truncated or corrupt data, which libjpeg
   // would fill with gray) is an error too: the file's pixels are not all there.
   if (tjDecompress2(tj.h, bytes.data(), static_cast<unsigned long>(bytes.size()), out.u8.samples().data(), w,
-                    w * channels, h, channels == 1 ? TJPF_GRAY : TJPF_RGB, TJFLAG_STOPONWARNING) != 0)
+                    w * channels, h, channels == 1 ? TJPF_GRAY : TJPF_RGB, TJFLAG_STOPONWARNING | TJFLAG_LIMITSCANS) != 0)
     fail(path, std::string("bad JPEG: ") + tjGetErrorStr2(tj.h));
   return out;
 }
@@ -240,36 +282,52 @@ long long header_int(const std::string& path, std::FILE* f, const char* what) {
   return v;
 }
 
-ImageFile read_pnm(const std::string& path, std::FILE* f, int channels) {
+ImageFile read_pnm(const std::string& path, std::FILE* f, int channels, const ReadLimits& limits) {
   const long long w = header_int(path, f, "width"), h = header_int(path, f, "height");
   const long long maxval = header_int(path, f, "maxval");
-  check_size(path, w, h, channels);
+  check_read_size(path, w, h, limits);
   if (maxval < 1 || maxval > 65535) fail(path, "maxval " + std::to_string(maxval) + " out of 1..65535");
+  check_data_size(path, f, w, h, channels, maxval < 256 ? 1 : 2);
   ImageFile out;
   out.max_value = int(maxval);
   const std::size_t n = std::size_t(w) * h * channels;
+  auto over_maxval = [&](std::size_t i, long long v) {
+    fail(path, "sample " + std::to_string(v) + " at pixel " + std::to_string(i / channels % w) + "," +
+                   std::to_string(i / channels / w) + " is above maxval " + std::to_string(maxval));
+  };
   if (maxval < 256) {
     out.format = SampleFormat::kU8;
     out.u8 = rt_resample::Image<uint8_t>(int(w), int(h), channels);
     if (std::fread(out.u8.samples().data(), 1, n, f) != n) fail(path, "truncated pixel data");
+    if (maxval < 255)
+      for (std::size_t i = 0; i < n; ++i)
+        if (out.u8.samples()[i] > maxval) over_maxval(i, out.u8.samples()[i]);
   } else {
     out.format = SampleFormat::kU16;
     out.u16 = rt_resample::Image<uint16_t>(int(w), int(h), channels);
-    std::vector<unsigned char> raw(2 * n);
-    if (std::fread(raw.data(), 1, raw.size(), f) != raw.size()) fail(path, "truncated pixel data");
-    for (std::size_t i = 0; i < n; ++i) out.u16.samples()[i] = uint16_t(raw[2 * i] << 8 | raw[2 * i + 1]);
+    std::vector<unsigned char> raw(2 * std::size_t(w) * channels);  // one row at a time
+    std::size_t i = 0;
+    for (long long y = 0; y < h; ++y) {
+      if (std::fread(raw.data(), 1, raw.size(), f) != raw.size()) fail(path, "truncated pixel data");
+      for (std::size_t k = 0; k < raw.size() / 2; ++k, ++i) {
+        const uint16_t v = uint16_t(raw[2 * k] << 8 | raw[2 * k + 1]);
+        if (v > maxval) over_maxval(i, v);
+        out.u16.samples()[i] = v;
+      }
+    }
   }
   return out;
 }
 
-ImageFile read_pfm(const std::string& path, std::FILE* f, int channels) {
+ImageFile read_pfm(const std::string& path, std::FILE* f, int channels, const ReadLimits& limits) {
   const long long w = header_int(path, f, "width"), h = header_int(path, f, "height");
   std::string t;
   if (!header_token(f, &t)) fail(path, "truncated header (no scale)");
   char* end = nullptr;
   const double scale = std::strtod(t.c_str(), &end);
   if (*end || scale == 0 || !std::isfinite(scale)) fail(path, "bad PFM scale '" + t + "'");
-  check_size(path, w, h, channels);
+  check_read_size(path, w, h, limits);
+  check_data_size(path, f, w, h, channels, 4);
   const bool file_le = scale < 0;
   ImageFile out;
   out.format = SampleFormat::kF32;
@@ -439,23 +497,33 @@ int ImageFile::channels() const {
   return format == SampleFormat::kU8 ? u8.channels() : format == SampleFormat::kU16 ? u16.channels() : f32.channels();
 }
 
-ImageFile read_image(const std::string& path) {
+void require_finite_samples(const ImageFile& image, const std::string& path) {
+  if (image.format != SampleFormat::kF32) return;
+  const auto& s = image.f32.samples();
+  const std::size_t c = std::size_t(image.channels()), w = std::size_t(image.width());
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (!std::isfinite(s[i]))
+      fail(path, "contains non-finite samples (" + std::string(std::isnan(s[i]) ? "NaN" : "infinity") + " at pixel " +
+                     std::to_string(i / c % w) + "," + std::to_string(i / c / w) + ")");
+}
+
+ImageFile read_image(const std::string& path, const ReadLimits& limits) {
   File f(path, "rb");
   if (!f.f) fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
   unsigned char magic[8] = {};
   const std::size_t got = std::fread(magic, 1, 8, f.f);
   if (got >= 8 && !png_sig_cmp(magic, 0, 8)) {
     std::rewind(f.f);
-    return read_png(path, f.f);
+    return read_png(path, f.f, limits);
   }
-  if (got >= 3 && magic[0] == 0xFF && magic[1] == 0xD8 && magic[2] == 0xFF) return read_jpeg(path, f.f);
+  if (got >= 3 && magic[0] == 0xFF && magic[1] == 0xD8 && magic[2] == 0xFF) return read_jpeg(path, f.f, limits);
   if (got >= 2 && magic[0] == 'P') {
     std::fseek(f.f, 2, SEEK_SET);
     switch (magic[1]) {
-      case '5': return read_pnm(path, f.f, 1);
-      case '6': return read_pnm(path, f.f, 3);
-      case 'f': return read_pfm(path, f.f, 1);
-      case 'F': return read_pfm(path, f.f, 3);
+      case '5': return read_pnm(path, f.f, 1, limits);
+      case '6': return read_pnm(path, f.f, 3, limits);
+      case 'f': return read_pfm(path, f.f, 1, limits);
+      case 'F': return read_pfm(path, f.f, 3, limits);
       default: break;
     }
   }

@@ -52,8 +52,12 @@ struct Image8 {
   bool grey16 = false;
   std::vector<uint8_t> pixels;
 };
-Image8 read_image_8bit(const std::string& path) {
-  const ImageFile f = read_image(path);
+static_assert(SourceRequest{}.max_pixels == kDefaultMaxPixels, "one default pixel limit");
+Image8 read_image_8bit(const std::string& path, long long max_pixels) {
+  ReadLimits limits;
+  limits.max_pixels = max_pixels;
+  const ImageFile f = read_image(path, limits);
+  require_finite_samples(f, path);  // as rt-warp: NaN is refused, not turned into 0
   Image8 out;
   out.width = f.width();
   out.height = f.height();
@@ -98,7 +102,7 @@ ImageSequenceSource::ImageSequenceSource(std::string path, SourceRequest request
 void ImageSequenceSource::load(const std::string& file) {
   Image8 img;
   try {
-    img = read_image_8bit(file);
+    img = read_image_8bit(file, request_.max_pixels);
   } catch (const std::exception& e) {
     throw SourceError(exists(file) ? SourceErrorKind::kIo : SourceErrorKind::kNoDevice, e.what());
   }

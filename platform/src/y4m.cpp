@@ -1,6 +1,7 @@
 #include "platform/y4m.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -70,8 +71,22 @@ void Y4MSource::start() {
   if (request_.size.width > 0 && request_.size != header_.size)
     throw SourceError(SourceErrorKind::kUnsupported, path_ + " is " + to_string(header_.size) +
                                                          ", not the requested " + to_string(request_.size));
-  for (auto& b : buffers_) b.assign(packed_frame_bytes(header_.format, header_.size.width, header_.size.height), 0);
-  data_start_ = path_ == "-" ? -1 : std::ftell(file_);
+  const long long pixels = (long long)header_.size.width * header_.size.height;
+  if (pixels > request_.max_pixels)
+    throw SourceError(SourceErrorKind::kUnsupported, path_ + ": " + to_string(header_.size) + " frames are over the limit of " +
+                                                         std::to_string(request_.max_pixels) + " pixels (--max-pixels raises it)");
+  const std::size_t frame_bytes = packed_frame_bytes(header_.format, header_.size.width, header_.size.height);
+  // A regular file must hold at least one whole frame: a header alone is refused before the frame
+  // buffers are allocated.
+  struct stat st {};
+  const long here = std::ftell(file_);
+  if (::fstat(::fileno(file_), &st) == 0 && S_ISREG(st.st_mode) && here >= 0 &&
+      (long long)st.st_size - here < (long long)frame_bytes + 6)
+    throw SourceError(SourceErrorKind::kIo, path_ + ": truncated: the file holds " + std::to_string(st.st_size - here) +
+                                                " bytes after the header, less than one " + to_string(header_.size) +
+                                                " frame (" + std::to_string(frame_bytes) + " bytes)");
+  for (auto& b : buffers_) b.assign(frame_bytes, 0);
+  data_start_ = path_ == "-" ? -1 : here;
   next_due_ns_ = monotonic_ns();
 }
 
@@ -94,9 +109,12 @@ AcquireStatus Y4MSource::acquire(Frame& frame, int timeout_ms) {
                                                     std::to_string(next_) + ")");
       const int k = held_.take(next_);
       std::vector<uint8_t>& buffer_ = buffers_[k];
-      if (std::fread(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {  // truncated last frame
+      const std::size_t got = std::fread(buffer_.data(), 1, buffer_.size(), file_);
+      if (got != buffer_.size()) {  // the stream ends inside a frame: an error, not an end
         held_.give(k);
-        return AcquireStatus::kEnd;
+        throw SourceError(SourceErrorKind::kIo, path_ + ": frame " + std::to_string(next_ + 1) + " is truncated (" +
+                                                    std::to_string(got) + " of " + std::to_string(buffer_.size()) +
+                                                    " bytes after " + std::to_string(next_) + " whole frames)");
       }
       frame = Frame{};
       frame.format = header_.format;

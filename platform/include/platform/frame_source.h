@@ -36,6 +36,9 @@ struct SourceRequest {
   double fps = 0;                    // 0: device default; synthetic: unpaced
   std::optional<PixelFormat> format; // unset: RGB24 when offered, else the nearest the device has
   int buffers = 4;                   // driver buffers (V4L2, libcamera)
+  // File sources: the largest image or Y4M frame accepted, in pixels (checked before allocating);
+  // platform::kDefaultMaxPixels (image_file.h).
+  long long max_pixels = 200000000;
 };
 
 enum class AcquireStatus { kFrame, kTimeout, kEnd };

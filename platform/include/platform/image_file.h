@@ -35,8 +35,28 @@ struct ImageFile {
   int channels() const;
 };
 
-// Reads by content (PNG, JPEG, PNM or PFM signature), whatever the extension.
-ImageFile read_image(const std::string& path);
+// The largest image a reader accepts by default, in pixels (width * height): 200 million, above
+// the largest camera sensors (100-150 MP medium format; 12-50 MP is common) and below the
+// 16384x16384 = 268M-pixel decompression bomb. What an image at the limit costs to hold decoded:
+// 600 MB as 8-bit RGB, 1.2 GB as 16-bit RGB, 2.4 GB as float RGB (PFM); rt-warp also holds the
+// output and the warp's maps. Tools raise or lower it with --max-pixels.
+constexpr long long kDefaultMaxPixels = 200000000;
+
+// Resource limits of read_image, all checked before the pixels are allocated.
+struct ReadLimits {
+  long long max_pixels = kDefaultMaxPixels;  // width * height
+};
+
+// Reads by content (PNG, JPEG, PNM or PFM signature), whatever the extension. Sizes declared by
+// the header are checked against `limits` and against what the file can hold (its size for PNM,
+// PFM and JPEG; zlib's 1032:1 ratio for PNG) before any allocation, so a header-only or
+// truncated file is refused at once. PGM/PPM samples above the header's maxval are refused.
+ImageFile read_image(const std::string& path, const ReadLimits& limits = {});
+
+// Throws std::runtime_error("PATH: ... non-finite ...") when a float image (PFM) holds a NaN or an
+// infinity, naming the first such sample; integer images always pass. The tools refuse these
+// samples rather than guess what they should become.
+void require_finite_samples(const ImageFile& image, const std::string& path);
 
 // The width and height from a PNG or JPEG file's header, without decoding it (lets a caller
 // prepare work for the size while the image decodes); false when the file is not one of those or
@@ -68,7 +88,7 @@ void write_image(const std::string& path, rt_resample::ImageView<const uint16_t>
 void write_image(const std::string& path, rt_resample::ImageView<const float> image,
                  const WriteOptions& options = {});
 
-// Largest accepted width * height * channels (1 GiB of float samples).
+// Largest width * height * channels write_image accepts (1 GiB of float samples).
 constexpr long long kMaxImageSamples = 1LL << 28;
 
 }  // namespace platform

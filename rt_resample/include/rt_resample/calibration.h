@@ -44,6 +44,12 @@ void split_calibration_argument(const std::string& arg, std::string* path, Stere
 Calibration parse_calibration(const std::string& text, const std::string& origin,
                               const CalibrationRequest& request);
 
+// Calibration files are small (the largest real ones, base64 stereo files, are a few KB); a file
+// larger than this is refused before it is read (a regular file by its size, anything else such
+// as /dev/zero or a pipe after kMaxCalibrationBytes + 1 bytes), and nesting deeper than 64 levels
+// is refused by the readers.
+constexpr long long kMaxCalibrationBytes = 16LL << 20;
+
 // Reads and parses a file; "INTRINSICS,EXTRINSICS" (when no file has that name) reads both and
 // takes the entries of the two together (a key in both is an error).
 Calibration read_calibration(const std::string& path, const CalibrationRequest& request);

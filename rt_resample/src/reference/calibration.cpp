@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -513,12 +514,26 @@ Calibration interpret(const Node& root, const Reader& rd, const CalibrationReque
 }
 
 std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("calibration " + path + ": cannot open (" + std::strerror(errno) + ")");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw std::runtime_error("calibration " + path + ": read error");
-  return ss.str();
+  const auto fail = [&](const std::string& why) -> void { throw std::runtime_error("calibration " + path + ": " + why); };
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) fail(std::string("cannot open (") + std::strerror(errno) + ")");
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(f, &std::fclose);
+  const std::string too_large = "larger than " + std::to_string(kMaxCalibrationBytes >> 20) +
+                                " MB: not a calibration file (they are a few KB)";
+  struct stat st {};
+  if (::fstat(::fileno(f), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > kMaxCalibrationBytes) fail(too_large);
+  // Bounded whatever the file is: a device or pipe (/dev/zero) ends the read at the cap + 1.
+  std::string text;
+  char buf[65536];
+  for (;;) {
+    const std::size_t want = std::size_t(std::min<long long>(sizeof buf, kMaxCalibrationBytes + 1 - (long long)text.size()));
+    const std::size_t got = std::fread(buf, 1, want, f);
+    text.append(buf, got);
+    if ((long long)text.size() > kMaxCalibrationBytes) fail(too_large);
+    if (got < want) break;
+  }
+  if (std::ferror(f)) fail(std::string("read error (") + std::strerror(errno) + ")");
+  return text;
 }
 
 }  // namespace

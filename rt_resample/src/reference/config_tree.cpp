@@ -26,12 +26,20 @@ namespace {
 // Flow-style values: JSON, or YAML flow collections with plain (unquoted) scalars.
 class FlowParser {
  public:
-  FlowParser(const std::string& text, std::size_t pos, int line, bool json)
-      : s_(text), i_(pos), line_(line), json_(json) {}
+  // depth: the nesting already around the value (a flow collection inside YAML blocks).
+  FlowParser(const std::string& text, std::size_t pos, int line, bool json, int depth = 0)
+      : s_(text), i_(pos), line_(line), json_(json), depth_(depth) {}
 
   Node value() {
     skip_space();
+    // Tags such as !!opencv-matrix before the value (YAML) are dropped, in a loop: a file of
+    // tags alone must not recurse either.
+    while (!json_ && peek() == '!') {
+      while (i_ < s_.size() && !std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+      skip_space();
+    }
     if (i_ >= s_.size()) fail(line_, "unexpected end of input");
+    const NestingGuard nesting(&depth_, line_);
     Node n;
     n.line = line_;
     const char c = s_[i_];
@@ -71,10 +79,6 @@ class FlowParser {
       // FileStorage::BASE64 in JSON: "$base64$<header and data>".
       if (json_ && n.scalar.rfind("$base64$", 0) == 0) return decode_base64_data(n.scalar.substr(8), n.line);
       return n;
-    }
-    if (c == '!' && !json_) {  // a tag such as !!opencv-matrix before the value
-      while (i_ < s_.size() && !std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-      return value();
     }
     n.scalar = plain(",]}");
     if (n.scalar.empty()) fail(line_, std::string("unexpected character '") + c + "'");
@@ -133,6 +137,7 @@ class FlowParser {
   std::size_t i_;
   int line_;
   bool json_;
+  int depth_;
 };
 
 struct Line {
@@ -191,6 +196,7 @@ class YamlParser {
  private:
   // A block collection whose entries start at exactly `indent`.
   Node block(int indent) {
+    const NestingGuard nesting(&depth_, lines_[k_].number);
     Node n;
     n.line = lines_[k_].number;
     const bool seq = lines_[k_].text[0] == '-' && (lines_[k_].text.size() == 1 || lines_[k_].text[1] == ' ');
@@ -262,7 +268,7 @@ class YamlParser {
       return decode_base64_data(b64, number);
     }
     if (rest[b] == '[' || rest[b] == '{') {
-      FlowParser p(text_, offset + b, number, false);
+      FlowParser p(text_, offset + b, number, false, depth_);
       Node v = p.value();
       // Skip the lines the flow collection consumed.
       const int last = p.line();
@@ -280,9 +286,17 @@ class YamlParser {
   const std::string& text_;
   std::vector<Line> lines_;
   std::size_t k_ = 0;
+  int depth_ = 0;
 };
 
 }  // namespace
+
+NestingGuard::NestingGuard(int* depth, int line) : depth_(depth) {
+  if (++*depth_ > kMaxNestingDepth) {
+    --*depth_;
+    fail(line, "nested deeper than " + std::to_string(kMaxNestingDepth) + " levels (not a calibration file?)");
+  }
+}
 
 Node decode_base64_data(const std::string& text, int line) {
   // Decode, ignoring whitespace; '=' padding may end each encoded chunk.

@@ -24,7 +24,12 @@ struct Node {
   const Node* find(const std::string& key) const;
 };
 
-// Throw std::runtime_error("line N: what") on malformed text.
+// Nesting deeper than this (sequences / mappings / elements inside each other) is refused: the
+// readers recurse, and calibration files nest 3 levels at most. A hostile file 50,000 levels deep
+// is an error message, not a stack overflow.
+constexpr int kMaxNestingDepth = 64;
+
+// Throw std::runtime_error("line N: what") on malformed text (also beyond kMaxNestingDepth).
 Node parse_yaml(const std::string& text);
 Node parse_json(const std::string& text);
 // OpenCV FileStorage XML (<opencv_storage> root). Text without child elements is a scalar (one
@@ -36,6 +41,18 @@ Node parse_xml(const std::string& text);
 // the little-endian elements. Returns a sequence of scalars (floats and doubles written with %.17g,
 // so they read back exactly); throws std::runtime_error("line N: ...") on malformed data.
 Node decode_base64_data(const std::string& base64, int line);
+
+// Counts one level of nesting for as long as it lives; throws past kMaxNestingDepth.
+class NestingGuard {
+ public:
+  NestingGuard(int* depth, int line);
+  ~NestingGuard() { --*depth_; }
+  NestingGuard(const NestingGuard&) = delete;
+  NestingGuard& operator=(const NestingGuard&) = delete;
+
+ private:
+  int* depth_;
+};
 
 }  // namespace config
 }  // namespace rt_resample

@@ -173,6 +173,7 @@ class XmlParser {
 
   // The content of element `tag` up to and including its end tag.
   Node content(const std::string& tag, int start_line) {
+    const NestingGuard nesting(&depth_, start_line);
     std::vector<Node> text_items;                     // tokens of the element's own text
     std::vector<std::pair<std::string, Node>> kids;   // child elements in order
     std::vector<Node> seq_items;                      // text tokens and "_" children, in order
@@ -267,6 +268,7 @@ class XmlParser {
   const std::string& s_;
   std::size_t i_ = 0;
   int line_ = 1;
+  int depth_ = 0;
 };
 
 }  // namespace

@@ -35,15 +35,21 @@ Projective then(const Projective& first, const Projective& second) {
 
 Projective inverse(const Projective& t) {
   const auto& m = t.h;
-  double scale = 0;
-  for (double v : m) {
+  for (double v : m)
     if (!std::isfinite(v)) throw std::invalid_argument("transform has a non-finite entry");
-    scale = std::fmax(scale, std::fabs(v));
-  }
   const double c00 = m[4] * m[8] - m[5] * m[7], c01 = m[5] * m[6] - m[3] * m[8],
                c02 = m[3] * m[7] - m[4] * m[6];
   const double det = m[0] * c00 + m[1] * c01 + m[2] * c02;
-  if (!(std::fabs(det) > 1e-12 * scale * scale * scale))
+  // Singular relative to the matrix's scale, not to its largest entry (which called translate
+  // 10001,0 singular): the columns are scaled to unit length, then Hadamard's ratio |det| / (|r0|
+  // |r1| |r2|) of the result, in 0..1, is unchanged by scaling any row or column: 1 for any
+  // translation, scale or rotation, 0 for a singular matrix.
+  double col[3], row[3] = {0, 0, 0};
+  for (int j = 0; j < 3; ++j) col[j] = std::hypot(m[j], m[3 + j], m[6 + j]);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) row[i] += col[j] > 0 ? (m[3 * i + j] / col[j]) * (m[3 * i + j] / col[j]) : 0;
+  const double scaled_det = col[0] > 0 && col[1] > 0 && col[2] > 0 ? det / col[0] / col[1] / col[2] : 0;
+  if (!(std::fabs(scaled_det) > 1e-12 * std::sqrt(row[0] * row[1] * row[2])))
     throw std::invalid_argument("transform is singular (determinant " + std::to_string(det) + ")");
   Projective r;
   r.h = {c00 / det, (m[2] * m[7] - m[1] * m[8]) / det, (m[1] * m[5] - m[2] * m[4]) / det,

@@ -27,6 +27,20 @@ target_compile_definitions(rt_warp_cli_tests PRIVATE
   QIWARP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 add_dependencies(rt_warp_cli_tests rt-warp)
 
+# Hostile inputs (issue #17): deep calibration files, /dev/zero, header-only and oversized images,
+# a PNG decompression bomb, truncated Y4M; rt-warp and rt-camera run under `ulimit -v` set by the
+# test. zlib writes the PNG test files.
+find_package(ZLIB REQUIRED)
+qiwarp_add_doctest(NAME rt_hostile_inputs_tests
+  SOURCES hostile_inputs_test.cpp
+  LIBS rt_platform ZLIB::ZLIB
+  LABELS "rt_resample;platform;cli")
+target_compile_definitions(rt_hostile_inputs_tests PRIVATE
+  RT_WARP_EXE="$<TARGET_FILE:rt-warp>"
+  RT_CAMERA_EXE="$<TARGET_FILE:rt-camera>")
+add_dependencies(rt_hostile_inputs_tests rt-warp rt-camera)
+set_tests_properties(rt_hostile_inputs_tests PROPERTIES TIMEOUT 120)
+
 # rt-warp --alpha / --balance / --remap .npy against cv2 (test-only reference; skipped without it).
 add_test(NAME rt_warp_alpha_vs_cv2
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/rt_warp_alpha_vs_cv2.py $<TARGET_FILE:rt-warp>)
