@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,54 +24,16 @@
 #include "platform/warp_processor.h"
 #include "platform/warp_settings.h"
 #include "platform/y4m.h"
+#include "rt_resample/cli.h"
 #include "rt_resample/kernels.h"
 
 namespace {
 
-const char kHelp[] =
-    "usage: rt-camera [options]\n"
-    "       rt-camera --list-devices\n"
-    "\n"
+const char kAbout[] =
     "Live capture -> rectify/warp -> sink. Capture and processing run on separate threads with a\n"
     "bounded latest-frame-wins queue; once a second stderr shows\n"
     "  NN.N fps, latency p50 X ms p99 Y ms, dropped N\n"
-    "(latency: capture timestamp to the frame leaving the sink). SIGINT/SIGTERM stop cleanly.\n"
-    "\n"
-    "source and format:\n"
-    "  --source S        v4l2:/dev/videoN | libcamera[:ID] | synthetic | file:PATH   [synthetic]\n"
-    "                    file: a .y4m stream, a still image (repeated), a directory of images or a\n"
-    "                    printf pattern (frames/%04d.png)\n"
-    "  --size WxH        capture size (V4L2/libcamera: the nearest the device offers, reported)\n"
-    "                    [synthetic: 1280x720, devices: their current size]\n"
-    "  --fps N           capture rate; the synthetic and file sources are unpaced without it\n"
-    "  --format F        capture format: rgb24 bgr24 yuyv nv12 i420 grey grey16 mjpeg   [rgb24, or\n"
-    "                    the nearest the device offers, reported]\n"
-    "  --chroma-siting S 4:2:0 chroma siting: mpeg2 (co-sited horizontally, centred vertically),\n"
-    "                    center (JPEG), topleft   [mpeg2]\n"
-    "  --yuv-range R     limited | full   [limited]\n"
-    "  --buffers N       driver buffers (V4L2, libcamera)   [4]\n"
-    "  --loop            file sources: start again at the end\n"
-    "\n"
-    "processing (the GStreamer element qiwarp takes the same settings as properties):\n";
-// Then platform::warp_settings_help(), then:
-const char kHelpTail[] =
-    "  --reference       use rt_resample's double reference path instead of the real-time engine\n"
-    "  --cpu N           pin the processing thread to CPU N (--threads workers are not pinned)\n"
-    "  --capture-cpu N   pin the capture thread to CPU N\n"
-    "\n"
-    "sink and run:\n"
-    "  --sink K          null | y4m:- (stdout) | y4m:FILE | png:PATTERN (out/frame_%05d.png or a\n"
-    "                    directory) | v4l2:/dev/videoN (output device)   [null]\n"
-    "  --y4m-420         write Y4M as 4:2:0 (C420mpeg2) instead of 4:4:4\n"
-    "  --overwrite       let png: replace existing files\n"
-    "  --frames N        stop after N frames reached the sink   [until stopped]\n"
-    "  --queue N         frames pending between the threads   [1]\n"
-    "  --timeout MS      no frame for this long: the device is stuck, exit 1   [3000]\n"
-    "  --quiet           no per-second stats line\n"
-    "  --list-devices    V4L2 devices (formats, sizes, rates) and libcamera cameras\n"
-    "  -h, --help        this text\n"
-    "\n"
-    "exit status: 0 done, 1 runtime failure (device missing, busy, vanished, stuck, I/O), 2 usage.\n";
+    "(latency: capture timestamp to the frame leaving the sink). SIGINT/SIGTERM stop cleanly.";
 
 struct Options {
   std::string source = "synthetic";
@@ -88,82 +51,87 @@ struct Options {
   std::exit(2);
 }
 
-bool is_warp_setting(const std::string& arg) {
-  for (const auto& row : platform::warp_setting_table())
-    if (arg == std::string("--") + row.name) return true;
-  return false;
-}
-
-long parse_int(const std::string& opt, const std::string& v, long lo, long hi) {
-  char* end = nullptr;
-  errno = 0;
-  const long n = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end || errno || n < lo || n > hi)
-    usage_error(opt + " wants an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + v + "'");
-  return n;
-}
-
 Options parse(int argc, char** argv) {
+  namespace cli = rt_resample::cli;
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
-      std::fputs(kHelp, stdout);
-      std::fputs(platform::warp_settings_help().c_str(), stdout);
-      std::fputs(kHelpTail, stdout);
-      std::exit(0);
-    } else if (a == "--source") o.source = value();
-    else if (a == "--size") {
-      const std::string v = value();
-      const auto s = platform::parse_size(v);
-      if (!s) usage_error("--size wants WxH, got '" + v + "'");
-      o.request.size = *s;
-    } else if (a == "--fps") {
-      const std::string v = value();
-      char* end = nullptr;
-      o.request.fps = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end || !(o.request.fps > 0) || o.request.fps > 10000) usage_error("--fps wants a positive rate, got '" + v + "'");
-    } else if (a == "--format") {
-      const std::string v = value();
-      const auto f = platform::parse_pixel_format(v);
-      if (!f || *f == platform::PixelFormat::kYUV444) usage_error("unknown --format '" + v + "' (rgb24 bgr24 yuyv nv12 i420 grey grey16 mjpeg)");
-      o.request.format = *f;
-    } else if (a == "--chroma-siting") {
-      const std::string v = value();
-      const auto s = platform::parse_chroma_siting(v);
-      if (!s) usage_error("unknown --chroma-siting '" + v + "' (mpeg2, center, topleft)");
-      o.yuv.siting = *s;
-    } else if (a == "--yuv-range") {
-      const std::string v = value();
-      if (v == "limited") o.yuv.range = platform::YuvRange::kLimited;
-      else if (v == "full") o.yuv.range = platform::YuvRange::kFull;
-      else usage_error("--yuv-range is limited or full, got '" + v + "'");
-    } else if (a == "--buffers") o.request.buffers = int(parse_int(a, value(), 2, 32));
-    else if (a == "--loop") o.loop = true;
-    else if (is_warp_setting(a)) {
-      const std::string v = value();
-      try {
-        platform::set_warp_setting(o.warp, a.substr(2), v);
-      } catch (const std::invalid_argument& e) {
-        usage_error(std::string("--") + e.what());
-      }
-    } else if (a == "--reference") o.reference = true;
-    else if (a == "--cpu") o.pipeline.processing_cpu = int(parse_int(a, value(), 0, 4095));
-    else if (a == "--capture-cpu") o.pipeline.capture_cpu = int(parse_int(a, value(), 0, 4095));
-    else if (a == "--sink") o.sink = value();
-    else if (a == "--y4m-420") o.y4m420 = true;
-    else if (a == "--overwrite") o.overwrite = true;
-    else if (a == "--frames") o.pipeline.max_frames = uint64_t(parse_int(a, value(), 1, 1L << 40));
-    else if (a == "--queue") o.pipeline.queue_depth = int(parse_int(a, value(), 1, 64));
-    else if (a == "--timeout") o.pipeline.stall_timeout_ms = int(parse_int(a, value(), 100, 3600000));
-    else if (a == "--quiet") o.quiet = true;
-    else if (a == "--list-devices") o.list = true;
-    else usage_error("unknown option '" + a + "'");
+  auto whole = [](long long lo, long long hi, int* target) {
+    return [=](const std::string& v) { *target = int(cli::parse_integer(v, lo, hi)); };
+  };
+  cli::Parser p("rt-camera", "rt-camera [options]\nrt-camera --list-devices", kAbout);
+  p.section("source and format:")
+      .text("--source", "S",
+            "v4l2:/dev/videoN | libcamera[:ID] | synthetic | file:PATH\nfile: a .y4m stream, a still image "
+            "(repeated until --frames), a directory of images or a printf pattern (frames/%04d.png)",
+            &o.source)
+      .text("--size", "WxH", "capture size (V4L2/libcamera: the nearest the device offers, reported)",
+            [&](const std::string& v) {
+              const auto s = platform::parse_size(v);
+              if (!s) throw std::invalid_argument("wants WxH, got '" + v + "'");
+              o.request.size = *s;
+            },
+            "synthetic: 1280x720, devices: their current size")
+      .text("--fps", "N", "capture rate; the synthetic and file sources are unpaced without it",
+            [&](const std::string& v) { o.request.fps = cli::parse_number(v, {0, 10000, true, false}); })
+      .text("--format", "F", "capture format: rgb24 bgr24 yuyv nv12 i420 grey (= gray8) grey16 mjpeg",
+            [&](const std::string& v) {
+              const auto f = platform::parse_pixel_format(v);
+              if (!f || *f == platform::PixelFormat::kYUV444)
+                throw std::invalid_argument("unknown format '" + v + "' (rgb24 bgr24 yuyv nv12 i420 grey grey16 mjpeg)");
+              o.request.format = *f;
+            },
+            "rgb24, or the nearest the device offers, reported")
+      .text("--chroma-siting", "S",
+            "4:2:0 chroma siting: mpeg2 (co-sited horizontally, centred vertically), center (JPEG), topleft",
+            [&](const std::string& v) {
+              const auto s = platform::parse_chroma_siting(v);
+              if (!s) throw std::invalid_argument("unknown chroma siting '" + v + "' (mpeg2, center, topleft)");
+              o.yuv.siting = *s;
+            },
+            "mpeg2")
+      .text("--yuv-range", "R", "limited | full",
+            [&](const std::string& v) {
+              if (v == "limited") o.yuv.range = platform::YuvRange::kLimited;
+              else if (v == "full") o.yuv.range = platform::YuvRange::kFull;
+              else throw std::invalid_argument("wants limited or full, got '" + v + "'");
+            },
+            "limited")
+      .integer("--buffers", "N", "driver buffers (V4L2, libcamera)", &o.request.buffers, 2, 32)
+      .flag("--loop", "file sources: start again at the end", &o.loop)
+      .section("processing (the GStreamer element qiwarp takes the same settings as properties):");
+  // The rows of platform::warp_setting_table(): the element's properties of the same names.
+  for (const auto& row : platform::warp_setting_table()) {
+    const std::string name = row.name;
+    p.text("--" + name + (name == "calib" ? ",--undistort" : ""), row.value_name, row.help,
+           [&o, name](const std::string& v) {
+             try {
+               platform::set_warp_setting(o.warp, name, v);
+             } catch (const std::invalid_argument& e) {
+               throw cli::UsageError(std::string("--") + e.what());  // e.what() starts with the name
+             }
+           },
+           platform::warp_setting_default(row.name));
   }
+  p.flag("--reference", "use rt_resample's double reference path instead of the real-time engine", &o.reference)
+      .text("--cpu", "N", "pin the processing thread to CPU N (--threads workers are not pinned)",
+            whole(0, 4095, &o.pipeline.processing_cpu))
+      .text("--capture-cpu", "N", "pin the capture thread to CPU N", whole(0, 4095, &o.pipeline.capture_cpu))
+      .section("sink and run:")
+      .text("--sink", "K",
+            "null | y4m:- (stdout) | y4m:FILE | png:PATTERN (out/frame_%05d.png or a directory) | "
+            "v4l2:/dev/videoN (output device)",
+            &o.sink)
+      .flag("--y4m-420", "write Y4M as 4:2:0 (C420mpeg2) instead of 4:4:4", &o.y4m420)
+      .flag("--overwrite", "let png: replace existing files", &o.overwrite)
+      .text("--frames", "N", "stop after N frames reached the sink",
+            [&](const std::string& v) { o.pipeline.max_frames = uint64_t(cli::parse_integer(v, 1, 1LL << 40)); },
+            "until stopped")
+      .integer("--queue", "N", "frames pending between the threads", &o.pipeline.queue_depth, 1, 64)
+      .integer("--timeout", "MS", "no frame for this long: the device is stuck, exit 1", &o.pipeline.stall_timeout_ms,
+               100, 3600000)
+      .flag("--quiet", "no per-second stats line", &o.quiet)
+      .flag("--list-devices", "V4L2 devices (formats, sizes, rates) and libcamera cameras", &o.list)
+      .epilog("exit status: 0 done, 1 runtime failure (device missing, busy, vanished, stuck, I/O), 2 usage.");
+  if (auto rc = p.parse(argc, argv)) std::exit(*rc);
   o.pipeline.yuv = o.yuv;
   return o;
 }
@@ -182,7 +150,10 @@ std::unique_ptr<platform::FrameSource> make_source(const Options& o) {
     if (path.empty()) usage_error("--source file: needs a path");
     const bool y4m = path == "-" || (path.size() > 4 && path.compare(path.size() - 4, 4, ".y4m") == 0);
     if (y4m) return std::make_unique<platform::Y4MSource>(path, o.request, o.loop);
-    return std::make_unique<platform::ImageSequenceSource>(path, o.request, o.loop ? 0 : 1);
+    // A still image repeats until --frames (or a signal), as a camera would; a sequence plays once
+    // unless --loop.
+    const bool still = path.find('%') == std::string::npos && !std::filesystem::is_directory(path);
+    return std::make_unique<platform::ImageSequenceSource>(path, o.request, still || o.loop ? 0 : 1);
   }
   usage_error("unknown --source '" + s + "' (v4l2:/dev/videoN, libcamera[:ID], synthetic, file:PATH)");
 }

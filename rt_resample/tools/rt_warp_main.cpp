@@ -21,6 +21,7 @@
 
 #include "platform/image_file.h"
 #include "rt_resample/calibration.h"
+#include "rt_resample/cli.h"
 #include "rt_resample/image_convert.h"
 #include "rt_resample/kernels.h"
 #include "rt_resample/map_file.h"
@@ -32,11 +33,9 @@
 namespace {
 
 using namespace rt_resample;
+namespace cli = rt_resample::cli;
 
-const char kHelp[] =
-    "usage: rt-warp [options] IN OUT\n"
-    "       rt-warp --list-kernels | --simd-targets\n"
-    "\n"
+const char kAbout[] =
     "Resamples an image through a geometric warp with a quasi-interpolator: prefilter q, then the\n"
     "piecewise-polynomial generator phi. Runs on the real-time engine (float32, SIMD, --threads;\n"
     "positions rounded to 1/256 pixel) unless --reference selects the double precision reference\n"
@@ -45,50 +44,7 @@ const char kHelp[] =
     "PNG (8/16-bit), JPEG (8-bit gray/RGB), PGM/PPM (P5/P6), PFM (float32, unclipped), written by\n"
     "extension, read by content.\n"
     "\n"
-    "Conventions: pixel centres at integers 0..W-1; y points down.\n"
-    "  --kernel NAME         kernel by its JSON name (--list-kernels); default sacht-quadratic\n"
-    "  --rotate DEG          turn the content DEG counter-clockwise on screen about ((W-1)/2, (H-1)/2)\n"
-    "  --translate DX,DY     move the content by (+DX, +DY): out(x) = in(x - d)\n"
-    "  --affine a,b,c,d,e,f  forward map [x';y'] = [a b; d e][x;y] + [c;f] (inverted by the tool)\n"
-    "  --homography h1,..,h9 forward 3x3 matrix, row-major, [x' y' w'] = H [x y 1]\n"
-    "  --resize WxH          output size WxH (pixel areas aligned); downscaling averages the\n"
-    "                        reconstruction over each output pixel (antialiasing; always on the\n"
-    "                        reference path: box-integrated weights are not a point map)\n"
-    "  --no-antialias        point-sample when downscaling (on the engine)\n"
-    "  --remap MAP           a per-pixel map like OpenCV remap (the input x and y of each output\n"
-    "                        pixel): MAP.npy, numpy float32 (H, W, 2), x then y; MAP.pfm, 3-channel\n"
-    "                        PFM x, y, 0; or X,Y: two single-channel .npy (H, W) / PFM files. The\n"
-    "                        output has the map's size; not combinable with other warps\n"
-    "  --undistort CALIB     undistort / rectify with a calibration: OpenCV FileStorage YAML, JSON\n"
-    "                        or XML, ROS camera_info YAML, ROS camera_calibration INI (ost.txt);\n"
-    "                        stereo: CALIB as FILE:left|right or INTRINSICS,EXTRINSICS:left|right\n"
-    "  --calib CALIB         the same as --undistort\n"
-    "  --model pinhole|fisheye  lens model when the file does not say (decides 4 coefficients)\n"
-    "  --alpha A             new camera matrix for 0 <= A <= 1 as cv2.getOptimalNewCameraMatrix (0:\n"
-    "                        only valid pixels, 1: every source pixel) or, fisheye, as\n"
-    "                        cv2.fisheye.estimateNewCameraMatrixForUndistortRectify's balance;\n"
-    "                        default: the file's P, else K\n"
-    "  --balance B           the fisheye name of --alpha (refused for a pinhole calibration)\n"
-    "  --repeat N            apply the warp N times, unclipped and unquantized in between\n"
-    "  --border MODE         half-symmetric (default) | whole-symmetric | clamp | constant\n"
-    "  --fill V              value outside the image with --border constant (default 0)\n"
-    "  --depth 8|16          sample depth of PNG/PGM/PPM output (default: 16 for 16-bit input, else\n"
-    "                        8); an integer input's range is scaled onto it; PFM output is float\n"
-    "                        in the input's units\n"
-    "  --reference           the double precision reference path (what the published quality\n"
-    "                        numbers use); default: the engine\n"
-    "  --threads N           engine threads (default: all cores, here %u); the output is the same\n"
-    "                        for every N\n"
-    "  --png-level N         PNG zlib level 0..9 (default: OpenCV's fast setting: level 1, Sub filter,\n"
-    "                        Z_RLE; an explicit N uses zlib's default strategy and adaptive filters)\n"
-    "  --jpeg-quality Q      JPEG quality 1..100 (default 95)\n"
-    "  --jpeg-subsampling S  420 (default) | 422 | 444: chroma subsampling of colour JPEG output\n"
-    "  --quiet               no progress on stderr (default: a line per step with its time)\n"
-    "  --list-kernels        the kernels of this build\n"
-    "  --simd-targets        the build architecture and the Highway SIMD targets this CPU runs\n"
-    "  -h, --help            this text\n"
-    "\n"
-    "Exit status: 0 success, 1 bad input or failure (message on stderr), 2 usage error.\n";
+    "Conventions: pixel centres at integers 0..W-1; y points down.";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -120,11 +76,11 @@ int list_kernels() {
 }
 
 double parse_number(const std::string& s, const char* what) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !std::isfinite(v))
-    throw UsageError(std::string(what) + ": '" + s + "' is not a finite number");
-  return v;
+  try {
+    return cli::parse_number(s);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string(what) + ": " + e.what());
+  }
 }
 
 std::vector<double> parse_list(const std::string& s, std::size_t n, const char* what) {
@@ -438,114 +394,134 @@ void run_engine(platform::ImageFile in, const Plan& plan, rt_warp::EngineWarp& e
 }
 
 int run(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty()) throw UsageError("missing IN and OUT (see --help)");
-  std::string kernel_name, calib_arg;
+  std::string kernel_name, calib_arg, remap_arg;
   std::optional<LensModel> model;
   std::optional<std::string> alpha_option;  // "--alpha" or "--balance"
   Plan plan;
   int repeat = 1, depth = 0;
-  bool quiet = false, antialias = true, reference_path = false;
+  bool quiet = false, antialias = true, reference_path = false, list = false, simd = false;
   int threads = int(default_threads());
   platform::WriteOptions write_options;
-  BorderSpec border;
+  // The tools' one default (rt-camera, the GStreamer element): constant with fill 0, as OpenCV's
+  // remap / warpAffine (BORDER_CONSTANT); the prefilter still extends the image half-symmetrically.
+  BorderSpec border{Border::kConstant, 0.0};
   bool fill_given = false;
   std::vector<std::string> files;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
-      return args[++i];
+  auto alpha = [&](const char* name) {
+    return [&, name](const std::string& v) {
+      if (alpha_option) throw UsageError(std::string(name) + ": --alpha / --balance given twice");
+      alpha_option = name;
+      plan.alpha = cli::parse_number(v, cli::Range::closed(0, 1));
     };
-    if (a == "-h" || a == "--help") {
-      std::printf(kHelp, default_threads());
-      return 0;
-    } else if (a == "--list-kernels") {
-      return list_kernels();
-    } else if (a == "--simd-targets") {
-      return print_simd_targets();
-    } else if (a == "--kernel") {
-      kernel_name = value();
-    } else if (a == "--rotate") {
-      Op op{Op::kRotate, {}, parse_number(value(), "--rotate"), 0, 0, {}};
-      plan.ops.push_back(op);
-    } else if (a == "--translate") {
-      const auto v = parse_list(value(), 2, "--translate");
-      plan.ops.push_back({Op::kProjective, translation(v[0], v[1]), 0, 0, 0, {}});
-    } else if (a == "--affine") {
-      const auto v = parse_list(value(), 6, "--affine");
-      plan.ops.push_back({Op::kProjective, affine(v[0], v[1], v[2], v[3], v[4], v[5]), 0, 0, 0, {}});
-    } else if (a == "--homography") {
-      const auto v = parse_list(value(), 9, "--homography");
-      std::array<double, 9> h;
-      for (int k = 0; k < 9; ++k) h[k] = v[k];
-      plan.ops.push_back({Op::kProjective, homography(h), 0, 0, 0, {}});
-    } else if (a == "--resize") {
-      Op op{Op::kResize, {}, 0, 0, 0, {}};
-      parse_size(value(), &op.width, &op.height);
-      plan.ops.push_back(op);
-    } else if (a == "--remap") {
-      plan.remap = read_map_file(value());  // .npy (H, W, 2), PFM x y 0, or X,Y
-      validate_map(plan.remap);  // non-finite coordinates are refused here
-      plan.ops.push_back({Op::kRemap, {}, 0, 0, 0, {}});
-    } else if (a == "--undistort" || a == "--calib") {
-      if (!calib_arg.empty()) throw UsageError("--undistort / --calib given twice");
-      calib_arg = value();
-      plan.ops.push_back({Op::kUndistort, {}, 0, 0, 0, {}});
-    } else if (a == "--alpha" || a == "--balance") {
-      if (alpha_option) throw UsageError(a + ": --alpha / --balance given twice");
-      alpha_option = a;
-      plan.alpha = parse_number(value(), a.c_str());
-      if (plan.alpha < 0 || plan.alpha > 1) throw UsageError(a + ": expected a number from 0 to 1, got '" + args[i] + "'");
-    } else if (a == "--model") {
-      const std::string& m = value();
-      if (m == "pinhole") model = LensModel::kPinhole;
-      else if (m == "fisheye") model = LensModel::kFisheye;
-      else throw UsageError("--model: expected pinhole or fisheye, got '" + m + "'");
-    } else if (a == "--repeat") {
-      const double n = parse_number(value(), "--repeat");
-      if (n < 1 || n > 100000 || n != std::floor(n)) throw UsageError("--repeat: expected an integer 1..100000");
-      repeat = int(n);
-    } else if (a == "--border") {
-      if (!parse_border(value().c_str(), &border.mode))
-        throw UsageError("--border: expected half-symmetric, whole-symmetric, clamp or constant, got '" + args[i] + "'");
-    } else if (a == "--fill") {
-      border.fill = parse_number(value(), "--fill");
-      fill_given = true;
-    } else if (a == "--depth") {
-      const std::string& d = value();
-      if (d != "8" && d != "16") throw UsageError("--depth: expected 8 or 16");
-      depth = std::atoi(d.c_str());
-    } else if (a == "--no-antialias") {
-      antialias = false;
-    } else if (a == "--quiet") {
-      quiet = true;
-    } else if (a == "--reference") {
-      reference_path = true;
-    } else if (a == "--threads") {
-      const double n = parse_number(value(), "--threads");
-      if (n < 1 || n > 256 || n != std::floor(n)) throw UsageError("--threads: expected an integer 1..256");
-      threads = int(n);
-    } else if (a == "--png-level") {
-      const double n = parse_number(value(), "--png-level");
-      if (n < 0 || n > 9 || n != std::floor(n)) throw UsageError("--png-level: expected an integer 0..9");
-      write_options.png_level = int(n);
-    } else if (a == "--jpeg-quality") {
-      const double n = parse_number(value(), "--jpeg-quality");
-      if (n < 1 || n > 100 || n != std::floor(n)) throw UsageError("--jpeg-quality: expected an integer 1..100");
-      write_options.jpeg_quality = int(n);
-    } else if (a == "--jpeg-subsampling") {
-      const std::string& v = value();
-      if (v == "420") write_options.jpeg_subsampling = platform::JpegSubsampling::k420;
-      else if (v == "422") write_options.jpeg_subsampling = platform::JpegSubsampling::k422;
-      else if (v == "444") write_options.jpeg_subsampling = platform::JpegSubsampling::k444;
-      else throw UsageError("--jpeg-subsampling: expected 420, 422 or 444, got '" + v + "'");
-    } else if (a.size() > 1 && a[0] == '-' && !(a.size() > 1 && (std::isdigit((unsigned char)a[1]) || a[1] == '.'))) {
-      throw UsageError("unknown option '" + a + "' (see --help)");
-    } else {
-      files.push_back(a);
-    }
-  }
+  };
+  cli::Parser p("rt-warp", "rt-warp [options] IN OUT\nrt-warp --list-kernels | --simd-targets", kAbout);
+  p.text("--kernel", "NAME", "kernel by its JSON name (--list-kernels)",
+         [&](const std::string& v) { kernel_name = v; }, default_kernel() ? default_kernel()->name : "")
+      .text("--rotate", "DEG", "turn the content DEG counter-clockwise on screen about ((W-1)/2, (H-1)/2)",
+            [&](const std::string& v) { plan.ops.push_back({Op::kRotate, {}, cli::parse_number(v), 0, 0, {}}); })
+      .text("--translate", "DX,DY", "move the content by (+DX, +DY): out(x) = in(x - d)",
+            [&](const std::string& v) {
+              const auto t = parse_list(v, 2, "--translate");
+              plan.ops.push_back({Op::kProjective, translation(t[0], t[1]), 0, 0, 0, {}});
+            })
+      .text("--affine", "a,b,c,d,e,f", "forward map [x';y'] = [a b; d e][x;y] + [c;f] (inverted by the tool)",
+            [&](const std::string& v) {
+              const auto t = parse_list(v, 6, "--affine");
+              plan.ops.push_back({Op::kProjective, affine(t[0], t[1], t[2], t[3], t[4], t[5]), 0, 0, 0, {}});
+            })
+      .text("--homography", "h1,..,h9", "forward 3x3 matrix, row-major, [x' y' w'] = H [x y 1]",
+            [&](const std::string& v) {
+              const auto t = parse_list(v, 9, "--homography");
+              std::array<double, 9> h;
+              for (int k = 0; k < 9; ++k) h[k] = t[k];
+              plan.ops.push_back({Op::kProjective, homography(h), 0, 0, 0, {}});
+            })
+      .text("--resize", "WxH",
+            "output size WxH (pixel areas aligned); downscaling averages the reconstruction over each output "
+            "pixel (antialiasing)",
+            [&](const std::string& v) {
+              Op op{Op::kResize, {}, 0, 0, 0, {}};
+              parse_size(v, &op.width, &op.height);
+              plan.ops.push_back(op);
+            })
+      .flag("--no-antialias", "point-sample when downscaling", [&] { antialias = false; })
+      .text("--remap", "MAP",
+            "a per-pixel map like OpenCV remap (the input x and y of each output pixel): MAP.npy, numpy float32 "
+            "(H, W, 2), x then y; MAP.pfm, 3-channel PFM x, y, 0; or X,Y: two single-channel .npy (H, W) / PFM "
+            "files. The output has the map's size; not combinable with other warps",
+            [&](const std::string& v) {
+              remap_arg = v;  // read after the command line is checked
+              plan.ops.push_back({Op::kRemap, {}, 0, 0, 0, {}});
+            })
+      .text("--undistort,--calib", "CALIB",
+            "undistort / rectify with a calibration: OpenCV FileStorage YAML, JSON or XML, ROS camera_info "
+            "YAML, ROS camera_calibration INI (ost.txt); stereo: CALIB as FILE:left|right or "
+            "INTRINSICS,EXTRINSICS:left|right",
+            [&](const std::string& v) {
+              if (!calib_arg.empty()) throw UsageError("--undistort / --calib given twice");
+              calib_arg = v;
+              plan.ops.push_back({Op::kUndistort, {}, 0, 0, 0, {}});
+            })
+      .text("--model", "pinhole|fisheye", "lens model when the file does not say (decides 4 coefficients)",
+            [&](const std::string& m) {
+              if (m == "pinhole") model = LensModel::kPinhole;
+              else if (m == "fisheye") model = LensModel::kFisheye;
+              else throw UsageError("--model: expected pinhole or fisheye, got '" + m + "'");
+            })
+      .text("--alpha", "A",
+            "new camera matrix for 0 <= A <= 1 as cv2.getOptimalNewCameraMatrix (0: only valid pixels, 1: "
+            "every source pixel) or, fisheye, as cv2.fisheye.estimateNewCameraMatrixForUndistortRectify's "
+            "balance",
+            alpha("--alpha"), "the file's P, else K")
+      .text("--balance", "B", "the fisheye name of --alpha (refused for a pinhole calibration)", alpha("--balance"))
+      .integer("--repeat", "N", "apply the warp N times, unclipped and unquantized in between", &repeat, 1, 100000)
+      .text("--border", "MODE",
+            "constant | half-symmetric | whole-symmetric | clamp; OpenCV's names: reflect = half-symmetric, "
+            "reflect101 = whole-symmetric, replicate = clamp",
+            [&](const std::string& v) {
+              if (!parse_border(v.c_str(), &border.mode))
+                throw UsageError("--border: unknown border '" + v + "' (" + border_names_help() + ")");
+            },
+            "constant")
+      .text("--fill", "V", "value outside the image with --border constant",
+            [&](const std::string& v) {
+              border.fill = cli::parse_number(v);
+              fill_given = true;
+            },
+            "0")
+      .text("--depth", "8|16",
+            "sample depth of PNG/PGM/PPM output; an integer input's range is scaled onto it; PFM output is "
+            "float in the input's units",
+            [&](const std::string& d) {
+              if (d != "8" && d != "16") throw UsageError("--depth: expected 8 or 16");
+              depth = std::atoi(d.c_str());
+            },
+            "16 for 16-bit input, else 8")
+      .flag("--reference", "the double precision reference path (what the published quality numbers use)",
+            &reference_path)
+      .integer("--threads", "N", "engine threads (default: all cores); the output is the same for every N", &threads, 1, 256)
+      .text("--png-level", "N",
+            "PNG zlib level 0..9 (default: OpenCV's fast setting: level 1, Sub filter, Z_RLE; an explicit N "
+            "uses zlib's default strategy and adaptive filters)",
+            [&](const std::string& v) { write_options.png_level = int(cli::parse_integer(v, 0, 9)); })
+      .integer("--jpeg-quality", "Q", "JPEG quality 1..100", &write_options.jpeg_quality, 1, 100)
+      .text("--jpeg-subsampling", "S", "420 | 422 | 444: chroma subsampling of colour JPEG output",
+            [&](const std::string& v) {
+              if (v == "420") write_options.jpeg_subsampling = platform::JpegSubsampling::k420;
+              else if (v == "422") write_options.jpeg_subsampling = platform::JpegSubsampling::k422;
+              else if (v == "444") write_options.jpeg_subsampling = platform::JpegSubsampling::k444;
+              else throw UsageError("--jpeg-subsampling: expected 420, 422 or 444, got '" + v + "'");
+            },
+            "420")
+      .flag("--quiet", "no progress on stderr (default: a line per step with its time)", &quiet)
+      .flag("--list-kernels", "the kernels of this build", &list)
+      .flag("--simd-targets", "the build architecture and the Highway SIMD targets this CPU runs", &simd)
+      .positional("IN OUT", "", [&](const std::string& v) { files.push_back(v); }, true)
+      .epilog("Exit status: 0 success, 1 bad input or failure (message on stderr), 2 usage error.");
+  if (argc < 2) throw UsageError("missing IN and OUT (see --help)");
+  if (auto rc = p.parse(argc, argv)) return *rc;
+  if (list) return list_kernels();
+  if (simd) return print_simd_targets();
   if (files.size() != 2) throw UsageError("expected IN and OUT, got " + std::to_string(files.size()) + " file argument(s)");
   if (fill_given && border.mode != Border::kConstant) throw UsageError("--fill only applies with --border constant");
   if (model && calib_arg.empty()) throw UsageError("--model only applies with --undistort");
@@ -562,6 +538,10 @@ int run(int argc, char** argv) {
   if (!kernel) {
     throw UsageError(kernel_name.empty() ? "this build has no kernels" : "unknown kernel '" + kernel_name +
                                                                               "'; known: " + kernel_names());
+  }
+  if (!remap_arg.empty()) {  // after the command line is checked: files are read only then
+    plan.remap = read_map_file(remap_arg);  // .npy (H, W, 2), PFM x y 0, or X,Y
+    validate_map(plan.remap);  // non-finite coordinates are refused here
   }
   auto log = [&](const char* fmt, auto... v) {
     if (!quiet) std::fprintf(stderr, fmt, v...);

@@ -11,6 +11,10 @@ if(TARGET rt_platform)
     SOURCES cli_platform_test.cpp
     LIBS rt_platform
     LABELS cli)
+  if(TARGET rt-warp)  # rt-warp's border default, run on a small file
+    target_compile_definitions(cli_platform_tests PRIVATE RT_WARP_EXE="$<TARGET_FILE:rt-warp>")
+    add_dependencies(cli_platform_tests rt-warp)
+  endif()
 endif()
 
 # qiwarp_cli_rule(TOOL RULE REGEX ARGS...): runs TOOL ARGS, then prints "exit <status>"; the
@@ -29,7 +33,7 @@ set(_version "[0-9]+\\.[0-9]+\\.[0-9]+ \\(Highway targets: [A-Z0-9_ ]+\\)[\r\n]+
 set(_exit2 "\\(see --help\\)[\r\n]+exit 2")
 
 # Every installed tool: --version, --help, and an unknown option is a usage error.
-foreach(tool rt-bench rt-quality qi-design meshfix-vol meshfix-check meshfix-vol-apps)
+foreach(tool rt-warp rt-camera rt-bench rt-quality qi-design meshfix-vol meshfix-check meshfix-vol-apps)
   qiwarp_cli_rule(${tool} version "${tool} ${_version}" --version)
   qiwarp_cli_rule(${tool} unknown_option "unknown option '--no-such-option'.*exit 2" --no-such-option)
   qiwarp_cli_rule(${tool} help "usage: .*-h, --help .*--version .*exit 0" --help)
@@ -89,3 +93,45 @@ qiwarp_cli_rule(meshfix-vol-apps equals_value "meshfix-vol-apps: --handle: wants
   ${_none}.mesh -o ${_none}.vtk --geodesic-from=0,1 --handle=1,2.7)
 qiwarp_cli_rule(meshfix-vol-apps trailing_text "meshfix-vol-apps: --geodesic-from: wants an integer in 0..2147483647, got '1e-4abc' ${_exit2}"
   ${_none}.mesh -o ${_none}.vtk --geodesic-from 1e-4abc)
+
+# rt-warp: the same rules, and OpenCV's names where they mean the same; no OpenCV kernel names.
+qiwarp_cli_rule(rt-warp equals_value "rt-warp: --repeat: wants an integer in 1..100000, got '2.7' ${_exit2}"
+  --rotate=12 --border=reflect101 --repeat=2.7 ${_none}.png ${_none}-out.png)
+qiwarp_cli_rule(rt-warp trailing_text "rt-warp: --rotate: wants a finite number, got '1e-4abc' ${_exit2}"
+  --rotate 1e-4abc ${_none}.png ${_none}-out.png)
+qiwarp_cli_rule(rt-warp nan "rt-warp: --alpha: wants a number in 0..1, got 'nan' ${_exit2}"
+  --undistort ${_none}.yml --alpha=nan ${_none}.png ${_none}-out.png)
+qiwarp_cli_rule(rt-warp integer_fraction "rt-warp: --threads: wants an integer in 1..256, got '2.7' ${_exit2}"
+  --threads 2.7 ${_none}.png ${_none}-out.png)
+qiwarp_cli_rule(rt-warp flag_value "rt-warp: --quiet takes no value, got '--quiet=1' ${_exit2}"
+  --quiet=1 ${_none}.png ${_none}-out.png)
+qiwarp_cli_rule(rt-warp opencv_border_names "rt-warp: --png-level: wants an integer in 0..9, got '10' ${_exit2}"
+  --border reflect --border replicate --border reflect101 --png-level 10 ${_none}.png ${_none}-out.png)
+qiwarp_cli_rule(rt-warp kernel_bicubic "rt-warp: unknown kernel 'bicubic'.*sacht-quadratic.*exit 2"
+  --kernel bicubic ${_none}.png ${_none}-out.png)
+qiwarp_cli_rule(rt-warp border_default "--border MODE .*\\[constant\\].*exit 0" --help)
+
+# rt-camera: the same rules; the warp settings' rows parse as the element's properties do.
+qiwarp_cli_rule(rt-camera equals_value "rt-camera: --frames: wants an integer in 1..[0-9]+, got '2.5' ${_exit2}"
+  --source=file:${_none}.png --border=replicate --frames=2.5)
+qiwarp_cli_rule(rt-camera trailing_text "rt-camera: --fill: wants a number in .*, got '1e-4abc' ${_exit2}"
+  --source file:${_none}.png --fill 1e-4abc)
+qiwarp_cli_rule(rt-camera nan "rt-camera: --fps: wants a number in \\(0, 10000\\], got 'nan' ${_exit2}"
+  --source file:${_none}.png --fps=nan)
+qiwarp_cli_rule(rt-camera integer_fraction "rt-camera: --threads: wants an integer in 1..256, got '2.7' ${_exit2}"
+  --threads=2.7)
+qiwarp_cli_rule(rt-camera flag_value "rt-camera: --loop takes no value, got '--loop=1' ${_exit2}" --loop=1)
+qiwarp_cli_rule(rt-camera kernel_bicubic "rt-camera: --kernel: unknown kernel 'bicubic' \\(have: .*exit 2"
+  --kernel bicubic)
+qiwarp_cli_rule(rt-camera undistort_alias "rt-camera: --threads: wants an integer .*exit 2"
+  --undistort=${_none}.yml --threads 0)
+# gray8 and grey name the same capture format; a still image repeats until --frames.
+set(_still /usr/lib/python3/dist-packages/skimage/data/camera.png)  # python3-skimage (install-deps.sh)
+if(EXISTS ${_still})
+  qiwarp_cli_rule(rt-camera still_image_repeats "rt-camera: 5 frames in .*exit 0"
+    --source file:${_still} --warp rotate:3 --frames 5 --sink null --quiet)
+endif()
+qiwarp_cli_rule(rt-camera format_gray8 "rt-camera: 2 frames in .*exit 0"
+  --source synthetic --size 320x240 --format gray8 --warp rotate:3 --frames 2 --quiet)
+qiwarp_cli_rule(rt-camera format_grey "rt-camera: 2 frames in .*exit 0"
+  --source synthetic --size 320x240 --format grey --warp rotate:3 --frames 2 --quiet)

@@ -56,3 +56,39 @@ TEST_CASE("capture formats: gray8 and grey both") {
   }
   CHECK(std::string(platform::pixel_format_name(platform::PixelFormat::kGREY)) == "grey");
 }
+
+#ifdef RT_WARP_EXE
+#include <unistd.h>
+
+#include <cstdlib>
+
+#include "platform/image_file.h"
+
+// rt-warp's border default is the live path's: constant with fill 0 (OpenCV's BORDER_CONSTANT);
+// --border half-symmetric (or OpenCV's name for it, reflect) gives the thesis's extension.
+TEST_CASE("rt-warp: border constant by default, reflect = half-symmetric") {
+  const std::string dir = "/tmp/qiwarp_cli_border_" + std::to_string(::getpid());
+  REQUIRE(std::system(("mkdir -p " + dir).c_str()) == 0);
+  rt_resample::Image<uint8_t> img(16, 8, 1);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 16; ++x) img.view().at(x, y) = uint8_t(100 + 7 * x + y);
+  platform::write_image(dir + "/in.pgm", img.view());
+  auto warp = [&](const std::string& args, const std::string& out) {
+    const std::string cmd = std::string(RT_WARP_EXE) + " --quiet --kernel bspline3 --translate 3,0 " + args + " " +
+                            dir + "/in.pgm " + dir + "/" + out;
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    return platform::read_image(dir + "/" + out);
+  };
+  const auto def = warp("", "def.pgm"), half = warp("--border half-symmetric", "half.pgm"),
+             refl = warp("--border=reflect", "refl.pgm");
+  for (int y = 0; y < 8; ++y) {
+    for (int x = 0; x < 3; ++x) {
+      CHECK(def.u8.view().at(x, y) == 0);                                   // outside: fill 0
+      CHECK(half.u8.view().at(x, y) == img.view().at(2 - x, y));            // mirrored about the edge
+      CHECK(refl.u8.view().at(x, y) == half.u8.view().at(x, y));
+    }
+    for (int x = 3; x < 16; ++x) CHECK(def.u8.view().at(x, y) == img.view().at(x - 3, y));
+  }
+  (void)std::system(("rm -rf " + dir).c_str());
+}
+#endif

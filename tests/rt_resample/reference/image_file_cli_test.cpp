@@ -268,8 +268,8 @@ TEST_CASE("rt-warp: bad input gives a clear message and a non-zero exit") {
       {in + " " + in, 2, "refusing to overwrite"},
       {in + " " + kDir + "/out.tiff", 1, "unknown image format"},
       {"--kernel nosuch " + in + " " + out, 2, "unknown kernel 'nosuch'"},
-      {"--rotate abc " + in + " " + out, 2, "not a finite number"},
-      {"--translate nan,1 " + in + " " + out, 2, "not a finite number"},
+      {"--rotate abc " + in + " " + out, 2, "wants a finite number"},
+      {"--translate nan,1 " + in + " " + out, 2, "wants a finite number"},
       {"--translate 1 " + in + " " + out, 2, "needs 2"},
       {"--resize 0x10 " + in + " " + out, 2, "positive"},
       {"--resize 99999999x99999999 " + in + " " + out, 2, "too large"},
@@ -277,7 +277,7 @@ TEST_CASE("rt-warp: bad input gives a clear message and a non-zero exit") {
       {"--affine 1,2,0,2,4,0 " + in + " " + out, 1, "singular"},
       {"--homography 0,0,0,0,0,0,0,0,0 " + in + " " + out, 1, "singular"},
       {"--border mirror " + in + " " + out, 2, "--border"},
-      {"--fill 3 " + in + " " + out, 2, "--border constant"},
+      {"--border clamp --fill 3 " + in + " " + out, 2, "--border constant"},  // constant is the default
       {"--repeat 0 " + in + " " + out, 2, "--repeat"},
       {"--undistort " + kData + "/calib/singular.yml " + in + " " + out, 1, "singular"},
       {"--undistort " + kData + "/calib/truncated.yml " + in + " " + out, 1, "line"},
@@ -406,7 +406,7 @@ TEST_CASE("rt-warp: the engine (default) against the reference path at the engin
     const Image<uint8_t>* image;
   };
   std::vector<Case> cases;
-  cases.push_back({"--rotate 7.5", kDir + "/rgb.ppm", kDir + "/rot.ppm",
+  cases.push_back({"--rotate 7.5 --border half-symmetric", kDir + "/rgb.ppm", kDir + "/rot.ppm",
                    sample_map(97, 64, projective_map(rotation(7.5, 48, 31.5), 97, 64)), half, &rgb});
   BorderSpec constant;
   constant.mode = Border::kConstant;
@@ -436,7 +436,8 @@ TEST_CASE("rt-warp: the engine (default) against the reference path at the engin
       swirl_map.y.push_back(double(float(my)));
     }
   platform::write_image(kDir + "/swirl.pfm", swirl.view());
-  cases.push_back({"--remap " + kDir + "/swirl.pfm", kDir + "/rgb.ppm", kDir + "/remap.ppm", swirl_map, half, &rgb});
+  cases.push_back({"--remap " + kDir + "/swirl.pfm --border half-symmetric", kDir + "/rgb.ppm", kDir + "/remap.ppm",
+                   swirl_map, half, &rgb});
   for (const Case& c : cases) {
     CAPTURE(c.args);
     const Run e = rt_warp("--kernel sacht-cubic " + c.args + " " + c.in + " " + c.out);

@@ -138,7 +138,7 @@ def main():
         # Refusals.
         for args, status, says in (
             (["--undistort", cal, "--balance", "0.5"], 2, "use --alpha"),
-            (["--undistort", cal, "--alpha", "1.5"], 2, "from 0 to 1"),
+            (["--undistort", cal, "--alpha", "1.5"], 2, "--alpha: wants a number in 0..1"),
             (["--alpha", "0.5"], 2, "only applies with --undistort"),
             (["--undistort", cal, "--alpha", "0", "--balance", "0"], 2, "given twice"),
         ):
