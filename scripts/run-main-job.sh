@@ -38,7 +38,7 @@ step "rt-camera: 5 rectified frames as PNG in $out/rectified" \
   "$bin/rt-camera" --source synthetic --size 1280x720 --kernel sacht-cubic --frames 5 \
   --sink "png:$out/rectified" --overwrite --quiet
 step "meshfix-vol: tet mesh inside the bundled self-intersecting coil" \
-  "$bin/meshfix-vol" tests/data/meshes/coil_small.obj -o "$out/coil.mesh" --report "$out/coil.json"
+  "$bin/meshfix-vol" tests/data/meshes/coil_small.obj -o "$out/coil.mesh" --report "$out/coil.json" --overwrite
 echo "report ($out/coil.json):"
 cat "$out/coil.json"
 echo

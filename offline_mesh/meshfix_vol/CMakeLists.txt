@@ -3,6 +3,7 @@
 # self_intersections.cpp, surface_queries.cpp) to hold CI compile time down.
 # CGAL and tetgen::tetgen: found by offline_mesh/CMakeLists.txt.
 qiwarp_add_library(meshfix_vol
+  src/atomic_output.cpp
   src/check_input.cpp
   src/cmcf_flow.cpp
   src/cotmatrix.cpp

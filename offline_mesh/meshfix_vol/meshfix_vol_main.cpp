@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "meshfix_vol/atomic_output.h"
 #include "meshfix_vol/mesh_io.h"
 #include "meshfix_vol/pipeline.h"
 #include "meshfix_vol/write_tet_mesh.h"
@@ -104,7 +105,7 @@ int main(int argc, char** argv) {
   meshfix_vol_map::MapToInputOptions map_opt;
   std::string in, out, report_path, stop_after;
   PipelineOptions opt;
-  bool binary = false, quiet = false;
+  bool binary = false, quiet = false, overwrite = false;
   long long max_elements = kDefaultMaxElements;
   cli::Parser p("meshfix-vol",
                 "meshfix-vol IN -o OUT [--report R.json] [--keep-intermediate DIR]\n"
@@ -167,6 +168,11 @@ int main(int argc, char** argv) {
                "largest number of vertices or triangles IN may have or declare (header counts are also "
                "checked against the file size before anything is read)",
                &max_elements, 1, kMaxElementsCap)
+      .flag("--overwrite",
+            "replace existing outputs (OUT, OUT.invalid.<ext>, the report, the intermediate files); without it "
+            "the run refuses to start when one exists. A stale OUT.invalid.<ext> is removed when a valid OUT is "
+            "written, and the reverse",
+            &overwrite)
       .flag("-q,--quiet", "no progress bar", &quiet)
       .epilog("exit status: 0 success, 1 invalid input or failure (no valid map: OUT.invalid.<ext>), 2 usage error.");
   if (auto rc = p.parse(argc, argv)) return *rc;
@@ -179,28 +185,51 @@ int main(int argc, char** argv) {
   if (stop_after == "surface" && !surface_ext) return usage_error("--stop-after surface writes .obj, .off, .ply or .stl");
   if (stop_after == "tets" && !tet_ext) return usage_error("--stop-after tets writes .mesh, .msh, .vtk, .node or .ele");
   if (omega && !tet_ext) return usage_error("the tet mesh output is .mesh, .msh, .vtk, .node or .ele");
-  // Never overwrite the input (also not through the .node/.ele/.face siblings, the report or
-  // the place a failed map's best attempt would go).
+  // Every file this run may write: OUT (and its .node/.ele/.face siblings), the best attempt
+  // OUT.invalid.<ext>, the report, the --keep-intermediate files.
   const std::string invalid_out = meshfix_vol_map::invalid_output_path(out);
-  std::vector<std::string> outputs = written_files(out);
-  if (omega)
-    for (const std::string& o : written_files(invalid_out)) outputs.push_back(o);
+  const std::vector<std::string> out_files = written_files(out);
+  const std::vector<std::string> invalid_files = omega ? written_files(invalid_out) : std::vector<std::string>{};
+  std::vector<std::string> outputs = out_files;
+  outputs.insert(outputs.end(), invalid_files.begin(), invalid_files.end());
   if (!report_path.empty()) outputs.push_back(report_path);
+  std::vector<std::string> intermediates;
+  if (!opt.keep_intermediate.empty()) {
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(opt.keep_intermediate, ec)) {
+      const std::string name = e.path().filename().string();
+      if (name == "u0.obj" || name == "vtstar.obj" ||
+          (name.rfind("phi_", 0) == 0 && name.size() > 8 && name.compare(name.size() - 4, 4, ".obj") == 0))
+        intermediates.push_back(e.path().string());
+    }
+  }
+  // Never overwrite the input (also not through a sibling, the report or the best attempt).
   for (const std::string& o : outputs)
     if (same_file(in, o)) return usage_error("output " + o + " is the input file; refusing to overwrite it");
+  for (const std::string& o : intermediates)
+    if (same_file(in, o)) return usage_error("intermediate file " + o + " is the input file; refusing to overwrite it");
+  // Existing outputs are kept unless --overwrite.
+  if (!overwrite) {
+    std::vector<std::string> existing;
+    for (const std::string& o : outputs)
+      if (std::filesystem::exists(o)) existing.push_back(o);
+    if (!intermediates.empty()) existing.push_back(opt.keep_intermediate + "/" + std::filesystem::path(intermediates[0]).filename().string());
+    if (!existing.empty())
+      return usage_error(existing.front() + " exists" +
+                         (existing.size() > 1 ? " (and " + std::to_string(existing.size() - 1) + " more output files)" : "") +
+                         "; pass --overwrite to replace it");
+  }
+  meshfix_vol::install_interrupt_cleanup();
+  if (overwrite)  // a rerun may write fewer phi_NNNN.obj: none of an earlier run's is kept
+    for (const std::string& o : intermediates) std::remove(o.c_str());
 
   PipelineState state;
-  try {
-    read_mesh(in, state.V0, state.F, max_elements);
-  } catch (const MeshIoError& e) {
-    std::fprintf(stderr, "meshfix-vol: %s\n", e.what());
-    return 1;
-  }
-  ProgressBar bar(!quiet);
+  PipelineReport& r = state.report;
   Pipeline pipeline = Pipeline::standard(opt, omega ? "tets" : stop_after);
   // Ω and its independent check: the map is accepted only when both say valid.
   meshfix_vol_map::MapToInputResult map;
   meshfix_vol_map::VolumeMeshCheck verdict;
+  bool omega_ran = false;
   if (omega)
     pipeline.add({"omega", [&](PipelineState& s, const ProgressFn& progress) {
                     meshfix_vol_map::MapToInputOptions mo = map_opt;
@@ -211,6 +240,7 @@ int main(int argc, char** argv) {
                       if (progress) progress("omega", homotopy_fraction(line), line);
                     };
                     map = meshfix_vol_map::map_to_input(s.TV, s.TT, s.V0, s.F, mo);
+                    omega_ran = true;
                     s.report.omega_seconds = map.seconds;
                     verdict = meshfix_vol_map::check_volume_mesh(map.TV, map.T, s.V0, s.F);
                     s.report.tets = static_cast<int>(map.T.rows());
@@ -219,29 +249,119 @@ int main(int argc, char** argv) {
                     s.report.min_dihedral_deg = verdict.min_dihedral_deg;
                     s.report.max_boundary_deviation = verdict.max_boundary_deviation;
                   }});
-  std::string written;  // where a failed map's best attempt went ("" = nowhere)
+  ProgressBar bar(!quiet);
+  int rc = 0;
+  bool read_ok = false;
   try {
+    read_mesh(in, state.V0, state.F, max_elements);
+    read_ok = true;
     pipeline.run(
         state, [&](const std::string& s, double f, const std::string& n) { bar.update(s, f, n); },
         [&](const std::string& s, double sec) { bar.done(s, sec); });
-    if (stop_after == "surface") {
-      write_mesh(out, state.U0, state.F, binary);
-    } else if (stop_after == "tets") {
-      write_tet_mesh(out, state.TV, state.TT, state.F);
-    } else if (map.valid && verdict.valid) {
-      write_tet_mesh(out, map.TV, map.T, state.F);
-    } else if (map.T.rows() > 0) {
-      write_tet_mesh(invalid_out, map.TV, map.T, state.F);
-      written = invalid_out;
-    }
+    r.status = omega ? "valid" : "written";
+  } catch (const MeshIoError& e) {
+    r.status = "unreadable";
+    r.message = e.what();
+    std::fprintf(stderr, "meshfix-vol: %s\n", e.what());
+    rc = 1;
   } catch (const InvalidInput& e) {
+    r.status = "invalid_input";
+    r.message = e.what();
     std::fprintf(stderr, "\nmeshfix-vol: invalid input %s: %s\n", in.c_str(), e.what());
-    return 1;
+    rc = 1;
   } catch (const std::exception& e) {
+    r.status = "failed";
+    r.message = e.what();
     std::fprintf(stderr, "\nmeshfix-vol: %s\n", e.what());
+    rc = 1;
+  }
+  // Stage outcomes: the completed ones are in stage_seconds, the next one (if any) failed.
+  const size_t completed = r.stage_seconds.size();
+  for (size_t i = 0; i < pipeline.stages().size(); ++i) {
+    const std::string& name = pipeline.stages()[i].name;
+    std::string outcome = i < completed ? "ok" : (i == completed && read_ok && rc != 0) ? "failed" : "not run";
+    if (outcome == "failed") r.failed_stage = name;
+    r.stage_outcomes.emplace_back(name, outcome);
+  }
+  if (!read_ok) r.failed_stage = "read";
+  const bool map_failed = rc == 0 && omega && !(map.valid && verdict.valid);
+  std::string why;
+  if (map_failed) {
+    why = map.message;
+    if (why.empty()) {  // the map claimed success, the independent check disagrees
+      why = "the validator rejected the map";
+      for (const std::string& e : verdict.errors) why += "; " + e;
+    }
+    r.status = "no_valid_map";
+    r.failed_stage = "omega";
+    r.message = "no valid volumetric map: " + why;
+    r.stage_outcomes.back().second = "no valid map";
+    rc = 1;
+  }
+  if (omega_ran) {
+    std::string j = "{\"valid\": " + std::string(map.valid ? "true" : "false") +
+                    ", \"validator_valid\": " + (verdict.valid ? "true" : "false") +
+                    ", \"path\": " + (map.path.empty() ? "null" : json_text(map.path)) +
+                    ", \"steps\": " + std::to_string(map.steps) +
+                    ", \"slim_iterations\": " + std::to_string(map.slim_iterations) +
+                    ", \"refinements\": " + std::to_string(map.refinements) +
+                    ", \"s_reached\": " + std::to_string(map.reached) +
+                    ", \"inverted\": " + std::to_string(map.inverted) +
+                    ", \"seconds\": " + std::to_string(map.seconds) +
+                    ", \"reason\": " + json_text(map_failed ? why : map.message) + "}";
+    r.omega_json = j;
+  }
+
+  // Outputs: each file to a temporary file beside it, then all renamed into place together at
+  // the end, so a failed write, a failed report or an interrupt leaves none of them behind.
+  std::vector<std::pair<std::string, std::string>> pending;  // temporary -> final
+  std::vector<std::string> produced;                          // the final paths of this run
+  auto stage_tet = [&](const std::string& final_path, const Eigen::MatrixXd& TV, const Eigen::MatrixXi& TT) {
+    const std::string tmp = make_temp_path(final_path);
+    const std::vector<std::string> tmps = written_files(tmp), finals = written_files(final_path);
+    for (const std::string& t : tmps)
+      if (t != tmp) track_temp(t);  // the .ele/.face siblings of a temporary .node
+    write_tet_mesh(tmp, TV, TT, state.F);
+    for (size_t k = 0; k < tmps.size(); ++k) pending.emplace_back(tmps[k], finals[k]);
+  };
+  std::string best_attempt;
+  try {
+    if (rc == 0 && stop_after == "surface") {
+      const std::string tmp = make_temp_path(out);
+      write_mesh(tmp, state.U0, state.F, binary);
+      pending.emplace_back(tmp, out);
+    } else if (rc == 0 && stop_after == "tets") {
+      stage_tet(out, state.TV, state.TT);
+    } else if (rc == 0 && omega) {
+      stage_tet(out, map.TV, map.T);
+    } else if (map_failed && map.T.rows() > 0) {
+      stage_tet(invalid_out, map.TV, map.T);
+      best_attempt = invalid_out;
+    }
+    for (const auto& [t, f] : pending) r.written.push_back(f);
+    if (!report_path.empty()) {
+      const std::string tmp = make_temp_path(report_path);
+      pending.emplace_back(tmp, report_path);
+      write_file_atomically(tmp, report_json(r), report_path);
+    }
+    for (const auto& [t, f] : pending) {
+      commit_temp(t, f);
+      produced.push_back(f);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "meshfix-vol: %s; nothing written\n", e.what());
+    for (const auto& [t, f] : pending) remove_temp(t);
+    for (const std::string& f : produced) std::remove(f.c_str());
+    remove_all_temps();
     return 1;
   }
-  const PipelineReport& r = state.report;
+  // With --overwrite, what an earlier run left at OUT, OUT.invalid.<ext> or R and this run did
+  // not produce is removed: a valid OUT never stands beside a stale best attempt, nor the reverse.
+  if (overwrite)
+    for (const std::string& o : outputs)
+      if (std::find(produced.begin(), produced.end(), o) == produced.end()) std::remove(o.c_str());
+  if (rc != 0 && !map_failed) return rc;
+
   std::fprintf(stderr,
                "%d faces, %d intersecting pairs; flow: %d steps (phi %.3f s, %.0f pairs/s detection), "
                "psi %.3f s (%d contact re-solves)\n"
@@ -251,7 +371,6 @@ int main(int argc, char** argv) {
                r.contact_rounds, r.area_log_ratio_median, r.area_log_ratio_p99, r.vtstar_area_log_ratio_median,
                r.vtstar_area_log_ratio_p99, r.hausdorff_u0, r.hausdorff_vtstar, r.bbox_diagonal);
   if (stop_after == "tets") std::fprintf(stderr, "%d tets, %d vertices, %d flipped\n", r.tets, r.tet_vertices, r.flipped);
-  const bool map_failed = omega && !(map.valid && verdict.valid);
   if (omega)
     std::fprintf(stderr,
                  "omega %.3f s (%s path, %d steps, %d SLIM iterations, %d refinements): %d tets, %d vertices, "
@@ -261,28 +380,15 @@ int main(int argc, char** argv) {
                  r.tet_vertices, r.flipped, verdict.min_dihedral_deg,
                  map.valid ? map.min_dihedral_before_deg : verdict.min_dihedral_deg, verdict.max_boundary_deviation);
   if (map_failed) {
-    std::string why = map.message;
-    if (why.empty()) {  // the map claimed success, the independent check disagrees
-      why = "the validator rejected the map";
-      for (const std::string& e : verdict.errors) why += "; " + e;
-    }
     std::fprintf(stderr, "meshfix-vol: no valid volumetric map: %s\n", why.c_str());
     // With --allow-negative-winding the failure is certain, not a matter of budget (the map says
     // why: no tet mesh with positive tets has a boundary enclosing negative winding).
     const bool impossible = r.input.min_winding < 0;
-    if (!written.empty())
-      std::fprintf(stderr, "meshfix-vol: best attempt written to %s (not to %s)%s\n", written.c_str(), out.c_str(),
+    if (!best_attempt.empty())
+      std::fprintf(stderr, "meshfix-vol: best attempt written to %s (not to %s)%s\n", best_attempt.c_str(), out.c_str(),
                    impossible || map.message.find("budget") == std::string::npos
                        ? ""
                        : "; try a larger --omega-seconds");
   }
-  if (!report_path.empty()) {
-    std::ofstream rep(report_path);
-    rep << report_json(r);
-    if (!rep) {
-      std::fprintf(stderr, "meshfix-vol: cannot write report %s\n", report_path.c_str());
-      return 1;
-    }
-  }
-  return map_failed ? 1 : 0;
+  return rc;
 }

@@ -33,7 +33,7 @@ set_tests_properties(meshfix_vol_cli_refuses_overwrite PROPERTIES LABELS meshfix
   PASS_REGULAR_EXPRESSION "is the input file; refusing to overwrite")
 add_test(NAME meshfix_vol_cli_tets
   COMMAND meshfix-vol ${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj -o ${_mf_data}/coil.vtk
-          --stop-after tets --report ${_mf_data}/coil.json -q)
+          --stop-after tets --report ${_mf_data}/coil.json -q --overwrite)  # reruns into its outputs
 set_tests_properties(meshfix_vol_cli_tets PROPERTIES LABELS meshfix_vol
   PASS_REGULAR_EXPRESSION "tets, [0-9]+ vertices, 0 flipped")
 
@@ -147,3 +147,10 @@ add_test(NAME meshfix_vol_cli_far_vertex
           "-DABSENT=${_mf_data}/far.mesh;${_mf_data}/far.invalid.mesh"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bounded.cmake)
 set_tests_properties(meshfix_vol_cli_far_vertex PROPERTIES LABELS meshfix_vol)
+
+# Issues #16/#17: atomic, non-destructive outputs and a report for every run (cli_outputs.cmake).
+add_test(NAME meshfix_vol_cli_outputs
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol>
+          -DIN=${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj -DBAD=${_mf_bad}/far_vertex.off
+          -DDIR=${_mf_data}/outputs -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_outputs.cmake)
+set_tests_properties(meshfix_vol_cli_outputs PROPERTIES LABELS meshfix_vol)

@@ -1,6 +1,8 @@
 #include <Eigen/Dense>
 #include "meshfix_vol/mesh_io.h"
 
+#include "meshfix_vol/atomic_output.h"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -488,12 +490,8 @@ void read_stl(const std::string& path, Builder& b) {
 }
 
 // ---- writers ----
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) fail(path, "cannot open for writing");
-  out << text;
-  if (!out) fail(path, "write failed");
-}
+// Through a temporary file beside `path` and a rename: never a partial file (atomic_output.h).
+void write_text(const std::string& path, const std::string& text) { write_file_atomically(path, text); }
 
 std::string num(double v) {
   char buf[32];

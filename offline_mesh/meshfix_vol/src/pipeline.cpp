@@ -146,6 +146,40 @@ void Pipeline::run(PipelineState& state, const ProgressFn& progress,
   }
 }
 
+std::string json_text(const std::string& in) {
+  // Quoted JSON string; bytes that are not well-formed UTF-8 become U+FFFD (a path or message
+  // may hold a file's raw bytes).
+  std::string o = "\"";
+  for (size_t i = 0; i < in.size();) {
+    const unsigned char c = static_cast<unsigned char>(in[i]);
+    size_t len = c < 0x80 ? 1 : (c >= 0xC2 && c <= 0xDF) ? 2 : (c >= 0xE0 && c <= 0xEF) ? 3
+               : (c >= 0xF0 && c <= 0xF4) ? 4 : 0;
+    bool ok = len > 0 && i + len <= in.size();
+    for (size_t k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(in[i + k]) & 0xC0) == 0x80;
+    if (ok && len > 1) {
+      const unsigned char d = static_cast<unsigned char>(in[i + 1]);
+      ok = !((c == 0xE0 && d < 0xA0) || (c == 0xED && d > 0x9F) || (c == 0xF0 && d < 0x90) || (c == 0xF4 && d > 0x8F));
+    }
+    if (!ok) {
+      o += "\xEF\xBF\xBD";
+      ++i;
+      continue;
+    }
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += static_cast<char>(c);
+    } else if (c < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+    } else {
+      o.append(in, i, len);
+    }
+    i += len;
+  }
+  return o + "\"";
+}
+
 std::string report_json(const PipelineReport& r) {
   std::ostringstream s;
   s.precision(10);
@@ -195,7 +229,19 @@ std::string report_json(const PipelineReport& r) {
   s << "  \"stage_seconds\": {";
   for (size_t i = 0; i < r.stage_seconds.size(); ++i)
     s << (i ? ", " : "") << "\"" << r.stage_seconds[i].first << "\": " << num(r.stage_seconds[i].second);
-  s << "}\n}\n";
+  s << "},\n";
+  s << "  \"status\": " << json_text(r.status) << ",\n";
+  s << "  \"failed_stage\": " << (r.failed_stage.empty() ? "null" : json_text(r.failed_stage)) << ",\n";
+  s << "  \"message\": " << json_text(r.message) << ",\n";
+  s << "  \"stages\": [";
+  for (size_t i = 0; i < r.stage_outcomes.size(); ++i)
+    s << (i ? ", " : "") << "{\"name\": " << json_text(r.stage_outcomes[i].first)
+      << ", \"outcome\": " << json_text(r.stage_outcomes[i].second) << "}";
+  s << "],\n";
+  s << "  \"written\": [";
+  for (size_t i = 0; i < r.written.size(); ++i) s << (i ? ", " : "") << json_text(r.written[i]);
+  s << "],\n";
+  s << "  \"omega\": " << (r.omega_json.empty() ? "null" : r.omega_json) << "\n}\n";
   return s.str();
 }
 

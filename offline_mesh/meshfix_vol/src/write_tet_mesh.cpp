@@ -5,16 +5,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "meshfix_vol/atomic_output.h"
 #include "meshfix_vol/mesh_io.h"
 
 namespace meshfix_vol {
 namespace {
-void save(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw MeshIoError(path + ": cannot open for writing");
-  out << text;
-  if (!out) throw MeshIoError(path + ": write failed");
-}
+// Through a temporary file beside `path` and a rename: never a partial file (atomic_output.h).
+void save(const std::string& path, const std::string& text) { write_file_atomically(path, text); }
 std::string xyz(const Eigen::MatrixXd& V, Eigen::Index i) {
   char b[96];
   std::snprintf(b, sizeof b, "%.17g %.17g %.17g", V(i, 0), V(i, 1), V(i, 2));

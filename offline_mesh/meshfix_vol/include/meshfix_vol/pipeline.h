@@ -57,6 +57,15 @@ struct PipelineReport {
   int registrations_dropped = 0;
   double margin = 0, min_separation_u0 = 0;       // input units
   std::vector<std::pair<std::string, double>> stage_seconds;
+  // The run's outcome, filled by the tool (meshfix-vol writes a report for every run):
+  // status "valid" | "written" (--stop-after) | "no_valid_map" | "invalid_input" | "unreadable" |
+  // "failed"; the stage that failed or rejected (empty when none), the message, each stage's
+  // outcome in order ("ok", "failed", "no valid map", "not run"), the files written, and the Ω
+  // stage's details as a ready JSON object (path, steps, refinements, s reached, reason ...).
+  std::string status, failed_stage, message;
+  std::vector<std::pair<std::string, std::string>> stage_outcomes;
+  std::vector<std::string> written;
+  std::string omega_json;  // "" = null
 };
 
 struct PipelineState {
@@ -100,6 +109,8 @@ class Pipeline {
 // hausdorff_vtstar, flipped, then the extra statistics, min_dihedral_deg, max_boundary_deviation
 // and stage_seconds).
 std::string report_json(const PipelineReport& report);
+// A quoted JSON string (escapes; invalid UTF-8 replaced by U+FFFD).
+std::string json_text(const std::string& text);
 
 // Median and 99th percentile of |log(A / A0)| per face.
 std::pair<double, double> area_log_ratio_stats(const Eigen::MatrixXd& V, const Eigen::MatrixXd& V0,
