@@ -1,6 +1,8 @@
 #include "platform/image_file.h"
 
+#include <fcntl.h>
 #include <png.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <turbojpeg.h>
 #include <unistd.h>
@@ -345,10 +347,36 @@ ImageFile read_pfm(const std::string& path, std::FILE* f, int channels, const Re
   return out;
 }
 
+// The temporary file of the write in progress, for the signal handler: a fixed buffer and a flag,
+// read there with async-signal-safe calls only (unlink).
+char g_temp_path[4096];
+volatile sig_atomic_t g_temp_set = 0;
+
+struct TempRegistration {
+  explicit TempRegistration(const std::string& tmp) {
+    g_temp_set = 0;
+    if (tmp.size() >= sizeof g_temp_path) return;
+    std::memcpy(g_temp_path, tmp.c_str(), tmp.size() + 1);
+    g_temp_set = 1;
+  }
+  ~TempRegistration() { g_temp_set = 0; }
+  TempRegistration(const TempRegistration&) = delete;
+  TempRegistration& operator=(const TempRegistration&) = delete;
+};
+
+void remove_temp_and_die(int sig) {
+  if (g_temp_set) ::unlink(g_temp_path);
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+std::string temp_path_for(const std::string& path) { return path + ".tmp-" + std::to_string(::getpid()); }
+
 // Writes through a temporary file in the same directory, renamed over `path` when complete.
 template <typename Fn>
 void write_atomically(const std::string& path, Fn&& write_body) {
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+  const std::string tmp = temp_path_for(path);
+  const TempRegistration registered(tmp);
   {
     File f(tmp, "wb");
     if (!f.f) fail(path, std::string("cannot create (") + std::strerror(errno) + ")");
@@ -469,6 +497,22 @@ void write_integer(const std::string& path, rt_resample::ImageView<const T> v, c
 
 }  // namespace
 
+void check_writable(const std::string& path) {
+  (void)file_format_for(path);
+  const std::string tmp = temp_path_for(path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) fail(path, std::string("cannot create (") + std::strerror(errno) + ")");
+  ::close(fd);
+  ::unlink(tmp.c_str());
+}
+
+void remove_temp_file_on_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = remove_temp_and_die;
+  sigemptyset(&sa.sa_mask);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &sa, nullptr);
+}
+
 FileFormat file_format_for(const std::string& path) {
   const std::string e = lower_extension(path);
   if (e == "png") return FileFormat::kPng;
@@ -531,7 +575,7 @@ ImageFile read_image(const std::string& path, const ReadLimits& limits) {
   fail(path, "not a PNG, JPEG, binary PGM/PPM (P5/P6) or PFM file");
 }
 
-bool read_image_size(const std::string& path, int* width, int* height) {
+bool read_image_size(const std::string& path, int* width, int* height, const ReadLimits& limits) {
   File f(path, "rb");
   if (!f.f) return false;
   unsigned char head[24] = {};
@@ -539,7 +583,7 @@ bool read_image_size(const std::string& path, int* width, int* height) {
   if (got == sizeof head && !png_sig_cmp(head, 0, 8) && std::memcmp(head + 12, "IHDR", 4) == 0) {
     auto be32 = [&](int o) { return (uint32_t(head[o]) << 24) | (uint32_t(head[o + 1]) << 16) | (uint32_t(head[o + 2]) << 8) | head[o + 3]; };
     const uint32_t w = be32(16), h = be32(20);
-    if (w == 0 || h == 0 || w > (1u << 24) || h > (1u << 24)) return false;
+    if (w == 0 || h == 0 || w > (1u << 24) || h > (1u << 24) || (long long)w * h > limits.max_pixels) return false;
     *width = int(w), *height = int(h);
     return true;
   }
@@ -552,7 +596,7 @@ bool read_image_size(const std::string& path, int* width, int* height) {
     int w = 0, h = 0, sub = 0, cs = 0;
     if (!tj.h || tjDecompressHeader3(tj.h, bytes.data(), static_cast<unsigned long>(bytes.size()), &w, &h, &sub, &cs) != 0)
       return false;
-    if (w <= 0 || h <= 0) return false;
+    if (w <= 0 || h <= 0 || (long long)w * h > limits.max_pixels) return false;
     *width = w, *height = h;
     return true;
   }

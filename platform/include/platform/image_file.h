@@ -60,8 +60,8 @@ void require_finite_samples(const ImageFile& image, const std::string& path);
 
 // The width and height from a PNG or JPEG file's header, without decoding it (lets a caller
 // prepare work for the size while the image decodes); false when the file is not one of those or
-// its header is unreadable (read_image then gives the reason).
-bool read_image_size(const std::string& path, int* width, int* height);
+// its header is unreadable or the size is over `limits` (read_image then gives the reason).
+bool read_image_size(const std::string& path, int* width, int* height, const ReadLimits& limits = {});
 
 enum class JpegSubsampling { k420, k422, k444 };
 const char* jpeg_subsampling_name(JpegSubsampling s);  // "420", "422", "444"
@@ -87,6 +87,17 @@ void write_image(const std::string& path, rt_resample::ImageView<const uint16_t>
                  const WriteOptions& options = {});
 void write_image(const std::string& path, rt_resample::ImageView<const float> image,
                  const WriteOptions& options = {});
+
+// Checks before any work that `path` can be written: a known extension and a folder where the
+// temporary file can be created (a probe OUT.tmp-PID is created and removed at once). Throws
+// std::runtime_error naming the path and the reason (no such folder, permission denied, read-only
+// file system).
+void check_writable(const std::string& path);
+
+// Installs SIGINT, SIGTERM and SIGHUP handlers that remove the temporary file of the write in
+// progress (OUT.tmp-PID; with several concurrent writes, the latest), then die of the signal as
+// before. For command-line tools that take no other action on these signals (rt-warp).
+void remove_temp_file_on_signals();
 
 // Largest width * height * channels write_image accepts (1 GiB of float samples).
 constexpr long long kMaxImageSamples = 1LL << 28;

@@ -224,6 +224,16 @@ TEST_CASE("image samples: PGM above maxval refused; NaN in a PFM found by the sh
   }
 }
 
+TEST_CASE("outputs: check_writable probes the folder before any work and leaves nothing") {
+  Dir d;
+  CHECK_THROWS_WITH_AS(platform::check_writable(kDir + "/no-such-folder/out.png"),
+                       doctest::Contains("cannot create (No such file or directory)"), std::runtime_error);
+  CHECK_THROWS_WITH_AS(platform::check_writable(kDir + "/out.tiff"), doctest::Contains("unknown image format"),
+                       std::runtime_error);
+  CHECK_NOTHROW(platform::check_writable(kDir + "/out.png"));
+  CHECK(nothing_written(kDir + "/out.png"));
+}
+
 TEST_CASE("projective warps: singularity is relative to the rows, not to the largest entry") {
   CHECK_NOTHROW(rt_resample::inverse(rt_resample::translation(10001, 0)));
   CHECK_NOTHROW(rt_resample::inverse(rt_resample::translation(1e9, -1e9)));
