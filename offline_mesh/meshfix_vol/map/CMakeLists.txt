@@ -35,7 +35,7 @@ qiwarp_target_warnings(meshfix-check)
 
 # The applications of §5.5 as a tool (heat-method geodesics, biharmonic weights, --demo).
 add_executable(meshfix-vol-apps tools/meshfix_vol_apps_main.cpp)
-target_link_libraries(meshfix-vol-apps PRIVATE meshfix_vol_map rt_resample)  # rt_resample/cli.h
+target_link_libraries(meshfix-vol-apps PRIVATE meshfix_vol_map meshfix_vol rt_resample)  # rt_resample/cli.h; meshfix_vol: atomic_output.h
 qiwarp_target_warnings(meshfix-vol-apps)
 qiwarp_install_programs(meshfix-check meshfix-vol-apps)
 

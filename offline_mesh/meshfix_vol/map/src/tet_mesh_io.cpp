@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "meshfix_vol/atomic_output.h"
 #include "text_tokens.h"
 
 namespace meshfix_vol_map {
@@ -502,14 +503,12 @@ bool read_tet_mesh(const std::string& path, Eigen::MatrixXd& TV, Eigen::MatrixXi
   return read_vtk(path, text, TV, T, error);
 }
 
-bool write_tet_mesh(const std::string& path, const Eigen::MatrixXd& TV, const Eigen::MatrixXi& T,
-                    std::string& error, const PointFields& fields) {
+namespace {
+// Writes the format of `path`'s extension to main_path (and, for .node, ele_path).
+bool write_files(const std::string& path, const std::string& main_path, const std::string& ele_path,
+                 const Eigen::MatrixXd& TV, const Eigen::MatrixXi& T, std::string& error,
+                 const PointFields& fields) {
   const std::string ext = detail::extension_of(path);
-  if (ext != "mesh" && ext != "msh" && ext != "vtk" && ext != "node") {
-    error = path + ": unknown tet mesh extension '." + ext + "' (use .mesh, .msh, .vtk or .node)";
-    return false;
-  }
-  const std::string main_path = path;
   File f(std::fopen(main_path.c_str(), "wb"));
   if (!f) return error = main_path + ": cannot write", false;
   const Eigen::Index nv = TV.rows(), nt = T.rows();
@@ -571,7 +570,7 @@ bool write_tet_mesh(const std::string& path, const Eigen::MatrixXd& TV, const Ei
       std::fputc('\n', f.get());
     }
     if (!finish(f, main_path, error)) return false;
-    const std::string ele = path.substr(0, path.size() - 5) + ".ele";
+    const std::string& ele = ele_path;
     f.reset(std::fopen(ele.c_str(), "wb"));
     if (!f) return error = ele + ": cannot write", false;
     std::fprintf(f.get(), "%ld 4 0\n", long(nt));
@@ -580,6 +579,47 @@ bool write_tet_mesh(const std::string& path, const Eigen::MatrixXd& TV, const Ei
     return finish(f, ele, error);
   }
   return finish(f, main_path, error);
+}
+}  // namespace
+
+bool write_tet_mesh(const std::string& path, const Eigen::MatrixXd& TV, const Eigen::MatrixXi& T,
+                    std::string& error, const PointFields& fields) {
+  const std::string ext = detail::extension_of(path);
+  if (ext != "mesh" && ext != "msh" && ext != "vtk" && ext != "node") {
+    error = path + ": unknown tet mesh extension '." + ext + "' (use .mesh, .msh, .vtk or .node)";
+    return false;
+  }
+  // Through temporary files beside the targets and renames (meshfix_vol/atomic_output.h): a
+  // failed write leaves no partial file, an interrupt (with install_interrupt_cleanup) none.
+  const std::string ele = ext == "node" ? path.substr(0, path.size() - 5) + ".ele" : "";
+  std::string tmp, tmp_ele;
+  try {
+    tmp = meshfix_vol::make_temp_path(path);
+    if (!ele.empty()) tmp_ele = meshfix_vol::make_temp_path(ele);
+  } catch (const std::exception& e) {
+    if (!tmp.empty()) meshfix_vol::remove_temp(tmp);
+    return error = e.what(), false;
+  }
+  auto cleanup = [&] {
+    meshfix_vol::remove_temp(tmp);
+    if (!tmp_ele.empty()) meshfix_vol::remove_temp(tmp_ele);
+  };
+  if (!write_files(path, tmp, tmp_ele, TV, T, error, fields)) {
+    cleanup();
+    // Name the target, not the temporary file.
+    for (const auto& [t, p] : {std::pair{tmp, path}, {tmp_ele, ele}})
+      if (!t.empty())
+        for (size_t at; (at = error.find(t)) != std::string::npos;) error.replace(at, t.size(), p);
+    return false;
+  }
+  try {
+    if (!tmp_ele.empty()) meshfix_vol::commit_temp(tmp_ele, ele);
+    meshfix_vol::commit_temp(tmp, path);
+  } catch (const std::exception& e) {
+    cleanup();
+    return error = e.what(), false;
+  }
+  return true;
 }
 
 }  // namespace meshfix_vol_map

@@ -9,8 +9,10 @@
 #include <limits>
 #include <string>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <vector>
 
+#include "meshfix_vol/atomic_output.h"
 #include "meshfix_vol_map/bent_bar.h"
 #include "meshfix_vol_map/biharmonic_weights.h"
 #include "meshfix_vol_map/check_volume_mesh.h"
@@ -39,13 +41,28 @@ std::vector<int> vertex_list(const std::string& text) {
   }
 }
 
-bool write_off(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
-  FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) return false;
-  std::fprintf(f, "OFF\n%ld %ld 0\n", long(V.rows()), long(F.rows()));
-  for (Eigen::Index i = 0; i < V.rows(); ++i) std::fprintf(f, "%.17g %.17g %.17g\n", V(i, 0), V(i, 1), V(i, 2));
-  for (Eigen::Index i = 0; i < F.rows(); ++i) std::fprintf(f, "3 %d %d %d\n", F(i, 0), F(i, 1), F(i, 2));
-  return std::fclose(f) == 0;
+bool write_off(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, std::string& error) {
+  std::string s = "OFF\n" + std::to_string(V.rows()) + " " + std::to_string(F.rows()) + " 0\n";
+  char b[96];
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    std::snprintf(b, sizeof b, "%.17g %.17g %.17g\n", V(i, 0), V(i, 1), V(i, 2));
+    s += b;
+  }
+  for (Eigen::Index i = 0; i < F.rows(); ++i)
+    s += "3 " + std::to_string(F(i, 0)) + " " + std::to_string(F(i, 1)) + " " + std::to_string(F(i, 2)) + "\n";
+  try {
+    meshfix_vol::write_file_atomically(path, s);  // temporary file + rename: never a partial file
+  } catch (const std::exception& e) {
+    return error = e.what(), false;
+  }
+  return true;
+}
+
+// The first of `paths` that exists ("" when none): outputs are kept unless --overwrite.
+std::string first_existing(const std::vector<std::string>& paths) {
+  for (const std::string& p : paths)
+    if (::access(p.c_str(), F_OK) == 0) return p;
+  return "";
 }
 
 int demo(const std::string& dir) {
@@ -91,7 +108,7 @@ int demo(const std::string& dir) {
   PointFields fg{{"geodesic_distance", g}, {"biharmonic_start", GW.col(0)}, {"biharmonic_end", GW.col(1)}};
   if (!write_tet_mesh(dir + "/omega.vtk", r.TV, r.T, error, fo) ||
       !write_tet_mesh(dir + "/glued.vtk", GV, GT, error, fg) ||
-      !write_tet_mesh(dir + "/omega.mesh", r.TV, r.T, error) || !write_off(dir + "/bar.off", V0, bar.F)) {
+      !write_tet_mesh(dir + "/omega.mesh", r.TV, r.T, error) || !write_off(dir + "/bar.off", V0, bar.F, error)) {
     std::fprintf(stderr, "meshfix-vol-apps: %s\n", error.empty() ? "cannot write" : error.c_str());
     return 1;
   }
@@ -114,6 +131,7 @@ int demo(const std::string& dir) {
 
 int main(int argc, char** argv) {
   std::string mesh, out, demo_dir;
+  bool overwrite = false;
   std::vector<int> sources;
   std::vector<std::vector<int>> handles;
   rt_resample::cli::Parser p("meshfix-vol-apps",
@@ -135,11 +153,17 @@ int main(int argc, char** argv) {
             "DIR/omega.vtk, DIR/glued.vtk, DIR/bar.off, DIR/omega.mesh; prints the distances between the ends "
             "as JSON",
             &demo_dir)
-      .epilog("Exit status: 0 done, 1 computation failed, 2 bad usage or unreadable input.");
+      .flag("--overwrite", "replace existing output files (without it the tool refuses to start, exit 2)", &overwrite)
+      .epilog("Outputs are written through temporary files and renamed: never a partial file.\n"
+              "Exit status: 0 done, 1 computation failed, 2 bad usage, unreadable input or an existing output.");
   if (auto rc = p.parse(argc, argv)) return *rc;
   if (!demo_dir.empty()) {
     if (!mesh.empty() || !out.empty() || !sources.empty() || !handles.empty())
       return p.usage_error("--demo takes no MESH, -o, --geodesic-from or --handle");
+    const std::string existing = first_existing({demo_dir + "/omega.vtk", demo_dir + "/glued.vtk",
+                                                 demo_dir + "/omega.mesh", demo_dir + "/bar.off"});
+    if (!overwrite && !existing.empty()) return p.usage_error(existing + " exists; pass --overwrite to replace it");
+    meshfix_vol::install_interrupt_cleanup();
     return demo(demo_dir);
   }
   if (mesh.empty() || out.empty() || (sources.empty() && handles.empty()))
@@ -148,6 +172,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "meshfix-vol-apps: -o would overwrite the input %s\n", mesh.c_str());
     return 2;
   }
+  {
+    std::vector<std::string> outs{out};
+    const size_t dot = out.find_last_of('.');
+    if (dot != std::string::npos && out.compare(dot, std::string::npos, ".node") == 0)
+      outs.push_back(out.substr(0, dot) + ".ele");
+    const std::string existing = first_existing(outs);
+    if (!overwrite && !existing.empty()) return p.usage_error(existing + " exists; pass --overwrite to replace it");
+  }
+  meshfix_vol::install_interrupt_cleanup();
   Eigen::MatrixXd TV;
   Eigen::MatrixXi T;
   std::string error;
