@@ -37,6 +37,24 @@ mkdir -p "$out/rectified"
 step "rt-camera: 5 rectified frames as PNG in $out/rectified" \
   "$bin/rt-camera" --source synthetic --size 1280x720 --kernel sacht-cubic --frames 5 \
   --sink "png:$out/rectified" --overwrite --quiet
+step "GStreamer: videotestsrc NV12 1280x720 ! qiwarp (bundled undistortion, sacht-quadratic) ! fakesink, 120 frames" \
+  env GST_PLUGIN_PATH=build/release/gstreamer-1.0 GST_REGISTRY="$out/gst-registry.bin" \
+  gst-launch-1.0 -q videotestsrc num-buffers=120 pattern=ball ! video/x-raw,format=NV12,width=1280,height=720 ! \
+  qiwarp ! fakesink
+step "Python: qiwarp.undistort_rectify_map + qiwarp.remap of astronaut (numpy in, numpy out)" \
+  env PYTHONPATH=build/release/python /usr/bin/python3 - "$data/astronaut.png" <<'PY'
+import sys, time
+import numpy as np, qiwarp
+from skimage import io
+img = io.imread(sys.argv[1])
+h, w = img.shape[:2]
+K = np.array([[0.9 * w, 0, (w - 1) / 2], [0, 0.9 * w, (h - 1) / 2], [0, 0, 1]])
+mx, my = qiwarp.undistort_rectify_map(K, [-0.2, 0.05, 0, 0, 0], (w, h))
+r = qiwarp.Resampler("sacht-quadratic", img.shape, img.dtype, mx, my, border="constant")
+out = np.empty_like(img)
+t0 = time.perf_counter(); r.process(img, out=out); ms = 1e3 * (time.perf_counter() - t0)
+print("qiwarp %s: %s %s %dx%d undistorted in %.1f ms (%s)" % (qiwarp.__version__, img.dtype, img.shape, w, h, ms, r))
+PY
 step "meshfix-vol: tet mesh inside the bundled self-intersecting coil" \
   "$bin/meshfix-vol" tests/data/meshes/coil_small.obj -o "$out/coil.mesh" --report "$out/coil.json" --overwrite
 echo "report ($out/coil.json):"
