@@ -189,34 +189,6 @@ ResolvedWarp resolve(const WarpSettings& s) {
   return r;
 }
 
-std::string warp_settings_help() {
-  // rt-camera's layout: the option in the first 20 columns (a longer one gets its own line), the
-  // text wrapped at 100 columns and indented under itself.
-  constexpr std::size_t kIndent = 20, kWidth = 100;
-  std::string out;
-  for (const auto& row : warp_setting_table()) {
-    std::string line = std::string("  --") + row.name + " " + row.value_name;
-    if (line.size() >= kIndent) {
-      out += line + "\n";
-      line.clear();
-    }
-    line.resize(kIndent, ' ');
-    const std::string def = warp_setting_default(row.name);
-    std::istringstream words(std::string(row.help) + "   [" + (def.empty() ? "none" : def) + "]");
-    bool first = true;
-    for (std::string w; words >> w; first = false) {
-      if (!first && line.size() + 1 + w.size() > kWidth) {
-        out += line + "\n";
-        line.assign(kIndent, ' ');
-        first = true;
-      }
-      line += (first ? "" : " ") + w;
-    }
-    out += line + "\n";
-  }
-  return out;
-}
-
 WarpProcessorOptions processor_options(const ResolvedWarp& r) {
   WarpProcessorOptions o;
   o.warp = r.warp;

@@ -58,8 +58,8 @@ void set_warp_setting(WarpSettings& s, const std::string& name, const std::strin
 // Typed setters for the element's numeric properties (same checks).
 void set_warp_setting(WarpSettings& s, const std::string& name, double value);
 
-// The table as command-line help: a line "  --NAME VALUE  help   [default]" per setting.
-std::string warp_settings_help();
+// rt-camera's help lists the table through rt_resample/cli.h's Parser (a row per setting, the
+// default in brackets), the same generator as every tool's help.
 
 // The settings checked and turned into the engine's types.
 struct ResolvedWarp {
