@@ -499,7 +499,7 @@ void write_integer(const std::string& path, rt_resample::ImageView<const T> v, c
 
 void check_writable(const std::string& path) {
   (void)file_format_for(path);
-  const std::string tmp = temp_path_for(path);
+  const std::string tmp = path + ".probe-" + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) fail(path, std::string("cannot create (") + std::strerror(errno) + ")");
   ::close(fd);

@@ -89,7 +89,7 @@ void write_image(const std::string& path, rt_resample::ImageView<const float> im
                  const WriteOptions& options = {});
 
 // Checks before any work that `path` can be written: a known extension and a folder where the
-// temporary file can be created (a probe OUT.tmp-PID is created and removed at once). Throws
+// temporary file can be created (a probe OUT.probe-PID is created and removed at once). Throws
 // std::runtime_error naming the path and the reason (no such folder, permission denied, read-only
 // file system).
 void check_writable(const std::string& path);
