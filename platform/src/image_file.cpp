@@ -46,7 +46,7 @@ void check_read_size(const std::string& path, long long w, long long h, const Re
   if (w <= 0 || h <= 0) fail(path, "image size " + std::to_string(w) + "x" + std::to_string(h) + " is empty");
   if (w > (1 << 24) || h > (1 << 24) || w * h > limits.max_pixels)
     fail(path, "image size " + std::to_string(w) + "x" + std::to_string(h) + " is too large: over the limit of " +
-                   std::to_string(limits.max_pixels) + " pixels (--max-pixels raises it)");
+                   std::to_string(limits.max_pixels) + " pixels (rt-warp and rt-camera: --max-pixels raises it)");
 }
 
 // The bytes from the current position to the end of a regular file; -1 for pipes and devices.
@@ -211,7 +211,7 @@ ImageFile read_jpeg(const std::string& path, std::FILE* f, const ReadLimits& lim
   // a photo (and would be read into memory whole).
   if (size > (64LL << 20) + 3 * limits.max_pixels)
     fail(path, "a " + std::to_string(size) + "-byte JPEG file is larger than any image within the limit of " +
-                   std::to_string(limits.max_pixels) + " pixels (--max-pixels raises it)");
+                   std::to_string(limits.max_pixels) + " pixels (rt-warp and rt-camera: --max-pixels raises it)");
   std::rewind(f);
   std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
   if (std::fread(bytes.data(), 1, bytes.size(), f) != bytes.size()) fail(path, "read failed");
