@@ -45,18 +45,26 @@ for m in "${mods[@]}"; do
   esac
 done
 
-# The executable and its shared libraries at their own paths (the loader finds them there).
+# The executable and its shared libraries: the system's at their own paths (the loader finds them
+# there), the build tree's (qiwarp's own shared libraries) in /lib/qiwarp, which the guest puts on
+# LD_LIBRARY_PATH. Not at their build-tree paths: a build under /tmp would be hidden by the tmpfs
+# the guest mounts there.
 cp "$exe" "$root/bin/test"
+mkdir -p "$root/lib/qiwarp"
 ldd "$exe" | awk '/=> \//{print $3} /^[ \t]*\//{print $1}' | sort -u | while read -r lib; do
-  mkdir -p "$root$(dirname "$lib")"
-  cp -L "$lib" "$root$lib"
+  case "$lib" in
+    /lib/*|/lib64/*|/usr/lib/*|/usr/lib64/*)
+      mkdir -p "$root$(dirname "$lib")"
+      cp -L "$lib" "$root$lib" ;;
+    *) cp -L "$lib" "$root/lib/qiwarp/$(basename "$lib")" ;;
+  esac
 done
 for f in "${files[@]}"; do cp "$f" "$root/data/"; done
 
 {
   echo '#!/bin/busybox sh'
   echo '/bin/busybox --install -s /bin'
-  echo 'export PATH=/bin'
+  echo 'export PATH=/bin LD_LIBRARY_PATH=/lib/qiwarp'
   echo 'mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev; mount -t tmpfs tmp /tmp'
   echo 'echo "qiwarp-vm: kernel $(uname -r), $(grep -c ^processor /proc/cpuinfo) cpu(s), up $(cut -d" " -f1 /proc/uptime) s"'
   echo 'for m in '"${mods[*]}"'; do'
