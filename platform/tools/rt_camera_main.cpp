@@ -4,13 +4,17 @@
 #include <signal.h>
 #include <time.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "platform/image_sources.h"
@@ -97,6 +101,10 @@ Options parse(int argc, char** argv) {
             "limited")
       .integer("--buffers", "N", "driver buffers (V4L2, libcamera)", &o.request.buffers, 2, 32)
       .flag("--loop", "file sources: start again at the end", &o.loop)
+      .integer("--max-pixels", "N",
+               "file sources: the largest image or Y4M frame, width * height, checked from the header before "
+               "anything is allocated",
+               &o.request.max_pixels, 1, 1LL << 40)
       .section("processing (the GStreamer element qiwarp takes the same settings as properties):");
   // The rows of platform::warp_setting_table(): the element's properties of the same names.
   for (const auto& row : platform::warp_setting_table()) {
@@ -216,8 +224,35 @@ int main(int argc, char** argv) {
   popt.sink_fps = o.request.fps;
   platform::Pipeline pipeline(*source, *processor, *sink, popt);
   const int64_t t0 = platform::monotonic_ns();
+  // Setup (open, negotiate, maps: seconds for a large warp) runs on a thread of its own, with the
+  // signals blocked as everywhere, while this one keeps taking them: SIGINT/SIGTERM during setup
+  // end the process at once, by the signal, instead of after the setup.
+  std::exception_ptr setup_error;
+  std::atomic<bool> setup_done{false};
+  std::thread setup([&] {
+    try {
+      pipeline.start();
+    } catch (...) {
+      setup_error = std::current_exception();
+    }
+    setup_done.store(true);
+  });
+  while (!setup_done.load()) {
+    timespec ts{0, 20000000};
+    const int sig = sigtimedwait(&stop_set, nullptr, &ts);
+    if (sig == SIGINT || sig == SIGTERM) {
+      std::fprintf(stderr, "rt-camera: %s during setup, exiting\n", sig == SIGINT ? "SIGINT" : "SIGTERM");
+      std::signal(sig, SIG_DFL);
+      sigset_t one;
+      sigemptyset(&one);
+      sigaddset(&one, sig);
+      pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
+      std::raise(sig);  // dies of it; the setup thread goes with the process
+    }
+  }
+  setup.join();
   try {
-    pipeline.start();
+    if (setup_error) std::rethrow_exception(setup_error);
   } catch (const platform::SourceError& e) {
     std::fprintf(stderr, "rt-camera: %s\n", e.what());
     return 1;

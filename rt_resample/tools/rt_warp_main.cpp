@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <new>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -402,6 +403,7 @@ int run(int argc, char** argv) {
   bool quiet = false, antialias = true, reference_path = false, list = false, simd = false;
   int threads = int(default_threads());
   platform::WriteOptions write_options;
+  platform::ReadLimits read_limits;  // --max-pixels
   // The tools' one default (rt-camera, the GStreamer element): constant with fill 0, as OpenCV's
   // remap / warpAffine (BORDER_CONSTANT); the prefilter still extends the image half-symmetrically.
   BorderSpec border{Border::kConstant, 0.0};
@@ -500,6 +502,10 @@ int run(int argc, char** argv) {
       .flag("--reference", "the double precision reference path (what the published quality numbers use)",
             &reference_path)
       .integer("--threads", "N", "engine threads (default: all cores); the output is the same for every N", &threads, 1, 256)
+      .integer("--max-pixels", "N",
+               "largest input image, width * height, checked from its header before anything is allocated (an "
+               "8-bit RGB image at the default takes 600 MB decoded)",
+               &read_limits.max_pixels, 1, 1LL << 40)
       .text("--png-level", "N",
             "PNG zlib level 0..9 (default: OpenCV's fast setting: level 1, Sub filter, Z_RLE; an explicit N "
             "uses zlib's default strategy and adaptive filters)",
@@ -533,6 +539,8 @@ int run(int argc, char** argv) {
   const platform::FileFormat out_format = platform::file_format_for(out_path);  // fail before any work
   if (out_format == platform::FileFormat::kJpeg && depth == 16) throw UsageError("--depth 16: JPEG holds 8-bit samples");
   if (same_file(in_path, out_path)) throw UsageError("OUT is the same file as IN: refusing to overwrite the input");
+  platform::check_writable(out_path);       // an unwritable folder fails now, not after the warp
+  platform::remove_temp_file_on_signals();  // SIGINT / SIGTERM mid-write leave no OUT.tmp-PID
 
   const KernelDef* kernel = kernel_name.empty() ? default_kernel() : find_kernel(kernel_name);
   if (!kernel) {
@@ -577,7 +585,7 @@ int run(int argc, char** argv) {
       if (t.joinable()) t.join();
     }
   } preparer{std::thread(), &decoded};
-  if (!reference_path && platform::read_image_size(in_path, &prep_w, &prep_h)) {
+  if (!reference_path && platform::read_image_size(in_path, &prep_w, &prep_h, read_limits)) {
     preparer.t = std::thread([&] {
       try {
         double bx, by;
@@ -591,12 +599,10 @@ int run(int argc, char** argv) {
       }
     });
   }
-  platform::ImageFile in = platform::read_image(in_path);
+  platform::ImageFile in = platform::read_image(in_path, read_limits);
   decoded.store(true);
   if (preparer.t.joinable()) preparer.t.join();
-  if (in.format == platform::SampleFormat::kF32)
-    for (float v : in.f32.samples())
-      if (!std::isfinite(v)) throw std::runtime_error(in_path + ": contains non-finite samples");
+  platform::require_finite_samples(in, in_path);  // the check rt-camera's still source makes too
   log("rt-warp: read %s: %dx%d, %d channel(s) (%.3f s)\n", in_path.c_str(), in.width(), in.height(), in.channels(),
       seconds_since(t0));
   if (plan.ops.empty()) log("rt-warp: no warp given: identity (the reconstruction at the samples)\n");
@@ -659,6 +665,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::fprintf(stderr, "rt-warp: %s\n", e.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "rt-warp: error: out of memory (a smaller --max-pixels refuses such inputs up front)\n");
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rt-warp: error: %s\n", e.what());
     return 1;

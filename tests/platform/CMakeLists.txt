@@ -53,6 +53,13 @@ add_test(NAME rt_camera.sigint COMMAND sh -c
   "${cam} --source synthetic --size 640x360 --warp rotate:3 --fps 30 --sink null & pid=$!; sleep 1.5; kill -INT $pid; wait $pid; echo \"exit $?\"")
 set_tests_properties(rt_camera.sigint PROPERTIES LABELS "platform;cli" TIMEOUT 30
   PASS_REGULAR_EXPRESSION "SIGINT, stopping.*rt-camera: [0-9]+ frames in .*exit 0")
+# SIGINT / SIGTERM during a long setup (an 8K rotation's maps take seconds): the process ends at
+# once, by the signal (exit 130 / 143 from the shell), instead of after the setup (#17).
+add_test(NAME rt_camera.signal_during_setup COMMAND sh -c
+  "for s in INT TERM; do ${cam} --source synthetic --size 7680x4320 --warp rotate:3 --frames 1 --sink null & pid=$!; \
+   sleep 0.5; kill -$s $pid; wait $pid; echo \"exit $?\"; done")
+set_tests_properties(rt_camera.signal_during_setup PROPERTIES LABELS "platform;cli" TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "SIGINT during setup, exiting.*exit 130.*SIGTERM during setup, exiting.*exit 143")
 # Y4M to a pipe whose reader leaves early: EPIPE ends the run cleanly.
 add_test(NAME rt_camera.y4m_pipe COMMAND sh -c
   "{ ${cam} --source synthetic --size 320x240 --warp rotate:3 --sink y4m:- --quiet; echo \"rt-camera exit $?\" >&2; } | head -c 100000 | wc -c")

@@ -334,3 +334,55 @@ TEST_CASE("rt-camera under ulimit -v 400000: hostile sources and calibrations fa
   CHECK(whole.status == 0);
   CHECK(whole.err.find("2 frames") != std::string::npos);
 }
+
+TEST_CASE("rt-warp: --max-pixels, the output folder checked before the warp, no temp file after SIGTERM") {
+  Dir d;
+  const std::string in = kDir + "/in.pgm", out = kDir + "/out.png";
+  write_raw(in, "P5\n8 8\n255\n" + std::string(64, '\x40'));
+  const Run small = run_limited(RT_WARP_EXE, "--max-pixels 63 " + in + " " + out);
+  CHECK(small.status == 1);
+  CHECK(small.err.find("8x8 is too large: over the limit of 63 pixels") != std::string::npos);
+  CHECK(nothing_written(out));
+  CHECK(run_limited(RT_WARP_EXE, "--max-pixels 64 --quiet " + in + " " + out).status == 0);
+  CHECK(run_limited(RT_WARP_EXE, "--max-pixels 0 " + in + " " + kDir + "/o2.png").status == 2);
+  // The bomb within a raised limit: still a message and exit 1 when memory runs out, no output.
+  write_raw(kDir + "/bomb.png", png_file(16384, 16384, zero_rows_zlib(16384, 16384)));
+  const Run bomb = run_limited(RT_WARP_EXE, "--max-pixels 300000000 " + kDir + "/bomb.png " + kDir + "/b.png");
+  CAPTURE(bomb.err);
+  CHECK(bomb.status == 1);
+  CHECK(bomb.err.find("rt-warp: error:") != std::string::npos);
+  CHECK(nothing_written(kDir + "/b.png"));
+  // An output folder that does not exist: refused before the input is even read.
+  const Run folder = run_limited(RT_WARP_EXE, in + " " + kDir + "/no-such-folder/out.png");
+  CAPTURE(folder.err);
+  CHECK(folder.status == 1);
+  CHECK(folder.err.find("cannot create (No such file or directory)") != std::string::npos);
+  CHECK(folder.err.find("rt-warp: read") == std::string::npos);
+  // SIGTERM while the output is being written: OUT.tmp-PID is a FIFO made beforehand (exec keeps
+  // the shell's PID), so the write blocks in open() until the signal; the handler removes it.
+  const std::string fifo_out = kDir + "/f.png";
+  const std::string script = "sh -c 'mkfifo " + fifo_out + ".tmp-$$ && exec " + RT_WARP_EXE + " --quiet " + in + " " +
+                             fifo_out + "' & pid=$!; sleep 2; kill -TERM $pid; wait $pid; echo $? > " + kDir +
+                             "/status; ls " + kDir + " > " + kDir + "/listing";
+  REQUIRE(std::system(script.c_str()) == 0);
+  std::ifstream st(kDir + "/status"), ls(kDir + "/listing");
+  std::string status, listing((std::istreambuf_iterator<char>(ls)), std::istreambuf_iterator<char>());
+  st >> status;
+  CAPTURE(listing);
+  CHECK(status == "143");  // died of SIGTERM
+  CHECK(listing.find("f.png") == std::string::npos);
+}
+
+TEST_CASE("rt-camera: --max-pixels bounds file sources") {
+  Dir d;
+  write_raw(kDir + "/in.pgm", "P5\n8 8\n255\n" + std::string(64, '\x40'));
+  write_raw(kDir + "/a.y4m", "YUV4MPEG2 W4 H2 F30:1 Ip Cmono\nFRAME\n" + std::string(8, '\x10'));
+  const std::string common = " --warp rotate:1 --sink null --quiet --frames 1";
+  const Run still = run_limited(RT_CAMERA_EXE, "--max-pixels 63 --source file:" + kDir + "/in.pgm" + common);
+  CHECK(still.status == 1);
+  CHECK(still.err.find("8x8 is too large: over the limit of 63 pixels") != std::string::npos);
+  const Run y4m = run_limited(RT_CAMERA_EXE, "--max-pixels 7 --source file:" + kDir + "/a.y4m" + common);
+  CHECK(y4m.status == 1);
+  CHECK(y4m.err.find("4x2 frames are over the limit of 7 pixels") != std::string::npos);
+  CHECK(run_limited(RT_CAMERA_EXE, "--max-pixels 64 --source file:" + kDir + "/in.pgm" + common).status == 0);
+}
