@@ -4,7 +4,7 @@
 //
 // The engine samples positions rounded to a 1/256-pixel grid (rt_resample/engine/static_map.h).
 // Evaluated at those positions the reference is what the engine must reproduce: <= 1 LSB for every
-// kernel. At the exact positions (what rt-warp computes) the 1/512-px phase rounding shows where
+// kernel. At the exact positions (what rt-warp --reference computes) the 1/512-px phase rounding shows where
 // this high-frequency pattern's reconstruction is steep: a few LSB at most (the first tap comes from
 // the exact position, so even the discontinuous sacht-quadratic is never evaluated across its
 // jump), on under 1 % of the samples.
