@@ -222,13 +222,8 @@ void FrameDecoder::decode(const Frame& f, rt_resample::ImageView<uint8_t> out) {
       }
       break;
     case PixelFormat::kMJPEG: {
-      int jw = 0, jh = 0, sub = 0, cs = 0;
       auto* src = const_cast<unsigned char*>(f.plane[0]);
-      if (tjDecompressHeader3(jpeg_->handle, src, f.bytes_used, &jw, &jh, &sub, &cs) != 0)
-        throw std::runtime_error(std::string("corrupt MJPEG frame: ") + tjGetErrorStr2(jpeg_->handle));
-      if (jw != w || jh != h)
-        throw std::runtime_error("MJPEG frame is " + std::to_string(jw) + "x" + std::to_string(jh) +
-                                 ", the stream was negotiated at " + to_string(size_));
+      (void)mjpeg_subsampling(f);
       if (tjDecompress2(jpeg_->handle, src, f.bytes_used, &out.at(0, 0), w,
                         int(out.row_stride), h, TJPF_RGB, TJFLAG_FASTDCT) != 0 &&
           tjGetErrorCode(jpeg_->handle) == TJERR_FATAL)
@@ -236,6 +231,16 @@ void FrameDecoder::decode(const Frame& f, rt_resample::ImageView<uint8_t> out) {
       break;
     }
   }
+}
+
+int FrameDecoder::mjpeg_subsampling(const Frame& f) {
+  int jw = 0, jh = 0, sub = 0, cs = 0;
+  if (tjDecompressHeader3(jpeg_->handle, const_cast<unsigned char*>(f.plane[0]), f.bytes_used, &jw, &jh, &sub, &cs) != 0)
+    throw std::runtime_error(std::string("corrupt MJPEG frame: ") + tjGetErrorStr2(jpeg_->handle));
+  if (jw != size_.width || jh != size_.height)
+    throw std::runtime_error("MJPEG frame is " + std::to_string(jw) + "x" + std::to_string(jh) +
+                             ", the stream was negotiated at " + to_string(size_));
+  return sub;
 }
 
 void FrameDecoder::prepare_working(PixelFormat format, Size size, YuvOptions options) {
@@ -287,13 +292,8 @@ void FrameDecoder::decode(const Frame& f, const rt_resample::engine::FrameView& 
     return;
   }
   if (format_ != PixelFormat::kMJPEG) throw std::invalid_argument("passthrough frames are not decoded");
-  int jw = 0, jh = 0, sub = 0, cs = 0;
   auto* src = const_cast<unsigned char*>(f.plane[0]);
-  if (tjDecompressHeader3(jpeg_->handle, src, f.bytes_used, &jw, &jh, &sub, &cs) != 0)
-    throw std::runtime_error(std::string("corrupt MJPEG frame: ") + tjGetErrorStr2(jpeg_->handle));
-  if (jw != w || jh != h)
-    throw std::runtime_error("MJPEG frame is " + std::to_string(jw) + "x" + std::to_string(jh) +
-                             ", the stream was negotiated at " + to_string(size_));
+  const int sub = mjpeg_subsampling(f);
   auto failed = [&](int rc) {
     // Warnings (a truncated but decodable frame) keep the picture, as tjDecompress2 did before.
     if (rc != 0 && tjGetErrorCode(jpeg_->handle) == TJERR_FATAL)

@@ -60,6 +60,9 @@ class FrameDecoder {
 
  private:
   struct Jpeg;
+  // The JPEG header of an MJPEG frame: its chroma subsampling (TJSAMP_*); throws
+  // std::runtime_error for a corrupt frame or one of another size than the stream's.
+  int mjpeg_subsampling(const Frame& f);
   void decode_420(const uint8_t* y, size_t y_stride, const uint8_t* u, const uint8_t* v,
                   size_t c_stride, int c_step, rt_resample::ImageView<uint8_t> out);
   PixelFormat format_ = PixelFormat::kRGB24;
