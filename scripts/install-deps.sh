@@ -48,6 +48,9 @@ ros=(python3-camera-calibration python3-camera-calibration-parsers python3-cv-br
 [ "$want_ros" = 1 ] && native+=("${ros[@]}")
 # Public test meshes (bull.off, elephant.off in /usr/share/doc/libcgal-dev/data.tar.gz).
 native+=(libcgal-demo)
+# Trust (#17): clang 14 with libFuzzer and the sanitizer runtimes (the `fuzz` preset, CI's ASan+UBSan
+# and fuzz stage); assimp's test models (real and malformed models: fuzz seed corpora, mesh corpus).
+native+=(clang-14 libclang-rt-14-dev assimp-testmodels)
 # Real V4L2 driver test: a Debian kernel with vivid, booted under software emulation.
 native+=(qemu-system-x86 busybox-static cpio kmod)
 # aarch64 cross build, run under user-mode emulation.
