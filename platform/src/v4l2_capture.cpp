@@ -276,10 +276,15 @@ AcquireStatus V4L2Capture::acquire(Frame& frame, int timeout_ms) {
   const bool monotonic = (b.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
   frame.capture_ns = monotonic ? int64_t(b.timestamp.tv_sec) * 1000000000 + int64_t(b.timestamp.tv_usec) * 1000
                                : monotonic_ns();
-  if (frame.format != PixelFormat::kMJPEG &&
-      frame.bytes_used < packed_frame_bytes(format_, size_.width, size_.height) &&
-      frame.bytes_used < bytes_per_line_ * size_t(size_.height)) {
-    release(frame);  // a short (corrupt) frame: give it back and wait for the next
+  // A transient fault is recovered from: a buffer the driver flags V4L2_BUF_FLAG_ERROR (uvcvideo
+  // does on a USB hiccup: the data may be partial) or a short frame goes back to the driver and
+  // the stream goes on; the next frame's sequence number shows the gap.
+  const bool short_frame = frame.format != PixelFormat::kMJPEG &&
+                           frame.bytes_used < packed_frame_bytes(format_, size_.width, size_.height) &&
+                           frame.bytes_used < bytes_per_line_ * size_t(size_.height);
+  if ((b.flags & V4L2_BUF_FLAG_ERROR) || short_frame) {
+    ++skipped_;
+    release(frame);
     return AcquireStatus::kTimeout;
   }
   return AcquireStatus::kFrame;

@@ -114,6 +114,7 @@ void V4L2Device::fail(const std::string& what) const {
   std::string msg = path_ + ": " + what + ": " + std::strerror(err);
   if (err == ENODEV) msg += " (the device went away)";
   if (err == EBUSY) msg += " (the device is busy: another program is using it)";
+  if (err == EIO) msg += " (an error in the driver or the hardware)";
   throw SourceError(kind_of(err), msg);
 }
 
@@ -159,14 +160,35 @@ std::vector<V4L2FormatInfo> V4L2Device::enumerate_formats(uint32_t buf_type) con
   return out;
 }
 
-std::optional<uint32_t> V4L2Device::find_control(const std::string& name) const {
+namespace {
+// Calls f(id, name) for every control of the device until f returns true.
+template <typename F>
+void for_each_control(const V4L2Device& d, F&& f) {
   v4l2_queryctrl q{};
   q.id = V4L2_CTRL_FLAG_NEXT_CTRL | V4L2_CTRL_FLAG_NEXT_COMPOUND;
-  while (xioctl(VIDIOC_QUERYCTRL, &q) == 0) {
-    if (name == reinterpret_cast<const char*>(q.name)) return q.id;
+  while (d.xioctl(VIDIOC_QUERYCTRL, &q) == 0) {
+    if (f(q.id, reinterpret_cast<const char*>(q.name))) return;
     q.id |= V4L2_CTRL_FLAG_NEXT_CTRL | V4L2_CTRL_FLAG_NEXT_COMPOUND;
   }
-  return std::nullopt;
+}
+}  // namespace
+
+std::vector<std::string> V4L2Device::control_names() const {
+  std::vector<std::string> out;
+  for_each_control(*this, [&](uint32_t, const char* name) {
+    out.emplace_back(name);
+    return false;
+  });
+  return out;
+}
+
+std::optional<uint32_t> V4L2Device::find_control(const std::string& name) const {
+  std::optional<uint32_t> id;
+  for_each_control(*this, [&](uint32_t i, const char* n) {
+    if (name == n) id = i;
+    return id.has_value();
+  });
+  return id;
 }
 
 void V4L2Device::set_control(uint32_t id, int64_t value) const {

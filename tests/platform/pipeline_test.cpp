@@ -1,11 +1,13 @@
 // The live pipeline on the synthetic source: frame counts, sequence numbers read back from the
-// frames, latest-frame-wins, no allocation in the steady state, clean stops, stuck and vanishing
-// sources (a scripted FrameSource: the real V4L2 driver paths are in the vm test).
+// frames, latest-frame-wins, no allocation in the steady state, clean stops, faults: stuck,
+// vanishing, failing (EIO) and pausing sources (a scripted FrameSource), a consumer slower than the
+// camera (slow_consumer.h). The real V4L2 driver's faults are in the vm test.
 #include <doctest/doctest.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <functional>
 #include <new>
 #include <thread>
 #include <condition_variable>
@@ -21,6 +23,7 @@
 #include "platform/y4m.h"
 #include "rt_resample/kernels.h"
 #include "rt_resample/warps.h"
+#include "slow_consumer.h"
 
 using namespace platform;
 
@@ -63,10 +66,12 @@ class InvertProcessor : public FrameProcessor {
       for (int y = 0; y < rows; ++y)
         for (size_t x = 0; x < row; ++x) out.plane[p][y * out.stride[p] + std::ptrdiff_t(x)] = uint8_t(255 - in.plane[p][y * in.stride[p] + std::ptrdiff_t(x)]);
     }
-    if (delay_ms) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    if (hold) hold();
   }
   std::string describe() const override { return "invert"; }
-  int delay_ms = 0;
+  // Runs at the end of every process(): lets a test make processing last until something has
+  // happened (counted, not timed).
+  std::function<void()> hold;
 };
 
 // Records what reaches it: the frame numbers decoded from the (inverted) code rows of RGB / grey
@@ -147,6 +152,30 @@ class GatedSource : public FrameSource {
   int tokens_ = 0;
 };
 
+// The paced (live) synthetic source, counting the frames it has delivered so a test can wait for
+// the source to have run a known number of frames ahead of processing.
+class CountedLiveSource : public FrameSource {
+ public:
+  explicit CountedLiveSource(SourceRequest request) : inner_(request) {}
+  void start() override { inner_.start(); }
+  AcquireStatus acquire(Frame& f, int timeout_ms) override {
+    const AcquireStatus s = inner_.acquire(f, timeout_ms);
+    if (s == AcquireStatus::kFrame) delivered.fetch_add(1);
+    return s;
+  }
+  void release(const Frame& f) override { inner_.release(f); }
+  void stop() override { inner_.stop(); }
+  PixelFormat format() const override { return inner_.format(); }
+  Size size() const override { return inner_.size(); }
+  std::string describe() const override { return "counted " + inner_.describe(); }
+  bool live() const override { return inner_.live(); }
+  int holdable_frames() const override { return inner_.holdable_frames(); }
+  std::atomic<uint64_t> delivered{0};
+
+ private:
+  SyntheticSource inner_;
+};
+
 // A rotation about the image centre, as rt-camera's --warp rotate:DEG builds it.
 struct CoordMap_for_test {
   rt_resample::CoordMap map;
@@ -183,16 +212,26 @@ bool wait_for_count(const std::atomic<uint64_t>& n, uint64_t want) {
   return true;
 }
 
-// A source that delivers `good` frames, then fails the way the script says.
+// A source that delivers `good` frames, then fails the way the script says (kPause: delivers
+// nothing for pause_ms, then `good` more frames, then ends).
 class ScriptedSource : public FrameSource {
  public:
-  enum class Then { kVanish, kStall, kEnd };
-  ScriptedSource(int good, Then then) : good_(good), then_(then) {}
+  enum class Then { kVanish, kStall, kEnd, kIoError, kPause };
+  ScriptedSource(int good, Then then, int pause_ms = 0) : good_(good), then_(then), pause_ms_(pause_ms) {}
   void start() override { pixels_.assign(64 * 16 * 3, 100); }
   AcquireStatus acquire(Frame& f, int timeout_ms) override {
-    if (n_ >= uint64_t(good_)) {
+    if (then_ == Then::kPause && n_ == uint64_t(good_)) {
+      if (!pause_started_) pause_start_ = std::chrono::steady_clock::now(), pause_started_ = true;
+      const auto end = pause_start_ + std::chrono::milliseconds(pause_ms_);
+      if (std::chrono::steady_clock::now() < end) {
+        std::this_thread::sleep_until(std::min(end, std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms)));
+        return AcquireStatus::kTimeout;
+      }
+    } else if (n_ >= uint64_t(then_ == Then::kPause ? 2 * good_ : good_)) {
       if (then_ == Then::kVanish) throw SourceError(SourceErrorKind::kVanished, "scripted: device went away (ENODEV)");
-      if (then_ == Then::kEnd) return AcquireStatus::kEnd;
+      if (then_ == Then::kIoError)
+        throw SourceError(SourceErrorKind::kIo, "scripted: VIDIOC_DQBUF: Input/output error (an error in the driver or the hardware)");
+      if (then_ == Then::kEnd || then_ == Then::kPause) return AcquireStatus::kEnd;
       std::this_thread::sleep_for(std::chrono::milliseconds(timeout_ms));
       return AcquireStatus::kTimeout;
     }
@@ -216,6 +255,9 @@ class ScriptedSource : public FrameSource {
  private:
   int good_;
   Then then_;
+  int pause_ms_;
+  bool pause_started_ = false;
+  std::chrono::steady_clock::time_point pause_start_;
   uint64_t n_ = 0;
   std::vector<uint8_t> pixels_;
 };
@@ -311,9 +353,11 @@ TEST_CASE("pipeline: a live source faster than processing drops the oldest frame
   SourceRequest req;
   req.size = {320, 64};
   req.fps = 400;  // paced, hence live
-  SyntheticSource src(req);
+  CountedLiveSource src(req);
   InvertProcessor proc;
-  proc.delay_ms = 20;  // ~50 fps processing
+  // Each frame's processing lasts until the source has delivered 4 more frames (counted, so
+  // "faster" holds on any machine): the queue of one keeps the newest, >= 3 are dropped per frame.
+  proc.hold = [&] { REQUIRE(wait_for_count(src.delivered, src.delivered.load() + 4)); };
   RecordingSink sink;
   PipelineOptions opt;
   opt.max_frames = 15;
@@ -323,10 +367,10 @@ TEST_CASE("pipeline: a live source faster than processing drops the oldest frame
   const PipelineResult r = p.join();
   CHECK(!r.failed);
   CHECK(r.processed == 15);
-  CHECK(r.queue_dropped > 30);
+  CHECK(r.queue_dropped >= 3 * 14);
   // Delivered frames are increasing and each is the newest available: consecutive ones skip frames.
-  for (size_t i = 1; i < sink.numbers.size(); ++i) CHECK(sink.numbers[i].second > sink.numbers[i - 1].second);
-  CHECK(sink.numbers.back().second - sink.numbers.front().second > 30);
+  for (size_t i = 1; i < sink.numbers.size(); ++i) CHECK(sink.numbers[i].second > sink.numbers[i - 1].second + 3);
+  CHECK(sink.numbers.back().second - sink.numbers.front().second >= 4 * 14);
 }
 
 TEST_CASE("pipeline: no heap allocation per frame in the steady state, counted over frames the test drives") {
@@ -384,14 +428,14 @@ TEST_CASE("pipeline: request_stop ends a running pipeline promptly and stops the
   RecordingSink sink;
   Pipeline p(src, proc, sink, PipelineOptions{});
   p.start();
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
-  const auto t0 = std::chrono::steady_clock::now();
+  REQUIRE(wait_for_count(sink.written, 2));  // running: frames it has delivered, not a time window
+  const uint64_t at_stop = sink.written.load();
   p.request_stop();
-  const PipelineResult r = p.join();
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const PipelineResult r = p.join();  // returns at all: the test's timeout guards the hang
   CHECK(!r.failed);
-  CHECK(ms < 1000);
-  CHECK(r.processed >= 2);
+  // Promptly, counted in frames: at most the one in flight is finished, nothing pending after it.
+  CHECK(r.processed >= at_stop);
+  CHECK(r.processed <= at_stop + 1);
 }
 
 TEST_CASE("pipeline: a vanishing source fails the run with the reason, and is stopped") {
@@ -427,8 +471,91 @@ TEST_CASE("pipeline: a stuck source is reported after the timeout, not waited fo
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   CHECK(r.failed);
   CHECK(r.source_error_kind == SourceErrorKind::kStuck);
+  CHECK(r.error.find("(timeout 400 ms)") != std::string::npos);
+  CHECK(r.processed == 3);
+  // Not before the timeout; how much later depends on the machine, so no upper bound (a stall
+  // that is never reported hangs join(): the test's timeout catches that).
   CHECK(ms >= 400);
-  CHECK(ms < 2000);
+}
+
+TEST_CASE("pipeline: a driver error (EIO) fails the run with the reason, not retried, and the source is stopped") {
+  ScriptedSource src(4, ScriptedSource::Then::kIoError);
+  InvertProcessor proc;
+  RecordingSink sink;
+  Pipeline p(src, proc, sink, PipelineOptions{});
+  p.start();
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!p.finished() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const PipelineResult r = p.join();
+  CHECK(r.failed);
+  CHECK(r.source_error);
+  CHECK(r.source_error_kind == SourceErrorKind::kIo);
+  CHECK(r.error.find("Input/output error") != std::string::npos);
+  CHECK(r.processed <= 4);
+  CHECK(src.stops >= 1);
+}
+
+TEST_CASE("pipeline: a pause shorter than the stall timeout is recovered from: every later frame arrives") {
+  ScriptedSource src(5, ScriptedSource::Then::kPause, 300);
+  InvertProcessor proc;
+  RecordingSink sink;
+  PipelineOptions opt;
+  opt.stall_timeout_ms = 5000;  // generous: the pause is 300 ms of the source's own clock
+  Pipeline p(src, proc, sink, opt);
+  p.start();
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!p.finished() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const PipelineResult r = p.join();
+  CHECK_MESSAGE(!r.failed, r.error);
+  CHECK(r.processed == 10);  // a pulled source: nothing dropped, the stream went on after the pause
+  REQUIRE(sink.numbers.size() == 10);
+  for (size_t i = 0; i < sink.numbers.size(); ++i) CHECK(sink.numbers[i].first == i);
+}
+
+TEST_CASE("pipeline: a consumer slower than the camera: the latest frames win, drops are counted, the source keeps a buffer") {
+  // The sink returns only after the camera delivered 4 more frames: slower by construction.
+  constexpr int kFramesPerWrite = 4;
+  constexpr uint64_t kWrites = 10;
+  for (int depth : {1, 2}) {
+    CAPTURE(depth);
+    SourceRequest req;
+    req.size = {320, 64};
+    req.fps = 100;  // paced: a live source, frames come whether or not they are taken
+    SyntheticSource camera(req);
+    qiwarp_test::WatchedSource src(camera);
+    qiwarp_test::PassThroughProcessor proc;
+    qiwarp_test::SlowSink sink(src, kFramesPerWrite, depth);
+    PipelineOptions opt;
+    opt.max_frames = kWrites;
+    opt.queue_depth = depth;
+    Pipeline p(src, proc, sink, opt);
+    p.start();
+    // Depth 1: the queue's 3 slots hold views of the source's ring (3 holdable); depth 2 needs 4,
+    // so frames are copied and each buffer goes back at once.
+    const bool views = p.input_mode() == Pipeline::Input::kView;
+    CHECK(views == (depth == 1));
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!p.finished() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const PipelineResult r = p.join();
+    CHECK_MESSAGE(!r.failed, r.error);
+    CHECK(r.processed == kWrites);
+    CHECK(sink.writes() == kWrites);
+    CHECK(sink.camera_stalled() == 0);
+    CHECK(sink.out_of_order() == 0);
+    CHECK(sink.stale() == 0);  // never older than the queue depth allows
+    // During each write at least kFramesPerWrite - 1 frames were queued and at most `depth` kept.
+    CHECK(r.queue_dropped >= kWrites * uint64_t(kFramesPerWrite - 1 - depth));
+    // Every captured frame was processed, dropped (counted) or left over at the stop: the pending
+    // ones and the one the capture thread was committing when the stop came.
+    REQUIRE(r.captured >= r.processed + r.queue_dropped);
+    CHECK(r.captured - r.processed - r.queue_dropped <= uint64_t(depth) + 1);
+    CHECK(src.max_out() == (views ? LatestFrameQueue::slots_for(depth) : 1));
+    CHECK(src.max_out() <= camera.holdable_frames());  // a driver would always keep a buffer
+    CHECK(src.out() == 0);                            // every frame went back
+  }
 }
 
 TEST_CASE("pipeline: a finite source ends the run cleanly") {

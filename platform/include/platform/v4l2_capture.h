@@ -1,9 +1,12 @@
 // V4L2 capture source: streaming I/O with mmap'ed driver buffers (exported as DMABUF file
 // descriptors when the driver supports VIDIOC_EXPBUF), format/size/rate negotiation, poll with a
-// timeout, EINTR/EAGAIN handled, ENODEV reported as the device vanishing. Single-planar devices and
-// multi-planar-API devices (formats stored in one memory plane) alike.
+// timeout, EINTR/EAGAIN handled, ENODEV reported as the device vanishing, buffers flagged
+// V4L2_BUF_FLAG_ERROR skipped. Single-planar devices and multi-planar-API devices (formats stored
+// in one memory plane) alike.
 #pragma once
 
+#include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,6 +38,9 @@ class V4L2Capture : public FrameSource {
   int holdable_frames() const override { return int(buffer_count_) - 1; }
 
   double fps() const { return fps_; }
+  // Buffers dequeued but not delivered: flagged V4L2_BUF_FLAG_ERROR or shorter than a frame
+  // (requeued, the stream goes on). Counted since construction.
+  uint64_t skipped_frames() const { return skipped_.load(); }
   // The DMABUF fd of buffer i (-1 when the driver does not export).
   int dmabuf_fd(int index) const;
   // The open device (valid after start()): e.g. for controls.
@@ -65,6 +71,7 @@ class V4L2Capture : public FrameSource {
   size_t buffer_count_ = 0;  // what the driver granted (kept for describe() after stop())
   bool streaming_ = false;
   bool dmabuf_exported_ = false;
+  std::atomic<uint64_t> skipped_{0};  // written by acquire() (the capture thread)
   std::string notes_;
 };
 

@@ -49,12 +49,15 @@ class V4L2Device {
 
   // ioctl retried while it fails with EINTR; returns 0 or -1 with errno set.
   int xioctl(unsigned long request, void* arg) const;
-  // Throws SourceError with the right kind for errno (ENODEV: kVanished, EBUSY: kBusy).
+  // Throws SourceError with the right kind for errno (ENODEV: kVanished, EBUSY: kBusy) and a hint
+  // for the errors a user meets (ENODEV: the device went away, EBUSY, EIO).
   [[noreturn]] void fail(const std::string& what) const;
 
   // Formats offered for a buffer type (V4L2_BUF_TYPE_VIDEO_CAPTURE / _OUTPUT), with sizes and rates.
   std::vector<V4L2FormatInfo> enumerate_formats(uint32_t buf_type) const;
 
+  // The names of the controls the device offers (VIDIOC_QUERYCTRL), in the driver's order.
+  std::vector<std::string> control_names() const;
   // Control id by its name (e.g. vivid's "Disconnect"), nothing when the device has none.
   std::optional<uint32_t> find_control(const std::string& name) const;
   // Sets an integer/boolean/button control. Throws SourceError.
