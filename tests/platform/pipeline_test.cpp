@@ -395,7 +395,9 @@ TEST_CASE("pipeline: no heap allocation per frame in the steady state, counted o
       std::remove(path);
       Y4MSink y4m(path);
       CountingSink sink(y4m);
-      Pipeline p(src, proc, sink, PipelineOptions{});
+      PipelineOptions opt;
+      opt.stall_timeout_ms = 3600 * 1000;  // the gate idles the source between the test's steps
+      Pipeline p(src, proc, sink, opt);
       p.start();
       CHECK(p.input_mode() == (hold ? Pipeline::Input::kView : Pipeline::Input::kCopy));
       CHECK(p.working_format().format == *engine_format(pf));
