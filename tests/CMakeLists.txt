@@ -7,6 +7,7 @@ qiwarp_target_warnings(qiwarp_test_main)
 
 add_subdirectory(rt_resample)
 add_subdirectory(cli)  # the tools' shared command-line grammar, a test per rule per tool
+add_subdirectory(fuzz)  # fuzz_<parser> targets: corpus replays here, libFuzzer in the fuzz preset
 if(QIWARP_BUILD_PLATFORM)
   add_subdirectory(platform)
 endif()

@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "rt_resample/atomic_output.h"
+
 namespace platform {
 
 namespace {
@@ -49,12 +51,20 @@ void check_read_size(const std::string& path, long long w, long long h, const Re
                    std::to_string(limits.max_pixels) + " pixels (rt-warp and rt-camera: --max-pixels raises it)");
 }
 
-// The bytes from the current position to the end of a regular file; -1 for pipes and devices.
+// The bytes from the current position to the end of a regular file or a memory stream
+// (read_image_memory's fmemopen, which has no descriptor); -1 for pipes and devices.
 long long bytes_left(std::FILE* f) {
+  const long here = std::ftell(f);
+  if (here < 0) return -1;
+  if (::fileno(f) < 0) {
+    if (std::fseek(f, 0, SEEK_END) != 0) return -1;
+    const long end = std::ftell(f);
+    if (std::fseek(f, here, SEEK_SET) != 0) return -1;
+    return end < 0 ? -1 : (long long)end - here;
+  }
   struct stat st {};
   if (::fstat(::fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) return -1;
-  const long here = std::ftell(f);
-  return here < 0 ? -1 : (long long)st.st_size - here;
+  return (long long)st.st_size - here;
 }
 
 void check_data_size(const std::string& path, std::FILE* f, long long w, long long h, int channels, int bytes) {
@@ -347,60 +357,13 @@ ImageFile read_pfm(const std::string& path, std::FILE* f, int channels, const Re
   return out;
 }
 
-// The temporary file of the write in progress, for the signal handler: a fixed buffer and a flag,
-// read there with async-signal-safe calls only (unlink).
-char g_temp_path[4096];
-volatile sig_atomic_t g_temp_set = 0;
-
-struct TempRegistration {
-  explicit TempRegistration(const std::string& tmp) {
-    g_temp_set = 0;
-    if (tmp.size() >= sizeof g_temp_path) return;
-    std::memcpy(g_temp_path, tmp.c_str(), tmp.size() + 1);
-    g_temp_set = 1;
-  }
-  ~TempRegistration() { g_temp_set = 0; }
-  TempRegistration(const TempRegistration&) = delete;
-  TempRegistration& operator=(const TempRegistration&) = delete;
-};
-
-void remove_temp_and_die(int sig) {
-  if (g_temp_set) ::unlink(g_temp_path);
-  ::signal(sig, SIG_DFL);
-  ::raise(sig);
-}
-
-std::string temp_path_for(const std::string& path) { return path + ".tmp-" + std::to_string(::getpid()); }
-
-// Writes through a temporary file in the same directory, renamed over `path` when complete.
+// Through rt_resample/atomic_output.h: a temporary file beside `path`, flushed and renamed over
+// it once complete; removed on any failure (and, with install_interrupt_cleanup, on a signal).
 template <typename Fn>
 void write_atomically(const std::string& path, Fn&& write_body) {
-  const std::string tmp = temp_path_for(path);
-  const TempRegistration registered(tmp);
-  {
-    File f(tmp, "wb");
-    if (!f.f) fail(path, std::string("cannot create (") + std::strerror(errno) + ")");
-    try {
-      write_body(f.f);
-    } catch (...) {
-      std::fclose(f.f);
-      f.f = nullptr;
-      std::remove(tmp.c_str());
-      throw;
-    }
-    const bool ok = std::fflush(f.f) == 0 && !std::ferror(f.f);
-    const int close_rc = std::fclose(f.f);
-    f.f = nullptr;
-    if (!ok || close_rc != 0) {
-      std::remove(tmp.c_str());
-      fail(path, std::string("write failed (") + std::strerror(errno) + ")");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    std::remove(tmp.c_str());
-    fail(path, std::string("cannot replace (") + std::strerror(e) + ")");
-  }
+  rt_resample::cli::AtomicFile file(path);  // "PATH: cannot create (REASON)"
+  write_body(file.stream());
+  file.commit();
 }
 
 // The samples of a view, interleaved and tightly packed: the view's own memory when it already is,
@@ -499,18 +462,7 @@ void write_integer(const std::string& path, rt_resample::ImageView<const T> v, c
 
 void check_writable(const std::string& path) {
   (void)file_format_for(path);
-  const std::string tmp = path + ".probe-" + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) fail(path, std::string("cannot create (") + std::strerror(errno) + ")");
-  ::close(fd);
-  ::unlink(tmp.c_str());
-}
-
-void remove_temp_file_on_signals() {
-  struct sigaction sa {};
-  sa.sa_handler = remove_temp_and_die;
-  sigemptyset(&sa.sa_mask);
-  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &sa, nullptr);
+  rt_resample::cli::check_output_folder(path);
 }
 
 FileFormat file_format_for(const std::string& path) {
@@ -551,28 +503,44 @@ void require_finite_samples(const ImageFile& image, const std::string& path) {
                      std::to_string(i / c % w) + "," + std::to_string(i / c / w) + ")");
 }
 
-ImageFile read_image(const std::string& path, const ReadLimits& limits) {
-  File f(path, "rb");
-  if (!f.f) fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
+namespace {
+
+// read_image's reader by content, from the start of an open stream.
+ImageFile read_image_stream(const std::string& path, std::FILE* f, const ReadLimits& limits) {
   unsigned char magic[8] = {};
-  const std::size_t got = std::fread(magic, 1, 8, f.f);
+  const std::size_t got = std::fread(magic, 1, 8, f);
   if (got >= 8 && !png_sig_cmp(magic, 0, 8)) {
-    std::rewind(f.f);
-    return read_png(path, f.f, limits);
+    std::rewind(f);
+    return read_png(path, f, limits);
   }
-  if (got >= 3 && magic[0] == 0xFF && magic[1] == 0xD8 && magic[2] == 0xFF) return read_jpeg(path, f.f, limits);
+  if (got >= 3 && magic[0] == 0xFF && magic[1] == 0xD8 && magic[2] == 0xFF) return read_jpeg(path, f, limits);
   if (got >= 2 && magic[0] == 'P') {
-    std::fseek(f.f, 2, SEEK_SET);
+    std::fseek(f, 2, SEEK_SET);
     switch (magic[1]) {
-      case '5': return read_pnm(path, f.f, 1, limits);
-      case '6': return read_pnm(path, f.f, 3, limits);
-      case 'f': return read_pfm(path, f.f, 1, limits);
-      case 'F': return read_pfm(path, f.f, 3, limits);
+      case '5': return read_pnm(path, f, 1, limits);
+      case '6': return read_pnm(path, f, 3, limits);
+      case 'f': return read_pfm(path, f, 1, limits);
+      case 'F': return read_pfm(path, f, 3, limits);
       default: break;
     }
   }
   if (got == 0) fail(path, "file is empty");
   fail(path, "not a PNG, JPEG, binary PGM/PPM (P5/P6) or PFM file");
+}
+
+}  // namespace
+
+ImageFile read_image(const std::string& path, const ReadLimits& limits) {
+  File f(path, "rb");
+  if (!f.f) fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
+  return read_image_stream(path, f.f, limits);
+}
+
+ImageFile read_image_memory(const void* data, std::size_t size, const std::string& name, const ReadLimits& limits) {
+  if (size == 0) fail(name, "file is empty");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(::fmemopen(const_cast<void*>(data), size, "rb"), std::fclose);
+  if (!f) fail(name, std::string("cannot open (") + std::strerror(errno) + ")");
+  return read_image_stream(name, f.get(), limits);
 }
 
 bool read_image_size(const std::string& path, int* width, int* height, const ReadLimits& limits) {

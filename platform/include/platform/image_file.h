@@ -4,10 +4,12 @@
 // Samples keep their stored values (no gamma, no rescaling); images are interleaved.
 //
 // Errors (unreadable, truncated, unsupported, bad sizes) throw std::runtime_error naming the path
-// and the reason. Writing goes to a temporary file renamed over the target at the end, so a failed
-// write never leaves a partial file or destroys an existing one.
+// and the reason. Writing goes through rt_resample/atomic_output.h: a temporary file renamed over
+// the target at the end, so a failed write never leaves a partial file or destroys an existing
+// one (the callers check with cli::check_outputs before any work whether they may replace it).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -52,6 +54,10 @@ struct ReadLimits {
 // PFM and JPEG; zlib's 1032:1 ratio for PNG) before any allocation, so a header-only or
 // truncated file is refused at once. PGM/PPM samples above the header's maxval are refused.
 ImageFile read_image(const std::string& path, const ReadLimits& limits = {});
+// read_image over `size` bytes in memory (the same readers, through a memory stream); `name`
+// stands for the path in messages. For the fuzz targets (tests/fuzz/) and callers holding a file.
+ImageFile read_image_memory(const void* data, std::size_t size, const std::string& name,
+                            const ReadLimits& limits = {});
 
 // Throws std::runtime_error("PATH: ... non-finite ...") when a float image (PFM) holds a NaN or an
 // infinity, naming the first such sample; integer images always pass. The tools refuse these
@@ -89,15 +95,9 @@ void write_image(const std::string& path, rt_resample::ImageView<const float> im
                  const WriteOptions& options = {});
 
 // Checks before any work that `path` can be written: a known extension and a folder where the
-// temporary file can be created (a probe OUT.probe-PID is created and removed at once). Throws
-// std::runtime_error naming the path and the reason (no such folder, permission denied, read-only
-// file system).
+// temporary file can be created (cli::check_output_folder). Throws std::runtime_error naming the
+// path and the reason (no such folder, permission denied, read-only file system).
 void check_writable(const std::string& path);
-
-// Installs SIGINT, SIGTERM and SIGHUP handlers that remove the temporary file of the write in
-// progress (OUT.tmp-PID; with several concurrent writes, the latest), then die of the signal as
-// before. For command-line tools that take no other action on these signals (rt-warp).
-void remove_temp_file_on_signals();
 
 // Largest width * height * channels write_image accepts (1 GiB of float samples).
 constexpr long long kMaxImageSamples = 1LL << 28;
