@@ -25,6 +25,11 @@
 #       cpu_seconds_binary (chunks of the current binary), execs, crashes, last result, the working
 #       corpus and each chunk's log. Exit 1 when a crash was found, else 0.
 #
+#       The harnesses' own output is discarded (-close_fd_mask=3: the parsers' messages would fill
+#       the logs); libFuzzer's lines and the sanitizers' reports stay. To see a crash in full, run
+#       the binary on the input: DIR/bin/fuzz_<parser> CRASH_FILE. Stop a campaign started with
+#       setsid (its own process group) with: kill -- -$(cat DIR/fuzz-campaign/running)
+#
 #   scripts/fuzz.sh --campaign-status [--build DIR]
 #       Prints the campaign's state as a markdown table (docs/fuzzing.md keeps a copy).
 #
@@ -151,7 +156,7 @@ run_chunk() {
   mapfile -t ro < <(prepare_corpus "$parser" "$work")
   (
     rc=0
-    "$bin" -max_total_time="$secs" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 -close_fd_mask=1 \
+    "$bin" -max_total_time="$secs" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 -close_fd_mask=3 \
       -artifact_prefix="$artifacts/" "$work" "${ro[@]}" > "$log" 2>&1 || rc=$?
     # `times`: the shell's user and system time, then its children's (the fuzzer).
     t=$(times | sed -n 2p)
