@@ -48,16 +48,21 @@ set_tests_properties(rt_camera.exit_codes PROPERTIES LABELS "platform;cli" PASS_
 
 # The real-driver test under qemu lives in tests/vm (its own folder: initramfs, kernel, guest code).
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../vm ${CMAKE_CURRENT_BINARY_DIR}/../vm)
-# SIGINT mid-run: a clean stop (exit 0, the summary printed) within the test's timeout.
+# SIGINT mid-run: a clean stop (exit 0, the summary printed) within the test's timeout. The signal
+# is sent once a stats line shows the pipeline running (not after a sleep that a slow machine may
+# spend in setup).
+set(sigint_log ${CMAKE_CURRENT_BINARY_DIR}/sigint.log)
 add_test(NAME rt_camera.sigint COMMAND sh -c
-  "${cam} --source synthetic --size 640x360 --warp rotate:3 --fps 30 --sink null & pid=$!; sleep 1.5; kill -INT $pid; wait $pid; echo \"exit $?\"")
+  "${cam} --source synthetic --size 640x360 --warp rotate:3 --fps 30 --sink null 2>${sigint_log} & pid=$!; \
+   until grep -q 'fps, latency' ${sigint_log} || ! kill -0 $pid 2>/dev/null; do sleep 0.1; done; \
+   kill -INT $pid; wait $pid; s=$?; cat ${sigint_log}; echo \"exit $s\"")
 set_tests_properties(rt_camera.sigint PROPERTIES LABELS "platform;cli" TIMEOUT 30
   PASS_REGULAR_EXPRESSION "SIGINT, stopping.*rt-camera: [0-9]+ frames in .*exit 0")
-# SIGINT / SIGTERM during a long setup (an 8K rotation's maps take seconds): the process ends at
-# once, by the signal (exit 130 / 143 from the shell), instead of after the setup (#17).
-add_test(NAME rt_camera.signal_during_setup COMMAND sh -c
-  "for s in INT TERM; do ${cam} --source synthetic --size 7680x4320 --warp rotate:3 --frames 1 --sink null & pid=$!; \
-   sleep 0.5; kill -$s $pid; wait $pid; echo \"exit $?\"; done")
+# SIGINT / SIGTERM during setup: the process ends at once, by the signal (exit 130 / 143 from the
+# shell), instead of after the setup (#17). Setup is held in the open() of a FIFO sink, so the
+# signal lands in it on any machine (see the script).
+add_test(NAME rt_camera.signal_during_setup COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/signal_during_setup.sh
+  ${cam} ${CMAKE_CURRENT_BINARY_DIR}/signal_during_setup)
 set_tests_properties(rt_camera.signal_during_setup PROPERTIES LABELS "platform;cli" TIMEOUT 60
   PASS_REGULAR_EXPRESSION "SIGINT during setup, exiting.*exit 130.*SIGTERM during setup, exiting.*exit 143")
 # Y4M to a pipe whose reader leaves early: EPIPE ends the run cleanly.
