@@ -10,6 +10,7 @@ add_subdirectory(cli)  # the tools' shared command-line grammar, a test per rule
 add_subdirectory(fuzz)  # fuzz_<parser> targets: corpus replays here, libFuzzer in the fuzz preset
 if(QIWARP_BUILD_PLATFORM)
   add_subdirectory(platform)
+  add_subdirectory(soak)  # rt-camera's 60-second soak (label soak; the 10-minute run: bench/soak)
 endif()
 if(QIWARP_BUILD_MESH)
   add_subdirectory(qi_design)
