@@ -7,7 +7,8 @@
 # on the console.
 # Usage: scripts/vm/build-initramfs.sh KERNEL_DIR OUT.cpio.gz EXECUTABLE [ARGS...] [-- FILE...]
 #   KERNEL_DIR  what fetch-kernel.sh made (modules/ and version)
-#   FILE...     extra files copied to /data/ in the image (e.g. a calibration)
+#   FILE...     extra files copied to /data/ in the image (e.g. a calibration; an executable
+#               brings its shared libraries)
 set -euo pipefail
 kdir=${1:?usage: build-initramfs.sh KERNEL_DIR OUT.cpio.gz EXECUTABLE [ARGS...] [-- FILE...]}
 out=${2:?missing OUT.cpio.gz}
@@ -49,17 +50,25 @@ done
 # there), the build tree's (qiwarp's own shared libraries) in /lib/qiwarp, which the guest puts on
 # LD_LIBRARY_PATH. Not at their build-tree paths: a build under /tmp would be hidden by the tmpfs
 # the guest mounts there.
-cp "$exe" "$root/bin/test"
 mkdir -p "$root/lib/qiwarp"
-ldd "$exe" | awk '/=> \//{print $3} /^[ \t]*\//{print $1}' | sort -u | while read -r lib; do
-  case "$lib" in
-    /lib/*|/lib64/*|/usr/lib/*|/usr/lib64/*)
-      mkdir -p "$root$(dirname "$lib")"
-      cp -L "$lib" "$root$lib" ;;
-    *) cp -L "$lib" "$root/lib/qiwarp/$(basename "$lib")" ;;
-  esac
+copy_libraries() {  # (a static executable has none: ldd fails, nothing to copy)
+  { ldd "$1" 2>/dev/null || true; } | awk '/=> \//{print $3} /^[ \t]*\//{print $1}' | sort -u | while read -r lib; do
+    case "$lib" in
+      /lib/*|/lib64/*|/usr/lib/*|/usr/lib64/*)
+        mkdir -p "$root$(dirname "$lib")"
+        cp -L "$lib" "$root$lib" ;;
+      *) cp -L "$lib" "$root/lib/qiwarp/$(basename "$lib")" ;;
+    esac
+  done
+}
+cp "$exe" "$root/bin/test"
+copy_libraries "$exe"
+# An executable among the files (e.g. rt-camera, which the test runs as a user would) brings its
+# shared libraries too.
+for f in "${files[@]}"; do
+  cp "$f" "$root/data/"
+  if [ -x "$f" ] && head -c 4 "$f" | grep -q ELF; then copy_libraries "$f"; fi
 done
-for f in "${files[@]}"; do cp "$f" "$root/data/"; done
 
 {
   echo '#!/bin/busybox sh'

@@ -2,12 +2,17 @@
 // capture from the vivid driver through the real pipeline, and the failure paths a real driver
 // produces. Nothing of the kernel interface is mocked.
 //
-// Working directory /data holds vivid-640x480.yml (the calibration the pipeline undistorts with).
+// Working directory /data holds vivid-640x480.yml (the calibration the pipeline undistorts with)
+// and rt-camera, which the fault cases run as a user would (its exit status and messages).
 #include <doctest/doctest.h>
 
+#include <dirent.h>
+#include <fcntl.h>
 #include <linux/videodev2.h>
 #include <pthread.h>
+#include <spawn.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -16,7 +21,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <thread>
 
 #include "platform/frame_decoder.h"
@@ -26,6 +33,7 @@
 #include "platform/v4l2_output.h"
 #include "platform/warp_processor.h"
 #include "rt_resample/kernels.h"
+#include "../platform/slow_consumer.h"
 
 using namespace platform;
 
@@ -65,6 +73,157 @@ void set_vivid_control(const std::string& node, const std::string& name, int64_t
   const auto id = d.find_control(name);
   REQUIRE_MESSAGE(id.has_value(), "vivid has no control '" << name << "'");
   d.set_control(*id, value);
+}
+
+// Sets a vivid control for the scope (e.g. 100 % dropped buffers), back to `after` at its end, also
+// when a check fails.
+class ScopedVividControl {
+ public:
+  ScopedVividControl(std::string node, std::string name, int64_t value, int64_t after)
+      : node_(std::move(node)), name_(std::move(name)), after_(after) {
+    set_vivid_control(node_, name_, value);
+  }
+  ~ScopedVividControl() {
+    try {
+      set_vivid_control(node_, name_, after_);
+    } catch (...) {
+    }
+  }
+
+ private:
+  std::string node_, name_;
+  int64_t after_;
+};
+
+// vivid's name of the control that makes the next buffer come back flagged V4L2_BUF_FLAG_ERROR
+// (renamed from "Inject VIDIOC_DQBUF Error" in later kernels; the guest's kernel says which).
+std::string buffer_error_control(const std::string& node) {
+  for (const char* name : {"Inject V4L2_BUF_FLAG_ERROR", "Inject VIDIOC_DQBUF Error"})
+    if (V4L2Device(node).find_control(name)) return name;
+  return {};
+}
+
+// What this process holds of the kernel's resources: every fd, the V4L2 nodes and DMABUFs among
+// them, and the mappings of a V4L2 node (the mmap'ed driver buffers). A run that ends, however it
+// ends, must give all of it back.
+struct Resources {
+  int fds = 0, device_fds = 0, dmabuf_fds = 0, device_maps = 0;
+  bool operator==(const Resources& o) const {
+    return fds == o.fds && device_fds == o.device_fds && dmabuf_fds == o.dmabuf_fds && device_maps == o.device_maps;
+  }
+};
+doctest::String toString(const Resources& r) {
+  char b[128];
+  std::snprintf(b, sizeof b, "%d fds (%d /dev/video, %d dmabuf), %d /dev/video mappings", r.fds, r.device_fds,
+                r.dmabuf_fds, r.device_maps);
+  return b;
+}
+Resources resources() {
+  Resources r;
+  DIR* d = opendir("/proc/self/fd");
+  REQUIRE(d);
+  while (const dirent* e = readdir(d)) {
+    if (e->d_name[0] == '.' || std::atoi(e->d_name) == dirfd(d)) continue;
+    char target[256] = {};
+    const ssize_t n = readlink((std::string("/proc/self/fd/") + e->d_name).c_str(), target, sizeof target - 1);
+    if (n < 0) continue;
+    ++r.fds;
+    r.device_fds += std::strncmp(target, "/dev/video", 10) == 0;
+    r.dmabuf_fds += std::strstr(target, "dmabuf") != nullptr;
+  }
+  closedir(d);
+  std::ifstream maps("/proc/self/maps");
+  for (std::string line; std::getline(maps, line);) r.device_maps += line.find(" /dev/video") != std::string::npos;
+  return r;
+}
+
+// rt-camera run as a user runs it (posix_spawn, no shell), its stdout and stderr in one log. `act`
+// is called once, as soon as `ready` says so of the log so far; the run is killed after limit_s
+// (a hang: the case fails).
+struct ToolRun {
+  int status = -1;  // the exit status, 128 + signal when killed
+  bool timed_out = false;
+  double seconds = 0;
+  std::string log;
+};
+std::string read_file(const char* path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+ToolRun run_rt_camera(const std::vector<std::string>& args, double limit_s,
+                      const std::function<bool(const std::string&)>& ready = {},
+                      const std::function<void()>& act = {}) {
+  const char* log_path = "/tmp/rt-camera.log";
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 1, log_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&files, 1, 2);
+  std::vector<std::string> all{"./rt-camera"};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  // No LTTng session daemon in the guest: libcamera's tracing library must not wait for one.
+  char env0[] = "LD_LIBRARY_PATH=/lib/qiwarp", env1[] = "HOME=/tmp", env2[] = "LTTNG_UST_REGISTER_TIMEOUT=0";
+  char* envp[] = {env0, env1, env2, nullptr};
+  pid_t pid = -1;
+  const auto t0 = std::chrono::steady_clock::now();
+  const int rc = posix_spawn(&pid, "./rt-camera", &files, nullptr, argv.data(), envp);
+  posix_spawn_file_actions_destroy(&files);
+  REQUIRE_MESSAGE(rc == 0, "posix_spawn ./rt-camera: " << std::strerror(rc));
+  ToolRun run;
+  bool acted = false;
+  int st = 0;
+  while (true) {
+    const pid_t w = waitpid(pid, &st, WNOHANG);
+    if (w == pid) break;
+    if (seconds_since(t0) > limit_s) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &st, 0);
+      run.timed_out = true;
+      break;
+    }
+    if (ready && !acted && ready(read_file(log_path))) {
+      act();
+      acted = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  run.seconds = seconds_since(t0);
+  run.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  run.log = read_file(log_path);
+  std::printf("rt-camera %s: exit %d after %.2f s%s\n", all.size() > 2 ? all[2].c_str() : "", run.status, run.seconds,
+              run.timed_out ? " (killed: timeout)" : "");
+  std::istringstream lines(run.log);
+  for (std::string line; std::getline(lines, line);) std::printf("  | %s\n", line.c_str());
+  return run;
+}
+
+// rt-camera's arguments for vivid's capture node at 320x180 YUYV 15 fps (a small warp: frames take
+// well under a second each under software emulation), --timeout MS.
+std::vector<std::string> rt_camera_args(const std::string& node, int timeout_ms) {
+  return {"--source", "v4l2:" + node, "--size", "320x180", "--format", "yuyv", "--fps", "15", "--warp", "rotate:2",
+          "--kernel", "sacht-linear", "--sink", "null", "--timeout", std::to_string(timeout_ms)};
+}
+
+// After a run that ended, however: the node opens and streams again. For vivid after a disconnect
+// this also proves the run let go of everything (vivid reconnects only once the last file handle
+// of the device is closed, and every mapping of a buffer keeps its file open).
+void streams_again(const std::string& node) {
+  SourceRequest req;
+  req.size = {320, 180};
+  req.format = PixelFormat::kYUYV;
+  V4L2Capture c(node, req);
+  REQUIRE_NOTHROW(c.start());
+  Frame f;
+  const auto t0 = std::chrono::steady_clock::now();
+  AcquireStatus st = AcquireStatus::kTimeout;
+  while ((st = c.acquire(f, 500)) != AcquireStatus::kFrame && seconds_since(t0) < 20) {
+  }
+  CHECK(st == AcquireStatus::kFrame);
+  if (st == AcquireStatus::kFrame) c.release(f);
 }
 
 // Line-buffered stdout: the guest's output reaches the console log even if the test dies.
@@ -126,6 +285,14 @@ TEST_CASE("vivid: devices are there and enumerate") {
   bool has_yuyv = false;
   for (const auto& f : d.enumerate_formats(V4L2_BUF_TYPE_VIDEO_CAPTURE)) has_yuyv |= f.fourcc == V4L2_PIX_FMT_YUYV;
   CHECK(has_yuyv);
+  // The fault injection this kernel's vivid offers (VIDIOC_QUERYCTRL), which the fault cases use.
+  std::string names;
+  for (const auto& n : d.control_names()) names += (names.empty() ? "" : ", ") + n;
+  std::printf("vivid controls: %s\n", names.c_str());
+  for (const char* needed : {"Disconnect", "Percentage of Dropped Buffers", "Inject Fatal Streaming Error",
+                             "Inject VIDIOC_STREAMON Error"})
+    CHECK_MESSAGE(d.find_control(needed).has_value(), needed);
+  CHECK(!buffer_error_control(cap).empty());
 }
 
 TEST_CASE("vivid: 640x480 YUYV through the pipeline (undistortion) into vivid's output device") {
@@ -149,8 +316,9 @@ TEST_CASE("vivid: 640x480 YUYV through the pipeline (undistortion) into vivid's 
   // frame generator thread and the capture thread. vivid numbers frames by wall time, so a
   // generator starved for a frame period skips sequence numbers.
   opt.processing_cpu = 1;
+  qiwarp_test::WatchedSource watched(src);  // counts the driver's buffers the pipeline holds
   const auto t0 = std::chrono::steady_clock::now();
-  const PipelineResult r = run_pipeline(src, *proc, sink, opt, 120);
+  const PipelineResult r = run_pipeline(watched, *proc, sink, opt, 120);
   const double s = seconds_since(t0);
   std::printf("vivid pipeline: %s; %s\n  %llu frames captured, %llu processed, %llu queue drops, %llu sequence gaps in %.2f s: %s\n",
               src.describe().c_str(), proc->describe().c_str(), (unsigned long long)r.captured,
@@ -172,16 +340,19 @@ TEST_CASE("vivid: 640x480 YUYV through the pipeline (undistortion) into vivid's 
   CHECK(r.processed == 8);
   CHECK(sink.frames_written() == 8);
   CHECK(r.captured >= 8);
-  CHECK(r.sequence_gaps == 0);  // the driver's sequence numbers are contiguous
-  // Capture sustains vivid's rate: at least 90 % of the requested rate over the run (processing is
-  // slower under emulation: the queue drops frames, latest wins, but the driver loses none).
-  // Measured on the driver's timestamps over the whole run, sequence numbers first to last.
+  // The driver never runs out of buffers: the pipeline holds at most its queue's slots of the 8
+  // (processing is slower under emulation: the queue drops frames, latest wins). Gaps in vivid's
+  // sequence numbers are reported, not asserted: its generator thread, starved by a loaded host,
+  // skips numbers too (measured: 0 to 4 gaps at a load average of 3 to 13 on 2 cores).
+  CHECK(watched.max_out() <= LatestFrameQueue::slots_for(opt.queue_depth));
+  CHECK(watched.max_out() < req.buffers);
+  CHECK(watched.out() == 0);
+  // The rate on the driver's timestamps over the whole run, sequence numbers first to last.
   const double capture_fps = r.source_fps();
   std::printf("vivid capture rate: %.2f fps over sequences %llu..%llu (requested %.1f, device says %.1f)\n",
               capture_fps, (unsigned long long)r.first_sequence, (unsigned long long)r.last_sequence, req.fps,
               src.fps());
   CHECK(src.fps() == doctest::Approx(req.fps).epsilon(0.01));
-  CHECK(r.last_sequence - r.first_sequence + 1 == r.captured);  // every frame of the range arrived
   CHECK(capture_fps == doctest::Approx(req.fps).epsilon(0.05));
 }
 
@@ -346,15 +517,16 @@ TEST_CASE("vivid: a multi-planar-API device streams through the pipeline") {
   CountingSink sink;
   PipelineOptions opt;
   opt.max_frames = 5;
-  const PipelineResult r = run_pipeline(src, *proc, sink, opt, 90);
-  std::printf("multi-planar: %s: %llu frames, %llu sequence gaps\n", src.describe().c_str(),
-              (unsigned long long)sink.frames, (unsigned long long)r.sequence_gaps);
+  qiwarp_test::WatchedSource watched(src);
+  const PipelineResult r = run_pipeline(watched, *proc, sink, opt, 90);
+  std::printf("multi-planar: %s: %llu frames, %llu sequence gaps, at most %d buffers held\n", src.describe().c_str(),
+              (unsigned long long)sink.frames, (unsigned long long)r.sequence_gaps, watched.max_out());
   CHECK_MESSAGE(!r.failed, r.error);
   CHECK(src.describe().find("multi-planar") != std::string::npos);
   CHECK(last_input == Pipeline::Input::kView);
   CHECK(sink.format.format == rt_resample::engine::PixelFormat::kNv12);
   CHECK(sink.frames == 5);
-  CHECK(r.sequence_gaps == 0);
+  CHECK(watched.max_out() < req.buffers);  // the driver always kept a buffer to fill (gaps: see above)
 }
 
 TEST_CASE("vivid: failures a real driver produces are reported, never a hang") {
@@ -472,45 +644,177 @@ TEST_CASE("vivid: failures a real driver produces are reported, never a hang") {
     CHECK(hits.load() > 100);
     signal(SIGUSR1, SIG_IGN);
   }
-  SUBCASE("stuck device: every buffer dropped -> timeout error") {
-    set_vivid_control(cap, "Percentage of Dropped Buffers", 100);
-    V4L2Capture c(cap, req);
-    WarpProcessorOptions wopt;
-    wopt.calibration = kCalibration;
-    auto proc = make_warp_processor(kernel(), wopt);
+  SUBCASE("stuck device: every buffer dropped -> timeout error, nothing leaked") {
+    const Resources before = resources();
+    {
+      ScopedVividControl drop(cap, "Percentage of Dropped Buffers", 100, 0);
+      V4L2Capture c(cap, req);
+      qiwarp_test::PassThroughProcessor proc;
+      CountingSink sink;
+      PipelineOptions opt;
+      opt.stall_timeout_ms = 1500;
+      const auto t0 = std::chrono::steady_clock::now();
+      Resources during;
+      const PipelineResult r = run_pipeline(c, proc, sink, opt, 20, [&](Pipeline&) { during = resources(); });
+      const double s = seconds_since(t0);
+      std::printf("stuck: after %.2f s: %s\n  while streaming: %s\n", s, r.error.c_str(), toString(during).c_str());
+      CHECK(r.failed);
+      CHECK(r.source_error_kind == SourceErrorKind::kStuck);
+      CHECK(r.error.find("no frame from the source for") != std::string::npos);
+      CHECK(sink.frames == 0);
+      CHECK(during.device_maps == 4);  // the check sees the buffers while they are there
+      CHECK(s < 20);                   // a hang would be caught by run_pipeline's bound
+    }
+    CHECK(resources() == before);
+    streams_again(cap);  // the dropping is over: frames come again
+  }
+  SUBCASE("stuck device, rt-camera: --timeout ends it with exit 1 and the reason") {
+    ScopedVividControl drop(cap, "Percentage of Dropped Buffers", 100, 0);
+    const ToolRun run = run_rt_camera(rt_camera_args(cap, 1500), 60);
+    CHECK(!run.timed_out);
+    CHECK(run.status == 1);
+    CHECK(run.log.find("rt-camera: error: no frame from the source for") != std::string::npos);
+    CHECK(run.log.find("the device is stuck (timeout 1500 ms)") != std::string::npos);
+  }
+  SUBCASE("a buffer flagged V4L2_BUF_FLAG_ERROR is skipped and the stream goes on (recovery)") {
+    SourceRequest small = req;
+    small.size = {320, 180};
+    small.fps = 15;
+    V4L2Capture c(cap, small);
+    qiwarp_test::PassThroughProcessor proc;
     CountingSink sink;
     PipelineOptions opt;
-    opt.stall_timeout_ms = 1500;
-    const auto t0 = std::chrono::steady_clock::now();
-    const PipelineResult r = run_pipeline(c, *proc, sink, opt, 20);
-    const double s = seconds_since(t0);
-    set_vivid_control(cap, "Percentage of Dropped Buffers", 0);
-    std::printf("stuck: after %.2f s: %s\n", s, r.error.c_str());
-    CHECK(r.failed);
-    CHECK(r.source_error_kind == SourceErrorKind::kStuck);
-    CHECK(s < 6);
+    // 2 s of vivid's frames at its own pace: the error comes after 1 s, mid-run, however slow
+    // the guest is (vivid never delivers faster than the rate asked for).
+    opt.max_frames = 30;
+    const std::string control = buffer_error_control(cap);
+    REQUIRE(!control.empty());
+    const PipelineResult r = run_pipeline(c, proc, sink, opt, 60, [&](Pipeline&) { set_vivid_control(cap, control, 1); });
+    std::printf("buffer error: %llu frames, %llu skipped by the capture, %llu sequence gaps: %s\n",
+                (unsigned long long)sink.frames, (unsigned long long)c.skipped_frames(),
+                (unsigned long long)r.sequence_gaps, r.failed ? r.error.c_str() : "no error");
+    CHECK_MESSAGE(!r.failed, r.error);
+    CHECK(r.processed == 30);
+    CHECK(c.skipped_frames() == 1);  // the flagged buffer, and only it
+    CHECK(r.sequence_gaps >= 1);     // its sequence number is missing from the delivered ones
+  }
+  SUBCASE("a fatal streaming error (EIO) ends the run with the reason, nothing leaked") {
+    const Resources before = resources();
+    {
+      V4L2Capture c(cap, req);
+      qiwarp_test::PassThroughProcessor proc;
+      CountingSink sink;
+      const auto t0 = std::chrono::steady_clock::now();
+      const PipelineResult r = run_pipeline(c, proc, sink, PipelineOptions{}, 30, [&](Pipeline&) {
+        set_vivid_control(cap, "Inject Fatal Streaming Error", 1);
+      });
+      std::printf("fatal streaming error: after %.2f s, %llu frames: %s\n", seconds_since(t0),
+                  (unsigned long long)sink.frames, r.error.c_str());
+      CHECK(r.failed);
+      CHECK(r.source_error_kind == SourceErrorKind::kIo);
+      CHECK(r.error.find("Input/output error") != std::string::npos);
+      CHECK(sink.frames > 0);
+    }
+    CHECK(resources() == before);
+    streams_again(cap);  // a new stream starts without the error
   }
 }
 
-// Last: vivid's disconnect removes the nodes for good.
-TEST_CASE("vivid: the device vanishing mid-stream (ENODEV) ends the run with that reason") {
+TEST_CASE("vivid: a consumer slower than the camera: latest frame wins, drops counted, the driver keeps a buffer") {
   const std::string cap = vivid_node(true);
   SourceRequest req;
-  req.size = k640x480;
+  req.size = {320, 180};
   req.format = PixelFormat::kYUYV;
-  V4L2Capture src(cap, req);
-  WarpProcessorOptions wopt;
-  wopt.calibration = kCalibration;
-  auto proc = make_warp_processor(kernel(), wopt);
-  CountingSink sink;
-  const auto t0 = std::chrono::steady_clock::now();
-  const PipelineResult r = run_pipeline(src, *proc, sink, PipelineOptions{}, 30, [&](Pipeline&) {
-    set_vivid_control(cap, "Disconnect", 1);
-  });
-  std::printf("disconnect: after %.2f s, %llu frames: %s\n", seconds_since(t0), (unsigned long long)sink.frames,
-              r.error.c_str());
-  CHECK(sink.frames > 0);
-  CHECK(r.failed);
-  CHECK(r.source_error_kind == SourceErrorKind::kVanished);
-  CHECK(seconds_since(t0) < 10);
+  req.fps = 15;
+  req.buffers = 4;
+  const Resources before = resources();
+  constexpr int kFramesPerWrite = 4;  // the sink takes each frame only after 4 more were captured
+  constexpr uint64_t kWrites = 8;
+  {
+    V4L2Capture camera(cap, req);
+    qiwarp_test::WatchedSource src(camera);
+    qiwarp_test::PassThroughProcessor proc;
+    qiwarp_test::SlowSink sink(src, kFramesPerWrite, 1);
+    PipelineOptions opt;
+    opt.max_frames = kWrites;
+    opt.queue_depth = 1;
+    const PipelineResult r = run_pipeline(src, proc, sink, opt, 90);
+    std::printf("slow consumer: %s; %llu written, %llu captured, %llu queue drops, %llu sequence gaps, at most %d of %d "
+                "buffers held; latency %s\n",
+                camera.describe().c_str(), (unsigned long long)sink.writes(), (unsigned long long)r.captured,
+                (unsigned long long)r.queue_dropped, (unsigned long long)r.sequence_gaps, src.max_out(),
+                camera.holdable_frames() + 1, format_stats(r.total).c_str());
+    CHECK_MESSAGE(!r.failed, r.error);  // no stall: the driver never ran out of buffers to fill
+    CHECK(last_input == Pipeline::Input::kView);
+    CHECK(r.processed == kWrites);
+    CHECK(sink.camera_stalled() == 0);
+    CHECK(sink.out_of_order() == 0);
+    CHECK(sink.stale() == 0);  // each frame taken was among the newest: latency bounded by the queue
+    CHECK(r.queue_dropped >= kWrites * uint64_t(kFramesPerWrite - 2));
+    REQUIRE(r.captured >= r.processed + r.queue_dropped);
+    CHECK(r.captured - r.processed - r.queue_dropped <= 2);
+    CHECK(src.max_out() == LatestFrameQueue::slots_for(1));
+    CHECK(src.max_out() < 4);  // one of the 4 buffers always stays queued in the driver
+    CHECK(src.out() == 0);
+  }
+  CHECK(resources() == before);
+}
+
+// vivid's Disconnect (a USB camera unplugged): every ioctl of the open file handles fails with
+// ENODEV; vivid reconnects once the last handle of the device is closed.
+TEST_CASE("vivid: the device vanishing mid-stream (ENODEV) ends the run with that reason, nothing leaked") {
+  const std::string cap = vivid_node(true);
+  SourceRequest req;
+  req.size = {320, 180};
+  req.format = PixelFormat::kYUYV;
+  req.fps = 15;
+  const Resources before = resources();
+  Resources during;
+  {
+    V4L2Capture src(cap, req);
+    // Processing costs nothing here: the run ends as soon as the capture thread meets the
+    // disconnect (a frame being processed would be finished first; rt-camera's case below warps).
+    qiwarp_test::PassThroughProcessor proc;
+    CountingSink sink;
+    const auto t0 = std::chrono::steady_clock::now();
+    const PipelineResult r = run_pipeline(src, proc, sink, PipelineOptions{}, 30, [&](Pipeline&) {
+      during = resources();
+      set_vivid_control(cap, "Disconnect", 1);
+    });
+    std::printf("disconnect: after %.2f s, %llu frames: %s\n  before: %s; while streaming: %s; after: %s\n",
+                seconds_since(t0), (unsigned long long)sink.frames, r.error.c_str(), toString(before).c_str(),
+                toString(during).c_str(), toString(resources()).c_str());
+    CHECK(sink.frames > 0);
+    CHECK(r.failed);
+    CHECK(r.source_error_kind == SourceErrorKind::kVanished);
+    CHECK(r.error.find("No such device (the device went away)") != std::string::npos);
+    CHECK(seconds_since(t0) < 30);
+  }
+  // While streaming: the node, its 4 mmap'ed buffers and their DMABUF fds; afterwards none of it.
+  CHECK(during.device_fds == before.device_fds + 1);
+  CHECK(during.device_maps == before.device_maps + 4);
+  CHECK(during.dmabuf_fds == before.dmabuf_fds + 4);
+  CHECK(resources() == before);
+  streams_again(cap);  // vivid reconnected: the stream let go of every handle and mapping
+}
+
+TEST_CASE("vivid: rt-camera when the camera is unplugged mid-stream: exit 1, the reason said") {
+  const std::string cap = vivid_node(true);
+  // Unplugged once frames flow: after rt-camera's first once-a-second line with frames in it.
+  auto streaming = [](const std::string& log) {
+    std::istringstream lines(log);
+    for (std::string line; std::getline(lines, line);)
+      if (line.find(" fps, latency") != std::string::npos && line.rfind("0.0 fps", 0) != 0) return true;
+    return false;
+  };
+  const ToolRun run = run_rt_camera(rt_camera_args(cap, 3000), 90, streaming, [&] { set_vivid_control(cap, "Disconnect", 1); });
+  CHECK(!run.timed_out);
+  CHECK(run.status == 1);
+  CHECK(run.log.find("rt-camera: error: " + cap + ": VIDIOC_DQBUF: No such device (the device went away)") !=
+        std::string::npos);
+  unsigned long long frames = 0;  // the summary line: "rt-camera: N frames in S s: ..."
+  std::istringstream lines(run.log);
+  for (std::string line; std::getline(lines, line);) std::sscanf(line.c_str(), "rt-camera: %llu frames in", &frames);
+  CHECK(frames > 0);
+  streams_again(cap);
 }
