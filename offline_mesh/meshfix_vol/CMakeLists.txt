@@ -26,7 +26,17 @@ qiwarp_install_headers(${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(meshfix_vol PUBLIC Eigen3::Eigen CGAL::CGAL tetgen::tetgen)
 qiwarp_target_warnings(meshfix_vol)
 
-add_executable(meshfix-vol meshfix_vol_main.cpp)
+# --batch (src/batch_*.cpp, spawn_self, remove_orphan_temps): the tool's driver over a folder, one
+# child process per file; compiled into the tool, not the library (no API: a command line).
+add_executable(meshfix-vol meshfix_vol_main.cpp
+  src/batch_inputs.cpp
+  src/batch_main.cpp
+  src/batch_row.cpp
+  src/batch_summary.cpp
+  src/remove_orphan_temps.cpp
+  src/spawn_self.cpp)
+# config_tree.h: rt_resample's JSON reader (exported by rt_resample), for the per-file reports.
+target_include_directories(meshfix-vol PRIVATE ${qiwarp_SOURCE_DIR}/rt_resample/src/reference)
 target_link_libraries(meshfix-vol PRIVATE meshfix_vol meshfix_vol_map rt_resample)  # rt_resample: rt_resample/cli.h
 qiwarp_target_warnings(meshfix-vol)
 qiwarp_install_programs(meshfix-vol)

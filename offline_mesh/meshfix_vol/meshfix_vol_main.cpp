@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "meshfix_vol/atomic_output.h"
+#include "src/batch_main.h"
 #include "meshfix_vol/mesh_io.h"
 #include "meshfix_vol/pipeline.h"
 #include "meshfix_vol/write_tet_mesh.h"
@@ -60,6 +61,13 @@ class ProgressBar {
                  100 * fraction, note.c_str(), tty_ ? "" : "\n");
     std::fflush(stderr);
   }
+  // A line that is never dropped nor overwritten (Ω's path choice, a failed path, a refinement):
+  // its own line, on a terminal and in a log alike.
+  void note(const std::string& stage, const std::string& text) {
+    if (!enabled_) return;
+    std::fprintf(stderr, "%s[%-7s] %s\n", tty_ ? "\r\033[K" : "", stage.c_str(), text.c_str());
+    std::fflush(stderr);
+  }
   void done(const std::string& stage, double seconds) {
     if (!enabled_) return;
     std::fprintf(stderr, "%s[%-7s] done in %.3f s%-50s\n", tty_ ? "\r" : "", stage.c_str(), seconds, "");
@@ -95,6 +103,8 @@ double homotopy_fraction(const std::string& line) {
 
 int main(int argc, char** argv) {
   using namespace meshfix_vol;
+  for (int i = 1; i < argc; ++i)  // --batch IN_DIR -o OUT_DIR: src/batch_main.cpp
+    if (std::strcmp(argv[i], "--batch") == 0 || std::strncmp(argv[i], "--batch=", 8) == 0) return batch_main(argc, argv);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--check" || a == "--against" || a.rfind("--check=", 0) == 0 || a.rfind("--against=", 0) == 0)
@@ -110,7 +120,8 @@ int main(int argc, char** argv) {
   cli::Parser p("meshfix-vol",
                 "meshfix-vol IN -o OUT [--report R.json] [--keep-intermediate DIR]\n"
                 "            [--stop-after surface|tets] [options]\n"
-                "meshfix-vol --check OUT --against IN",
+                "meshfix-vol --check OUT --against IN\n"
+                "meshfix-vol --batch IN_DIR -o OUT_DIR [--jobs N] [--format mesh|msh|vtk|node] [options] (see --batch --help)",
                 kAbout);
   p.positional("IN", "", [&](const std::string& v) { in = v; })
       .text("-o", "OUT",
@@ -225,6 +236,7 @@ int main(int argc, char** argv) {
 
   PipelineState state;
   PipelineReport& r = state.report;
+  ProgressBar bar(!quiet);
   Pipeline pipeline = Pipeline::standard(opt, omega ? "tets" : stop_after);
   // Ω and its independent check: the map is accepted only when both say valid.
   meshfix_vol_map::MapToInputResult map;
@@ -237,7 +249,8 @@ int main(int argc, char** argv) {
                     // only to refuse an input let through by --allow-negative-winding.
                     mo.check_negative_winding = s.report.input.min_winding < 0;
                     mo.progress = [&](const std::string& line) {
-                      if (progress) progress("omega", homotopy_fraction(line), line);
+                      if (line.rfind("Ω: step", 0) != 0) bar.note("omega", line);  // events: every one shown
+                      else if (progress) progress("omega", homotopy_fraction(line), line);
                     };
                     map = meshfix_vol_map::map_to_input(s.TV, s.TT, s.V0, s.F, mo);
                     omega_ran = true;
@@ -249,14 +262,17 @@ int main(int argc, char** argv) {
                     s.report.min_dihedral_deg = verdict.min_dihedral_deg;
                     s.report.max_boundary_deviation = verdict.max_boundary_deviation;
                   }});
-  ProgressBar bar(!quiet);
   int rc = 0;
   bool read_ok = false;
   try {
     read_mesh(in, state.V0, state.F, max_elements);
+    r.faces = static_cast<int>(state.F.rows());  // also in the report of an input the check rejects
     read_ok = true;
     pipeline.run(
-        state, [&](const std::string& s, double f, const std::string& n) { bar.update(s, f, n); },
+        state,
+        [&](const std::string& s, double f, const std::string& n) {
+          if (!(s == "omega" && omega_ran && !(map.valid && verdict.valid))) bar.update(s, f, n);  // no 100 % on failure
+        },
         [&](const std::string& s, double sec) { bar.done(s, sec); });
     r.status = omega ? "valid" : "written";
   } catch (const MeshIoError& e) {

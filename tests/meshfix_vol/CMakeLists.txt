@@ -154,3 +154,18 @@ add_test(NAME meshfix_vol_cli_outputs
           -DIN=${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj -DBAD=${_mf_bad}/far_vertex.off
           -DDIR=${_mf_data}/outputs -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_outputs.cmake)
 set_tests_properties(meshfix_vol_cli_outputs PROPERTIES LABELS meshfix_vol)
+
+# meshfix-vol --batch (issue #16 part 3, batch_cli.py): a folder of two good meshes, a malformed
+# file and an open mesh: outputs, reports, logs, the summary (CSV and JSON) with the failures'
+# reasons, exit 1, --check on the outputs, a rerun without --overwrite keeping every output,
+# usage errors; and SIGTERM once a file's progress shows it past the check: the batch dies by
+# the signal, stops its child and leaves nothing partial, and a rerun does the rest.
+add_test(NAME meshfix_vol_cli_batch
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/batch_cli.py folder $<TARGET_FILE:meshfix-vol> ${_mf_data}/batch)
+add_test(NAME meshfix_vol_cli_batch_sigterm
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/batch_cli.py sigterm $<TARGET_FILE:meshfix-vol>
+          ${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj ${_mf_data}/batch_sigterm)
+set_tests_properties(meshfix_vol_cli_batch PROPERTIES LABELS meshfix_vol TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "batch-folder-ok")
+set_tests_properties(meshfix_vol_cli_batch_sigterm PROPERTIES LABELS meshfix_vol TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "batch-sigterm-ok")
