@@ -33,7 +33,7 @@ bool stage_ok(const Node& report, const std::string& name) {
   return false;
 }
 
-// "weld 12, holes 1": the steps that changed something (--repair's report: a list of steps, or
+// "weld 12, holes 1, folds 2 (max move 0.31 mean edges)": the steps that changed something (--repair's report: a list of steps, or
 // an object holding one as "steps").
 std::string repairs_text(const Node& report) {
   const Node* r = report.find("repair");
@@ -45,6 +45,12 @@ std::string repairs_text(const Node& report) {
     const auto count = number(s.find("count"));
     if (!count || *count == 0) continue;
     out += (out.empty() ? "" : ", ") + text(s.find("name")) + " " + std::to_string(static_cast<long long>(*count));
+    const auto moved = number(s.find("max_displacement_mean_edges"));
+    if (moved && *moved > 0) {
+      char b[48];
+      std::snprintf(b, sizeof b, " (max move %.2g mean edges)", *moved);
+      out += b;
+    }
   }
   return out.empty() ? "none" : out;
 }
