@@ -25,11 +25,12 @@ data=/usr/lib/python3/dist-packages/skimage/data   # python3-skimage's images (i
 
 step "SIMD targets of this build" "$bin/rt-warp" --simd-targets
 step "rt-warp: 30 compounded 12-degree rotations of astronaut (sacht-quadratic, double reference path)" \
-  "$bin/rt-warp" --reference --rotate 12 --repeat 30 --border half-symmetric "$data/astronaut.png" "$out/astronaut-rot30x12.pfm"
+  "$bin/rt-warp" --reference --rotate 12 --repeat 30 --border half-symmetric --overwrite \
+  "$data/astronaut.png" "$out/astronaut-rot30x12.pfm"
 step "rt-quality: PSNR/SSIM of that result over the central disc" \
   "$bin/rt-quality" --compare "$data/astronaut.png" "$out/astronaut-rot30x12.pfm"
 step "rt-warp: undistort camera.png with the bundled pinhole calibration" \
-  "$bin/rt-warp" --undistort tests/data/calib/pinhole5_512.yml --border constant \
+  "$bin/rt-warp" --undistort tests/data/calib/pinhole5_512.yml --border constant --overwrite \
   "$data/camera.png" "$out/camera-undistorted.png"
 step "rt-camera: synthetic 1280x720 source, bundled undistortion, sacht-cubic, 300 frames unpaced" \
   "$bin/rt-camera" --source synthetic --size 1280x720 --kernel sacht-cubic --sink null --frames 300

@@ -7,13 +7,14 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "platform/image_file.h"
 #include "quality_experiments.h"
+#include "rt_resample/atomic_output.h"
 #include "rt_resample/cli.h"
 #include "rt_resample/image_convert.h"
 #include "rt_resample/kernels.h"
@@ -56,7 +57,8 @@ struct Row {
   std::vector<quality::Score> curve;
 };
 
-void write_svg(const std::string& path, const std::vector<Row>& rows, const std::string& image) {
+// The Fig. 3.12 curves of `image` as SVG ("" when no row has a curve: --fast).
+std::string svg_text(const std::vector<Row>& rows, const std::string& image) {
   const double W = 760, H = 460, L = 60, R = 220, T = 30, B = 50;
   double lo = 1e9, hi = -1e9;
   int n = 0;
@@ -67,11 +69,11 @@ void write_svg(const std::string& path, const std::vector<Row>& rows, const std:
     }
     n = std::max<int>(n, int(r.curve.size()));
   }
-  if (n == 0) return;
+  if (n == 0) return "";
   lo = std::floor(lo / 2) * 2;
   hi = std::ceil(hi / 2) * 2;
   if (hi <= lo) hi = lo + 2;
-  std::ofstream o(path);
+  std::ostringstream o;
   o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' font-family='sans-serif' font-size='11'>\n";
   o << "<rect width='100%' height='100%' fill='white'/>\n";
   o << "<text x='" << L << "' y='18' font-size='13'>Fig. 3.12 protocol on " << image
@@ -99,12 +101,13 @@ void write_svg(const std::string& path, const std::vector<Row>& rows, const std:
     ++ci;
   }
   o << "</svg>\n";
+  return o.str();
 }
 
 int run(int argc, char** argv) {
   namespace cli = rt_resample::cli;
   std::string images = kDefaultImages, kernels = "all", out_dir = "quality-results";
-  bool fast = false, compare = false;
+  bool fast = false, compare = false, overwrite = false;
   std::vector<std::string> compared;
   cli::Parser p("rt-quality",
                 "rt-quality [--images A.png,B.png] [--kernels all|k1,k2] [--out DIR] [--fast]\n"
@@ -115,6 +118,7 @@ int run(int argc, char** argv) {
       .text("--kernels,--kernel", "all|k1,k2", "kernels by name (rt-warp --list-kernels)", &kernels)
       .text("--out", "DIR", "output folder (created)", &out_dir)
       .flag("--fast", "run only rot30x12 and half4", &fast)
+      .flag("--overwrite", cli::kOverwriteHelp, &overwrite)
       .flag("--compare", "instead of the experiments: PSNR and SSIM of IMAGE against REFERENCE", &compare)
       .positional("REFERENCE IMAGE", "the two images of --compare",
                   [&](const std::string& v) { compared.push_back(v); }, true);
@@ -140,12 +144,24 @@ int run(int argc, char** argv) {
     }
   }
   if (ks.empty()) throw std::invalid_argument("no kernels in this build");
-  std::vector<std::pair<std::string, Image<double>>> imgs;
-  for (const auto& path : cli::split_list(images)) imgs.emplace_back(base_name(path), load(path));
-  // std::filesystem, not a shell: any character in the path is only a character.
+  // Before any work: the outputs are no input and, without --overwrite, do not exist; the folder
+  // (created with std::filesystem, not a shell) takes files.
+  const std::vector<std::string> image_paths = cli::split_list(images);
+  std::vector<std::string> outputs{out_dir + "/quality.csv", out_dir + "/quality.md"};
+  if (!fast)
+    for (const auto& path : image_paths) outputs.push_back(out_dir + "/fig3_12_" + base_name(path) + ".svg");
+  try {
+    cli::check_outputs(outputs, image_paths, overwrite);
+  } catch (const cli::UsageError& e) {
+    return p.usage_error(e.what());
+  }
+  std::vector<std::pair<std::string, Image<double>>> imgs;  // a bad image fails before the folder is made
+  for (const auto& path : image_paths) imgs.emplace_back(base_name(path), load(path));
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw std::runtime_error("cannot create " + out_dir + ": " + ec.message());
+  cli::check_output_folder(outputs.front());
+  cli::install_interrupt_cleanup();
 
   std::vector<Row> rows;
   const auto t_all = std::chrono::steady_clock::now();
@@ -169,9 +185,8 @@ int run(int argc, char** argv) {
     }
   }
 
-  std::ofstream csv(out_dir + "/quality.csv");
+  std::ostringstream csv, md;
   csv << "kernel,image,experiment,step,psnr_db,ssim\n";
-  std::ofstream md(out_dir + "/quality.md");
   md << "# Resampling quality (double reference path)\n\n"
         "PSNR in dB over the central disc of radius 0.4 min(W,H) (MSE pooled over channels, peak 255, "
         "unclipped float result), SSIM over the same disc.\n\n"
@@ -197,7 +212,13 @@ int run(int argc, char** argv) {
       for (std::size_t i = 0; i < r.curve.size(); ++i) line("fig3.12", int(3 * (i + 1)), r.curve[i]);
     }
   }
-  for (const auto& [name, img] : imgs) write_svg(out_dir + "/fig3_12_" + name + ".svg", rows, name);
+  // All files or none (rt_resample/atomic_output.h).
+  std::vector<std::pair<std::string, std::string>> files{{outputs[0], csv.str()}, {outputs[1], md.str()}};
+  for (const auto& [name, img] : imgs) {
+    std::string svg = svg_text(rows, name);
+    if (!svg.empty()) files.emplace_back(out_dir + "/fig3_12_" + name + ".svg", std::move(svg));
+  }
+  cli::write_files_atomically(files);
   std::fprintf(stderr, "rt-quality: wrote %s/quality.md, quality.csv%s (%.1f s)\n", out_dir.c_str(),
                fast ? "" : ", fig3_12_*.svg",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count());

@@ -57,7 +57,7 @@ def main():
     for kernel in a.kernels.split(","):
         for ext in a.formats.split(","):
             src = os.path.join(d, "photo." + ext)
-            ours_cmd = [a.rt_warp, "--quiet", "--kernel", kernel, "--undistort", os.path.join(d, "cal.yml"), src,
+            ours_cmd = [a.rt_warp, "--quiet", "--overwrite", "--kernel", kernel, "--undistort", os.path.join(d, "cal.yml"), src,
                         os.path.join(d, "out." + ext)]
             cv2_cmd = ["/usr/bin/python3", os.path.join(HERE, "cv2_undistort.py"), os.path.join(d, "cal.yml"), src,
                        os.path.join(d, "cv2." + ext)]

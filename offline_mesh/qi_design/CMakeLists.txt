@@ -24,7 +24,7 @@ target_link_libraries(qi_design PUBLIC Eigen3::Eigen Threads::Threads)
 qiwarp_target_warnings(qi_design)
 
 add_executable(qi-design qi_design_main.cpp)
-target_link_libraries(qi-design PRIVATE qi_design rt_resample)  # rt_resample: the shared CLI grammar (rt_resample/cli.h)
+target_link_libraries(qi-design PRIVATE qi_design rt_resample)  # rt_resample: rt_resample/cli.h, atomic_output.h
 target_compile_definitions(qi-design PRIVATE QI_DESIGN_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 qiwarp_target_warnings(qi-design)
 # Installed too; only --regenerate uses QI_DESIGN_SOURCE_ROOT (it rewrites the source tree's files).
@@ -34,7 +34,7 @@ qiwarp_install_programs(qi-design)
 # (atomically, only when the whole run succeeded) and docs/kernels/.
 add_custom_target(qi-kernels
   COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_SOURCE_DIR}/docs/kernels
-  COMMAND qi-design --regenerate --plots ${PROJECT_SOURCE_DIR}/docs/kernels
+  COMMAND qi-design --regenerate --overwrite --plots ${PROJECT_SOURCE_DIR}/docs/kernels
   DEPENDS qi-design
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   COMMENT "qi-design: full search, regenerating rt_resample/generated/qi_kernels.{h,json}"

@@ -15,6 +15,7 @@
 #include "qi_design/kernel_set.h"
 #include "qi_design/optimize_quasi_interpolator.h"
 #include "qi_design/write_kernel_files.h"
+#include "rt_resample/atomic_output.h"
 #include "rt_resample/cli.h"
 
 namespace {
@@ -30,7 +31,7 @@ const char kAbout[] =
 
 struct Options {
   std::string out_dir, plots_dir;
-  bool regenerate = false, optimize = true, quiet = false, fast = false, continuous = false;
+  bool regenerate = false, optimize = true, quiet = false, fast = false, continuous = false, overwrite = false;
   std::vector<int> degrees = {1, 2, 3};
   int starts = 40, threads = 2, bisection = 9, ifir_taps = 5, fir_taps = 1;
   unsigned long long seed = 20150601;
@@ -70,6 +71,7 @@ Options parse(int argc, char** argv) {
             &o.regenerate)
       .text("--plots", "DIR", "also write SVG plots and kernels.md (the docs/kernels/ material) into DIR",
             &o.plots_dir)
+      .flag("--overwrite", cli::kOverwriteHelp, &o.overwrite)
       .flag("--quiet", "no progress lines", &o.quiet)
       .section("search")
       .text("--degrees", "LIST", "comma-separated degrees to optimize, from 1..3",
@@ -115,6 +117,27 @@ Options parse(int argc, char** argv) {
   if (o.regenerate) o.out_dir = std::string(QI_DESIGN_SOURCE_ROOT) + "/rt_resample/generated";
   if (!o.out_dir.empty() && !is_dir(o.out_dir)) usage_error("output directory '" + o.out_dir + "' does not exist");
   if (!o.plots_dir.empty() && !is_dir(o.plots_dir)) usage_error("plot directory '" + o.plots_dir + "' does not exist");
+  // Before the search: existing outputs are kept unless --overwrite.
+  std::vector<std::string> outputs;
+  if (!o.out_dir.empty()) outputs = {o.out_dir + "/qi_kernels.h", o.out_dir + "/qi_kernels.json"};
+  if (!o.plots_dir.empty()) {
+    outputs.push_back(o.plots_dir + "/kernels.md");
+    for (const char* deg : {"linear", "quadratic", "cubic"}) outputs.push_back(o.plots_dir + "/" + deg + ".svg");
+  }
+  try {
+    cli::check_outputs(outputs, {}, o.overwrite);
+  } catch (const cli::UsageError& e) {
+    usage_error(e.what());
+  }
+  for (const std::string& out : outputs) {
+    try {
+      cli::check_output_folder(out);  // a read-only folder fails now, not after the search
+    } catch (const cli::OutputError& e) {
+      std::fprintf(stderr, "qi-design: error: %s\n", e.what());
+      std::exit(1);
+    }
+  }
+  cli::install_interrupt_cleanup();
   return o;
 }
 
@@ -183,15 +206,17 @@ int main(int argc, char** argv) {
       std::printf("%-26s %2d %2d %5d %7.5f %13.6e %13.6e %13.6e %11.4e %4s %7.4f\n", r.kernel.name.c_str(),
                   r.kernel.degree, r.kernel.support, r.order, r.kernel.d, r.F, r.F_at[0].second, r.F_at[2].second,
                   r.asymptotic_constant, r.admissibility.admissible ? "yes" : "no", r.shift.gain);
-    if (!opt.plots_dir.empty()) {
-      write_kernel_docs(records, opt.plots_dir);
-      log("wrote plots and kernels.md into " + opt.plots_dir);
-    }
+    // Every file of the run, all or none (rt_resample/atomic_output.h).
+    std::vector<std::pair<std::string, std::string>> files;
     if (!opt.out_dir.empty()) {
-      const std::string h = kernel_header_text(records), j = kernel_json_text(records);
-      write_files_atomically({{opt.out_dir + "/qi_kernels.h", h}, {opt.out_dir + "/qi_kernels.json", j}});
-      log("wrote " + opt.out_dir + "/qi_kernels.{h,json}");
+      files.emplace_back(opt.out_dir + "/qi_kernels.h", kernel_header_text(records));
+      files.emplace_back(opt.out_dir + "/qi_kernels.json", kernel_json_text(records));
     }
+    if (!opt.plots_dir.empty())
+      for (auto& f : kernel_doc_files(records, opt.plots_dir)) files.push_back(std::move(f));
+    rt_resample::cli::write_files_atomically(files);
+    if (!opt.out_dir.empty()) log("wrote " + opt.out_dir + "/qi_kernels.{h,json}");
+    if (!opt.plots_dir.empty()) log("wrote plots and kernels.md into " + opt.plots_dir);
     std::snprintf(line, sizeof line, "total %.1f s", seconds_since(t0));
     log(line);
   } catch (const std::exception& e) {

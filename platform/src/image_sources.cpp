@@ -185,6 +185,18 @@ std::string ImageSequenceSource::describe() const {
 PngSequenceSink::PngSequenceSink(std::string pattern, bool overwrite)
     : pattern_(std::move(pattern)), overwrite_(overwrite) {}
 
+std::string PngSequenceSink::resolved_pattern() const {
+  return is_directory(pattern_) ? pattern_ + "/frame_%05d.png" : pattern_;
+}
+
+std::string PngSequenceSink::first_file() const {
+  const std::string p = resolved_pattern();
+  if (!is_index_pattern(p)) return "";
+  std::vector<char> name(p.size() + 32, '\0');
+  std::snprintf(name.data(), name.size(), p.c_str(), 0);
+  return name.data();
+}
+
 std::string PngSequenceSink::file_name(uint64_t index) const {
   std::snprintf(const_cast<char*>(name_.data()), name_.size(), pattern_.c_str(), static_cast<int>(index));
   return name_.data();
@@ -201,7 +213,7 @@ void PngSequenceSink::open(const FrameFormat& format, double) {
     }
     rgb_.assign(size_t(format.width) * format.height * 3, 0);
   }
-  if (is_directory(pattern_)) pattern_ += "/frame_%05d.png";
+  pattern_ = resolved_pattern();
   if (!is_index_pattern(pattern_))
     throw SinkError("png: '" + pattern_ + "' needs one integer conversion such as frame_%05d.png, or a directory");
   name_.assign(pattern_.size() + 32, '\0');
@@ -210,14 +222,14 @@ void PngSequenceSink::open(const FrameFormat& format, double) {
   if (slash != std::string::npos && !is_directory(first.substr(0, slash)))
     throw SinkError("png: directory " + first.substr(0, slash) + " does not exist");
   if (!overwrite_ && exists(first))
-    throw SinkError("png: " + first + " exists; refusing to overwrite (--overwrite allows it)");
+    throw SinkError("png: " + first + " exists; pass --overwrite to replace it");
   written_ = 0;
 }
 
 void PngSequenceSink::write(const rt_resample::engine::ConstFrameView& frame, uint64_t) {
   if (frame.format == rt_resample::engine::PixelFormat::kGray16) {  // a 16-bit grey PNG
     const std::string f = file_name(written_);
-    if (!overwrite_ && exists(f)) throw SinkError("png: " + f + " exists; refusing to overwrite (--overwrite allows it)");
+    if (!overwrite_ && exists(f)) throw SinkError("png: " + f + " exists; pass --overwrite to replace it");
     rt_resample::ImageView<const uint16_t> v{reinterpret_cast<const uint16_t*>(frame.plane[0]), frame.width, frame.height, 1,
                                              frame.stride[0] / 2, 1, 1};
     try {
@@ -238,7 +250,7 @@ void PngSequenceSink::write(const rt_resample::engine::ConstFrameView& frame, ui
     image = image_of(frame);
   }
   const std::string f = file_name(written_);
-  if (!overwrite_ && exists(f)) throw SinkError("png: " + f + " exists; refusing to overwrite (--overwrite allows it)");
+  if (!overwrite_ && exists(f)) throw SinkError("png: " + f + " exists; pass --overwrite to replace it");
   try {
     write_png_8bit(f, image);
   } catch (const std::exception& e) {

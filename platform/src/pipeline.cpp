@@ -100,7 +100,7 @@ void Pipeline::start() {
     if (deferred) source_.start();
   } catch (...) {
     try {
-      sink_.close();
+      sink_.abort();
     } catch (...) {
     }
     source_.stop();
@@ -324,8 +324,14 @@ PipelineResult Pipeline::join() {
   if (process_thread_.joinable()) process_thread_.join();
   started_ = false;
   source_.stop();
+  bool failed;
+  {
+    std::lock_guard<std::mutex> lock(error_mutex_);
+    failed = result_.failed;
+  }
   try {
-    sink_.close();
+    if (failed) sink_.abort();  // a failed run leaves no partial output file
+    else sink_.close();
   } catch (const std::exception& e) {
     fail(e.what(), false, SourceErrorKind::kIo);
   }

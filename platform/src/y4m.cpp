@@ -144,20 +144,31 @@ std::string Y4MSource::describe() const {
          (header_.format == PixelFormat::kI420 ? std::string(" (chroma ") + chroma_siting_name(header_.siting) + ")" : "");
 }
 
-Y4MSink::Y4MSink(std::string path, bool chroma420) : path_(std::move(path)), chroma420_(chroma420) {}
+Y4MSink::Y4MSink(std::string path, bool chroma420, bool overwrite)
+    : path_(std::move(path)), chroma420_(chroma420), overwrite_(overwrite) {}
 
-Y4MSink::~Y4MSink() { close(); }
+Y4MSink::~Y4MSink() { abort(); }  // not closed: the run did not finish
 
 void Y4MSink::open(const FrameFormat& format, double fps) {
   using EPF = rt_resample::engine::PixelFormat;
   if (path_ == "-") {
     fd_ = STDOUT_FILENO;
   } else {
-    fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (fd_ < 0)
-      throw SinkError("cannot create " + path_ + ": " + std::strerror(errno) +
-                      (errno == EEXIST ? " (refusing to overwrite)" : ""));
-    own_fd_ = true;
+    struct stat st;
+    const bool exists = ::stat(path_.c_str(), &st) == 0;
+    if (exists && (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode))) {  // a stream: written as it goes
+      fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+      if (fd_ < 0) throw SinkError("y4m: cannot open " + path_ + ": " + std::strerror(errno));
+      own_fd_ = true;
+    } else {
+      if (!overwrite_ && exists) throw SinkError("y4m: " + path_ + " exists; pass --overwrite to replace it");
+      try {
+        file_ = std::make_unique<rt_resample::cli::AtomicFile>(path_);
+      } catch (const std::exception& e) {
+        throw SinkError(std::string("y4m: ") + e.what());
+      }
+      fd_ = file_->fd();
+    }
   }
   format_ = format;
   size_t payload = 0;
@@ -273,6 +284,21 @@ void Y4MSink::close() {
   if (own_fd_ && fd_ >= 0) ::close(fd_);
   fd_ = -1;
   own_fd_ = false;
+  if (file_) {
+    auto file = std::move(file_);
+    try {
+      file->commit();  // every frame written: the temporary file becomes the target
+    } catch (const std::exception& e) {
+      throw SinkError(std::string("y4m: ") + e.what());
+    }
+  }
+}
+
+void Y4MSink::abort() {
+  if (own_fd_ && fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  own_fd_ = false;
+  file_.reset();  // removes the temporary file
 }
 
 std::string Y4MSink::describe() const { return "y4m:" + path_; }

@@ -28,6 +28,8 @@
 #include "platform/warp_processor.h"
 #include "platform/warp_settings.h"
 #include "platform/y4m.h"
+#include "rt_resample/atomic_output.h"
+#include "rt_resample/calibration.h"
 #include "rt_resample/cli.h"
 #include "rt_resample/kernels.h"
 
@@ -129,7 +131,7 @@ Options parse(int argc, char** argv) {
             "v4l2:/dev/videoN (output device)",
             &o.sink)
       .flag("--y4m-420", "write Y4M as 4:2:0 (C420mpeg2) instead of 4:4:4", &o.y4m420)
-      .flag("--overwrite", "let png: replace existing files", &o.overwrite)
+      .flag("--overwrite", cli::kOverwriteHelp, &o.overwrite)
       .text("--frames", "N", "stop after N frames reached the sink",
             [&](const std::string& v) { o.pipeline.max_frames = uint64_t(cli::parse_integer(v, 1, 1LL << 40)); },
             "until stopped")
@@ -169,10 +171,31 @@ std::unique_ptr<platform::FrameSource> make_source(const Options& o) {
 std::unique_ptr<platform::FrameSink> make_sink(const Options& o) {
   const std::string& s = o.sink;
   if (s == "null") return std::make_unique<platform::NullSink>();
-  if (s.rfind("y4m:", 0) == 0 && s.size() > 4) return std::make_unique<platform::Y4MSink>(s.substr(4), o.y4m420);
+  if (s.rfind("y4m:", 0) == 0 && s.size() > 4) return std::make_unique<platform::Y4MSink>(s.substr(4), o.y4m420, o.overwrite);
   if (s.rfind("png:", 0) == 0 && s.size() > 4) return std::make_unique<platform::PngSequenceSink>(s.substr(4), o.overwrite);
   if (s.rfind("v4l2:", 0) == 0 && s.size() > 5) return std::make_unique<platform::V4L2Output>(s.substr(5));
   usage_error("unknown --sink '" + s + "' (null, y4m:-, y4m:FILE, png:PATTERN, v4l2:/dev/videoN)");
+}
+
+// Before any work: the sink's file (a Y4M file, the first PNG of a sequence) is neither an input
+// (the file source, the calibration) nor, without --overwrite, an existing file.
+void check_outputs(const Options& o) {
+  std::string out;
+  if (o.sink.rfind("y4m:", 0) == 0) out = o.sink.substr(4);
+  if (o.sink.rfind("png:", 0) == 0) out = platform::PngSequenceSink(o.sink.substr(4)).first_file();
+  std::vector<std::string> inputs;
+  if (o.source.rfind("file:", 0) == 0) inputs.push_back(o.source.substr(5));
+  if (!o.warp.calib.empty()) {
+    std::string calib;
+    rt_resample::StereoSide side;
+    rt_resample::split_calibration_argument(o.warp.calib, &calib, &side);
+    inputs.push_back(calib);
+  }
+  try {
+    rt_resample::cli::check_outputs({out}, inputs, o.overwrite);
+  } catch (const rt_resample::cli::UsageError& e) {
+    usage_error(e.what());
+  }
 }
 
 int list_devices() {
@@ -206,6 +229,8 @@ int main(int argc, char** argv) {
   const rt_resample::KernelDef* kernel = warp.kernel;
   const platform::WarpProcessorOptions wopt = platform::processor_options(warp);
 
+  check_outputs(o);
+  rt_resample::cli::install_interrupt_cleanup();  // SIGHUP; SIGINT/SIGTERM are taken below
   auto source = make_source(o);
   auto sink = make_sink(o);
   auto processor = platform::make_warp_processor(*kernel, wopt, o.reference);
@@ -242,6 +267,7 @@ int main(int argc, char** argv) {
     const int sig = sigtimedwait(&stop_set, nullptr, &ts);
     if (sig == SIGINT || sig == SIGTERM) {
       std::fprintf(stderr, "rt-camera: %s during setup, exiting\n", sig == SIGINT ? "SIGINT" : "SIGTERM");
+      rt_resample::cli::remove_all_temps();  // a Y4M file's temporary file
       std::signal(sig, SIG_DFL);
       sigset_t one;
       sigemptyset(&one);

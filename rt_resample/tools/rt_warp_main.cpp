@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "platform/image_file.h"
+#include "rt_resample/atomic_output.h"
 #include "rt_resample/calibration.h"
 #include "rt_resample/cli.h"
 #include "rt_resample/image_convert.h"
@@ -189,12 +190,6 @@ struct Plan {
     };
   }
 };
-
-bool same_file(const std::string& a, const std::string& b) {
-  struct stat sa, sb;
-  if (::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return false;
-  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-}
 
 unsigned default_threads() {
   const unsigned n = std::thread::hardware_concurrency();
@@ -400,7 +395,7 @@ int run(int argc, char** argv) {
   std::optional<std::string> alpha_option;  // "--alpha" or "--balance"
   Plan plan;
   int repeat = 1, depth = 0;
-  bool quiet = false, antialias = true, reference_path = false, list = false, simd = false;
+  bool quiet = false, overwrite = false, antialias = true, reference_path = false, list = false, simd = false;
   int threads = int(default_threads());
   platform::WriteOptions write_options;
   platform::ReadLimits read_limits;  // --max-pixels
@@ -519,6 +514,7 @@ int run(int argc, char** argv) {
               else throw UsageError("--jpeg-subsampling: expected 420, 422 or 444, got '" + v + "'");
             },
             "420")
+      .flag("--overwrite", cli::kOverwriteHelp, &overwrite)
       .flag("--quiet", "no progress on stderr (default: a line per step with its time)", &quiet)
       .flag("--list-kernels", "the kernels of this build", &list)
       .flag("--simd-targets", "the build architecture and the Highway SIMD targets this CPU runs", &simd)
@@ -538,9 +534,23 @@ int run(int argc, char** argv) {
   const std::string &in_path = files[0], &out_path = files[1];
   const platform::FileFormat out_format = platform::file_format_for(out_path);  // fail before any work
   if (out_format == platform::FileFormat::kJpeg && depth == 16) throw UsageError("--depth 16: JPEG holds 8-bit samples");
-  if (same_file(in_path, out_path)) throw UsageError("OUT is the same file as IN: refusing to overwrite the input");
-  platform::check_writable(out_path);       // an unwritable folder fails now, not after the warp
-  platform::remove_temp_file_on_signals();  // SIGINT / SIGTERM mid-write leave no OUT.tmp-PID
+  {
+    // Never over an input (also through a link); an existing OUT only with --overwrite.
+    std::vector<std::string> inputs{in_path, remap_arg};
+    if (!calib_arg.empty()) {
+      std::string calib_path;
+      StereoSide side;
+      split_calibration_argument(calib_arg, &calib_path, &side);
+      inputs.push_back(calib_path);
+    }
+    try {
+      cli::check_outputs({out_path}, inputs, overwrite);
+    } catch (const cli::UsageError& e) {
+      throw UsageError(e.what());
+    }
+  }
+  platform::check_writable(out_path);   // an unwritable folder fails now, not after the warp
+  cli::install_interrupt_cleanup();     // SIGINT / SIGTERM / SIGHUP mid-write leave no temporary file
 
   const KernelDef* kernel = kernel_name.empty() ? default_kernel() : find_kernel(kernel_name);
   if (!kernel) {

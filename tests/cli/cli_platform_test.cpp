@@ -74,7 +74,7 @@ TEST_CASE("rt-warp: border constant by default, reflect = half-symmetric") {
     for (int x = 0; x < 16; ++x) img.view().at(x, y) = uint8_t(100 + 7 * x + y);
   platform::write_image(dir + "/in.pgm", img.view());
   auto warp = [&](const std::string& args, const std::string& out) {
-    const std::string cmd = std::string(RT_WARP_EXE) + " --quiet --kernel bspline3 --translate 3,0 " + args + " " +
+    const std::string cmd = std::string(RT_WARP_EXE) + " --quiet --overwrite --kernel bspline3 --translate 3,0 " + args + " " +
                             dir + "/in.pgm " + dir + "/" + out;
     REQUIRE(std::system(cmd.c_str()) == 0);
     return platform::read_image(dir + "/" + out);

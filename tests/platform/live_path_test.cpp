@@ -264,6 +264,7 @@ TEST_CASE("GREY16: Y4M Cmono16 and 16-bit PNG/PGM round trips keep every sample;
     sink.open(FrameFormat{eng::PixelFormat::kGray16, w, h}, 25);
     sink.write(eng::as_const(f.view), 0);
     CHECK(sink.colour() == "mono16");
+    sink.close();  // the file appears at close(); a sink destroyed unclosed leaves none
   }
   Y4MSource src(path, SourceRequest{});
   src.start();

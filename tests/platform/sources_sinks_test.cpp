@@ -86,7 +86,34 @@ TEST_CASE("Y4M: sink output reads back through the Y4M source") {
       }
       sink.close();
       Y4MSink again(path);
-      CHECK_THROWS_AS(again.open({size.width, size.height, 3}, 25), SinkError);  // never overwrites
+      CHECK_THROWS_WITH_AS(again.open({size.width, size.height, 3}, 25),
+                           doctest::Contains("exists; pass --overwrite to replace it"), SinkError);  // kept
+    }
+    {
+      // Unclosed (a failed run: abort(), or the destructor) leaves no file and no temporary file;
+      // with overwrite the earlier file is replaced only at close().
+      auto read_file = [](const std::string& p) {
+        std::ifstream f(p, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(f), {});
+      };
+      const auto before = read_file(path);
+      {
+        Y4MSink replace(path, false, true);
+        replace.open({size.width, size.height, 3}, 25);
+        replace.write(synthetic_frame(size, 7).view(), 0);
+        CHECK(read_file(path) == before);  // still the earlier file while writing
+      }
+      CHECK(read_file(path) == before);
+      const std::string fresh = dir + "/fresh.y4m";
+      {
+        Y4MSink never(fresh);
+        never.open({size.width, size.height, 3}, 25);
+        never.write(synthetic_frame(size, 1).view(), 0);
+        never.abort();
+      }
+      CHECK_FALSE(std::filesystem::exists(fresh));
+      for (const auto& e : std::filesystem::directory_iterator(dir))
+        CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
     }
     Y4MSource src(path, SourceRequest{});
     src.start();

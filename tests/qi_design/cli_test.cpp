@@ -58,9 +58,14 @@ TEST_CASE("a baseline-only run writes both files; a failing write keeps the old 
   std::ifstream h0(dir / "qi_kernels.h");
   std::stringstream s0;
   s0 << h0.rdbuf();
+  // A rerun keeps the existing files unless --overwrite (exit 2, nothing touched).
+  const Run again = run("--no-optimize --quiet --out-dir " + dir.string());
+  CHECK(again.status == 2);
+  CHECK(again.err.find("qi_kernels.h exists; pass --overwrite to replace it") != std::string::npos);
+  CHECK(fs::last_write_time(dir / "qi_kernels.h") == before);
   fs::remove(dir / "qi_kernels.json");
   fs::create_directories(dir / "qi_kernels.json" / "x");
-  const Run r = run("--no-optimize --quiet --out-dir " + dir.string());
+  const Run r = run("--no-optimize --quiet --overwrite --out-dir " + dir.string());
   CHECK(r.status == 1);
   CHECK(r.err.find("cannot") != std::string::npos);
   std::ifstream h1(dir / "qi_kernels.h");
@@ -68,6 +73,10 @@ TEST_CASE("a baseline-only run writes both files; a failing write keeps the old 
   s1 << h1.rdbuf();
   CHECK(s0.str() == s1.str());
   CHECK(fs::last_write_time(dir / "qi_kernels.h") == before);
-  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
+  // With --overwrite a rerun replaces both.
+  fs::remove_all(dir / "qi_kernels.json");
+  REQUIRE(run("--no-optimize --quiet --overwrite --out-dir " + dir.string()).status == 0);
+  CHECK(fs::file_size(dir / "qi_kernels.json") > 1000);
   fs::remove_all(dir);
 }

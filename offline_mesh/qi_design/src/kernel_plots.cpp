@@ -136,7 +136,9 @@ double quasi_interpolator_impulse(const QuasiInterpolator& k, const std::vector<
   return v;
 }
 
-void write_kernel_docs(const std::vector<KernelRecord>& records, const std::string& dir) {
+std::vector<std::pair<std::string, std::string>> kernel_doc_files(const std::vector<KernelRecord>& records,
+                                                                  const std::string& dir) {
+  std::vector<std::pair<std::string, std::string>> files;
   std::map<std::string, const KernelRecord*> by_name;
   for (const KernelRecord& r : records) by_name[r.kernel.name] = &r;
   const std::map<std::string, std::vector<std::string>> figs = {
@@ -148,7 +150,7 @@ void write_kernel_docs(const std::vector<KernelRecord>& records, const std::stri
     std::vector<const KernelRecord*> ks;
     for (const std::string& n : names)
       if (by_name.count(n)) ks.push_back(by_name[n]);
-    write_file_atomically(dir + "/" + deg + ".svg", figure(ks, "qi-design: " + names.front() + " against baselines"));
+    files.emplace_back(dir + "/" + deg + ".svg", figure(ks, "qi-design: " + names.front() + " against baselines"));
   }
   std::ostringstream md;
   md << "# Kernels emitted by qi-design\n\n"
@@ -174,7 +176,8 @@ void write_kernel_docs(const std::vector<KernelRecord>& records, const std::stri
   }
   md << "\nFigures (like the thesis's Figs. 3.7 and 3.8): [linear](linear.svg), [quadratic](quadratic.svg), "
         "[cubic](cubic.svg).\n";
-  write_file_atomically(dir + "/kernels.md", md.str());
+  files.emplace_back(dir + "/kernels.md", md.str());
+  return files;
 }
 
 }  // namespace qi_design

@@ -137,43 +137,4 @@ std::string kernel_json_text(const std::vector<KernelRecord>& records) {
   return o.str();
 }
 
-void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files) {
-  std::vector<std::string> tmps;
-  auto cleanup = [&] {
-    for (const std::string& t : tmps) std::remove(t.c_str());
-  };
-  for (const auto& [path, text] : files) {
-    const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) {
-      cleanup();
-      throw std::runtime_error("cannot create " + tmp);
-    }
-    tmps.push_back(tmp);
-    f << text;
-    f.flush();
-    if (!f) {
-      cleanup();
-      throw std::runtime_error("cannot write " + tmp);
-    }
-  }
-  // Refuse before replacing anything when some destination cannot be replaced by a file.
-  for (const auto& [path, text] : files) {
-    struct stat st;
-    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-      cleanup();
-      throw std::runtime_error("cannot replace " + path + ": not a regular file");
-    }
-  }
-  for (size_t i = 0; i < files.size(); ++i)
-    if (std::rename(tmps[i].c_str(), files[i].first.c_str()) != 0) {
-      cleanup();
-      throw std::runtime_error("cannot replace " + files[i].first + " (" + std::strerror(errno) + ")");
-    }
-}
-
-void write_file_atomically(const std::string& path, const std::string& text) {
-  write_files_atomically({{path, text}});
-}
-
 }  // namespace qi_design

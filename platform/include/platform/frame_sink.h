@@ -35,6 +35,9 @@ class FrameSink {
   // the consumer went away). No allocation in the sinks that stream (V4L2, Y4M, null).
   virtual void write(const rt_resample::engine::ConstFrameView& frame, uint64_t sequence) = 0;
   virtual void close() {}
+  // Ends a failed run (the pipeline calls it instead of close() after an error): a sink writing a
+  // file removes what it wrote instead of finishing it (default: close()).
+  virtual void abort() { close(); }
   virtual std::string describe() const = 0;
 
   // Interleaved 8-bit images: 1 channel is kGray8, 3 channels kRgb24.

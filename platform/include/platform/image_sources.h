@@ -54,8 +54,13 @@ class PngSequenceSink : public FrameSink {
   void write(const rt_resample::engine::ConstFrameView& frame, uint64_t sequence) override;
   std::string describe() const override;
   uint64_t written() const { return written_; }
+  // The first file the sink will write ("" for a pattern open() refuses), for the callers'
+  // up-front check (cli::check_outputs) before any work. Every file is written whole through a
+  // temporary file (write_image); an existing one is refused unless `overwrite`.
+  std::string first_file() const;
 
  private:
+  std::string resolved_pattern() const;  // a directory -> DIR/frame_%05d.png
   std::string file_name(uint64_t index) const;
   std::string pattern_;
   bool overwrite_;

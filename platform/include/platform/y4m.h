@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "platform/frame_decoder.h"
 #include "platform/frame_sink.h"
 #include "platform/frame_source.h"
+#include "rt_resample/atomic_output.h"
 
 namespace platform {
 
@@ -63,14 +65,19 @@ class Y4MSource : public FrameSource {
 // Full-range YUV (decoded MJPEG) is tagged XCOLORRANGE=FULL (ffmpeg's extension).
 class Y4MSink : public FrameSink {
  public:
-  // path "-" writes to stdout. chroma420: RGB and YUYV frames as C420mpeg2 instead of C444 / C422.
-  explicit Y4MSink(std::string path, bool chroma420 = false);
+  // path "-" writes to stdout, a FIFO or a character device is written directly; a file is
+  // written to a temporary file beside it (rt_resample/atomic_output.h) that close() renames into
+  // place and abort() (or the destructor, without close()) removes. An existing file is refused
+  // (SinkError at open()) unless `overwrite`. chroma420: RGB and YUYV frames as C420mpeg2 instead
+  // of C444 / C422.
+  explicit Y4MSink(std::string path, bool chroma420 = false, bool overwrite = false);
   ~Y4MSink() override;
   using FrameSink::open;
   using FrameSink::write;
   void open(const FrameFormat& format, double fps) override;
   void write(const rt_resample::engine::ConstFrameView& frame, uint64_t sequence) override;
   void close() override;
+  void abort() override;
   std::string describe() const override;
   // The Y4M colour space written ("420mpeg2", "422", "444", "mono"), valid after open().
   const std::string& colour() const { return colour_; }
@@ -78,9 +85,10 @@ class Y4MSink : public FrameSink {
  private:
   void write_all();  // buffer_ to fd_, retried on EINTR/short writes
   std::string path_;
-  bool chroma420_;
+  bool chroma420_, overwrite_;
   int fd_ = -1;
   bool own_fd_ = false;
+  std::unique_ptr<rt_resample::cli::AtomicFile> file_;  // a regular file: written through a temporary file
   enum class Mode { kEncode, kConvert, kYuyv422, kCopy } mode_ = Mode::kEncode;
   FrameFormat format_;
   FrameEncoder encoder_;

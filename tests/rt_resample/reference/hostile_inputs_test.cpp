@@ -55,9 +55,12 @@ void write_raw(const std::string& p, const std::string& bytes) {
 
 bool exists(const std::string& p) { return ::access(p.c_str(), F_OK) == 0; }
 
-// No OUT and no OUT.tmp-PID beside it.
+// No OUT and no temporary file (.OUT.tmp-PID-N) beside it.
 bool nothing_written(const std::string& out) {
-  const std::string cmd = "ls " + out + "* >/dev/null 2>&1";
+  const size_t slash = out.rfind('/');
+  const std::string dir = out.substr(0, slash + 1), name = out.substr(slash + 1);
+  const std::string stem = name.substr(0, name.rfind('.'));
+  const std::string cmd = "ls " + out + " " + dir + "." + stem + ".tmp-* >/dev/null 2>&1";
   return std::system(cmd.c_str()) != 0;
 }
 
@@ -358,12 +361,16 @@ TEST_CASE("rt-warp: --max-pixels, the output folder checked before the warp, no 
   CHECK(folder.status == 1);
   CHECK(folder.err.find("cannot create (No such file or directory)") != std::string::npos);
   CHECK(folder.err.find("rt-warp: read") == std::string::npos);
-  // SIGTERM while the output is being written: OUT.tmp-PID is a FIFO made beforehand (exec keeps
-  // the shell's PID), so the write blocks in open() until the signal; the handler removes it.
-  const std::string fifo_out = kDir + "/f.png";
-  const std::string script = "sh -c 'mkfifo " + fifo_out + ".tmp-$$ && exec " + RT_WARP_EXE + " --quiet " + in + " " +
-                             fifo_out + "' & pid=$!; sleep 2; kill -TERM $pid; wait $pid; echo $? > " + kDir +
-                             "/status; ls " + kDir + " > " + kDir + "/listing";
+  // SIGTERM mid-run, sent once rt-warp's progress shows it is warping (a progress line, not a
+  // sleep; 100000 reference steps cannot end first): it dies of the signal and leaves no OUT and
+  // no temporary file (the handler's removal of a temporary file in the middle of a write is
+  // tests/cli/atomic_output_test.cpp's).
+  const std::string sig_in = kDir + "/sig.pgm", sig_out = kDir + "/f.png", sig_err = kDir + "/sig_err";
+  write_raw(sig_in, "P5\n256 256\n255\n" + std::string(256 * 256, '\x40'));
+  const std::string script = "(" + std::string(RT_WARP_EXE) + " --reference --rotate 1 --repeat 100000 " + sig_in + " " +
+                             sig_out + " 2>" + sig_err + " & pid=$!; until grep -q 'rt-warp: step 1/' " + sig_err + " || ! kill -0 $pid 2>/dev/null" +
+                             "; do sleep 0.05; done; kill -TERM $pid; wait $pid; echo $? > " + kDir +
+                             "/status; ls -a " + kDir + " > " + kDir + "/listing)";
   REQUIRE(std::system(script.c_str()) == 0);
   std::ifstream st(kDir + "/status"), ls(kDir + "/listing");
   std::string status, listing((std::istreambuf_iterator<char>(ls)), std::istreambuf_iterator<char>());
@@ -371,6 +378,7 @@ TEST_CASE("rt-warp: --max-pixels, the output folder checked before the warp, no 
   CAPTURE(listing);
   CHECK(status == "143");  // died of SIGTERM
   CHECK(listing.find("f.png") == std::string::npos);
+  CHECK(listing.find(".f.tmp-") == std::string::npos);
 }
 
 TEST_CASE("rt-camera: --max-pixels bounds file sources") {

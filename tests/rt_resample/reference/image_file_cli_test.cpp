@@ -40,7 +40,9 @@ struct Run {
 
 Run rt_warp(const std::string& args) {
   const std::string err = kDir + "/stderr.txt";
-  const int rc = std::system((std::string(RT_WARP_EXE) + " " + args + " >/dev/null 2>" + err).c_str());
+  // --overwrite: the cases rerun into the same outputs (the rule itself: tests/cli/output_rules.cmake).
+  const std::string flags = args.empty() ? " " : " --overwrite ";  // "": the no-arguments case
+  const int rc = std::system((std::string(RT_WARP_EXE) + flags + args + " >/dev/null 2>" + err).c_str());
   std::ifstream f(err);
   std::stringstream ss;
   ss << f.rdbuf();

@@ -32,7 +32,7 @@ def smooth_image():
 
 
 def run(rt_warp, *args, status=0):
-    r = subprocess.run([rt_warp, "--quiet", *args], capture_output=True, text=True)
+    r = subprocess.run([rt_warp, "--quiet", "--overwrite", *args], capture_output=True, text=True)  # reruns into out.pfm
     if r.returncode != status:
         sys.exit("rt-warp %s: status %d (expected %d): %s" % (" ".join(args), r.returncode, status, r.stderr))
     return r.stderr

@@ -18,7 +18,10 @@ std::vector<double> inverse_prefilter_taps(const QuasiInterpolator& k, int kmax)
 // The impulse response phi_qi(x) = sum_k q_k phi(x - k) of the quasi-interpolator.
 double quasi_interpolator_impulse(const QuasiInterpolator& k, const std::vector<double>& q, double x);
 
-// Writes kernels.md and {linear,quadratic,cubic}.svg (for the degrees present) into dir.
-void write_kernel_docs(const std::vector<KernelRecord>& records, const std::string& dir);
+// The files of the docs/kernels/ material, as (path, content): dir/{linear,quadratic,cubic}.svg
+// (for the degrees present) and dir/kernels.md. qi-design writes them (all or none) through
+// rt_resample/atomic_output.h.
+std::vector<std::pair<std::string, std::string>> kernel_doc_files(const std::vector<KernelRecord>& records,
+                                                                  const std::string& dir);
 
 }  // namespace qi_design
