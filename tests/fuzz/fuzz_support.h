@@ -54,7 +54,7 @@ inline std::string write_temp_file(const std::string& name, const uint8_t* data,
       for (const char* n : kNames) ::unlink((path + "/" + n).c_str());
       ::rmdir(path.c_str());
     }
-    const char* kNames[6] = {"a.npy", "a.pfm", "b.npy", "b.pfm", "input.y4m", "input.bin"};
+    const char* kNames[1] = {"input.y4m"};
   };
   static Folder folder;
   const std::string p = folder.path + "/" + name;

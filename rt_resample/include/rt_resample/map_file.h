@@ -12,6 +12,7 @@
 // pixels) is refused before any large allocation, with the file and the reason.
 #pragma once
 
+#include <map>
 #include <string>
 
 #include "rt_resample/coord_map.h"
@@ -20,5 +21,11 @@ namespace rt_resample {
 
 // Throws std::runtime_error("FILE: reason"). The coordinates are not checked (see validate_map).
 CoordMap read_map_file(const std::string& arg);
+
+// The files of a map argument held in memory: path -> bytes.
+using MapFileBytes = std::map<std::string, std::string>;
+// read_map_file with the files `arg` names taken from `files` instead of the file system (the
+// same readers, over memory streams; a path not in `files` does not exist). For the fuzz target.
+CoordMap read_map_memory(const std::string& arg, const MapFileBytes& files);
 
 }  // namespace rt_resample

@@ -211,22 +211,40 @@ Planes read_npy(std::FILE* f, const std::string& path, bool want_pair_plane) {
   return p;
 }
 
-Planes read_planes(const std::string& path, bool pair_plane) {
-  File f(std::fopen(path.c_str(), "rb"));
+// Where the files come from: the file system (read_map_file) or memory (read_map_memory).
+// open() gives nullptr with errno set when there is no such file.
+struct Files {
+  const MapFileBytes* memory = nullptr;
+  bool exists(const std::string& path) const {
+    if (memory) return memory->count(path) != 0;
+    struct stat st {};
+    return ::stat(path.c_str(), &st) == 0;
+  }
+  File open(const std::string& path) const {
+    if (!memory) return File(std::fopen(path.c_str(), "rb"));
+    const auto it = memory->find(path);
+    if (it == memory->end()) {
+      errno = ENOENT;
+      return File();
+    }
+    // glibc >= 2.22 opens an empty buffer too (reads end at once).
+    return File(::fmemopen(const_cast<char*>(it->second.data()), it->second.size(), "rb"));
+  }
+};
+
+Planes read_planes(const Files& files, const std::string& path, bool pair_plane) {
+  File f = files.open(path);
   if (!f) fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
   if (ends_with(path, ".npy")) return read_npy(f.get(), path, pair_plane);
   if (ends_with(path, ".pfm")) return read_pfm(f.get(), path);
   fail(path, "unknown map file type (expected .npy or .pfm)");
 }
 
-}  // namespace
-
-CoordMap read_map_file(const std::string& arg) {
+CoordMap read_map(const Files& files, const std::string& arg) {
   CoordMap map;
   const std::size_t comma = arg.find(',');
-  struct stat st {};
-  if (comma == std::string::npos || ::stat(arg.c_str(), &st) == 0) {
-    const Planes p = read_planes(arg, false);
+  if (comma == std::string::npos || files.exists(arg)) {
+    const Planes p = read_planes(files, arg, false);
     if (p.channels == 1)
       fail(arg, "a single-channel map holds x or y alone: give both files as X,Y");
     if (p.channels == 3) {
@@ -254,7 +272,7 @@ CoordMap read_map_file(const std::string& arg) {
   const std::string a = arg.substr(0, comma), b = arg.substr(comma + 1);
   if (a.empty() || b.empty() || b.find(',') != std::string::npos)
     fail(arg, "expected MAP (.npy (H, W, 2) or 3-channel .pfm) or two single-channel files X,Y");
-  const Planes px = read_planes(a, true), py = read_planes(b, true);
+  const Planes px = read_planes(files, a, true), py = read_planes(files, b, true);
   if (px.channels != 1) fail(a, "the x map of X,Y must have one channel, this PFM has 3");
   if (py.channels != 1) fail(b, "the y map of X,Y must have one channel, this PFM has 3");
   if (px.width != py.width || px.height != py.height)
@@ -265,6 +283,16 @@ CoordMap read_map_file(const std::string& arg) {
   map.x.assign(px.data.begin(), px.data.end());
   map.y.assign(py.data.begin(), py.data.end());
   return map;
+}
+
+}  // namespace
+
+CoordMap read_map_file(const std::string& arg) { return read_map(Files{}, arg); }
+
+CoordMap read_map_memory(const std::string& arg, const MapFileBytes& files) {
+  Files f;
+  f.memory = &files;
+  return read_map(f, arg);
 }
 
 }  // namespace rt_resample
