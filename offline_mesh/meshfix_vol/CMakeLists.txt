@@ -3,7 +3,6 @@
 # self_intersections.cpp, surface_queries.cpp) to hold CI compile time down.
 # CGAL and tetgen::tetgen: found by offline_mesh/CMakeLists.txt.
 qiwarp_add_library(meshfix_vol
-  src/atomic_output.cpp
   src/check_input.cpp
   src/cmcf_flow.cpp
   src/cotmatrix.cpp
@@ -23,7 +22,8 @@ qiwarp_add_library(meshfix_vol
 target_include_directories(meshfix_vol PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 qiwarp_install_headers(${CMAKE_CURRENT_SOURCE_DIR}/include)
 # CGAL stays PUBLIC for the existing smoke test, which includes CGAL headers directly.
-target_link_libraries(meshfix_vol PUBLIC Eigen3::Eigen CGAL::CGAL tetgen::tetgen)
+target_link_libraries(meshfix_vol PUBLIC Eigen3::Eigen CGAL::CGAL tetgen::tetgen
+                      PRIVATE rt_resample)  # rt_resample/atomic_output.h: every file written
 qiwarp_target_warnings(meshfix_vol)
 
 # --batch (src/batch_*.cpp, spawn_self, remove_orphan_temps): the tool's driver over a folder, one

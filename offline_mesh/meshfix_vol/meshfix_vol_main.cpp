@@ -17,7 +17,6 @@
 #include <string>
 #include <vector>
 
-#include "meshfix_vol/atomic_output.h"
 #include "src/batch_main.h"
 #include "meshfix_vol/mesh_io.h"
 #include "meshfix_vol/pipeline.h"
@@ -25,6 +24,7 @@
 #include "meshfix_vol_map/check_volume_mesh.h"
 #include "meshfix_vol_map/map_to_input.h"
 #include "meshfix_vol_map/run_check.h"
+#include "rt_resample/atomic_output.h"
 #include "rt_resample/cli.h"
 
 namespace {
@@ -78,11 +78,6 @@ class ProgressBar {
   std::string stage_;
   std::chrono::steady_clock::time_point last_{};
 };
-
-bool same_file(const std::string& a, const std::string& b) {
-  std::error_code ec;
-  return std::filesystem::exists(b, ec) && std::filesystem::equivalent(a, b, ec);
-}
 
 // The files write_tet_mesh() / write_mesh() create for `path` (.node/.ele: three siblings).
 std::vector<std::string> written_files(const std::string& path) {
@@ -180,9 +175,9 @@ int main(int argc, char** argv) {
                "checked against the file size before anything is read)",
                &max_elements, 1, kMaxElementsCap)
       .flag("--overwrite",
-            "replace existing outputs (OUT, OUT.invalid.<ext>, the report, the intermediate files); without it "
-            "the run refuses to start when one exists. A stale OUT.invalid.<ext> is removed when a valid OUT is "
-            "written, and the reverse",
+            std::string(cli::kOverwriteHelp) +
+                ". Outputs: OUT, OUT.invalid.<ext>, the report, the intermediate files; a stale "
+                "OUT.invalid.<ext> is removed when a valid OUT is written, and the reverse",
             &overwrite)
       .flag("-q,--quiet", "no progress bar", &quiet)
       .epilog("exit status: 0 success, 1 invalid input or failure (no valid map: OUT.invalid.<ext>), 2 usage error.");
@@ -214,23 +209,22 @@ int main(int argc, char** argv) {
         intermediates.push_back(e.path().string());
     }
   }
-  // Never overwrite the input (also not through a sibling, the report or the best attempt).
-  for (const std::string& o : outputs)
-    if (same_file(in, o)) return usage_error("output " + o + " is the input file; refusing to overwrite it");
-  for (const std::string& o : intermediates)
-    if (same_file(in, o)) return usage_error("intermediate file " + o + " is the input file; refusing to overwrite it");
-  // Existing outputs are kept unless --overwrite.
-  if (!overwrite) {
-    std::vector<std::string> existing;
-    for (const std::string& o : outputs)
-      if (std::filesystem::exists(o)) existing.push_back(o);
-    if (!intermediates.empty()) existing.push_back(opt.keep_intermediate + "/" + std::filesystem::path(intermediates[0]).filename().string());
-    if (!existing.empty())
-      return usage_error(existing.front() + " exists" +
-                         (existing.size() > 1 ? " (and " + std::to_string(existing.size() - 1) + " more output files)" : "") +
-                         "; pass --overwrite to replace it");
+  // Never overwrite the input (also not through a sibling, the report, the best attempt or an
+  // intermediate file); existing outputs are kept unless --overwrite (rt_resample/atomic_output.h).
+  std::vector<std::string> all_outputs = outputs;
+  all_outputs.insert(all_outputs.end(), intermediates.begin(), intermediates.end());
+  try {
+    cli::check_outputs(all_outputs, {in}, overwrite);
+  } catch (const cli::UsageError& e) {
+    return usage_error(e.what());
   }
-  meshfix_vol::install_interrupt_cleanup();
+  try {
+    for (const std::string& o : outputs) cli::check_output_folder(o);  // now, not after the run
+  } catch (const cli::OutputError& e) {
+    std::fprintf(stderr, "meshfix-vol: %s\n", e.what());
+    return 1;
+  }
+  cli::install_interrupt_cleanup();
   if (overwrite)  // a rerun may write fewer phi_NNNN.obj: none of an earlier run's is kept
     for (const std::string& o : intermediates) std::remove(o.c_str());
 
@@ -330,6 +324,8 @@ int main(int argc, char** argv) {
 
   // Outputs: each file to a temporary file beside it, then all renamed into place together at
   // the end, so a failed write, a failed report or an interrupt leaves none of them behind.
+  using cli::commit_temp, cli::make_temp_path, cli::remove_all_temps, cli::remove_temp, cli::track_temp,
+      cli::write_file_atomically;
   std::vector<std::pair<std::string, std::string>> pending;  // temporary -> final
   std::vector<std::string> produced;                          // the final paths of this run
   auto stage_tet = [&](const std::string& final_path, const Eigen::MatrixXd& TV, const Eigen::MatrixXi& TT) {

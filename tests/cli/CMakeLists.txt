@@ -6,6 +6,11 @@ qiwarp_add_doctest(NAME cli_tests PORTABLE
   SOURCES cli_test.cpp
   LIBS rt_resample
   LABELS cli)
+# The atomic-output facility (rt_resample/atomic_output.h): host only (it forks and signals).
+qiwarp_add_doctest(NAME atomic_output_tests
+  SOURCES atomic_output_test.cpp
+  LIBS rt_resample
+  LABELS cli)
 if(TARGET rt_platform)
   qiwarp_add_doctest(NAME cli_platform_tests
     SOURCES cli_platform_test.cpp
@@ -135,3 +140,46 @@ qiwarp_cli_rule(rt-camera format_gray8 "rt-camera: 2 frames in .*exit 0"
   --source synthetic --size 320x240 --format gray8 --warp rotate:3 --frames 2 --quiet)
 qiwarp_cli_rule(rt-camera format_grey "rt-camera: 2 frames in .*exit 0"
   --source synthetic --size 320x240 --format grey --warp rotate:3 --frames 2 --quiet)
+
+# The output rule (rt_resample/atomic_output.h, issue #17) on every tool that writes files: a
+# rerun into an existing output exits 2 and keeps it, --overwrite replaces it, the input is never
+# an output (also through a symlink or a hard link), a failed run leaves no output and no
+# temporary file (output_rules.cmake).
+function(qiwarp_output_rules tool name)
+  if(NOT TARGET ${tool})
+    return()
+  endif()
+  add_test(NAME outputs.${tool}.${name}
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:${tool}> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/outputs/${tool}.${name}
+                   ${ARGN} -P ${CMAKE_CURRENT_SOURCE_DIR}/output_rules.cmake)
+  set_tests_properties(outputs.${tool}.${name} PROPERTIES LABELS cli TIMEOUT 600)
+endfunction()
+set(_skimage /usr/lib/python3/dist-packages/skimage/data)  # python3-skimage (install-deps.sh)
+if(EXISTS ${_skimage}/camera.png)
+  qiwarp_output_rules(rt-warp image -DIN=${_skimage}/camera.png -DIN_NAME=in.png -DOUT_NAME=out.png
+    "-DARGS=--quiet,--rotate,3,{IN},{OUT}")
+  # A Y4M file (written whole at the end); a source that fails after two frames leaves nothing.
+  qiwarp_output_rules(rt-camera y4m -DIN=${_skimage}/camera.png -DIN_NAME=in.png -DOUT_NAME=out.y4m
+    "-DARGS=--source,file:{IN},--warp,rotate:3,--frames,2,--quiet,--sink,y4m:{OUT}" -DTRUNC_Y4M=trunc.y4m
+    "-DLATE_FAIL_ARGS=--source,file:{DIR}/trunc.y4m,--warp,rotate:3,--quiet,--sink,y4m:{OUT}")
+  # A PNG sequence: each file whole; the first one decides before any work.
+  qiwarp_output_rules(rt-camera png -DIN=${_skimage}/camera.png -DIN_NAME=in.png -DOUT_NAME=f_%03d.png
+    -DCHECK=f_000.png -DREFUSE_INPUT=OFF
+    "-DARGS=--source,file:{IN},--warp,rotate:3,--frames,2,--quiet,--sink,png:{OUT}")
+endif()
+if(EXISTS ${_skimage}/chessboard_GRAY.png)
+  qiwarp_output_rules(rt-quality results -DIN=${_skimage}/chessboard_GRAY.png -DIN_NAME=in.png -DOUT_NAME=res
+    -DCHECK=res/quality.md -DREFUSE_INPUT=OFF -DPRE_FILES=blocker -DFAIL_OUT=blocker/res
+    "-DARGS=--fast,--kernels,sacht-linear,--images,{IN},--out,{OUT}")
+endif()
+qiwarp_output_rules(qi-design kernels -DOUT_NAME=k -DPRE_DIRS=k -DCHECK=k/qi_kernels.h -DFAIL_EXIT=2
+  "-DARGS=--no-optimize,--quiet,--out-dir,{OUT}")
+qiwarp_output_rules(meshfix-vol surface -DIN=${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj -DIN_NAME=in.obj
+  -DOUT_NAME=u0.obj "-DARGS={IN},-o,{OUT},--stop-after,surface,-q")
+qiwarp_output_rules(meshfix-vol-apps geodesic -DIN=${CMAKE_BINARY_DIR}/tests/meshfix_vol_map/apps_demo/omega.mesh
+  -DIN_NAME=in.mesh -DOUT_NAME=g.vtk "-DARGS={IN},-o,{OUT},--geodesic-from=0")
+if(TEST outputs.meshfix-vol-apps.geodesic)
+  set_tests_properties(outputs.meshfix-vol-apps.geodesic PROPERTIES FIXTURES_REQUIRED meshfix_vol_apps_demo)
+endif()
+
+include(resource_limits.cmake)  # every tool x every kind of hostile input it reads

@@ -30,7 +30,14 @@ add_test(NAME meshfix_vol_cli_refuses_overwrite
   COMMAND meshfix-vol ${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj
           -o ${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj --stop-after surface)
 set_tests_properties(meshfix_vol_cli_refuses_overwrite PROPERTIES LABELS meshfix_vol
-  PASS_REGULAR_EXPRESSION "is the input file; refusing to overwrite")
+  PASS_REGULAR_EXPRESSION "is the input file; refusing to overwrite it")
+# SIGTERM mid-run (issue #17): sent once the progress shows the run past the check, it ends the
+# process by the signal and leaves no OUT, no report, no temporary file.
+add_test(NAME meshfix_vol_cli_sigterm_mid_run
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sigterm_mid_run.py $<TARGET_FILE:meshfix-vol>
+          ${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj ${_mf_data}/sigterm)
+set_tests_properties(meshfix_vol_cli_sigterm_mid_run PROPERTIES LABELS meshfix_vol TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "sigterm-ok")
 add_test(NAME meshfix_vol_cli_tets
   COMMAND meshfix-vol ${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj -o ${_mf_data}/coil.vtk
           --stop-after tets --report ${_mf_data}/coil.json -q --overwrite)  # reruns into its outputs
@@ -83,32 +90,15 @@ target_link_libraries(meshfix-vol-decimate PRIVATE meshfix_vol)
 qiwarp_target_warnings(meshfix-vol-decimate)
 
 # Issue #17: a header declaring more elements than --max-elements (default 50M) or than the file
-# holds fails at once with a message, within 300 MB of address space (ulimit -v), leaving no
-# output; an element with 4e18 entries and no properties does not loop (meshfix-check skips it).
+# holds fails at once with a message, within 300 MB of address space: the malformed/ files are
+# rows of the resource-limit table (tests/cli/resource_limits.cmake); here the option itself.
 set(_mf_bad ${CMAKE_CURRENT_SOURCE_DIR}/malformed)
-foreach(_f huge_count.ply huge_count.off empty_element.ply)
-  string(MAKE_C_IDENTIFIER ${_f} _id)
-  add_test(NAME meshfix_vol_cli_bounded_${_id}
-    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> "-DARGS=${_mf_bad}/${_f};-o;${_mf_data}/bounded_${_id}.mesh;-q"
-            -DEXPECT=1 "-DEXPECT_MESSAGE=declared, more than the limit of 50000000 (--max-elements)"
-            "-DABSENT=${_mf_data}/bounded_${_id}.mesh;${_mf_data}/bounded_${_id}.invalid.mesh"
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bounded.cmake)
-  set_tests_properties(meshfix_vol_cli_bounded_${_id} PROPERTIES LABELS meshfix_vol)
-endforeach()
 add_test(NAME meshfix_vol_cli_max_elements_option
   COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol>
           "-DARGS=${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj;-o;${_mf_data}/maxel.mesh;-q;--max-elements=100"
           -DEXPECT=1 "-DEXPECT_MESSAGE=more than the limit of 100 (--max-elements)" "-DABSENT=${_mf_data}/maxel.mesh"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bounded.cmake)
-add_test(NAME meshfix_check_cli_bounded_huge_ply
-  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-check> "-DARGS=${_mf_bad}/one_tet.mesh;--against;${_mf_bad}/huge_count.ply"
-          -DEXPECT=2 "-DEXPECT_MESSAGE=the PLY header declares more data than the file holds"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bounded.cmake)
-add_test(NAME meshfix_check_cli_bounded_empty_element
-  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-check> "-DARGS=${_mf_bad}/one_tet.mesh;--against;${_mf_bad}/empty_element.ply"
-          -DEXPECT=1 "-DEXPECT_MESSAGE=INVALID" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_bounded.cmake)
-set_tests_properties(meshfix_vol_cli_max_elements_option meshfix_check_cli_bounded_huge_ply
-  meshfix_check_cli_bounded_empty_element PROPERTIES LABELS meshfix_vol)
+set_tests_properties(meshfix_vol_cli_max_elements_option PROPERTIES LABELS meshfix_vol)
 
 # Issue #17: nan, infinite, negative and partly numeric option values are usage errors (exit 2,
 # the option named), before any input is read (the shared CLI module's strict numbers).

@@ -2,10 +2,8 @@
 // the variants real files use and reject malformed files with a message naming the file.
 #include <doctest/doctest.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -13,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "meshfix_vol/atomic_output.h"
 #include "meshfix_vol/mesh_io.h"
 #include "meshfix_vol/shapes.h"
 
@@ -185,70 +182,20 @@ TEST_CASE("declared counts are checked against the element limit and the file si
   }
 }
 
-// Issue #17: outputs are written to a temporary file beside the target and renamed; a failed
-// write leaves neither a partial target nor the temporary file; SIGTERM removes the temporary
-// files of writes in progress (atomic_output.h).
-namespace {
-std::vector<std::string> temps_in(const std::string& dir) {
-  std::vector<std::string> t;
-  for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.path().filename().string().find(".tmp-") != std::string::npos) t.push_back(e.path().string());
-  return t;
-}
-}  // namespace
-
-TEST_CASE("outputs are atomic: temporary file and rename, nothing left on failure or SIGTERM") {
-  const auto dir = std::filesystem::temp_directory_path() / "meshfix_vol_atomic_test";
+// Issue #17: mesh files go through rt_resample/atomic_output.h (its own suite: tests/cli); a
+// failed write is a MeshIoError and leaves neither a partial target nor a temporary file.
+TEST_CASE("write_mesh: a failed write is a MeshIoError and leaves nothing") {
+  const auto dir = std::filesystem::temp_directory_path() / ("meshfix_vol_atomic_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  const std::string target = (dir / "a.obj").string();
-  write_file_atomically(target, "first");
-  write_file_atomically(target, "second");
-  std::ifstream in(target);
-  CHECK(std::string(std::istreambuf_iterator<char>(in), {}) == "second");
-  CHECK(temps_in(dir.string()).empty());
-  // The temporary path keeps the extension (the writers choose the format by it) and the folder.
-  const std::string tmp = make_temp_path(target);
-  CHECK(file_extension(tmp) == "obj");
-  CHECK(std::filesystem::path(tmp).parent_path() == dir);
-  remove_temp(tmp);
-  // A write that cannot happen (missing folder) throws, names the target and leaves nothing.
-  CHECK_THROWS_WITH_AS(write_file_atomically((dir / "missing" / "b.obj").string(), "x"),
-                       doctest::Contains("missing/b.obj: cannot open for writing"), MeshIoError);
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   coiled_capsule(1.0, 0.3, 1.2, 0.35, 8, 4, V, F);
-  CHECK_THROWS_AS(write_mesh((dir / "missing" / "c.ply").string(), V, F, true), MeshIoError);
-  CHECK(temps_in(dir.string()).empty());
-  // SIGTERM while a temporary file exists: the handler removes it, then the process dies by the
-  // signal (exit status: signalled, SIGTERM).
-  int fds[2];
-  REQUIRE(::pipe(fds) == 0);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::close(fds[0]);
-    install_interrupt_cleanup();
-    const std::string t = make_temp_path(target);
-    std::ofstream(t) << "partial";
-    const std::string line = t + "\n";
-    if (::write(fds[1], line.data(), line.size()) != static_cast<ssize_t>(line.size())) _exit(3);
-    ::raise(SIGTERM);
-    _exit(4);  // not reached
-  }
-  ::close(fds[1]);
-  std::string got;
-  char buf[256];
-  for (ssize_t r; (r = ::read(fds[0], buf, sizeof buf)) > 0;) got.append(buf, static_cast<size_t>(r));
-  ::close(fds[0]);
-  int status = 0;
-  REQUIRE(::waitpid(pid, &status, 0) == pid);
-  CHECK(WIFSIGNALED(status));
-  CHECK(WTERMSIG(status) == SIGTERM);
-  REQUIRE(!got.empty());
-  got.pop_back();
-  CHECK(file_extension(got) == "obj");
-  CHECK_FALSE(std::filesystem::exists(got));
-  CHECK(temps_in(dir.string()).empty());
-  CHECK(std::filesystem::exists(target));  // the earlier complete file is untouched
+  CHECK_THROWS_WITH_AS(write_mesh((dir / "missing" / "c.ply").string(), V, F, true),
+                       doctest::Contains("missing/c.ply: cannot open for writing"), MeshIoError);
+  write_mesh((dir / "c.off").string(), V, F, false);
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  CHECK(names == std::vector<std::string>{"c.off"});  // no temporary file beside it
+  std::filesystem::remove_all(dir);
 }

@@ -25,7 +25,7 @@ qiwarp_install_headers(${CMAKE_CURRENT_SOURCE_DIR}/include)
 # meshfix_vol only for its TetGen input helper (tetrahedralize_surface) and, in the map, its exact
 # negative-winding check of V_0 (no map exists then); the validator uses none of it.
 target_link_libraries(meshfix_vol_map PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL tetgen::tetgen meshfix_vol
-                      rt_resample)  # rt_resample/cli.h: check_main's command line
+                      rt_resample)  # rt_resample/cli.h: check_main's command line; atomic_output.h
 qiwarp_target_warnings(meshfix_vol_map)
 
 # The validator as a standalone tool (meshfix-vol --check calls the same run_check()).
@@ -35,7 +35,7 @@ qiwarp_target_warnings(meshfix-check)
 
 # The applications of §5.5 as a tool (heat-method geodesics, biharmonic weights, --demo).
 add_executable(meshfix-vol-apps tools/meshfix_vol_apps_main.cpp)
-target_link_libraries(meshfix-vol-apps PRIVATE meshfix_vol_map meshfix_vol rt_resample)  # rt_resample/cli.h; meshfix_vol: atomic_output.h
+target_link_libraries(meshfix-vol-apps PRIVATE meshfix_vol_map meshfix_vol rt_resample)  # rt_resample/cli.h, atomic_output.h
 qiwarp_target_warnings(meshfix-vol-apps)
 qiwarp_install_programs(meshfix-check meshfix-vol-apps)
 

@@ -1,7 +1,7 @@
 #include <Eigen/Dense>
 #include "meshfix_vol/mesh_io.h"
 
-#include "meshfix_vol/atomic_output.h"
+#include "rt_resample/atomic_output.h"
 
 #include <algorithm>
 #include <array>
@@ -490,8 +490,15 @@ void read_stl(const std::string& path, Builder& b) {
 }
 
 // ---- writers ----
-// Through a temporary file beside `path` and a rename: never a partial file (atomic_output.h).
-void write_text(const std::string& path, const std::string& text) { write_file_atomically(path, text); }
+// Through a temporary file beside `path` and a rename: never a partial file
+// (rt_resample/atomic_output.h); its failure is a MeshIoError like every mesh I/O error.
+void write_text(const std::string& path, const std::string& text) {
+  try {
+    rt_resample::cli::write_file_atomically(path, text);
+  } catch (const rt_resample::cli::OutputError& e) {
+    throw MeshIoError(e.what());
+  }
+}
 
 std::string num(double v) {
   char buf[32];

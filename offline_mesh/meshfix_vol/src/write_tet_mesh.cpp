@@ -5,13 +5,14 @@
 #include <fstream>
 #include <sstream>
 
-#include "meshfix_vol/atomic_output.h"
+#include "rt_resample/atomic_output.h"
 #include "meshfix_vol/mesh_io.h"
 
 namespace meshfix_vol {
 namespace {
-// Through a temporary file beside `path` and a rename: never a partial file (atomic_output.h).
-void save(const std::string& path, const std::string& text) { write_file_atomically(path, text); }
+// Through a temporary file beside `path` and a rename: never a partial file
+// (rt_resample/atomic_output.h).
+void save(const std::string& path, const std::string& text) { rt_resample::cli::write_file_atomically(path, text); }
 std::string xyz(const Eigen::MatrixXd& V, Eigen::Index i) {
   char b[96];
   std::snprintf(b, sizeof b, "%.17g %.17g %.17g", V(i, 0), V(i, 1), V(i, 2));

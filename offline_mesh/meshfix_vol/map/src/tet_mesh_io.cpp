@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "meshfix_vol/atomic_output.h"
+#include "rt_resample/atomic_output.h"
 #include "text_tokens.h"
 
 namespace meshfix_vol_map {
@@ -589,20 +589,20 @@ bool write_tet_mesh(const std::string& path, const Eigen::MatrixXd& TV, const Ei
     error = path + ": unknown tet mesh extension '." + ext + "' (use .mesh, .msh, .vtk or .node)";
     return false;
   }
-  // Through temporary files beside the targets and renames (meshfix_vol/atomic_output.h): a
+  // Through temporary files beside the targets and renames (rt_resample/atomic_output.h): a
   // failed write leaves no partial file, an interrupt (with install_interrupt_cleanup) none.
   const std::string ele = ext == "node" ? path.substr(0, path.size() - 5) + ".ele" : "";
   std::string tmp, tmp_ele;
   try {
-    tmp = meshfix_vol::make_temp_path(path);
-    if (!ele.empty()) tmp_ele = meshfix_vol::make_temp_path(ele);
+    tmp = rt_resample::cli::make_temp_path(path);
+    if (!ele.empty()) tmp_ele = rt_resample::cli::make_temp_path(ele);
   } catch (const std::exception& e) {
-    if (!tmp.empty()) meshfix_vol::remove_temp(tmp);
+    if (!tmp.empty()) rt_resample::cli::remove_temp(tmp);
     return error = e.what(), false;
   }
   auto cleanup = [&] {
-    meshfix_vol::remove_temp(tmp);
-    if (!tmp_ele.empty()) meshfix_vol::remove_temp(tmp_ele);
+    rt_resample::cli::remove_temp(tmp);
+    if (!tmp_ele.empty()) rt_resample::cli::remove_temp(tmp_ele);
   };
   if (!write_files(path, tmp, tmp_ele, TV, T, error, fields)) {
     cleanup();
@@ -613,8 +613,8 @@ bool write_tet_mesh(const std::string& path, const Eigen::MatrixXd& TV, const Ei
     return false;
   }
   try {
-    if (!tmp_ele.empty()) meshfix_vol::commit_temp(tmp_ele, ele);
-    meshfix_vol::commit_temp(tmp, path);
+    if (!tmp_ele.empty()) rt_resample::cli::commit_temp(tmp_ele, ele);
+    rt_resample::cli::commit_temp(tmp, path);
   } catch (const std::exception& e) {
     cleanup();
     return error = e.what(), false;

@@ -12,7 +12,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "meshfix_vol/atomic_output.h"
+#include "rt_resample/atomic_output.h"
 #include "meshfix_vol_map/bent_bar.h"
 #include "meshfix_vol_map/biharmonic_weights.h"
 #include "meshfix_vol_map/check_volume_mesh.h"
@@ -51,18 +51,11 @@ bool write_off(const std::string& path, const Eigen::MatrixXd& V, const Eigen::M
   for (Eigen::Index i = 0; i < F.rows(); ++i)
     s += "3 " + std::to_string(F(i, 0)) + " " + std::to_string(F(i, 1)) + " " + std::to_string(F(i, 2)) + "\n";
   try {
-    meshfix_vol::write_file_atomically(path, s);  // temporary file + rename: never a partial file
+    rt_resample::cli::write_file_atomically(path, s);  // temporary file + rename: never a partial file
   } catch (const std::exception& e) {
     return error = e.what(), false;
   }
   return true;
-}
-
-// The first of `paths` that exists ("" when none): outputs are kept unless --overwrite.
-std::string first_existing(const std::vector<std::string>& paths) {
-  for (const std::string& p : paths)
-    if (::access(p.c_str(), F_OK) == 0) return p;
-  return "";
 }
 
 int demo(const std::string& dir) {
@@ -153,34 +146,41 @@ int main(int argc, char** argv) {
             "DIR/omega.vtk, DIR/glued.vtk, DIR/bar.off, DIR/omega.mesh; prints the distances between the ends "
             "as JSON",
             &demo_dir)
-      .flag("--overwrite", "replace existing output files (without it the tool refuses to start, exit 2)", &overwrite)
+      .flag("--overwrite", rt_resample::cli::kOverwriteHelp, &overwrite)
       .epilog("Outputs are written through temporary files and renamed: never a partial file.\n"
               "Exit status: 0 done, 1 computation failed, 2 bad usage, unreadable input or an existing output.");
   if (auto rc = p.parse(argc, argv)) return *rc;
   if (!demo_dir.empty()) {
     if (!mesh.empty() || !out.empty() || !sources.empty() || !handles.empty())
       return p.usage_error("--demo takes no MESH, -o, --geodesic-from or --handle");
-    const std::string existing = first_existing({demo_dir + "/omega.vtk", demo_dir + "/glued.vtk",
-                                                 demo_dir + "/omega.mesh", demo_dir + "/bar.off"});
-    if (!overwrite && !existing.empty()) return p.usage_error(existing + " exists; pass --overwrite to replace it");
-    meshfix_vol::install_interrupt_cleanup();
+    try {
+      rt_resample::cli::check_outputs({demo_dir + "/omega.vtk", demo_dir + "/glued.vtk", demo_dir + "/omega.mesh",
+                                       demo_dir + "/bar.off"},
+                                      {}, overwrite);
+    } catch (const rt_resample::cli::UsageError& e) {
+      return p.usage_error(e.what());
+    }
+    rt_resample::cli::install_interrupt_cleanup();
     return demo(demo_dir);
   }
   if (mesh.empty() || out.empty() || (sources.empty() && handles.empty()))
     return p.usage_error("need MESH, -o OUT.vtk and --geodesic-from or --handle");
-  if (out == mesh) {
-    std::fprintf(stderr, "meshfix-vol-apps: -o would overwrite the input %s\n", mesh.c_str());
-    return 2;
-  }
   {
-    std::vector<std::string> outs{out};
+    // Never over the input (also through a link), existing outputs kept unless --overwrite.
+    std::vector<std::string> outs{out}, ins{mesh};
     const size_t dot = out.find_last_of('.');
     if (dot != std::string::npos && out.compare(dot, std::string::npos, ".node") == 0)
       outs.push_back(out.substr(0, dot) + ".ele");
-    const std::string existing = first_existing(outs);
-    if (!overwrite && !existing.empty()) return p.usage_error(existing + " exists; pass --overwrite to replace it");
+    const size_t mdot = mesh.find_last_of('.');
+    if (mdot != std::string::npos && mesh.compare(mdot, std::string::npos, ".node") == 0)
+      ins.push_back(mesh.substr(0, mdot) + ".ele");
+    try {
+      rt_resample::cli::check_outputs(outs, ins, overwrite);
+    } catch (const rt_resample::cli::UsageError& e) {
+      return p.usage_error(e.what());
+    }
   }
-  meshfix_vol::install_interrupt_cleanup();
+  rt_resample::cli::install_interrupt_cleanup();
   Eigen::MatrixXd TV;
   Eigen::MatrixXi T;
   std::string error;
