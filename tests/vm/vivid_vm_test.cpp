@@ -201,8 +201,17 @@ ToolRun run_rt_camera(const std::vector<std::string>& args, double limit_s,
   return run;
 }
 
-// rt-camera's arguments for vivid's capture node at 320x180 YUYV 15 fps (a small warp: frames take
-// well under a second each under software emulation), --timeout MS.
+// The fault cases stream 320x180 YUYV at 15 fps: cheap frames (a warp of one takes about a second
+// under software emulation), so the cases cost little and do not depend on the warp's speed.
+SourceRequest small_yuyv() {
+  SourceRequest req;
+  req.size = {320, 180};
+  req.format = PixelFormat::kYUYV;
+  req.fps = 15;
+  return req;
+}
+
+// rt-camera's arguments for vivid's capture node, as small_yuyv(), --timeout MS.
 std::vector<std::string> rt_camera_args(const std::string& node, int timeout_ms) {
   return {"--source", "v4l2:" + node, "--size", "320x180", "--format", "yuyv", "--fps", "15", "--warp", "rotate:2",
           "--kernel", "sacht-linear", "--sink", "null", "--timeout", std::to_string(timeout_ms)};
@@ -212,10 +221,7 @@ std::vector<std::string> rt_camera_args(const std::string& node, int timeout_ms)
 // this also proves the run let go of everything (vivid reconnects only once the last file handle
 // of the device is closed, and every mapping of a buffer keeps its file open).
 void streams_again(const std::string& node) {
-  SourceRequest req;
-  req.size = {320, 180};
-  req.format = PixelFormat::kYUYV;
-  V4L2Capture c(node, req);
+  V4L2Capture c(node, small_yuyv());
   REQUIRE_NOTHROW(c.start());
   Frame f;
   const auto t0 = std::chrono::steady_clock::now();
@@ -677,10 +683,7 @@ TEST_CASE("vivid: failures a real driver produces are reported, never a hang") {
     CHECK(run.log.find("the device is stuck (timeout 1500 ms)") != std::string::npos);
   }
   SUBCASE("a buffer flagged V4L2_BUF_FLAG_ERROR is skipped and the stream goes on (recovery)") {
-    SourceRequest small = req;
-    small.size = {320, 180};
-    small.fps = 15;
-    V4L2Capture c(cap, small);
+    V4L2Capture c(cap, small_yuyv());
     qiwarp_test::PassThroughProcessor proc;
     CountingSink sink;
     PipelineOptions opt;
@@ -722,10 +725,7 @@ TEST_CASE("vivid: failures a real driver produces are reported, never a hang") {
 
 TEST_CASE("vivid: a consumer slower than the camera: latest frame wins, drops counted, the driver keeps a buffer") {
   const std::string cap = vivid_node(true);
-  SourceRequest req;
-  req.size = {320, 180};
-  req.format = PixelFormat::kYUYV;
-  req.fps = 15;
+  SourceRequest req = small_yuyv();
   req.buffers = 4;
   const Resources before = resources();
   constexpr int kFramesPerWrite = 4;  // the sink takes each frame only after 4 more were captured
@@ -764,14 +764,10 @@ TEST_CASE("vivid: a consumer slower than the camera: latest frame wins, drops co
 // ENODEV; vivid reconnects once the last handle of the device is closed.
 TEST_CASE("vivid: the device vanishing mid-stream (ENODEV) ends the run with that reason, nothing leaked") {
   const std::string cap = vivid_node(true);
-  SourceRequest req;
-  req.size = {320, 180};
-  req.format = PixelFormat::kYUYV;
-  req.fps = 15;
   const Resources before = resources();
   Resources during;
   {
-    V4L2Capture src(cap, req);
+    V4L2Capture src(cap, small_yuyv());
     // Processing costs nothing here: the run ends as soon as the capture thread meets the
     // disconnect (a frame being processed would be finished first; rt-camera's case below warps).
     qiwarp_test::PassThroughProcessor proc;
