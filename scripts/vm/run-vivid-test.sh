@@ -4,7 +4,8 @@
 # Usage: scripts/vm/run-vivid-test.sh WORK EXECUTABLE [ARG...] [-- FILE...]
 #   WORK        build-tree directory for the kernel, the initramfs and the console log
 #   ARG...      arguments of the executable
-#   FILE...     files the executable reads (copied to its working directory /data)
+#   FILE...     files the executable reads (copied to its working directory /data; an executable
+#               among them, e.g. rt-camera, brings its shared libraries)
 # Environment: QIWARP_VM_TIMEOUT (seconds qemu may run, default 300).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
