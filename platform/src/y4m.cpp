@@ -156,7 +156,9 @@ void Y4MSink::open(const FrameFormat& format, double fps) {
   } else {
     struct stat st;
     const bool exists = ::stat(path_.c_str(), &st) == 0;
-    if (exists && (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode))) {  // a stream: written as it goes
+    // A stream (a FIFO, a device, /dev/stdout even when it is a redirected file) is written as it
+    // goes: a temporary file beside it would be in /dev or replace the stream.
+    if (path_.rfind("/dev/", 0) == 0 || (exists && (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode)))) {
       fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
       if (fd_ < 0) throw SinkError("y4m: cannot open " + path_ + ": " + std::strerror(errno));
       own_fd_ = true;

@@ -119,6 +119,9 @@ TEST_CASE("check_outputs: the input refused (also through links), existing outpu
                        (d / "old.png" + " exists; pass --overwrite to replace it").c_str(), UsageError);
   CHECK_NOTHROW(check_outputs({d / "new.png", d / "old.png", "-", ""}, {d / "in.png"}, true));
   CHECK_NOTHROW(check_outputs({d / "new.png", "-"}, {d / "in.png", "-"}, false));
+  // Streams are no files to replace: a FIFO, a device, /dev/stdout.
+  REQUIRE(::mkfifo((d / "fifo.y4m").c_str(), 0644) == 0);
+  CHECK_NOTHROW(check_outputs({d / "fifo.y4m", "/dev/null", "/dev/stdout"}, {d / "in.png"}, false));
   CHECK(content(d / "in.png") == "input");
   CHECK(same_file(d / "hard.png", d / "sym.png"));
   CHECK_FALSE(same_file(d / "old.png", d / "in.png"));

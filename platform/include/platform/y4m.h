@@ -65,11 +65,11 @@ class Y4MSource : public FrameSource {
 // Full-range YUV (decoded MJPEG) is tagged XCOLORRANGE=FULL (ffmpeg's extension).
 class Y4MSink : public FrameSink {
  public:
-  // path "-" writes to stdout, a FIFO or a character device is written directly; a file is
-  // written to a temporary file beside it (rt_resample/atomic_output.h) that close() renames into
-  // place and abort() (or the destructor, without close()) removes. An existing file is refused
-  // (SinkError at open()) unless `overwrite`. chroma420: RGB and YUYV frames as C420mpeg2 instead
-  // of C444 / C422.
+  // path "-" writes to stdout; a FIFO, a character device or a path under /dev/ is written
+  // directly; a file is written to a temporary file beside it (rt_resample/atomic_output.h) that
+  // close() renames into place and abort() (or the destructor, without close()) removes. An
+  // existing file is refused (SinkError at open()) unless `overwrite`. chroma420: RGB and YUYV
+  // frames as C420mpeg2 instead of C444 / C422.
   explicit Y4MSink(std::string path, bool chroma420 = false, bool overwrite = false);
   ~Y4MSink() override;
   using FrameSink::open;

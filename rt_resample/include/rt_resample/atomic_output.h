@@ -41,8 +41,8 @@ bool same_file(const std::string& a, const std::string& b);
 // Throws cli::UsageError (exit 2) when an output is one of `inputs` ("OUT is the input file;
 // refusing to overwrite it", naming the input when it is reached through another name) or, unless
 // `overwrite`, when an output exists ("OUT exists; pass --overwrite to replace it"). Outputs ""
-// and "-" (stdout) are skipped, and so is an existing FIFO or character device (a stream, not a
-// file to replace).
+// and "-" (stdout) are skipped, and so are an existing FIFO or character device and paths under
+// /dev/ such as /dev/stdout (streams, not files to replace).
 void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs, bool overwrite);
 
 // Throws OutputError("TARGET: cannot create (REASON)") when no file can be created in target's

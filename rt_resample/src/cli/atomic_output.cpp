@@ -108,8 +108,10 @@ void check_outputs(const std::vector<std::string>& outputs, const std::vector<st
   for (const std::string& o : outputs) {
     struct stat st, target;
     if (o.empty() || o == "-" || ::lstat(o.c_str(), &st) != 0) continue;
-    // A FIFO or a device is a stream written as it goes, not a file the run would replace.
-    if (::stat(o.c_str(), &target) == 0 && (S_ISFIFO(target.st_mode) || S_ISCHR(target.st_mode))) continue;
+    // A FIFO, a device or /dev/stdout is a stream written as it goes, not a file to replace.
+    if (o.rfind("/dev/", 0) == 0 ||
+        (::stat(o.c_str(), &target) == 0 && (S_ISFIFO(target.st_mode) || S_ISCHR(target.st_mode))))
+      continue;
     throw UsageError(o + " exists; pass --overwrite to replace it");
   }
 }
