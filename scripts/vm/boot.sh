@@ -8,7 +8,7 @@ set -uo pipefail
 kdir=${1:?usage: boot.sh KERNEL_DIR INITRAMFS LOG [TIMEOUT_S]}
 initrd=${2:?missing INITRAMFS}
 log=${3:?missing LOG}
-limit=${4:-300}
+limit=${4:-480}
 qemu=$(command -v qemu-system-x86_64) || { echo "boot: qemu-system-x86_64 not found (apt-get install qemu-system-x86)" >&2; exit 1; }
 # Software emulation by default: a /dev/kvm that opens is no proof that KVM works (on this CI's
 # machines a nested /dev/kvm is writable, yet the guest hangs in SeaBIOS until the timeout).

@@ -6,7 +6,7 @@
 #   ARG...      arguments of the executable
 #   FILE...     files the executable reads (copied to its working directory /data; an executable
 #               among them, e.g. rt-camera, brings its shared libraries)
-# Environment: QIWARP_VM_TIMEOUT (seconds qemu may run, default 300).
+# Environment: QIWARP_VM_TIMEOUT (seconds qemu may run, default 480: a hang, not a slow host; a run took 240 s at a host load of 18).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 work=${1:?usage: run-vivid-test.sh WORK EXECUTABLE [ARG...] [-- FILE...]}
@@ -26,7 +26,7 @@ bash "$here/build-initramfs.sh" "$work/kernel" "$work/initramfs.cpio.gz" "$exe" 
   | sed "s/^/$(stamp)/"
 stamp; echo "booting under qemu-system-x86_64 (console: $work/console.log)"
 set +e
-bash "$here/boot.sh" "$work/kernel" "$work/initramfs.cpio.gz" "$work/console.log" "${QIWARP_VM_TIMEOUT:-300}"
+bash "$here/boot.sh" "$work/kernel" "$work/initramfs.cpio.gz" "$work/console.log" "${QIWARP_VM_TIMEOUT:-480}"
 rc=$?
 set -e
 # The guest's own output (test results), without kernel noise.

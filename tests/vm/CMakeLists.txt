@@ -18,6 +18,6 @@ add_test(NAME platform_vm_vivid
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/vm/run-vivid-test.sh ${PROJECT_BINARY_DIR}/vm
           $<TARGET_FILE:vivid_vm_test> --duration=true -- ${PROJECT_SOURCE_DIR}/platform/data/vivid-640x480.yml
           $<TARGET_FILE:rt-camera>)
-# qemu itself is bounded by QIWARP_VM_TIMEOUT (300 s, scripts/vm/boot.sh); this is the backstop.
+# qemu itself is bounded by QIWARP_VM_TIMEOUT (480 s, scripts/vm/boot.sh); this is the backstop.
 # RUN_SERIAL: vivid paces frames by wall time, so a starved emulator would skip sequence numbers.
-set_tests_properties(platform_vm_vivid PROPERTIES LABELS "vm;platform" TIMEOUT 420 RUN_SERIAL TRUE)
+set_tests_properties(platform_vm_vivid PROPERTIES LABELS "vm;platform" TIMEOUT 600 RUN_SERIAL TRUE)
