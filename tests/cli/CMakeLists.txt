@@ -183,3 +183,9 @@ if(TEST outputs.meshfix-vol-apps.geodesic)
 endif()
 
 include(resource_limits.cmake)  # every tool x every kind of hostile input it reads
+# One --overwrite help line in every tool that writes files (rt_resample::cli::kOverwriteHelp).
+foreach(tool rt-warp rt-camera rt-quality qi-design meshfix-vol meshfix-vol-apps)
+  qiwarp_cli_rule(${tool} overwrite_help
+    "--overwrite +replace existing output files \\(without it a run whose output exists is[ \r\n]+refused[ \r\n]+before any work: exit 2\\).*exit 0"
+    --help)
+endforeach()
