@@ -155,6 +155,7 @@ def folder(tool, d):
     r = rows["open.off"]
     expect(r["verdict"] == "invalid_input" and r["exit"] == "1" and r["failed_stage"] == "check", "open.off %s" % r)
     expect("not closed" in r["reason"], "open.off's reason: " + r["reason"])
+    expect(r["faces"] == "7", "open.off has 7 faces; the row of the rejected input says %r" % r["faces"])
     expect(jrows["open.off"]["ok"] is False and jrows["open.off"]["tets"] is None, "open.off JSON %s" % jrows["open.off"])
     # The table on stderr names every file with its verdict.
     for f in inputs:
@@ -262,6 +263,13 @@ def sigterm(tool, coil, d):
     rows, js = summary(out)
     if p.returncode != 0 or js["succeeded"] != 3:
         sys.exit("the rerun: exit %d, %s\n%s" % (p.returncode, js, p.stderr))
+    # The file's log (its stderr off a terminal) keeps Ω's events as lines of their own: the path
+    # choice and the end, which a rate-limited progress bar used to drop.
+    with open(os.path.join(out, "c.obj.log")) as f:
+        log = f.read()
+    for event in ("[omega  ] Ω: worst triangle area ratio along the path", "[omega  ] Ω: done s=1.0000"):
+        if event not in log:
+            sys.exit("c.obj.log lacks %r:\n%s" % (event, log))
     print("batch-sigterm-ok: %s; a.obj %s" % (seen[-1][:80], "finished first" if a_files else "stopped, left nothing"))
 
 
