@@ -562,7 +562,13 @@ int run(int argc, char** argv) {
     validate_map(plan.remap);  // non-finite coordinates are refused here
   }
   auto log = [&](const char* fmt, auto... v) {
-    if (!quiet) std::fprintf(stderr, fmt, v...);
+    if (quiet) return;
+    // Without arguments the text is printed as is (clang's -Wformat-security refuses a
+    // non-literal format string without arguments); every such call passes a plain literal.
+    if constexpr (sizeof...(v) == 0)
+      std::fputs(fmt, stderr);
+    else
+      std::fprintf(stderr, fmt, v...);
   };
 
   if (!calib_arg.empty()) {
