@@ -12,6 +12,11 @@ usage: batch_cli.py folder MESHFIX_VOL DIR
          accepted by --check; a rerun without --overwrite keeps the outputs byte for byte (rows
          marked kept); --overwrite redoes them; usage errors (exit 2); a folder of good files
          only: exit 0.
+       batch_cli.py crash MESHFIX_VOL COIL DIR
+         a file's run dies by SIGSEGV mid-run (sent once its check is done): that file's row says
+         crashed (SIGSEGV) with the stage times its log gave, the other file still runs, and with
+         --overwrite the earlier run's output and report of the crashed file are gone (only its
+         new log is left).
        batch_cli.py sigterm MESHFIX_VOL COIL DIR
          SIGTERM to the batch once a file's progress shows it past the check (a stage-done line
          of the running file, never a sleep): the batch dies by SIGTERM, its running child is
@@ -273,9 +278,52 @@ def sigterm(tool, coil, d):
     print("batch-sigterm-ok: %s; a.obj %s" % (seen[-1][:80], "finished first" if a_files else "stopped, left nothing"))
 
 
+def crash(tool, coil, d):
+    shutil.rmtree(d, ignore_errors=True)
+    src, out = os.path.join(d, "in"), os.path.join(d, "out")
+    os.makedirs(src)
+    shutil.copy(coil, os.path.join(src, "a.obj"))
+    write(os.path.join(src, "b.off"), OCTA)
+    run([tool, "--batch", src, "-o", out, "-q"], 0)
+    # Again with --overwrite; a.obj's run is killed by SIGSEGV once it is past its check (seconds
+    # of flow left), as a TetGen crash would end it.
+    proc = subprocess.Popen([tool, "--batch", src, "-o", out, "--overwrite"], stdin=subprocess.DEVNULL,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    seen, child = [], None
+    for line in proc.stderr:
+        seen.append(line.rstrip())
+        if line.startswith("[1/2] a.obj: start (pid "):
+            child = int(line.split("pid ")[1].rstrip(")\n"))
+        if line.startswith("[1/2] a.obj: [check  ] done") and child:
+            os.kill(child, signal.SIGSEGV)
+    rc = proc.wait()
+    rows, js = summary(out)
+    a, b = rows["a.obj"], rows["b.off"]
+    failures = []
+    if rc != 1:
+        failures.append("exit %d, expected 1 (a file failed)" % rc)
+    if (a["verdict"], a["exit"]) != ("crashed", "SIGSEGV") or "SIGSEGV" not in a["reason"]:
+        failures.append("a.obj's row %s" % a)
+    if a["check_seconds"] == "":
+        failures.append("a.obj's row lacks the stage times its log gives: %s" % a)
+    if b["verdict"] != "valid":
+        failures.append("b.off after the crash: %s" % b)
+    # The earlier run's a.obj.mesh and report must not stand beside the crashed run's log.
+    left = sorted(n for n in os.listdir(out) if n.startswith("a.obj."))
+    if left != ["a.obj.log"]:
+        failures.append("a.obj's files after the crash: %s (expected only its new log)" % left)
+    if temps(out):
+        failures.append("temporary files left: %s" % temps(out))
+    if failures:
+        sys.exit("\n".join(failures + ["stderr:"] + seen))
+    print("batch-crash-ok: %s" % a["reason"])
+
+
 if __name__ == "__main__":
     if sys.argv[1] == "folder":
         folder(sys.argv[2], sys.argv[3])
+    elif sys.argv[1] == "crash":
+        crash(sys.argv[2], sys.argv[3], sys.argv[4])
     elif sys.argv[1] == "sigterm":
         sigterm(sys.argv[2], sys.argv[3], sys.argv[4])
     else:
