@@ -159,3 +159,10 @@ set_tests_properties(meshfix_vol_cli_batch PROPERTIES LABELS meshfix_vol TIMEOUT
   PASS_REGULAR_EXPRESSION "batch-folder-ok")
 set_tests_properties(meshfix_vol_cli_batch_sigterm PROPERTIES LABELS meshfix_vol TIMEOUT 600
   PASS_REGULAR_EXPRESSION "batch-sigterm-ok")
+# A file's run killed by SIGSEGV mid-run (a TetGen crash) fails alone: the other file runs, the row
+# says crashed (SIGSEGV), and with --overwrite the crashed file's earlier output and report go.
+add_test(NAME meshfix_vol_cli_batch_crash
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/batch_cli.py crash $<TARGET_FILE:meshfix-vol>
+          ${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj ${_mf_data}/batch_crash)
+set_tests_properties(meshfix_vol_cli_batch_crash PROPERTIES LABELS meshfix_vol TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "batch-crash-ok")
