@@ -157,7 +157,7 @@ endfunction()
 set(_skimage /usr/lib/python3/dist-packages/skimage/data)  # python3-skimage (install-deps.sh)
 if(EXISTS ${_skimage}/camera.png)
   qiwarp_output_rules(rt-warp image -DIN=${_skimage}/camera.png -DIN_NAME=in.png -DOUT_NAME=out.png
-    "-DARGS=--quiet,--rotate,3,{IN},{OUT}")
+    "-DARGS=--quiet,--rotate,3,{IN},{OUT}" -DFSIZE_FAIL=ON)
   # A Y4M file (written whole at the end); a source that fails after two frames leaves nothing.
   qiwarp_output_rules(rt-camera y4m -DIN=${_skimage}/camera.png -DIN_NAME=in.png -DOUT_NAME=out.y4m
     "-DARGS=--source,file:{IN},--warp,rotate:3,--frames,2,--quiet,--sink,y4m:{OUT}" -DTRUNC_Y4M=trunc.y4m
@@ -175,9 +175,9 @@ endif()
 qiwarp_output_rules(qi-design kernels -DOUT_NAME=k -DPRE_DIRS=k -DCHECK=k/qi_kernels.h -DFAIL_EXIT=2
   "-DARGS=--no-optimize,--quiet,--out-dir,{OUT}")
 qiwarp_output_rules(meshfix-vol surface -DIN=${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj -DIN_NAME=in.obj
-  -DOUT_NAME=u0.obj "-DARGS={IN},-o,{OUT},--stop-after,surface,-q")
+  -DOUT_NAME=u0.obj "-DARGS={IN},-o,{OUT},--stop-after,surface,-q" -DFSIZE_FAIL=ON)
 qiwarp_output_rules(meshfix-vol-apps geodesic -DIN=${CMAKE_BINARY_DIR}/tests/meshfix_vol_map/apps_demo/omega.mesh
-  -DIN_NAME=in.mesh -DOUT_NAME=g.vtk "-DARGS={IN},-o,{OUT},--geodesic-from=0")
+  -DIN_NAME=in.mesh -DOUT_NAME=g.vtk "-DARGS={IN},-o,{OUT},--geodesic-from=0" -DFSIZE_FAIL=ON)
 if(TEST outputs.meshfix-vol-apps.geodesic)
   set_tests_properties(outputs.meshfix-vol-apps.geodesic PROPERTIES FIXTURES_REQUIRED meshfix_vol_apps_demo)
 endif()

@@ -14,6 +14,8 @@ cmake_minimum_required(VERSION 3.25)  # policies of this project (no @VAR@ expan
 #                                  that exit status, no output, no temporary file
 #   [-DLATE_FAIL_ARGS=...]         a command that fails after its output was opened: exit 1,
 #                                  no output, no temporary file
+#   [-DFSIZE_FAIL=ON]              the same with ARGS under `ulimit -f 8` (SIGXFSZ ignored): the
+#                                  write itself fails with EFBIG past 8 KB (a full disk)
 # Checked: a first run writes CHECK; a rerun is refused (exit 2, "exists; pass --overwrite to
 # replace it", CHECK unchanged); with --overwrite it is replaced; no temporary file is ever left.
 file(REMOVE_RECURSE ${DIR})
@@ -55,7 +57,7 @@ function(run expect out)
     string(REPLACE "{DIR}" "${DIR}" a "${a}")
     list(APPEND cmd "${a}")
   endforeach()
-  execute_process(COMMAND ${TOOL} ${cmd} ${ARGN} RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+  execute_process(COMMAND ${WRAP} ${TOOL} ${cmd} ${ARGN} RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
   if(NOT rc STREQUAL expect)
     message(FATAL_ERROR "${TOOL} ${cmd} ${ARGN}: exit ${rc}, expected ${expect}\n${err}")
   endif()
@@ -126,5 +128,15 @@ if(DEFINED LATE_FAIL_ARGS)
     message(FATAL_ERROR "late_${OUT_NAME} exists after a run that failed")
   endif()
   no_temps("late failure")
+endif()
+# 7. The write fails part way (the file-size limit stands for a full disk): nothing left.
+if(FSIZE_FAIL)
+  set(WRAP sh -c "ulimit -f 8 && trap '' XFSZ && exec \"$0\" \"$@\"")
+  run(1 ${DIR}/fsize_${OUT_NAME})
+  if(EXISTS ${DIR}/fsize_${OUT_NAME})
+    message(FATAL_ERROR "fsize_${OUT_NAME} exists after a write that failed")
+  endif()
+  no_temps("failed write")
+  unset(WRAP)
 endif()
 message(STATUS "output rules hold for ${TOOL}")
