@@ -1,15 +1,19 @@
 # meshfix_vol: tetrahedral meshes inside self-intersecting surfaces (thesis ch. IV-V).
-# CGAL is header-heavy: it is confined to three translation units (exact_predicates.cpp,
-# self_intersections.cpp, surface_queries.cpp) to hold CI compile time down.
+# CGAL is header-heavy: it is confined to four translation units (exact_predicates.cpp,
+# fill_holes.cpp, self_intersections.cpp, surface_queries.cpp) to hold CI compile time down.
 # CGAL and tetgen::tetgen: found by offline_mesh/CMakeLists.txt.
 qiwarp_add_library(meshfix_vol
   src/check_input.cpp
   src/cmcf_flow.cpp
   src/cotmatrix.cpp
   src/exact_predicates.cpp
+  src/fill_holes.cpp
   src/massmatrix.cpp
+  src/mean_edge_length.cpp
   src/mesh_io.cpp
   src/pipeline.cpp
+  src/remove_degenerate_faces.cpp
+  src/repair_surface.cpp
   src/reverse_flow.cpp
   src/rigid_register.cpp
   src/self_intersections.cpp
@@ -17,7 +21,10 @@ qiwarp_add_library(meshfix_vol
   src/surface_queries.cpp
   src/tetgen_input.cpp
   src/tetrahedralize.cpp
+  src/unfold_folds.cpp
+  src/weld_vertices.cpp
   src/winding_probes.cpp
+  src/winding_survey.cpp
   src/write_tet_mesh.cpp)
 target_include_directories(meshfix_vol PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 qiwarp_install_headers(${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -142,6 +142,18 @@ int main(int argc, char** argv) {
       .text("--keep-intermediate", "DIR", "write every flow state phi_NNNN.obj, vtstar.obj and u0.obj",
             &opt.keep_intermediate)
       .flag("--binary", "binary PLY/STL surface output", &binary)
+      .flag("--repair",
+            "repair the input first (off by default: the boundary is then exactly IN): weld duplicate vertices, "
+            "drop degenerate and duplicate faces, fill holes up to --max-hole-edges, unfold folds of negative "
+            "winding number moving vertices at most --max-repair-displacement; the repaired surface is written "
+            "to <OUT stem>.repaired.off and is the output's boundary",
+            &opt.repair)
+      .number("--max-repair-displacement", "X", "--repair: largest vertex move unfolding a fold, in mean edge lengths",
+              &opt.repair_options.unfold.max_displacement, Range::above(0))
+      .integer("--max-hole-edges", "N", "--repair: largest hole filled, in boundary edges", &opt.repair_options.max_hole_edges,
+               3, 100000000)
+      .number("--weld-tolerance", "X", "--repair: vertices closer than X mean edge lengths are welded",
+              &opt.repair_options.weld_tolerance, Range::at_least(0))
       .flag("--allow-negative-winding",
             "report faces bounding negative winding regions instead of rejecting (for inputs with known tiny "
             "fold-overs; such regions cannot be meshed)",
@@ -199,6 +211,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> outputs = out_files;
   outputs.insert(outputs.end(), invalid_files.begin(), invalid_files.end());
   if (!report_path.empty()) outputs.push_back(report_path);
+  // --repair: the repaired surface beside OUT, <OUT stem>.repaired.off (the output's boundary).
+  const std::string repaired_out =
+      opt.repair ? out.substr(0, out.size() - oext.size() - 1) + ".repaired.off" : std::string();
+  if (opt.repair) outputs.push_back(repaired_out);
   std::vector<std::string> intermediates;
   if (!opt.keep_intermediate.empty()) {
     std::error_code ec;
@@ -228,6 +244,8 @@ int main(int argc, char** argv) {
   if (overwrite)  // a rerun may write fewer phi_NNNN.obj: none of an earlier run's is kept
     for (const std::string& o : intermediates) std::remove(o.c_str());
 
+  if (opt.repair)
+    opt.repair_log = [](const std::string& line) { std::fprintf(stderr, "repair %s\n", line.c_str()); };
   PipelineState state;
   PipelineReport& r = state.report;
   ProgressBar bar(!quiet);
@@ -338,6 +356,11 @@ int main(int argc, char** argv) {
   };
   std::string best_attempt;
   try {
+    if (opt.repair && state.repair.steps.size() == 4) {  // the repair stage completed
+      const std::string tmp = make_temp_path(repaired_out);
+      write_mesh(tmp, state.V0, state.F);
+      pending.emplace_back(tmp, repaired_out);
+    }
     if (rc == 0 && stop_after == "surface") {
       const std::string tmp = make_temp_path(out);
       write_mesh(tmp, state.U0, state.F, binary);

@@ -3,6 +3,12 @@ qiwarp_add_doctest(NAME meshfix_vol_tests
   LIBS meshfix_vol
   LABELS meshfix_vol)
 
+# --repair's steps (issue #16): fold, hole, soup, degenerate faces, a valid mesh left alone.
+qiwarp_add_doctest(NAME meshfix_vol_repair_tests
+  SOURCES repair_test.cpp
+  LIBS meshfix_vol
+  LABELS meshfix_vol)
+
 # The pipeline suite (forward + reverse flow + TetGen on generated and packaged shapes).
 qiwarp_add_doctest(NAME meshfix_vol_pipeline_tests
   SOURCES pipeline_test.cpp
@@ -82,6 +88,48 @@ add_test(NAME meshfix_vol_cli_bull750_forced
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.cmake)
 set_tests_properties(meshfix_vol_cli_decimated_cow meshfix_vol_cli_bull750_ill_posed meshfix_vol_cli_bull750_forced
   PROPERTIES FIXTURES_REQUIRED meshfix_vol_decimated LABELS meshfix_vol)
+
+# Test-only helper: writes the --repair test inputs (repair_cases.h) for the CLI tests below.
+add_executable(meshfix-vol-repair-cases repair_cases_main.cpp)
+target_link_libraries(meshfix-vol-repair-cases PRIVATE meshfix_vol)
+qiwarp_target_warnings(meshfix-vol-repair-cases)
+
+add_test(NAME meshfix_vol_repair_cases COMMAND meshfix-vol-repair-cases ${_mf_data})
+set_tests_properties(meshfix_vol_repair_cases PROPERTIES FIXTURES_SETUP meshfix_vol_repair_inputs LABELS meshfix_vol)
+# Each input rejected without --repair (the message says what --repair does), repaired and meshed
+# end to end to VALID against <stem>.repaired.off; a fold beyond --max-repair-displacement, and a
+# hole beyond --max-hole-edges, are refused with their size; a valid input is left bit for bit.
+set(_mf_repair_cases
+  "fold|fold.off|valid|--repair would unfold 1 fold, moving"
+  "hole|hole.off|valid|--repair welds duplicate vertices, drops degenerate and duplicate faces and fills small holes"
+  "soup|soup.stl|valid|repeats a vertex (degenerate face) (--repair welds"
+  "deep_fold|deep_fold.off|refused|mean edges across) within --max-repair-displacement 1 mean edges"
+  "tight_fold|fold.off|refused|within --max-repair-displacement 0.1 mean edges|--max-repair-displacement=0.1"
+  "big_hole|hole.off|refused|a hole of 4 edges|--max-hole-edges=3"
+  "sphere|sphere.off|same|"
+  "bull750|bull750.off|valid|--repair would unfold 1 fold, moving")  # a real fold (decimated bull)
+foreach(_case ${_mf_repair_cases})
+  string(REPLACE "|" ";" _f "${_case}")
+  list(GET _f 0 _name)
+  list(GET _f 1 _in)
+  list(GET _f 2 _expect)
+  list(GET _f 3 _msg)
+  set(_extra "")
+  list(LENGTH _f _n)
+  if(_n GREATER 4)
+    list(GET _f 4 _extra)
+  endif()
+  set(_moved "")  # the fold's vertices move: --check against IN names the displacement
+  if(_name MATCHES "fold|bull750")
+    set(_moved -DMOVED=1)
+  endif()
+  add_test(NAME meshfix_vol_cli_repair_${_name}
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> -DIN=${_mf_data}/${_in}
+            -DOUT=${_mf_data}/repair_${_name}.mesh -DEXPECT=${_expect} "-DEXPECT_MESSAGE=${_msg}" "-DEXTRA_ARGS=${_extra}"
+            ${_moved} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_repair.cmake)
+  set_tests_properties(meshfix_vol_cli_repair_${_name} PROPERTIES
+    FIXTURES_REQUIRED "meshfix_vol_repair_inputs;meshfix_vol_decimated" LABELS meshfix_vol)
+endforeach()
 
 # Test-only helper: writes the suite's decimated inputs (decimate.h) as files, for running them
 # through meshfix-vol by hand and for the CLI test on the decimated bull.

@@ -14,8 +14,7 @@
 #include "meshfix_vol/exact_predicates.h"
 #include "meshfix_vol/massmatrix.h"
 #include "meshfix_vol/self_intersections.h"
-#include "meshfix_vol/winding_number.h"
-#include "meshfix_vol/winding_probes.h"
+#include "meshfix_vol/winding_survey.h"
 
 namespace meshfix_vol {
 namespace {
@@ -34,6 +33,25 @@ int find_root(std::vector<int>& parent, int x) {
 }
 
 }  // namespace
+
+std::string describe_folds(const std::vector<Fold>& folds, int max_folds, int max_items) {
+  std::ostringstream s;
+  s.precision(9);
+  auto list = [&](const char* what, const std::vector<int>& items) {
+    s << ", " << items.size() << " " << what << " ";
+    for (size_t i = 0; i < items.size() && i < static_cast<size_t>(max_items); ++i) s << (i ? ", " : "") << items[i];
+    if (items.size() > static_cast<size_t>(max_items)) s << " ... (" << items.size() - static_cast<size_t>(max_items) << " more)";
+  };
+  for (size_t k = 0; k < folds.size() && k < static_cast<size_t>(max_folds); ++k) {
+    const Fold& f = folds[k];
+    s << (k ? "; " : "") << "fold " << k + 1 << ": winding " << f.winding << " at (" << f.point(0) << ", "
+      << f.point(1) << ", " << f.point(2) << ")";
+    list(f.faces.size() == 1 ? "face" : "faces", f.faces);
+    list(f.vertices.size() == 1 ? "vertex" : "vertices", f.vertices);
+  }
+  if (folds.size() > static_cast<size_t>(max_folds)) s << "; ... (" << folds.size() - static_cast<size_t>(max_folds) << " more folds)";
+  return s.str();
+}
 
 InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool allow_negative_winding) {
   InputReport r;
@@ -162,27 +180,14 @@ InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool
   // around every piece of every intersection segment (winding_probes.h). Any region of negative
   // winding number is bounded by faces or pieces of faces, so some probe lies in it.
   const std::vector<std::pair<int, int>> pairs = SelfIntersections(F).intersecting_pairs(V);
-  const WindingProbes probes = winding_probes(V, F, pairs);
-  const Eigen::VectorXi W = winding_numbers(V, F, probes.points);
-  r.min_winding = 0;
-  r.max_winding = 0;
-  Eigen::Index worst = -1;
-  std::vector<char> bounds_negative(static_cast<size_t>(F.rows()), 0);
-  for (Eigen::Index i = 0; i < W.size(); ++i) {
-    const int w = W[i];
-    if (w == std::numeric_limits<int>::max()) continue;  // on the surface: undefined
-    const int f = probes.face[static_cast<size_t>(i)];
-    r.max_winding = std::max(r.max_winding, w);
-    if (w < 0) bounds_negative[static_cast<size_t>(f)] = 1;
-    if (w < r.min_winding) {
-      r.min_winding = w;
-      worst = f;
-      r.min_winding_point = probes.points.row(i).transpose();
-    }
-  }
-  r.negative_winding_faces =
-      static_cast<int>(std::count(bounds_negative.begin(), bounds_negative.end(), char(1)));
+  WindingSurvey survey = survey_winding(V, F, pairs);
+  r.min_winding = survey.min_winding;
+  r.max_winding = survey.max_winding;
+  r.min_winding_point = survey.min_winding_point;
+  r.negative_winding_faces = survey.negative_winding_faces;
+  r.folds = std::move(survey.folds);
   if (r.min_winding < 0 && !allow_negative_winding) {
+    const int worst = survey.min_winding_face;
     const int c = comp[static_cast<size_t>(F(worst, 0))];
     std::ostringstream s;
     const Eigen::Vector3d& at = r.min_winding_point;
@@ -195,14 +200,16 @@ InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool
         << r.signed_volume[static_cast<size_t>(c)] << " < 0); flip its faces if it is meant as a "
         << "solid, or place it inside another component if it is meant as a cavity";
     else
-      s << "part of the surface has been pulled through another part (like the flying saucer of "
-           "the thesis, Fig. 5.16, or a bar bent tighter than half its thickness), so inside and "
-           "outside are not defined there. Meshing such a region is ill-posed: no tetrahedral mesh "
-           "with positive tets can have this surface as its boundary";
-    s << " (" << r.negative_winding_faces << " faces bound such regions; --allow-negative-winding "
+      s << "part of the surface has been pulled through another part, so inside and outside are "
+           "not defined there: usually a local fold (a few triangles turned over their "
+           "neighbours), or a sheet pulled through the other side (the flying saucer of the "
+           "thesis, Fig. 5.16). Meshing such a region is ill-posed: no tetrahedral mesh with "
+           "positive tets can have this surface as its boundary";
+    s << ". " << r.folds.size() << (r.folds.size() == 1 ? " fold: " : " folds: ") << describe_folds(r.folds)
+      << " (" << r.negative_winding_faces << " faces bound such regions; --allow-negative-winding "
       << "proceeds anyway, e.g. to U_0 and its tets with --stop-after tets, but no map onto this "
       << "surface with positive tets exists)";
-    reject(s.str());
+    throw NegativeWindingInput(s.str(), r);
   }
   return r;
 }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "meshfix_vol/massmatrix.h"
+#include "meshfix_vol/mean_edge_length.h"
 #include "meshfix_vol/mesh_io.h"
 #include "meshfix_vol/winding_number.h"
 
@@ -16,13 +17,6 @@ namespace meshfix_vol {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double mean_edge_length(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
-  double s = 0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) s += (V.row(F(f, k)) - V.row(F(f, (k + 1) % 3))).norm();
-  return s / (3.0 * static_cast<double>(F.rows()));
-}
 
 std::string intermediate_path(const PipelineOptions& o, const std::string& name) {
   return (std::filesystem::path(o.keep_intermediate) / name).string();
@@ -48,10 +42,54 @@ std::pair<double, double> area_log_ratio_stats(const Eigen::MatrixXd& V, const E
   return {quantile(0.5), quantile(0.99)};
 }
 
+std::string repair_preview(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const UnfoldOptions& options) {
+  Eigen::MatrixXd UV;
+  try {
+    const RepairStepReport r = unfold_folds(V, F, options, UV);
+    char b[256];
+    std::snprintf(b, sizeof b, "--repair would unfold %d fold%s, moving %d vertices by at most %.3g mean edge lengths",
+                  r.count, r.count == 1 ? "" : "s", r.vertices_moved, r.max_displacement / mean_edge_length(V, F));
+    return b;
+  } catch (const InvalidInput& e) {
+    return std::string("--repair would refuse: ") + e.what();
+  }
+}
+
 Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& last) {
   Pipeline p;
+  if (options.repair)
+    p.add({"repair", [options](PipelineState& s, const ProgressFn& progress) {
+             s.V_input = s.V0;
+             s.F_input = s.F;
+             Eigen::MatrixXd RV;
+             Eigen::MatrixXi RF;
+             const double mean_edge = mean_edge_length(s.V_input, s.F_input);
+             const double bbox = s.V0.rows() ? (s.V0.colwise().maxCoeff() - s.V0.colwise().minCoeff()).norm() : 0;
+             RepairOptions ro = options.repair_options;
+             if (progress) ro.unfold.progress = [&](double f, const std::string& note) { progress("repair", f, note); };
+             s.repair = repair_surface(s.V_input, s.F_input, ro, RV, RF, [&](const RepairStepReport& step) {
+               if (options.repair_log) options.repair_log(repair_step_summary(step, mean_edge, bbox));
+             });
+             s.report.repair_json = repair_report_json(s.repair);
+             if (s.repair.changed) {
+               s.V0 = std::move(RV);
+               s.F = std::move(RF);
+             }
+           }});
   p.add({"check", [options](PipelineState& s, const ProgressFn&) {
-           s.report.input = check_input(s.V0, s.F, options.allow_negative_winding);
+           try {
+             s.report.input = check_input(s.V0, s.F, options.allow_negative_winding);
+           } catch (const NegativeWindingInput& e) {
+             if (options.repair) throw;
+             throw InvalidInput(std::string(e.what()) + ". " + repair_preview(s.V0, s.F, options.repair_options.unfold));
+           } catch (const InvalidInput& e) {
+             const std::string what = e.what();
+             const bool repairable = what.find("not closed") != std::string::npos || what.find("repeats a vertex") != std::string::npos ||
+                                     what.find("zero area") != std::string::npos || what.find("duplicates face") != std::string::npos ||
+                                     what.find("used by no face") != std::string::npos;
+             if (options.repair || !repairable) throw;
+             throw InvalidInput(what + " (--repair welds duplicate vertices, drops degenerate and duplicate faces and fills small holes)");
+           }
            s.report.faces = static_cast<int>(s.F.rows());
            s.report.bbox_diagonal = (s.V0.colwise().maxCoeff() - s.V0.colwise().minCoeff()).norm();
            s.normalization = unit_area_normalization(s.V0, s.F);
@@ -241,7 +279,8 @@ std::string report_json(const PipelineReport& r) {
   s << "  \"written\": [";
   for (size_t i = 0; i < r.written.size(); ++i) s << (i ? ", " : "") << json_text(r.written[i]);
   s << "],\n";
-  s << "  \"omega\": " << (r.omega_json.empty() ? "null" : r.omega_json) << "\n}\n";
+  s << "  \"omega\": " << (r.omega_json.empty() ? "null" : r.omega_json) << ",\n";
+  s << "  \"repair\": " << (r.repair_json.empty() ? "null" : r.repair_json) << "\n}\n";
   return s.str();
 }
 

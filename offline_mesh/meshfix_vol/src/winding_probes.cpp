@@ -73,10 +73,11 @@ bool inside(const Matrix3d& T, const Vector3d& n, const Vector3d& x) {
 WindingProbes winding_probes(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                              const std::vector<std::pair<int, int>>& pairs) {
   std::vector<Vector3d> pts;
-  std::vector<int> face;
-  auto add = [&](const Vector3d& p, int f) {
+  std::vector<int> face, other;
+  auto add = [&](const Vector3d& p, int f, int g = -1) {
     pts.push_back(p);
     face.push_back(f);
+    other.push_back(g);
   };
   // A step far below the local size, but far above double rounding at the coordinates.
   auto step = [](double size, const Vector3d& at) { return std::max(size, 1e-9 * (at.norm() + 1)); };
@@ -108,8 +109,8 @@ WindingProbes winding_probes(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
             const Vector3d x = T.row(0).transpose() + u * (T.row(1) - T.row(0)).transpose() +
                                v * (T.row(2) - T.row(0)).transpose();
             const double h = step(1e-6 * size, x);
-            add(x + h * n, f);
-            add(x - h * n, f);
+            add(x + h * n, f, f == a ? b : a);
+            add(x - h * n, f, f == a ? b : a);
           }
       }
       continue;
@@ -142,7 +143,7 @@ WindingProbes winding_probes(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
         for (int sa : {-1, 1})
           for (int sb : {-1, 1}) {
             const Vector3d bis = (sa * da + sb * db).normalized();
-            add(m + step(rel * len, m) * bis, a);
+            add(m + step(rel * len, m) * bis, a, b);
           }
     }
   }
@@ -150,6 +151,7 @@ WindingProbes winding_probes(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   out.points.resize(static_cast<Eigen::Index>(pts.size()), 3);
   for (size_t i = 0; i < pts.size(); ++i) out.points.row(static_cast<Eigen::Index>(i)) = pts[i].transpose();
   out.face = std::move(face);
+  out.other = std::move(other);
   return out;
 }
 

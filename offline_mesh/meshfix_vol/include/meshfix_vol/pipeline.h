@@ -1,5 +1,6 @@
 // meshfix-vol as a pipeline of named stages over one shared state, with a report.
-// Stages: check -> phi (forward cMCF) -> psi (reverse flow) -> measure -> tets (TetGen).
+// Stages: [repair (--repair)] -> check -> phi (forward cMCF) -> psi (reverse flow) -> measure ->
+// tets (TetGen).
 // The volumetric map Ω lives in meshfix_vol_map (which does not depend on this library); the
 // meshfix-vol tool adds it as one more stage "omega" after "tets" that fills
 // report.omega_seconds, tets, tet_vertices, flipped, min_dihedral_deg and max_boundary_deviation.
@@ -14,6 +15,7 @@
 
 #include "meshfix_vol/check_input.h"
 #include "meshfix_vol/cmcf_flow.h"
+#include "meshfix_vol/repair_surface.h"
 #include "meshfix_vol/reverse_flow.h"
 #include "meshfix_vol/self_intersections.h"
 #include "meshfix_vol/tetrahedralize.h"
@@ -29,6 +31,12 @@ struct PipelineOptions {
   double margin_edge_fraction = 0.005;
   bool allow_negative_winding = false;  // see check_input()
   std::string keep_intermediate;  // directory for V_t (every flow state), V_t*, U_0; "" = none
+  // Opt-in repair before the check (repair_surface.h): the state's V0, F become the repaired
+  // surface, the boundary of everything after it. Without it, a fold rejection says what the
+  // repair would do (a dry run of unfold_folds with repair_options.unfold).
+  bool repair = false;
+  RepairOptions repair_options;
+  std::function<void(const std::string&)> repair_log;  // one line per repair step, when set
 };
 
 // Statistics of one run; JSON keys in report_json().
@@ -66,11 +74,15 @@ struct PipelineReport {
   std::vector<std::pair<std::string, std::string>> stage_outcomes;
   std::vector<std::string> written;
   std::string omega_json;  // "" = null
+  std::string repair_json;  // repair_report_json() of the repair stage, "" = null (no --repair)
 };
 
 struct PipelineState {
-  Eigen::MatrixXd V0;  // input, input units
+  Eigen::MatrixXd V0;  // input, input units (after the repair stage: the repaired surface)
   Eigen::MatrixXi F;
+  Eigen::MatrixXd V_input;  // the input as read, kept by the repair stage
+  Eigen::MatrixXi F_input;
+  RepairReport repair;      // filled by the repair stage
   Normalization normalization;
   std::unique_ptr<SelfIntersections> detector;
   CmcfResult flow;
@@ -109,6 +121,9 @@ class Pipeline {
 // hausdorff_vtstar, flipped, then the extra statistics, min_dihedral_deg, max_boundary_deviation
 // and stage_seconds).
 std::string report_json(const PipelineReport& report);
+// What --repair would do about the folds of (V, F), for the rejection message: "--repair would
+// unfold 2 folds, moving 7 vertices by at most 0.3 mean edge lengths", or why it would refuse.
+std::string repair_preview(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const UnfoldOptions& options);
 // A quoted JSON string (escapes; invalid UTF-8 replaced by U+FFFD).
 std::string json_text(const std::string& text);
 

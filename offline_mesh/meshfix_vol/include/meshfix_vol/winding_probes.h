@@ -11,6 +11,7 @@ namespace meshfix_vol {
 struct WindingProbes {
   Eigen::MatrixXd points;   // #P x 3
   std::vector<int> face;    // #P: the face each probe sits next to
+  std::vector<int> other;   // #P: for a probe around an intersection, the pair's other face; else -1
 };
 
 // Points a hair off the surface that together touch every region of constant winding number

@@ -46,6 +46,13 @@ int run_check(const std::string& mesh_path, const std::string& input_path, FILE*
   std::fprintf(err, "meshfix-vol --check: INVALID: %s%s\n",
                c.errors.empty() ? "see the JSON verdict" : c.errors.front().c_str(),
                c.errors.size() > 1 ? " (and more, see the JSON verdict)" : "");
+  // How far the boundary is from IN: e.g. a mesh of a --repair'ed surface checked against the
+  // original input.
+  if (c.boundary_vertex_mismatches > 0)
+    std::fprintf(err, "meshfix-vol --check: %lld of %lld input vertices are not at their input position; "
+                 "max boundary deviation %.6g (bbox diagonal of the input %.6g)\n",
+                 c.boundary_vertex_mismatches, c.num_input_vertices, c.max_boundary_deviation,
+                 V0.rows() ? (V0.colwise().maxCoeff() - V0.colwise().minCoeff()).norm() : 0.0);
   return 1;
 }
 

@@ -1,0 +1,36 @@
+// Test-only helper: writes the --repair test inputs (repair_cases.h) as files for the CLI tests:
+//   meshfix-vol-repair-cases DIR  ->  DIR/fold.off (a spike 0.3 mean edges through the opposite
+//   sheet), DIR/deep_fold.off (3 mean edges through), DIR/hole.off, DIR/soup.stl, DIR/sphere.off
+//   (nothing to repair).
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "meshfix_vol/mesh_io.h"
+#include "meshfix_vol/shapes.h"
+#include "repair_cases.h"
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: meshfix-vol-repair-cases DIR\n");
+    return 2;
+  }
+  const std::string dir = argv[1];
+  try {
+    Eigen::MatrixXd V;
+    Eigen::MatrixXi F;
+    meshfix_vol_test::poked_pancake(0.3, V, F);
+    meshfix_vol::write_mesh(dir + "/fold.off", V, F);
+    meshfix_vol_test::poked_pancake(3.0, V, F);
+    meshfix_vol::write_mesh(dir + "/deep_fold.off", V, F);
+    meshfix_vol_test::holed_sphere(V, F);
+    meshfix_vol::write_mesh(dir + "/hole.off", V, F);
+    meshfix_vol::pulled_through_sphere(0.0, 10, 12, V, F);
+    meshfix_vol::write_mesh(dir + "/sphere.off", V, F);
+    if (!meshfix_vol_test::write_jittered_stl(dir + "/soup.stl", V, F, 1e-6)) throw std::runtime_error("cannot write soup.stl");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "meshfix-vol-repair-cases: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,188 @@
+// meshfix-vol --repair's steps (issue #16 part 1): a generated local fold is found, listed and
+// unfolded with small moves (checked against the independent solid-angle winding count), a fold
+// that needs more than the bound and a sheet pulled through stay rejected, a hole is filled, a
+// jittered STL soup is welded (two solids touching at one vertex stay apart), and a valid mesh
+// passes through bit for bit.
+#include <doctest/doctest.h>
+
+#include <Eigen/Dense>
+#include <cstring>
+#include <filesystem>
+#include <set>
+
+#include "meshfix_vol/check_input.h"
+#include "meshfix_vol/mean_edge_length.h"
+#include "meshfix_vol/mesh_io.h"
+#include "meshfix_vol/remove_degenerate_faces.h"
+#include "meshfix_vol/repair_surface.h"
+#include "meshfix_vol/self_intersections.h"
+#include "meshfix_vol/shapes.h"
+#include "meshfix_vol/unfold_folds.h"
+#include "meshfix_vol/weld_vertices.h"
+#include "repair_cases.h"
+#include "solid_angle_winding.h"
+#include "test_meshes.h"
+
+using namespace meshfix_vol;
+using meshfix_vol_test::solid_angle_winding;
+
+namespace {
+
+bool same_bits(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  return A.rows() == B.rows() && A.cols() == B.cols() && std::memcmp(A.data(), B.data(), sizeof(double) * A.size()) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("a generated fold: listed by the check, unfolded by moving a few vertices a little") {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  const int tip = meshfix_vol_test::poked_pancake(0.3, V, F);
+  const double h = mean_edge_length(V, F);
+  // The check rejects it and lists the fold: its point has winding -1 by the independent count.
+  InputReport r;
+  try {
+    check_input(V, F);
+    FAIL("the fold was not rejected");
+  } catch (const NegativeWindingInput& e) {
+    r = e.report;
+    CHECK(std::string(e.what()).find("1 fold: fold 1: winding -1 at (") != std::string::npos);
+    CHECK(std::string(e.what()).find("vertices") != std::string::npos);
+  }
+  REQUIRE(r.folds.size() == 1);
+  const Fold& fold = r.folds[0];
+  CHECK(fold.winding == -1);
+  CHECK(solid_angle_winding(V, F, fold.point) == doctest::Approx(-1).epsilon(1e-6));
+  CHECK(std::binary_search(fold.vertices.begin(), fold.vertices.end(), tip));
+  CHECK(fold.vertices.size() < 40);
+
+  Eigen::MatrixXd UV;
+  std::vector<FoldRepair> details;
+  const RepairStepReport rep = unfold_folds(V, F, UnfoldOptions{}, UV, &details);
+  CHECK(rep.count == 1);
+  CHECK(rep.vertices_moved > 0);
+  CHECK(rep.vertices_moved <= static_cast<int>(fold.vertices.size()));
+  CHECK(rep.max_displacement <= 1.0 * h);
+  // The tip had to come back through the bottom sheet: at least its poke depth.
+  CHECK((UV.row(tip) - V.row(tip)).norm() >= 0.3 * h * 0.9);
+  // Only fold vertices moved; the others are bit-identical.
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    if (!std::binary_search(fold.vertices.begin(), fold.vertices.end(), static_cast<int>(i)))
+      CHECK(same_bits(UV.row(i), V.row(i)));
+  // Valid now, by the exact check, and by the independent count at the former fold point and
+  // at the faces' centroids, both sides.
+  const InputReport after = check_input(UV, F);
+  CHECK(after.min_winding == 0);
+  CHECK(solid_angle_winding(UV, F, fold.point) > -0.5);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = UV.row(F(f, 0)), b = UV.row(F(f, 1)), c = UV.row(F(f, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a).normalized(), g = (a + b + c) / 3;
+    CHECK(solid_angle_winding(UV, F, g + 1e-5 * n) > -0.5);
+    CHECK(solid_angle_winding(UV, F, g - 1e-5 * n) > -0.5);
+  }
+  // No new intersecting pair (the spike was the only intersection).
+  CHECK(SelfIntersections(F).intersecting_pairs(UV).size() <= SelfIntersections(F).intersecting_pairs(V).size());
+}
+
+TEST_CASE("a fold needing more than the bound, and a sheet pulled through, are refused with their size") {
+  Eigen::MatrixXd V, UV;
+  Eigen::MatrixXi F;
+  meshfix_vol_test::poked_pancake(3.0, V, F);
+  CHECK_THROWS_WITH_AS(unfold_folds(V, F, UnfoldOptions{}, UV),
+                       doctest::Contains("within --max-repair-displacement 1 mean edges"), InvalidInput);
+  CHECK_THROWS_WITH_AS(unfold_folds(V, F, UnfoldOptions{}, UV), doctest::Contains("mean edges across"), InvalidInput);
+  // The small fold too, with a bound below its depth.
+  meshfix_vol_test::poked_pancake(0.3, V, F);
+  UnfoldOptions tight;
+  tight.max_displacement = 0.1;
+  CHECK_THROWS_AS(unfold_folds(V, F, tight, UV), InvalidInput);
+  pulled_through_sphere(2.6, 24, 24, V, F);
+  CHECK_THROWS_WITH_AS(unfold_folds(V, F, UnfoldOptions{}, UV), doctest::Contains("cannot unfold fold"), InvalidInput);
+}
+
+TEST_CASE("a hole is filled; the input's vertices and faces keep their indices and bits") {
+  Eigen::MatrixXd V, RV;
+  Eigen::MatrixXi F, RF;
+  meshfix_vol_test::holed_sphere(V, F);
+  CHECK_THROWS_WITH_AS(check_input(V, F), doctest::Contains("not closed"), InvalidInput);
+  const RepairReport r = repair_surface(V, F, RepairOptions{}, RV, RF);
+  CHECK(r.changed);
+  CHECK(r.steps[2].name == "holes");
+  CHECK(r.steps[2].count == 1);
+  CHECK(r.steps[2].faces_added >= 2);
+  CHECK(same_bits(RV.topRows(V.rows()), V));
+  CHECK(RF.topRows(F.rows()) == F);
+  CHECK_NOTHROW(check_input(RV, RF));
+  // A hole above the bound is refused with its size.
+  RepairOptions small;
+  small.max_hole_edges = 3;
+  CHECK_THROWS_WITH_AS(repair_surface(V, F, small, RV, RF), doctest::Contains("a hole of 4 edges"), InvalidInput);
+}
+
+TEST_CASE("an STL soup is welded; two closed fans touching at one point stay apart") {
+  Eigen::MatrixXd V, SV, RV;
+  Eigen::MatrixXi F, SF, RF;
+  pulled_through_sphere(0.0, 10, 12, V, F);
+  const std::string path = (std::filesystem::temp_directory_path() / "meshfix_vol_repair_soup.stl").string();
+  REQUIRE(meshfix_vol_test::write_jittered_stl(path, V, F, 1e-6));
+  read_mesh(path, SV, SF);
+  std::filesystem::remove(path);
+  CHECK(SV.rows() > 2 * V.rows());  // every corner its own vertex (no two share their bits)
+  CHECK_THROWS_AS(check_input(SV, SF), InvalidInput);
+  const RepairReport r = repair_surface(SV, SF, RepairOptions{}, RV, RF);
+  CHECK(RV.rows() == V.rows());
+  CHECK(RF.rows() == F.rows());  // the needle dropped
+  CHECK(r.steps[0].count == SV.rows() - V.rows());
+  CHECK(r.steps[0].max_displacement <= 2e-6 * 1.8 * mean_edge_length(V, F));
+  CHECK(r.steps[1].faces_removed == 1);
+  CHECK_NOTHROW(check_input(RV, RF));
+
+  // Two octahedra touching at a vertex, as a soup: the shared point stays two vertices.
+  Eigen::MatrixXd A, B, W;
+  Eigen::MatrixXi FA, FB, WF;
+  meshfix_vol_test::octahedron(1.0, Eigen::RowVector3d::Zero(), A, FA);
+  meshfix_vol_test::octahedron(1.0, Eigen::RowVector3d(2, 0, 0), B, FB);  // A's vertex 0 = B's vertex 1
+  Eigen::MatrixXd soup(3 * 16, 3);
+  Eigen::MatrixXi sf(16, 3);
+  for (int t = 0; t < 16; ++t)
+    for (int k = 0; k < 3; ++k) {
+      soup.row(3 * t + k) = t < 8 ? A.row(FA(t, k)) : B.row(FB(t - 8, k));
+      sf(t, k) = 3 * t + k;
+    }
+  weld_vertices(soup, sf, 1e-9, W, WF);
+  CHECK(W.rows() == 12);  // 6 + 6: the touching point is not merged into one non-manifold vertex
+  const InputReport two = check_input(W, WF);
+  CHECK(two.components == 2);
+}
+
+TEST_CASE("a degenerate face is dropped or flipped only where the surface stays closed") {
+  Eigen::MatrixXd V, RV;
+  Eigen::MatrixXi F, RF;
+  meshfix_vol_test::octahedron(1.0, Eigen::RowVector3d::Zero(), V, F);
+  // A zero-area face: the top face (0, 2, 4) split at the middle m of edge (0, 2) into (0, m, 4)
+  // and (m, 2, 4), the gap to the bottom face (2, 0, 5) closed by the collinear (0, 2, m).
+  V.conservativeResize(7, 3);
+  V.row(6) = 0.5 * (V.row(0) + V.row(2));
+  Eigen::MatrixXi G(10, 3);
+  G << 0, 6, 4, 6, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 0, 2, 6, 1, 2, 5, 3, 1, 5, 0, 3, 5, 2, 0, 5;
+  // (0, 2, 6) is collinear; (2, 0, 5) is the neighbour across its longest edge.
+  CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("zero area"), InvalidInput);
+  const RepairStepReport r = remove_degenerate_faces(V, G, RV, RF);
+  CHECK(r.count == 1);
+  CHECK(RF.rows() == G.rows());
+  CHECK_NOTHROW(check_input(RV, RF));
+}
+
+TEST_CASE("a mesh that needs no repair is left bit for bit") {
+  Eigen::MatrixXd V, RV;
+  Eigen::MatrixXi F, RF;
+  coiled_capsule(1.0, 0.3, 1.25, 0.35, 60, 8, V, F);  // self-intersecting, valid
+  const RepairReport r = repair_surface(V, F, RepairOptions{}, RV, RF);
+  CHECK_FALSE(r.changed);
+  CHECK(same_bits(RV, V));
+  CHECK(RF == F);
+  for (const RepairStepReport& s : r.steps) {
+    CHECK(s.vertices_moved == 0);
+    CHECK(s.faces_added + s.faces_removed == 0);
+  }
+}
