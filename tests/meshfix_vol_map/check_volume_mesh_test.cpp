@@ -287,8 +287,27 @@ TEST_CASE("run_check: unreadable inputs answer 2 with a JSON error") {
   write_text(dir + "/huge.vtk", "# vtk DataFile Version 5.1\nx\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n"
                                 "0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 2 4\nOFFSETS vtktypeint64\n0 99\nCONNECTIVITY vtktypeint64\n"
                                 "0 1 2 3\nCELL_TYPES 1\n10\n");
+  // Files that would be misread (#17: never VALID for a file not fully understood): a second
+  // section that would replace the first, Gmsh 4.0 (laid out unlike 4.1), an OFF with face colours
+  // (the validator's OFF has none: the extra numbers would shift the faces).
+  const std::string tet_vertices = "Vertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\n";
+  write_text(dir + "/twice.mesh", "MeshVersionFormatted 2\nDimension 3\n" + tet_vertices + tet_vertices +
+                                      "Tetrahedra\n1\n1 2 3 4 0\nEnd\n");
+  write_text(dir + "/v40.msh", "$MeshFormat\n4.0 0 8\n$EndMeshFormat\n$Nodes\n1 4\n1 3 0 4\n1 0 0 0\n"
+                               "2 1 0 0\n3 0 1 0\n4 0 0 1\n$EndNodes\n$Elements\n1 1\n1 3 4 1\n1 1 2 3 4\n"
+                               "$EndElements\n");
+  write_text(dir + "/twice.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                                 "POINTS 4 double\n9 9 9 1 0 0 0 1 0 0 0 1\nPOINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\n"
+                                 "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n");
+  write_text(dir + "/colours.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n"
+                                   "3 1 2 3 255 0 0\n");
   std::string json;
-  for (const char* f : {"bad.mesh", "trunc.msh", "bin.vtk", "missing.mesh", "x.stl", "t.obj", "huge.mesh", "huge.vtk"}) {
+  write_text(dir + "/ok_tet.mesh", "MeshVersionFormatted 2\nDimension 3\n" + tet_vertices + "Tetrahedra\n1\n1 2 3 4 0\nEnd\n");
+  CHECK(check_files(dir + "/ok_tet.mesh", dir + "/tet.off") == 0);  // what the bad ones are made of reads
+  CHECK(check_files(dir + "/ok_tet.mesh", dir + "/colours.off", &json) == 2);
+  CHECK(json.find("face colours are not supported") != std::string::npos);
+  for (const char* f : {"bad.mesh", "trunc.msh", "bin.vtk", "missing.mesh", "x.stl", "t.obj", "huge.mesh", "huge.vtk",
+                        "twice.mesh", "v40.msh", "twice.vtk"}) {
     CAPTURE(f);
     CHECK(check_files(dir + "/" + f, dir + "/tet.off", &json) == 2);
     CHECK(json.find("\"readable\": false") != std::string::npos);

@@ -93,8 +93,8 @@ bool parse_double(const std::string& s, double& out) {
   return end != s.c_str() && *end == '\0';
 }
 
-void read_obj(const std::string& path, Builder& b) {
-  std::istringstream in(read_all(path));
+void read_obj(const std::string& path, const std::string& data, Builder& b) {
+  std::istringstream in(data);
   std::string line;
   long long lineno = 0;
   while (std::getline(in, line)) {
@@ -143,8 +143,8 @@ struct Tokens {
   }
 };
 
-void read_off(const std::string& path, Builder& b) {
-  Tokens t(read_all(path));
+void read_off(const std::string& path, const std::string& data, Builder& b) {
+  Tokens t(data);
   std::string tok;
   if (!t.next(tok)) fail(path, "empty file");
   // OFF, COFF, NOFF, CNOFF, STOFF ... ; the 4OFF / nOFF dimensions are not 3D triangle meshes.
@@ -285,8 +285,7 @@ class PlyReader {
   std::istringstream text_;
 };
 
-void read_ply(const std::string& path, Builder& b) {
-  const std::string data = read_all(path);
+void read_ply(const std::string& path, const std::string& data, Builder& b) {
   const size_t end_header = data.find("end_header");
   if (data.compare(0, 3, "ply") != 0 || end_header == std::string::npos)
     fail(path, "not a PLY file");
@@ -442,8 +441,7 @@ void add_stl_triangle(const std::string& path, Builder& b, std::map<std::array<d
   b.tri.insert(b.tri.end(), {static_cast<int>(tri[0]), static_cast<int>(tri[1]), static_cast<int>(tri[2])});
 }
 
-void read_stl(const std::string& path, Builder& b) {
-  const std::string data = read_all(path);
+void read_stl(const std::string& path, const std::string& data, Builder& b) {
   std::map<std::array<double, 3>, int> index;
   // Binary STL may also start with "solid"; its size is exactly 84 + 50 n.
   bool binary = true;
@@ -526,16 +524,33 @@ std::string file_extension(const std::string& path) {
   return e;
 }
 
-void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F, long long max_elements) {
-  const std::string ext = file_extension(path);
+namespace {
+using Reader = void (*)(const std::string&, const std::string&, Builder&);
+
+// The reader of a format, or a MeshIoError naming the extension; `name` prefixes the message.
+Reader reader_for(const std::string& name) {
+  const std::string ext = file_extension(name);
+  if (ext == "obj") return read_obj;
+  if (ext == "off") return read_off;
+  if (ext == "ply") return read_ply;
+  if (ext == "stl") return read_stl;
+  fail(name, "unknown mesh format '." + ext + "' (use .obj, .off, .ply or .stl)");
+}
+}  // namespace
+
+void read_mesh_data(const std::string& name, const std::string& bytes, Eigen::MatrixXd& V,
+                    Eigen::MatrixXi& F, long long max_elements) {
+  const Reader read = reader_for(name);
   Builder b;
   b.max_elements = std::max(1LL, std::min(max_elements, kMaxElementsCap));
-  if (ext == "obj") read_obj(path, b);
-  else if (ext == "off") read_off(path, b);
-  else if (ext == "ply") read_ply(path, b);
-  else if (ext == "stl") read_stl(path, b);
-  else fail(path, "unknown mesh format '." + ext + "' (use .obj, .off, .ply or .stl)");
-  b.finish(path, V, F);
+  read(name, bytes, b);
+  b.finish(name, V, F);
+}
+
+void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F,
+               long long max_elements) {
+  reader_for(path);  // an unknown extension is reported before the file is opened
+  read_mesh_data(path, read_all(path), V, F, max_elements);
 }
 
 void write_mesh(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,

@@ -24,6 +24,12 @@ constexpr long long kMaxElementsCap = 2'000'000'000;  // indices are int
 void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F,
                long long max_elements = kDefaultMaxElements);
 
+// read_mesh on a file already in memory (read_mesh reads the file and calls this; the fuzz
+// targets call it directly): `bytes` is the whole file, `name` gives the format by its extension
+// and prefixes every message, as the path does for read_mesh.
+void read_mesh_data(const std::string& name, const std::string& bytes, Eigen::MatrixXd& V,
+                    Eigen::MatrixXi& F, long long max_elements = kDefaultMaxElements);
+
 // Writes a triangle mesh in the format of the extension. binary selects binary PLY (little
 // endian) or binary STL; OBJ and OFF are always text. Coordinates are written round-trip exact.
 void write_mesh(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,

@@ -15,6 +15,7 @@ namespace meshfix_vol_map {
 namespace {
 
 using detail::TextTokens;
+using detail::within_limit;
 
 bool finish(const std::vector<double>& xyz, const std::vector<long long>& faces,
             Eigen::MatrixXd& V, Eigen::MatrixXi& F, std::string& error, const std::string& path) {
@@ -45,7 +46,7 @@ void fan(const std::vector<long long>& poly, std::vector<long long>& faces) {
   }
 }
 
-bool read_obj(const std::string& path, const std::string& text, Eigen::MatrixXd& V,
+bool read_obj(const std::string& path, const std::string& text, long long lim, Eigen::MatrixXd& V,
               Eigen::MatrixXi& F, std::string& error) {
   std::vector<double> xyz;
   std::vector<long long> faces;
@@ -60,6 +61,8 @@ bool read_obj(const std::string& path, const std::string& text, Eigen::MatrixXd&
     std::string key;
     if (!(ls >> key)) continue;
     if (key == "v") {
+      if (!within_limit(static_cast<long long>(xyz.size() / 3) + 1, lim, "vertices or more", error))
+        return error = path + ": line " + std::to_string(ln) + ": " + error, false;
       for (int k = 0; k < 3; ++k) {
         std::string t;
         char* end = nullptr;
@@ -80,20 +83,25 @@ bool read_obj(const std::string& path, const std::string& text, Eigen::MatrixXd&
       }
       if (poly.size() < 3)
         return error = path + ": line " + std::to_string(ln) + ": face with fewer than 3 corners", false;
+      if (!within_limit(static_cast<long long>(faces.size() / 3 + poly.size() - 2), lim,
+                        "triangles or more", error))
+        return error = path + ": line " + std::to_string(ln) + ": " + error, false;
       fan(poly, faces);
     }
   }
   return finish(xyz, faces, V, F, error, path);
 }
 
-bool read_off(const std::string& path, const std::string& text, Eigen::MatrixXd& V,
+bool read_off(const std::string& path, const std::string& text, long long lim, Eigen::MatrixXd& V,
               Eigen::MatrixXi& F, std::string& error) {
   TextTokens tok(text, '#');
   if (tok.next() != "OFF") return error = path + ": OFF header expected", false;
   long long nv = 0, nf = 0, ne = 0;
   if (!tok.next_int(nv, error, "vertex count") || !tok.next_int(nf, error, "face count") ||
-      !tok.next_int(ne, error, "edge count") || nv < 0 || nf < 0 || nv > tok.remaining() / 3 ||
-      nf > tok.remaining())
+      !tok.next_int(ne, error, "edge count") ||
+      !within_limit(nv, lim, "vertices declared", error) ||
+      !within_limit(nf, lim, "faces declared", error) || nv < 0 || nf < 0 ||
+      nv > tok.remaining() / 3 || nf > tok.remaining())
     return error = path + ": " + (error.empty() ? "bad vertex or face count" : error), false;
   std::vector<double> xyz(3 * nv);
   for (long long i = 0; i < 3 * nv; ++i)
@@ -103,6 +111,9 @@ bool read_off(const std::string& path, const std::string& text, Eigen::MatrixXd&
     long long k = 0;
     if (!tok.next_int(k, error, "corner count") || k < 3 || k > tok.remaining())
       return error = path + ": " + (error.empty() ? "face with fewer than 3 corners, or truncated" : error), false;
+    if (!within_limit(static_cast<long long>(faces.size() / 3) + k - 2, lim, "triangles or more",
+                      error))
+      return error = path + ": face " + std::to_string(f) + ": " + error, false;
     std::vector<long long> poly(k);
     for (long long i = 0; i < k; ++i)
       if (!tok.next_int(poly[i], error, "face corner")) return error = path + ": " + error, false;
@@ -110,6 +121,11 @@ bool read_off(const std::string& path, const std::string& text, Eigen::MatrixXd&
     // cannot be told apart from colour values in free-form OFF, so colours are not supported.
     fan(poly, faces);
   }
+  // Anything left (face colours, a count that is too small) would have been misread.
+  if (!tok.done())
+    return error = path + ": unexpected '" + tok.peek() + "' at line " + std::to_string(tok.line()) +
+                   " after the " + std::to_string(nf) + " faces (face colours are not supported)",
+           false;
   return finish(xyz, faces, V, F, error, path);
 }
 
@@ -129,7 +145,7 @@ struct Welder {
   }
 };
 
-bool read_stl(const std::string& path, const std::string& text, Eigen::MatrixXd& V,
+bool read_stl(const std::string& path, const std::string& text, long long lim, Eigen::MatrixXd& V,
               Eigen::MatrixXi& F, std::string& error) {
   Welder w;
   std::vector<long long> faces;
@@ -137,6 +153,8 @@ bool read_stl(const std::string& path, const std::string& text, Eigen::MatrixXd&
   uint32_t count = 0;
   if (maybe_binary) std::memcpy(&count, text.data() + 80, 4);
   if (maybe_binary && text.size() == 84 + 50ull * count) {
+    if (!within_limit(count, lim, "triangles declared", error))
+      return error = path + ": " + error, false;
     for (uint32_t t = 0; t < count; ++t) {
       const char* rec = text.data() + 84 + 50ull * t;
       for (int c = 0; c < 3; ++c) {
@@ -153,6 +171,9 @@ bool read_stl(const std::string& path, const std::string& text, Eigen::MatrixXd&
   while (!tok.done()) {
     const std::string t = tok.next();
     if (t == "vertex") {
+      if (!within_limit(static_cast<long long>(faces.size() / 3) + 1, lim, "triangles or more",
+                        error))
+        return error = path + ": " + error, false;
       double p[3];
       for (int k = 0; k < 3; ++k)
         if (!tok.next_double(p[k], error, "vertex coordinate")) return error = path + ": " + error, false;
@@ -165,7 +186,7 @@ bool read_stl(const std::string& path, const std::string& text, Eigen::MatrixXd&
 
 // PLY: header, then ASCII or binary elements. Only "vertex" x/y/z and the face index list are
 // kept; every other property is read and dropped.
-bool read_ply(const std::string& path, const std::string& text, Eigen::MatrixXd& V,
+bool read_ply(const std::string& path, const std::string& text, long long lim, Eigen::MatrixXd& V,
               Eigen::MatrixXi& F, std::string& error) {
   auto fail = [&](const std::string& e) { return error = path + ": " + e, false; };
   const size_t hend = text.find("end_header");
@@ -240,6 +261,12 @@ bool read_ply(const std::string& path, const std::string& text, Eigen::MatrixXd&
   if (need > static_cast<long double>(text.size() - body))
     return fail("the PLY header declares more data than the file holds (" + std::to_string(text.size() - body) +
                 " bytes)");
+  // Then the element limit (an element without properties holds no data: skipped below, whatever
+  // its count).
+  for (const auto& e : elems)
+    if (!e.props.empty() &&
+        !within_limit(e.count, lim, ("'" + e.name + "' elements declared").c_str(), error))
+      return fail(error);
   size_t pos = body;
   auto bin = [&](const std::string& t, double& out) {
     const int s = size_of(t);
@@ -304,22 +331,42 @@ bool read_ply(const std::string& path, const std::string& text, Eigen::MatrixXd&
       }
     }
   }
+  if (ascii && !tok.done())
+    return fail("unexpected '" + tok.peek() + "' after the declared elements (line " + std::to_string(tok.line()) +
+                " of the data)");
   return finish(xyz, faces, V, F, error, path);
 }
 
 }  // namespace
 
+namespace {
+using Reader = bool (*)(const std::string&, const std::string&, long long, Eigen::MatrixXd&,
+                        Eigen::MatrixXi&, std::string&);
+
+// The reader of `name`'s extension, or null with `error` set.
+Reader reader_for(const std::string& name, std::string& error) {
+  const std::string ext = detail::extension_of(name);
+  if (ext == "obj") return read_obj;
+  if (ext == "off") return read_off;
+  if (ext == "stl") return read_stl;
+  if (ext == "ply") return read_ply;
+  error = name + ": unknown surface extension '." + ext + "' (use .obj, .off, .ply or .stl)";
+  return nullptr;
+}
+}  // namespace
+
+bool read_surface_mesh_text(const std::string& name, const std::string& text, Eigen::MatrixXd& V,
+                            Eigen::MatrixXi& F, std::string& error, long long max_elements) {
+  const Reader read = reader_for(name, error);
+  return read && read(name, text, detail::element_limit(max_elements), V, F, error);
+}
+
 bool read_surface_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F,
-                       std::string& error) {
-  const std::string ext = detail::extension_of(path);
-  if (ext != "obj" && ext != "off" && ext != "stl" && ext != "ply")
-    return error = path + ": unknown surface extension '." + ext + "' (use .obj, .off, .ply or .stl)", false;
+                       std::string& error, long long max_elements) {
+  if (!reader_for(path, error)) return false;  // before the file is opened
   std::string text;
   if (!detail::read_file(path, text)) return error = path + ": cannot open", false;
-  if (ext == "obj") return read_obj(path, text, V, F, error);
-  if (ext == "off") return read_off(path, text, V, F, error);
-  if (ext == "stl") return read_stl(path, text, V, F, error);
-  return read_ply(path, text, V, F, error);
+  return read_surface_mesh_text(path, text, V, F, error, max_elements);
 }
 
 }  // namespace meshfix_vol_map

@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "meshfix_vol/mesh_io.h"  // the limits of meshfix-vol's --max-elements
 #include "meshfix_vol_map/check_volume_mesh.h"
 #include "meshfix_vol_map/read_surface_mesh.h"
 #include "meshfix_vol_map/tet_mesh_io.h"
@@ -9,6 +10,9 @@
 #include "text_tokens.h"
 
 namespace meshfix_vol_map {
+
+// One default for both tools' --max-elements (this library keeps its own readers).
+static_assert(kDefaultMaxElements == meshfix_vol::kDefaultMaxElements);
 
 namespace {
 // JSON string contents: quotes and backslashes escaped, control characters dropped, invalid
@@ -23,12 +27,13 @@ std::string escape(const std::string& s) {
 }
 }  // namespace
 
-int run_check(const std::string& mesh_path, const std::string& input_path, FILE* out, FILE* err) {
+int run_check(const std::string& mesh_path, const std::string& input_path, FILE* out, FILE* err,
+              long long max_elements) {
   Eigen::MatrixXd TV, V0;
   Eigen::MatrixXi T, F;
   std::string error;
-  const bool mesh_ok = read_tet_mesh(mesh_path, TV, T, error);
-  if (mesh_ok) read_surface_mesh(input_path, V0, F, error);
+  const bool mesh_ok = read_tet_mesh(mesh_path, TV, T, error, max_elements);
+  if (mesh_ok) read_surface_mesh(input_path, V0, F, error, max_elements);
   if (!error.empty()) {
     std::fprintf(out, "{\n  \"valid\": false,\n  \"readable\": false,\n  \"mesh\": \"%s\",\n"
                  "  \"input\": \"%s\",\n  \"error\": \"%s\"\n}\n",
@@ -61,6 +66,7 @@ int check_main(int argc, const char* const* argv) {
   const std::string argv0 = argc > 0 ? argv[0] : "";
   const bool via_meshfix_vol = argv0.size() >= 11 && argv0.compare(argv0.size() - 11, 11, "meshfix-vol") == 0;
   std::string mesh, input;
+  long long max_elements = kDefaultMaxElements;
   rt_resample::cli::Parser p(
       via_meshfix_vol ? "meshfix-vol --check" : "meshfix-check",
       via_meshfix_vol ? "meshfix-vol --check OUT --against IN" : "meshfix-check OUT --against IN",
@@ -72,14 +78,21 @@ int check_main(int argc, const char* const* argv) {
     if (!mesh.empty()) throw rt_resample::cli::UsageError("unexpected argument '" + v + "' (OUT is '" + mesh + "')");
     mesh = v;
   };
-  p.positional("OUT", "tet mesh: .mesh (Medit), .msh (Gmsh 2.2/4.1 ASCII), .vtk (legacy ASCII), .node (+.ele)",
-               set_mesh)
+  p.positional(
+       "OUT",
+       "tet mesh: .mesh (Medit), .msh (Gmsh 2.2/4.1 ASCII), .vtk (legacy ASCII), .node (+.ele)",
+       set_mesh)
       .text("--against", "IN", "the input surface: .obj, .off, .ply, .stl", &input)
       .text("--check", "OUT", "the tet mesh (instead of the positional OUT)", set_mesh)
+      .integer("--max-elements", "N",
+               "largest number of vertices, tets or triangles OUT or IN may have or declare "
+               "(header counts "
+               "are also checked against the file size before anything is read)",
+               &max_elements, 1, meshfix_vol::kMaxElementsCap)
       .epilog("Exit status: 0 valid, 1 invalid, 2 unreadable or bad usage.");
   if (auto rc = p.parse(argc, argv)) return *rc;
   if (mesh.empty() || input.empty()) return p.usage_error("need OUT and --against IN");
-  return run_check(mesh, input, stdout, stderr);
+  return run_check(mesh, input, stdout, stderr, max_elements);
 }
 
 }  // namespace meshfix_vol_map

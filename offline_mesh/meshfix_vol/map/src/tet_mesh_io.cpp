@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cstdio>
 #include <memory>
+#include <set>
 #include <vector>
 
 #include "rt_resample/atomic_output.h"
@@ -13,6 +14,7 @@ namespace meshfix_vol_map {
 namespace {
 
 using detail::TextTokens;
+using detail::within_limit;
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -47,8 +49,8 @@ bool fill(const std::vector<double>& xyz, const std::vector<long long>& tet, lon
 }
 
 // ---- Medit .mesh ---------------------------------------------------------------------------
-bool read_medit(const std::string& path, const std::string& text, Eigen::MatrixXd& TV,
-                Eigen::MatrixXi& T, std::string& error) {
+bool read_medit(const std::string& path, const std::string& text, long long lim,
+                Eigen::MatrixXd& TV, Eigen::MatrixXi& T, std::string& error) {
   TextTokens tok(text, '#');
   std::vector<double> xyz;
   std::vector<long long> tet;
@@ -77,8 +79,11 @@ bool read_medit(const std::string& path, const std::string& text, Eigen::MatrixX
         return false;
       }
     } else if (key == "vertices") {
+      // A second section would replace the first: not a file this reader understands.
+      if (have_vertices) return error = path + ": a second Vertices section at line " + std::to_string(ln), false;
       long long n = 0;
-      if (!tok.next_int(n, error, "vertex count") || n < 0 || n > tok.remaining() / 4)
+      if (!tok.next_int(n, error, "vertex count") ||
+          !within_limit(n, lim, "vertices declared", error) || n < 0 || n > tok.remaining() / 4)
         return error = path + ": " + (error.empty() ? "bad vertex count" : error), false;
       xyz.resize(3 * n);
       for (long long i = 0; i < n; ++i) {
@@ -89,8 +94,10 @@ bool read_medit(const std::string& path, const std::string& text, Eigen::MatrixX
       }
       have_vertices = true;
     } else if (key == "tetrahedra") {
+      if (have_tets) return error = path + ": a second Tetrahedra section at line " + std::to_string(ln), false;
       long long n = 0;
-      if (!tok.next_int(n, error, "tetrahedron count") || n < 0 || n > tok.remaining() / 5)
+      if (!tok.next_int(n, error, "tetrahedron count") ||
+          !within_limit(n, lim, "tetrahedra declared", error) || n < 0 || n > tok.remaining() / 5)
         return error = path + ": " + (error.empty() ? "bad tetrahedron count" : error), false;
       tet.resize(4 * n);
       for (long long i = 0; i < n; ++i) {
@@ -112,7 +119,8 @@ bool read_medit(const std::string& path, const std::string& text, Eigen::MatrixX
         return false;
       }
       long long n = 0;
-      if (!tok.next_int(n, error, "item count") || n < 0 || n > tok.remaining() / per)
+      if (!tok.next_int(n, error, "item count") || !within_limit(n, lim, "items declared", error) ||
+          n < 0 || n > tok.remaining() / per)
         return error = path + ": " + (error.empty() ? "bad item count" : error), false;
       for (long long i = 0; i < n * per; ++i) {
         double d;
@@ -128,7 +136,7 @@ bool read_medit(const std::string& path, const std::string& text, Eigen::MatrixX
 }
 
 // ---- Gmsh .msh (ASCII 2.2 and 4.1) -----------------------------------------------------------
-bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd& TV,
+bool read_gmsh(const std::string& path, const std::string& text, long long lim, Eigen::MatrixXd& TV,
                Eigen::MatrixXi& T, std::string& error) {
   TextTokens tok(text, 0);
   std::vector<double> xyz;
@@ -149,19 +157,23 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
   while (!tok.done()) {
     const std::string sec = tok.next();
     if (sec == "$MeshFormat") {
+      if (version != 0) return fail("a second $MeshFormat section at line " + std::to_string(tok.line()));
       long long ft = 0, ds = 0;
       if (!tok.next_double(version, error, "format version") ||
           !tok.next_int(ft, error, "file type") || !tok.next_int(ds, error, "data size"))
         return fail(error);
       if (ft != 0) return fail("binary Gmsh files are not supported (write ASCII)");
-      if (!(version >= 2.0 && version < 3.0) && !(version >= 4.0 && version < 5.0))
+      // 4.0 lays out $Nodes and $Elements differently from 4.1: read as 4.1 it could be misread.
+      if (!(version >= 2.0 && version < 3.0) && version != 4.1)
         return fail("unsupported Gmsh format version " + std::to_string(version));
       if (!skip_to("$EndMeshFormat")) return fail("missing $EndMeshFormat");
     } else if (sec == "$Nodes") {
       if (version == 0) return fail("$Nodes before $MeshFormat");
+      if (have_nodes) return fail("a second $Nodes section at line " + std::to_string(tok.line()));
       if (version < 3) {
         long long n = 0, tag = 0;
-        if (!tok.next_int(n, error, "node count")) return fail(error);
+        if (!tok.next_int(n, error, "node count") || !within_limit(n, lim, "nodes declared", error))
+          return fail(error);
         if (n < 0 || n > tok.remaining() / 4) return fail("bad node count");
         xyz.resize(3 * n);
         node_tag.resize(n);
@@ -177,6 +189,7 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
             !tok.next_int(n, error, "node count") || !tok.next_int(mn, error, "min tag") ||
             !tok.next_int(mx, error, "max tag"))
           return fail(error);
+        if (!within_limit(n, lim, "nodes declared", error)) return fail(error);
         if (blocks < 0 || blocks > tok.remaining() / 4 || n < 0 || n > tok.remaining() / 4)
           return fail("bad $Nodes header (" + std::to_string(blocks) + " blocks, " + std::to_string(n) + " nodes)");
         for (long long b = 0; b < blocks; ++b) {
@@ -186,8 +199,10 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
               !tok.next_int(cnt, error, "block node count"))
             return fail(error);
           if (param) return fail("parametric nodes are not supported");
-          if (cnt < 0 || cnt > tok.remaining() / 4) return fail("bad block node count");
           const size_t first = node_tag.size();
+          // The blocks may not hold more than the header's n (checked against the limit).
+          if (cnt < 0 || cnt > tok.remaining() / 4 || cnt > n - static_cast<long long>(first))
+            return fail("bad block node count " + std::to_string(cnt));
           node_tag.resize(first + cnt);
           xyz.resize(3 * (first + cnt));
           for (long long i = 0; i < cnt; ++i)
@@ -205,13 +220,16 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
       have_nodes = true;
     } else if (sec == "$Elements") {
       if (!have_nodes) return fail("$Elements before $Nodes");
+      if (have_elements) return fail("a second $Elements section at line " + std::to_string(tok.line()));
       std::vector<long long> nodes_per = {0, 2, 3, 4, 4, 8, 6, 5, 3, 6, 9, 10, 27, 18, 14, 1, 8, 20};
       auto nn = [&](long long type) -> long long {
         return (type >= 0 && type < static_cast<long long>(nodes_per.size())) ? nodes_per[type] : -1;
       };
       if (version < 3) {
         long long n = 0;
-        if (!tok.next_int(n, error, "element count")) return fail(error);
+        if (!tok.next_int(n, error, "element count") ||
+            !within_limit(n, lim, "elements declared", error))
+          return fail(error);
         if (n < 0 || n > tok.remaining() / 4) return fail("bad element count " + std::to_string(n));
         for (long long e = 0; e < n; ++e) {
           long long id = 0, type = 0, ntags = 0, x = 0;
@@ -234,6 +252,7 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
             !tok.next_int(n, error, "element count") || !tok.next_int(mn, error, "min tag") ||
             !tok.next_int(mx, error, "max tag"))
           return fail(error);
+        if (!within_limit(n, lim, "elements declared", error)) return fail(error);
         if (blocks < 0 || blocks > tok.remaining() / 4 || n < 0 || n > tok.remaining() / 2)
           return fail("bad $Elements header (" + std::to_string(blocks) + " blocks, " + std::to_string(n) +
                       " elements)");
@@ -246,7 +265,8 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
             return fail(error);
           const long long k = nn(type);
           if (k <= 0) return fail("unknown element type " + std::to_string(type));
-          if (cnt < 0 || cnt > tok.remaining() / (1 + k)) return fail("bad block element count " + std::to_string(cnt));
+          if (cnt < 0 || cnt > tok.remaining() / (1 + k) || cnt > n - total)
+            return fail("bad block element count " + std::to_string(cnt));
           total += cnt;
           for (long long e = 0; e < cnt; ++e) {
             if (!tok.next_int(x, error, "element tag")) return fail(error);
@@ -286,7 +306,7 @@ bool read_gmsh(const std::string& path, const std::string& text, Eigen::MatrixXd
 }
 
 // ---- legacy VTK ------------------------------------------------------------------------------
-bool read_vtk(const std::string& path, const std::string& text, Eigen::MatrixXd& TV,
+bool read_vtk(const std::string& path, const std::string& text, long long lim, Eigen::MatrixXd& TV,
               Eigen::MatrixXi& T, std::string& error) {
   auto fail = [&](const std::string& e) {
     error = path + ": " + e;
@@ -306,11 +326,16 @@ bool read_vtk(const std::string& path, const std::string& text, Eigen::MatrixXd&
   std::vector<long long> conn, offsets;
   std::vector<long long> types;
   bool modern = false;
+  std::set<std::string> seen;
   while (!tok.done()) {
     const std::string key = lower(tok.next());
+    // A repeated section would replace (or, for CELLS, mix with) the first: refused.
+    if ((key == "points" || key == "cells" || key == "cell_types") && !seen.insert(key).second)
+      return fail("a second " + key + " section at line " + std::to_string(tok.line() + 2));
     if (key == "points") {
       long long n = 0;
-      if (!tok.next_int(n, error, "point count")) return fail(error);
+      if (!tok.next_int(n, error, "point count") || !within_limit(n, lim, "points declared", error))
+        return fail(error);
       if (n < 0 || n > tok.remaining() / 3) return fail("bad point count");
       const std::string type = lower(tok.next());
       if (type != "float" && type != "double")
@@ -320,7 +345,8 @@ bool read_vtk(const std::string& path, const std::string& text, Eigen::MatrixXd&
         if (!tok.next_double(xyz[i], error, "point coordinate")) return fail(error);
     } else if (key == "cells") {
       long long a = 0, b = 0;
-      if (!tok.next_int(a, error, "cell count") || !tok.next_int(b, error, "cell list size"))
+      if (!tok.next_int(a, error, "cell count") || !tok.next_int(b, error, "cell list size") ||
+          !within_limit(a, lim, "cells declared", error))
         return fail(error);
       // Each count alone first: a + b overflowed for counts near INT64_MAX.
       if (a < 0 || b < 0 || a > tok.remaining() || b > tok.remaining() - a)
@@ -366,7 +392,9 @@ bool read_vtk(const std::string& path, const std::string& text, Eigen::MatrixXd&
       }
     } else if (key == "cell_types") {
       long long n = 0;
-      if (!tok.next_int(n, error, "cell type count")) return fail(error);
+      if (!tok.next_int(n, error, "cell type count") ||
+          !within_limit(n, lim, "cell types declared", error))
+        return fail(error);
       if (n < 0 || n > tok.remaining()) return fail("bad CELL_TYPES count");
       types.resize(n);
       for (long long i = 0; i < n; ++i)
@@ -392,17 +420,14 @@ bool read_vtk(const std::string& path, const std::string& text, Eigen::MatrixXd&
 }
 
 // ---- TetGen .node + .ele ---------------------------------------------------------------------
-bool read_node_ele(const std::string& path, Eigen::MatrixXd& TV, Eigen::MatrixXi& T,
-                   std::string& error) {
-  const std::string stem = path.substr(0, path.find_last_of('.'));
-  const std::string node_path = stem + ".node", ele_path = stem + ".ele";
-  std::string node_text, ele_text;
-  if (!detail::read_file(node_path, node_text)) return error = node_path + ": cannot open", false;
-  if (!detail::read_file(ele_path, ele_text)) return error = ele_path + ": cannot open", false;
+bool read_tetgen(const std::string& node_path, const std::string& node_text,
+                 const std::string& ele_path, const std::string& ele_text, long long lim,
+                 Eigen::MatrixXd& TV, Eigen::MatrixXi& T, std::string& error) {
   TextTokens nt(node_text, '#');
   long long n = 0, dim = 0, nattr = 0, nbm = 0;
-  if (!nt.next_int(n, error, "node count") || !nt.next_int(dim, error, "dimension") ||
-      !nt.next_int(nattr, error, "attribute count") || !nt.next_int(nbm, error, "marker count"))
+  if (!nt.next_int(n, error, "node count") || !within_limit(n, lim, "nodes declared", error) ||
+      !nt.next_int(dim, error, "dimension") || !nt.next_int(nattr, error, "attribute count") ||
+      !nt.next_int(nbm, error, "marker count"))
     return error = node_path + ": " + error, false;
   if (dim != 3) return error = node_path + ": dimension " + std::to_string(dim) + ", 3 expected", false;
   // Every header field checked, each alone, before it is used in arithmetic: an attribute count
@@ -437,8 +462,9 @@ bool read_node_ele(const std::string& path, Eigen::MatrixXd& TV, Eigen::MatrixXi
            false;
   TextTokens et(ele_text, '#');
   long long m = 0, per = 0, eattr = 0;
-  if (!et.next_int(m, error, "tetrahedron count") || !et.next_int(per, error, "nodes per tet") ||
-      !et.next_int(eattr, error, "attribute count"))
+  if (!et.next_int(m, error, "tetrahedron count") ||
+      !within_limit(m, lim, "tetrahedra declared", error) ||
+      !et.next_int(per, error, "nodes per tet") || !et.next_int(eattr, error, "attribute count"))
     return error = ele_path + ": " + error, false;
   if (per != 4 && per != 10)
     return error = ele_path + ": " + std::to_string(per) + " nodes per tetrahedron", false;
@@ -488,19 +514,46 @@ bool finish(File& f, const std::string& path, std::string& error) {
 
 }  // namespace
 
+namespace {
+bool unknown_extension(const std::string& path, std::string& error) {
+  error = path + ": unknown tet mesh extension '." + detail::extension_of(path) +
+          "' (use .mesh, .msh, .vtk or .node)";
+  return false;
+}
+}  // namespace
+
+bool read_tet_mesh_text(const std::string& name, const std::string& text, Eigen::MatrixXd& TV,
+                        Eigen::MatrixXi& T, std::string& error, long long max_elements) {
+  const std::string ext = detail::extension_of(name);
+  const long long lim = detail::element_limit(max_elements);
+  if (ext == "mesh") return read_medit(name, text, lim, TV, T, error);
+  if (ext == "msh") return read_gmsh(name, text, lim, TV, T, error);
+  if (ext == "vtk") return read_vtk(name, text, lim, TV, T, error);
+  return unknown_extension(name, error);
+}
+
+bool read_tetgen_text(const std::string& node_name, const std::string& node_text,
+                      const std::string& ele_name, const std::string& ele_text, Eigen::MatrixXd& TV,
+                      Eigen::MatrixXi& T, std::string& error, long long max_elements) {
+  return read_tetgen(node_name, node_text, ele_name, ele_text, detail::element_limit(max_elements),
+                     TV, T, error);
+}
+
 bool read_tet_mesh(const std::string& path, Eigen::MatrixXd& TV, Eigen::MatrixXi& T,
-                   std::string& error) {
+                   std::string& error, long long max_elements) {
   const std::string ext = detail::extension_of(path);
-  if (ext == "node" || ext == "ele") return read_node_ele(path, TV, T, error);
-  std::string text;
-  if (ext != "mesh" && ext != "msh" && ext != "vtk") {
-    error = path + ": unknown tet mesh extension '." + ext + "' (use .mesh, .msh, .vtk or .node)";
-    return false;
+  if (ext == "node" || ext == "ele") {
+    const std::string stem = path.substr(0, path.find_last_of('.'));
+    const std::string node_path = stem + ".node", ele_path = stem + ".ele";
+    std::string node_text, ele_text;
+    if (!detail::read_file(node_path, node_text)) return error = node_path + ": cannot open", false;
+    if (!detail::read_file(ele_path, ele_text)) return error = ele_path + ": cannot open", false;
+    return read_tetgen_text(node_path, node_text, ele_path, ele_text, TV, T, error, max_elements);
   }
+  if (ext != "mesh" && ext != "msh" && ext != "vtk") return unknown_extension(path, error);
+  std::string text;
   if (!detail::read_file(path, text)) return error = path + ": cannot open", false;
-  if (ext == "mesh") return read_medit(path, text, TV, T, error);
-  if (ext == "msh") return read_gmsh(path, text, TV, T, error);
-  return read_vtk(path, text, TV, T, error);
+  return read_tet_mesh_text(path, text, TV, T, error, max_elements);
 }
 
 namespace {

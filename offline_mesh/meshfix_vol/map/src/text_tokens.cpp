@@ -83,6 +83,13 @@ bool TextTokens::next_int(long long& v, std::string& error, const char* what) {
   return true;
 }
 
+bool within_limit(long long n, long long limit, const char* what, std::string& error) {
+  if (n <= limit) return true;
+  error = std::to_string(n) + " " + what + ", more than the limit of " + std::to_string(limit) +
+          " (--max-elements)";
+  return false;
+}
+
 bool read_file(const std::string& path, std::string& text) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;

@@ -33,6 +33,15 @@ class TextTokens {
   size_t pos_ = 0;
 };
 
+// False, with `error` = "N <what>, more than the limit of L (--max-elements)", when a count read
+// from a file (or reached while reading one) is above the element limit of meshfix-check /
+// meshfix-vol --check. `what`: e.g. "vertices declared", "triangles or more".
+bool within_limit(long long n, long long limit, const char* what, std::string& error);
+// The element limit as the readers apply it: max_elements clamped to 1..2^31-1 (indices are int).
+inline long long element_limit(long long max_elements) {
+  return std::clamp(max_elements, 1LL, 2147483647LL);
+}
+
 // Reads a whole file; false when it cannot be opened.
 bool read_file(const std::string& path, std::string& text);
 

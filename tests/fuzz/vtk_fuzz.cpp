@@ -1,0 +1,9 @@
+// fuzz_vtk: legacy VTK ASCII UNSTRUCTURED_GRID (classic CELLS and 5.x OFFSETS/CONNECTIVITY),
+// through the tet-mesh reader of meshfix-check and meshfix-vol --check
+// (meshfix_vol_map::read_tet_mesh_text, behind read_tet_mesh). Checks: tests/fuzz/mesh_fuzz.h.
+#include "mesh_fuzz.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  mesh_fuzz::tet_reader("fuzz.vtk", data, size);
+  return 0;
+}
