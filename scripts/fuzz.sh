@@ -40,7 +40,9 @@
 #       --jobs 2 --build build/fuzz-long > build/fuzz-long/campaign.log 2>&1 &
 #   scripts/fuzz.sh --campaign-status --build build/fuzz-long
 set -euo pipefail
-src=$(cd "$(dirname "$0")/.." && pwd)
+# QIWARP_FUZZ_SRC: set when the campaign runs its copy of this script (below).
+src=${QIWARP_FUZZ_SRC:-$(cd "$(dirname "$0")/.." && pwd)}
+args=("$@")
 
 usage() {
   sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//' >&2
@@ -148,22 +150,19 @@ prepare_corpus() {
 }
 
 # Runs one chunk: BIN for SECS wall seconds over WORK (+ read-only folders), log to LOG.
-# Prints "CPU_SECONDS RC". Runs in a subshell so that `times` counts this fuzzer alone.
+# Prints "CPU_SECONDS RC".
 run_chunk() {
   local bin=$1 parser=$2 secs=$3 work=$4 log=$5 ro
   local artifacts=$build/fuzz-artifacts/$parser
   mkdir -p "$artifacts"
   mapfile -t ro < <(prepare_corpus "$parser" "$work")
-  (
-    rc=0
-    "$bin" -max_total_time="$secs" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 -close_fd_mask=3 \
-      -artifact_prefix="$artifacts/" "$work" "${ro[@]}" > "$log" 2>&1 || rc=$?
-    # `times`: the shell's user and system time, then its children's (the fuzzer).
-    t=$(times | sed -n 2p)
-    u=${t%% *} s=${t##* }
-    to_s() { local v=${1%s} m=${1%%m*}; v=${v#*m}; echo "$m * 60 + $v"; }
-    echo "$(calc "$(to_s "$u") + $(to_s "$s")") $rc"
-  )
+  local rc=0 cpu TIMEFORMAT='%3U + %3S'
+  # The shell's `time` keyword: the fuzzer's user + system CPU time, written to stderr of the
+  # group (the fuzzer's own output goes to the log).
+  cpu=$( { time "$bin" -max_total_time="$secs" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+             -close_fd_mask=3 -artifact_prefix="$artifacts/" "$work" "${ro[@]}" > "$log" 2>&1; } 2>&1 ) || rc=$?
+  # The group's status is the fuzzer's.
+  echo "$(calc "${cpu##*$'\n'}") $rc"
 }
 
 # From a chunk's log: executions, coverage, the crash input (or "").
@@ -183,6 +182,12 @@ ensure_built() {
   local targets
   mapfile -t targets < <(ninja -C "$build" -t targets all | sed -n 's/^\(fuzz_[A-Za-z0-9_]*\): .*/\1/p' | sort -u)
   [ ${#targets[@]} -gt 0 ] || { echo "fuzz.sh: no fuzz_* target in $build (QIWARP_FUZZ off?)" >&2; exit 1; }
+  if [ -n "$only" ]; then
+    local t kept=()
+    for t in "${targets[@]}"; do [[ "${t#fuzz_}" =~ ^($only)$ ]] && kept+=("$t"); done
+    [ ${#kept[@]} -gt 0 ] || { echo "fuzz.sh: no fuzz_* target matches --only '$only'" >&2; exit 1; }
+    targets=("${kept[@]}")
+  fi
   cmake --build "$build" -j "$(nproc)" --target "${targets[@]}" >/dev/null
 }
 
@@ -231,6 +236,12 @@ fi
 goal=$((cpu_minutes * 60))
 [ -d "$build/bin" ] || { echo "fuzz.sh: $build/bin does not exist: build the fuzz preset there first" >&2; exit 1; }
 mkdir -p "$campaign"
+# bash reads a script while it runs it: the campaign runs a copy, so that editing or updating
+# scripts/fuzz.sh during the hours it runs cannot change it mid-way.
+if [ -z "${QIWARP_FUZZ_SRC:-}" ]; then
+  cp "$0" "$campaign/fuzz.sh"
+  QIWARP_FUZZ_SRC=$src exec bash "$campaign/fuzz.sh" "${args[@]}"
+fi
 echo "$cpu_minutes" > "$campaign/goal_cpu_minutes"
 echo $$ > "$campaign/running"
 trap 'rm -f "$campaign/running"' EXIT
