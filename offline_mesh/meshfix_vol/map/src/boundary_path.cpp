@@ -8,7 +8,9 @@
 #include <set>
 
 // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's inlined 3x3 JacobiSVD at -O3.
+#if !defined(__clang__)  // clang has no such warning (-Werror on the unknown option: the fuzz preset)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 namespace meshfix_vol_map {
 namespace {

@@ -1,7 +1,9 @@
 #include "meshfix_vol_map/map_to_input.h"
 
 // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's inlined 3x3 JacobiSVD at -O3.
+#if !defined(__clang__)  // clang has no such warning (-Werror on the unknown option: the fuzz preset)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
