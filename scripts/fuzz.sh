@@ -179,6 +179,8 @@ ensure_built() {
     command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
     (cd "$src" && cmake --preset fuzz -B "$build" "${launcher[@]}" >/dev/null)
   fi
+  grep -q '^QIWARP_FUZZ:BOOL=ON$' "$build/CMakeCache.txt" ||
+    { echo "fuzz.sh: $build is not a fuzz build (QIWARP_FUZZ is off there; use cmake --preset fuzz -B DIR)" >&2; exit 1; }
   local targets
   mapfile -t targets < <(ninja -C "$build" -t targets all | sed -n 's/^\(fuzz_[A-Za-z0-9_]*\): .*/\1/p' | sort -u)
   [ ${#targets[@]} -gt 0 ] || { echo "fuzz.sh: no fuzz_* target in $build (QIWARP_FUZZ off?)" >&2; exit 1; }

@@ -135,8 +135,13 @@ ImageFile read_png(const std::string& path, std::FILE* f, const ReadLimits& limi
     png_destroy_read_struct(&png, &info, nullptr);
     check_read_size(path, w, h, limits);
   }
-  const long long stream_bytes = (long long)h * (((long long)w * depth * png_get_channels(png, info) + 7) / 8 + 1);
-  if (file_bytes >= 0 && interlace == PNG_INTERLACE_NONE && stream_bytes > 1032 * file_bytes + 4096) {
+  // The filtered rows zlib must produce: a filter byte and the padded bytes per row; an
+  // interlaced (Adam7) image holds every pixel once too, in 7 passes of shorter rows, so its
+  // pixels' bytes are a lower bound of its stream (an interlaced bomb fails here as well).
+  const long long row_bits = (long long)w * depth * png_get_channels(png, info);
+  const long long stream_bytes =
+      interlace == PNG_INTERLACE_NONE ? (long long)h * ((row_bits + 7) / 8 + 1) : (long long)h * (row_bits / 8);
+  if (file_bytes >= 0 && stream_bytes > 1032 * file_bytes + 4096) {
     png_destroy_read_struct(&png, &info, nullptr);
     fail(path, "truncated: a " + std::to_string(w) + "x" + std::to_string(h) + " PNG cannot be held in " +
                    std::to_string(file_bytes) + " bytes");

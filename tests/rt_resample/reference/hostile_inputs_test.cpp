@@ -94,12 +94,13 @@ void png_chunk(std::string* s, const char* type, const std::string& data) {
   be32(s, uint32_t(crc32(0, reinterpret_cast<const Bytef*>(td.data()), uInt(td.size()))));
 }
 // A PNG of w x h 8-bit gray whose IDAT holds `idat` (a zlib stream).
-std::string png_file(uint32_t w, uint32_t h, const std::string& idat) {
+std::string png_file(uint32_t w, uint32_t h, const std::string& idat, bool interlaced = false) {
   std::string s = "\x89PNG\r\n\x1a\n";
   std::string ihdr;
   be32(&ihdr, w);
   be32(&ihdr, h);
-  ihdr += std::string("\x08\x00\x00\x00\x00", 5);  // depth 8, gray, deflate, filter 0, no interlace
+  ihdr += std::string("\x08\x00\x00\x00", 4);  // depth 8, gray, deflate, filter 0
+  ihdr += interlaced ? '\x01' : '\x00';             // Adam7 or none
   png_chunk(&s, "IHDR", ihdr);
   png_chunk(&s, "IDAT", idat);
   png_chunk(&s, "IEND", "");
@@ -195,6 +196,9 @@ TEST_CASE("image headers: sizes checked against the file and the pixel limit bef
   CHECK(read_error(kDir + "/huge.png").find("over the limit") != std::string::npos);
   write_raw(kDir + "/short.png", png_file(10000, 10000, zero_rows_zlib(4, 1)));
   CHECK(read_error(kDir + "/short.png").find("truncated: a 10000x10000 PNG cannot be held in") != std::string::npos);
+  // The same interlaced (Adam7): its 7 passes hold every pixel once, so the bound holds too.
+  write_raw(kDir + "/short_adam7.png", png_file(10000, 10000, zero_rows_zlib(4, 1), true));
+  CHECK(read_error(kDir + "/short_adam7.png").find("truncated: a 10000x10000 PNG cannot be held in") != std::string::npos);
   // A JPEG whose frame header is patched to 60000x60000.
   rt_resample::Image<uint8_t> small(16, 16, 1);
   platform::write_image(kDir + "/small.jpg", small.view());
