@@ -5,7 +5,8 @@
 #            <OUT stem>.repaired.* file), `--check OUT --against` it VALID (0) and against IN
 #            exit 1 (naming the displacement with -DMOVED=1); the report's repair object says
 #            changed.
-#   refused: with --repair exit 1, the message has EXPECT_MESSAGE, neither OUT nor OUT.invalid.
+#   refused: with --repair exit 1, the message has EXPECT_MESSAGE, neither OUT nor the repaired
+#            surface written; the report's repair object has the reason and the steps before it.
 #   same:    OUT with and without --repair byte-identical, the repaired surface too (to IN's
 #            bits: compared through --check against both).
 #   [-DEXPECT_MESSAGE=text] stderr of the run without --repair (valid) or with it (refused).
@@ -49,6 +50,13 @@ if(EXPECT STREQUAL "refused")
   string(JSON stage GET "${rep}" failed_stage)
   if(NOT status STREQUAL "invalid_input" OR NOT stage STREQUAL "repair")
     message(FATAL_ERROR "report: status ${status}, failed_stage ${stage}; expected invalid_input at repair")
+  endif()
+  # The report keeps the steps done before the refusal, and the refusal's reason.
+  string(JSON refused GET "${rep}" repair refused)
+  string(JSON steps LENGTH "${rep}" repair steps)
+  string(FIND "${refused}" "${EXPECT_MESSAGE}" _at)
+  if(_at LESS 0 OR steps LESS 2)
+    message(FATAL_ERROR "report: repair.refused '${refused}', ${steps} steps listed")
   endif()
   return()
 endif()

@@ -67,9 +67,22 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
              const double bbox = s.V0.rows() ? (s.V0.colwise().maxCoeff() - s.V0.colwise().minCoeff()).norm() : 0;
              RepairOptions ro = options.repair_options;
              if (progress) ro.unfold.progress = [&](double f, const std::string& note) { progress("repair", f, note); };
-             s.repair = repair_surface(s.V_input, s.F_input, ro, RV, RF, [&](const RepairStepReport& step) {
-               if (options.repair_log) options.repair_log(repair_step_summary(step, mean_edge, bbox));
-             });
+             // The steps done so far, for the report of a refused repair.
+             RepairReport partial;
+             partial.mean_edge = mean_edge;
+             partial.bbox_diagonal = bbox;
+             partial.input_vertices = static_cast<int>(s.V_input.rows());
+             partial.input_faces = static_cast<int>(s.F_input.rows());
+             try {
+               s.repair = repair_surface(s.V_input, s.F_input, ro, RV, RF, [&](const RepairStepReport& step) {
+                 partial.steps.push_back(step);
+                 if (options.repair_log) options.repair_log(repair_step_summary(step, mean_edge, bbox));
+               });
+             } catch (const InvalidInput& e) {
+               partial.refused = e.what();
+               s.report.repair_json = repair_report_json(partial);
+               throw;
+             }
              s.report.repair_json = repair_report_json(s.repair);
              if (s.repair.changed) {
                s.V0 = std::move(RV);

@@ -9,6 +9,7 @@
 #include "meshfix_vol/check_input.h"
 #include "meshfix_vol/fill_holes.h"
 #include "meshfix_vol/mean_edge_length.h"
+#include "meshfix_vol/pipeline.h"  // json_text
 #include "meshfix_vol/remove_degenerate_faces.h"
 #include "meshfix_vol/weld_vertices.h"
 
@@ -79,14 +80,14 @@ std::string repair_step_summary(const RepairStepReport& s, double mean_edge, dou
 std::string repair_report_json(const RepairReport& r) {
   auto rel = [](double x, double unit) { return unit > 0 ? num(x / unit) : "null"; };
   std::ostringstream s;
-  s << "{\"changed\": " << (r.changed ? "true" : "false") << ", \"mean_edge\": " << num(r.mean_edge)
+  s << "{\"changed\": " << (r.changed ? "true" : "false")
+    << ", \"refused\": " << (r.refused.empty() ? std::string("null") : json_text(r.refused))
+    << ", \"mean_edge\": " << num(r.mean_edge)
     << ", \"bbox_diagonal\": " << num(r.bbox_diagonal) << ", \"input_vertices\": " << r.input_vertices
     << ", \"input_faces\": " << r.input_faces << ", \"vertices\": " << r.vertices << ", \"faces\": " << r.faces
     << ",\n    \"steps\": [";
   for (size_t i = 0; i < r.steps.size(); ++i) {
     const RepairStepReport& t = r.steps[i];
-    std::string note;  // notes are plain ASCII built here: quote and escape only what they can hold
-    for (char c : t.note) note += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
     s << (i ? ",\n      " : "\n      ") << "{\"name\": \"" << t.name << "\", \"count\": " << t.count
       << ", \"vertices_moved\": " << t.vertices_moved << ", \"vertices_removed\": " << t.vertices_removed
       << ", \"vertices_added\": " << t.vertices_added << ", \"faces_removed\": " << t.faces_removed
@@ -94,8 +95,8 @@ std::string repair_report_json(const RepairReport& r) {
       << ", \"max_displacement_mean_edges\": " << rel(t.max_displacement, r.mean_edge)
       << ", \"mean_displacement_mean_edges\": " << rel(t.mean_displacement, r.mean_edge)
       << ", \"max_displacement_bbox\": " << rel(t.max_displacement, r.bbox_diagonal)
-      << ", \"mean_displacement_bbox\": " << rel(t.mean_displacement, r.bbox_diagonal) << ", \"note\": \"" << note
-      << "\"}";
+      << ", \"mean_displacement_bbox\": " << rel(t.mean_displacement, r.bbox_diagonal) << ", \"note\": " << json_text(t.note)
+      << "}";
   }
   s << "],\n    \"folds\": [";
   for (size_t i = 0; i < r.folds.size(); ++i) {

@@ -24,6 +24,7 @@ struct RepairReport {
   double mean_edge = 0, bbox_diagonal = 0;  // of the input: the units of the displacements
   int input_vertices = 0, input_faces = 0, vertices = 0, faces = 0;
   bool changed = false;  // false: the output is the input, bit for bit
+  std::string refused;   // why a step refused (the steps before it are in `steps`), "" = not refused
 };
 
 // Runs the four steps on (V, F) into (RV, RF). Throws InvalidInput (from a step) when a repair
@@ -37,7 +38,8 @@ RepairReport repair_surface(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, 
 // 2e-05 mean edges (3e-07 / 5e-08 bbox diagonals), faces +0 -0".
 std::string repair_step_summary(const RepairStepReport& step, double mean_edge, double bbox_diagonal);
 
-// The report's "repair" object: mean_edge, bbox_diagonal, counts before and after, and per step
+// The report's "repair" object: changed, refused (null or the reason; the steps done before it
+// are listed), mean_edge, bbox_diagonal, counts before and after, and per step
 // name, count, vertices_moved/_removed/_added, faces_added/_removed, max/mean displacement in
 // mean edges and in bbox diagonals, note; then the folds (point, winding, faces, vertices,
 // rings, vertices_moved, max_displacement_mean_edges, extent_mean_edges).
