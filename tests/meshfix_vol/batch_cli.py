@@ -14,9 +14,9 @@ usage: batch_cli.py folder MESHFIX_VOL DIR
          only: exit 0.
        batch_cli.py crash MESHFIX_VOL COIL DIR
          a file's run dies by SIGSEGV mid-run (sent once its check is done): that file's row says
-         crashed (SIGSEGV) with the stage times its log gave, the other file still runs, and with
-         --overwrite the earlier run's output and report of the crashed file are gone (only its
-         new log is left).
+         crashed (SIGSEGV) with the stage times its log gave, the other file still runs, with
+         --overwrite the earlier run's output of the crashed file is gone, the batch writes the
+         report the run could not (status crashed), and a rerun keeps that result.
        batch_cli.py sigterm MESHFIX_VOL COIL DIR
          SIGTERM to the batch once a file's progress shows it past the check (a stage-done line
          of the running file, never a sleep): the batch dies by SIGTERM, its running child is
@@ -308,12 +308,25 @@ def crash(tool, coil, d):
         failures.append("a.obj's row lacks the stage times its log gives: %s" % a)
     if b["verdict"] != "valid":
         failures.append("b.off after the crash: %s" % b)
-    # The earlier run's a.obj.mesh and report must not stand beside the crashed run's log.
+    # The earlier run's a.obj.mesh must not stand beside the crashed run's log; the batch writes
+    # the report the run could not.
     left = sorted(n for n in os.listdir(out) if n.startswith("a.obj."))
-    if left != ["a.obj.log"]:
-        failures.append("a.obj's files after the crash: %s (expected only its new log)" % left)
+    if left != ["a.obj.json", "a.obj.log"]:
+        failures.append("a.obj's files after the crash: %s (expected its new log and report)" % left)
+    else:
+        with open(os.path.join(out, "a.obj.json")) as f:
+            rep = json.load(f)
+        if rep["status"] != "crashed" or rep["exit"] != "SIGSEGV" or rep["written"] != [] or \
+                [s["name"] for s in rep["stages"] if s["outcome"] == "ok"][:1] != ["check"]:
+            failures.append("a.obj's report after the crash: %s" % rep)
     if temps(out):
         failures.append("temporary files left: %s" % temps(out))
+    # A rerun without --overwrite keeps that result like any other.
+    if not failures:
+        run([tool, "--batch", src, "-o", out, "-q"], 1)
+        rows, js = summary(out)
+        if (rows["a.obj"]["verdict"], rows["a.obj"]["kept"]) != ("crashed", "yes"):
+            failures.append("the rerun's row of a.obj: %s" % rows["a.obj"])
     if failures:
         sys.exit("\n".join(failures + ["stderr:"] + seen))
     print("batch-crash-ok: %s" % a["reason"])

@@ -29,6 +29,7 @@
 #include "batch_inputs.h"
 #include "batch_row.h"
 #include "batch_summary.h"
+#include "meshfix_vol/pipeline.h"  // json_text
 #include "remove_orphan_temps.h"
 #include "rt_resample/atomic_output.h"
 #include "rt_resample/cli.h"
@@ -167,6 +168,26 @@ std::optional<std::string> check_per_file_options(const std::vector<std::string>
   if (WIFEXITED(status) && WEXITSTATUS(status) == 2) return "per-file options: " + log_reason(out);
   return "cannot check the per-file options (the probe run ended with status " + std::to_string(status) + "): " +
          log_reason(out);
+}
+
+// The report of a run that ended without writing its own (crashed, killed, timeout, refused):
+// the outcome keys of report_json() (status, failed_stage, message, stage_seconds, stages,
+// written, omega), the exit status, and who wrote it.
+std::string dead_run_report(const BatchRow& row) {
+  std::string times, stages;
+  for (const auto& [name, sec] : row.stage_seconds) {
+    times += (times.empty() ? "" : ", ") + json_text(name) + ": " + cli::number_text(sec);
+    stages += (stages.empty() ? "" : ", ") + std::string("{\"name\": ") + json_text(name) + ", \"outcome\": \"ok\"}";
+  }
+  if (!row.failed_stage.empty())
+    stages += (stages.empty() ? "" : ", ") + std::string("{\"name\": ") + json_text(row.failed_stage) +
+              ", \"outcome\": \"failed\"}";
+  return "{\n  \"status\": " + json_text(row.verdict) + ",\n  \"failed_stage\": " +
+         (row.failed_stage.empty() ? std::string("null") : json_text(row.failed_stage)) + ",\n  \"message\": " +
+         json_text(row.reason) + ",\n  \"exit\": " + json_text(row.exit) + ",\n  \"seconds\": " +
+         cli::number_text(row.seconds) + ",\n  \"stage_seconds\": {" + times + "},\n  \"stages\": [" + stages +
+         "],\n  \"written\": [],\n  \"omega\": null,\n  \"written_by\": \"meshfix-vol --batch: the run ended "
+         "without its report\"\n}\n";
 }
 
 struct Running {
@@ -367,6 +388,15 @@ void Batch::finish(Running& r, int status) {
       std::error_code ec;
       fs::remove(p, ec);
     }
+  // ... and the batch writes the report the run could not: every file has one (a rerun without
+  // --overwrite keeps this result like any other), in the keys of meshfix-vol's own report.
+  if (!have_report) {
+    try {
+      cli::write_file_atomically(r.report, dead_run_report(row));
+    } catch (const std::exception& e) {
+      say(tag(r.index) + e.what());
+    }
+  }
   try {
     cli::commit_temp(r.log_tmp, r.log_final);
   } catch (const std::exception& e) {
