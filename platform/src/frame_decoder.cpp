@@ -14,6 +14,9 @@ namespace platform {
 
 namespace {
 inline uint8_t clamp8(int v) { return uint8_t(v < 0 ? 0 : v > 255 ? 255 : v); }
+// Every MJPEG decode: the fast DCT, and at most 500 progressive scans (TJFLAG_LIMITSCANS, as
+// read_image does): a frame of thousands of scans would take seconds per frame, not be a camera's.
+constexpr int kTjDecodeFlags = TJFLAG_FASTDCT | TJFLAG_LIMITSCANS;
 }  // namespace
 
 // BT.601 in 16.16 fixed point, rounded: the coefficients are round(65536 * the matrix entries
@@ -225,7 +228,7 @@ void FrameDecoder::decode(const Frame& f, rt_resample::ImageView<uint8_t> out) {
       auto* src = const_cast<unsigned char*>(f.plane[0]);
       (void)mjpeg_subsampling(f);
       if (tjDecompress2(jpeg_->handle, src, f.bytes_used, &out.at(0, 0), w,
-                        int(out.row_stride), h, TJPF_RGB, TJFLAG_FASTDCT) != 0 &&
+                        int(out.row_stride), h, TJPF_RGB, kTjDecodeFlags) != 0 &&
           tjGetErrorCode(jpeg_->handle) == TJERR_FATAL)
         throw std::runtime_error(std::string("corrupt MJPEG frame: ") + tjGetErrorStr2(jpeg_->handle));
       break;
@@ -301,7 +304,7 @@ void FrameDecoder::decode(const Frame& f, const rt_resample::engine::FrameView& 
   };
   if (out.format == EPF::kRgb24) {  // odd sizes
     failed(tjDecompress2(jpeg_->handle, src, f.bytes_used, out.plane[0], w, int(out.stride[0]), h, TJPF_RGB,
-                         TJFLAG_FASTDCT));
+                         kTjDecodeFlags));
     return;
   }
   const int cw = w / 2, ch = h / 2;
@@ -310,10 +313,10 @@ void FrameDecoder::decode(const Frame& f, const rt_resample::engine::FrameView& 
   uint8_t* su = jpeg_scratch_.data();
   switch (sub) {
     case TJSAMP_420:
-      failed(tjDecompressToYUVPlanes(jpeg_->handle, src, f.bytes_used, planes, w, strides, h, TJFLAG_FASTDCT));
+      failed(tjDecompressToYUVPlanes(jpeg_->handle, src, f.bytes_used, planes, w, strides, h, kTjDecodeFlags));
       break;
     case TJSAMP_GRAY:
-      failed(tjDecompressToYUVPlanes(jpeg_->handle, src, f.bytes_used, planes, w, strides, h, TJFLAG_FASTDCT));
+      failed(tjDecompressToYUVPlanes(jpeg_->handle, src, f.bytes_used, planes, w, strides, h, kTjDecodeFlags));
       libyuv::SetPlane(out.plane[1], strides[1], cw, ch, 128);
       libyuv::SetPlane(out.plane[2], strides[2], cw, ch, 128);
       break;
@@ -324,7 +327,7 @@ void FrameDecoder::decode(const Frame& f, const rt_resample::engine::FrameView& 
       planes[1] = su;
       planes[2] = sv;
       strides[1] = strides[2] = pw;
-      failed(tjDecompressToYUVPlanes(jpeg_->handle, src, f.bytes_used, planes, w, strides, h, TJFLAG_FASTDCT));
+      failed(tjDecompressToYUVPlanes(jpeg_->handle, src, f.bytes_used, planes, w, strides, h, kTjDecodeFlags));
       for (int c = 0; c < 2; ++c) {
         const uint8_t* p = c == 0 ? su : sv;
         uint8_t* o = out.plane[1 + c];
@@ -344,7 +347,7 @@ void FrameDecoder::decode(const Frame& f, const rt_resample::engine::FrameView& 
       break;
     }
     default:  // 4:4:0, 4:1:1: through RGB
-      failed(tjDecompress2(jpeg_->handle, src, f.bytes_used, su, w, 3 * w, h, TJPF_RGB, TJFLAG_FASTDCT));
+      failed(tjDecompress2(jpeg_->handle, src, f.bytes_used, su, w, 3 * w, h, TJPF_RGB, kTjDecodeFlags));
       libyuv::RAWToJ420(su, 3 * w, out.plane[0], strides[0], out.plane[1], strides[1], out.plane[2], strides[2], w, h);
       break;
   }

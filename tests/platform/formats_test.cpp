@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "platform/frame_decoder.h"
@@ -219,6 +220,48 @@ TEST_CASE("MJPEG frames decode through libturbojpeg; a corrupt frame is an error
   CHECK_THROWS_AS(other.decode(f, out.view()), std::exception);
   tjFree(jpeg);
   tjDestroy(enc);
+}
+
+TEST_CASE("MJPEG: a frame of more than 500 progressive scans is refused, on both decode paths") {
+  const int w = 64, h = 48;
+  rt_resample::Image<uint8_t> img(w, h, 3);
+  for (size_t i = 0; i < img.samples().size(); ++i) img.samples()[i] = uint8_t(i * 7);
+  tjhandle enc = tjInitCompress();
+  unsigned char* jpeg = nullptr;
+  unsigned long size = 0;
+  REQUIRE(tjCompress2(enc, img.samples().data(), w, 0, h, TJPF_RGB, &jpeg, &size, TJSAMP_420, 90,
+                      TJFLAG_PROGRESSIVE) == 0);
+  const std::string good(reinterpret_cast<char*>(jpeg), size);
+  tjFree(jpeg);
+  tjDestroy(enc);
+  // The last scan repeated 600 times before EOI: libjpeg only warns about the bogus progression
+  // and would decode all of them (a frame costing seconds); the decoder stops at 500.
+  const std::size_t last_scan = good.rfind("\xFF\xDA");
+  REQUIRE(last_scan != std::string::npos);
+  REQUIRE(good.compare(good.size() - 2, 2, "\xFF\xD9") == 0);
+  const std::string scan = good.substr(last_scan, good.size() - 2 - last_scan);
+  std::string many = good.substr(0, good.size() - 2);
+  for (int i = 0; i < 600; ++i) many += scan;
+  many += "\xFF\xD9";
+  Frame f;
+  f.format = PixelFormat::kMJPEG;
+  f.width = w;
+  f.height = h;
+  f.plane[0] = reinterpret_cast<const uint8_t*>(good.data());
+  f.bytes_used = good.size();
+  FrameDecoder dec;
+  dec.prepare(PixelFormat::kMJPEG, {w, h});
+  rt_resample::Image<uint8_t> out(w, h, 3);
+  CHECK_NOTHROW(dec.decode(f, out.view()));  // the progressive frame itself decodes
+  FrameDecoder live;
+  live.prepare_working(PixelFormat::kMJPEG, {w, h});
+  std::vector<uint8_t> work(rt_resample::engine::packed_frame_bytes(live.working_format().format, w, h));
+  const auto work_view = rt_resample::engine::packed_frame(live.working_format().format, w, h, work.data());
+  CHECK_NOTHROW(live.decode(f, work_view));
+  f.plane[0] = reinterpret_cast<const uint8_t*>(many.data());
+  f.bytes_used = many.size();
+  CHECK_THROWS_AS(dec.decode(f, out.view()), std::runtime_error);
+  CHECK_THROWS_AS(live.decode(f, work_view), std::runtime_error);
 }
 
 TEST_CASE("the table-driven decoders compute exactly yuv_to_rgb of the sited chroma") {
