@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets fuzz_* of the `fuzz` preset (docs/fuzzing.md).
 #
-#   scripts/fuzz.sh SECONDS [--build DIR] [--jobs N] [--only REGEX]
+#   scripts/fuzz.sh SECONDS [--build DIR] [--jobs N] [--only REGEX] [--no-build]
 #       Configures (cmake --preset fuzz -B DIR) and builds every fuzz_* target in DIR (default
-#       build/fuzz) when needed, then runs each for SECONDS of wall time over a working copy of its
+#       build/fuzz) when needed (--no-build: runs what DIR/bin holds), then runs each for SECONDS of wall time over a working copy of its
 #       corpus (DIR/fuzz-work/<parser>/; tests/fuzz/corpus is only read), N targets at a time
 #       (default 1), with -rss_limit_mb=2048 -timeout=10; crash inputs go to
 #       DIR/fuzz-artifacts/<parser>/. One line per target: executions, coverage, result. Exit 1
@@ -49,7 +49,7 @@ usage() {
   exit 2
 }
 
-seconds="" cpu_minutes="" status=0 build="" jobs=1 only="" chunk=300 wait_new=0
+seconds="" cpu_minutes="" status=0 build="" jobs=1 only="" chunk=300 wait_new=0 no_build=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build=${2:?--build needs a folder}; shift 2 ;;
@@ -65,6 +65,7 @@ while [ $# -gt 0 ]; do
     --cpu-minutes) cpu_minutes=${2:?--cpu-minutes needs a number}; shift 2 ;;
     --cpu-minutes=*) cpu_minutes=${1#*=}; shift ;;
     --campaign-status) status=1; shift ;;
+    --no-build) no_build=1; shift ;;
     -h|--help) usage ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; usage ;;
     *) [ -z "$seconds" ] || { echo "fuzz.sh: one SECONDS only" >&2; usage; }; seconds=$1; shift ;;
@@ -195,7 +196,7 @@ ensure_built() {
 
 # ---- SECONDS: one run per target ------------------------------------------------------------------
 if [ -n "$seconds" ]; then
-  ensure_built
+  [ "$no_build" = 1 ] || ensure_built
   mapfile -t parsers < <(list_parsers)
   [ ${#parsers[@]} -gt 0 ] || { echo "fuzz.sh: no fuzz_* binary in $build/bin matches" >&2; exit 1; }
   work_root=$build/fuzz-work
@@ -328,6 +329,7 @@ while :; do
     unset "owner[$done_pid]"
   fi
 done
+rm -f "$campaign/running"
 print_status
 crashes=0
 for d in "$campaign"/*/; do [ -f "$d/crashes" ] && crashes=$((crashes + $(cat "$d/crashes"))); done
