@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -198,4 +199,26 @@ TEST_CASE("write_mesh: a failed write is a MeshIoError and leaves nothing") {
   for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
   CHECK(names == std::vector<std::string>{"c.off"});  // no temporary file beside it
   std::filesystem::remove_all(dir);
+}
+
+// Found by fuzz_stl / fuzz_tetgen (#17, docs/fuzzing.md): the readers once welded a NaN STL corner
+// onto another vertex (a NaN key compared equal to every key of the weld map), so the input check
+// never saw it; read_mesh_data is the in-memory reader behind read_mesh.
+TEST_CASE("STL: a NaN corner stays a vertex of its own; tokens with a NUL inside are not numbers") {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  const std::string ascii = "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
+                            "   vertex 0 1 0\n  endloop\n endfacet\n facet normal 0 0 1\n  outer loop\n"
+                            "   vertex 0 0 0\n   vertex 1 0 0\n   vertex nan 1 0\n  endloop\n endfacet\nendsolid\n";
+  read_mesh_data("t.stl", ascii, V, F);
+  REQUIRE(V.rows() == 4);  // (0,0,0), (1,0,0), (0,1,0), (nan,1,0)
+  CHECK(std::isnan(V(3, 0)));
+  CHECK(F(1, 2) == 3);
+  // Whole tokens only: "1\0garbage" once read as 1 (strtod stops at the NUL).
+  static const char obj_text[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\0x\n";
+  const std::string obj(obj_text, sizeof obj_text - 1);
+  CHECK_THROWS_WITH_AS(read_mesh_data("t.obj", obj, V, F), doctest::Contains("bad face index"), MeshIoError);
+  static const char off_text[] = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\0x\n3 0 1 2\n";
+  const std::string off(off_text, sizeof off_text - 1);
+  CHECK_THROWS_WITH_AS(read_mesh_data("t.off", off, V, F), doctest::Contains("bad vertex 2"), MeshIoError);
 }

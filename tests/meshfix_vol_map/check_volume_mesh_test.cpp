@@ -301,13 +301,17 @@ TEST_CASE("run_check: unreadable inputs answer 2 with a JSON error") {
                                  "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n");
   write_text(dir + "/colours.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n"
                                    "3 1 2 3 255 0 0\n");
+  // Found by fuzz_medit / fuzz_tetgen: no vertices at all, a count with a NUL inside ("1\0...").
+  write_text(dir + "/novert.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n");
+  write_text(dir + "/nul.mesh", std::string("MeshVersionFormatted 2\nDimension 3\n") + tet_vertices +
+                                    std::string("Tetrahedra\n1\0x\n1 2 3 4 0\nEnd\n", 29));
   std::string json;
   write_text(dir + "/ok_tet.mesh", "MeshVersionFormatted 2\nDimension 3\n" + tet_vertices + "Tetrahedra\n1\n1 2 3 4 0\nEnd\n");
   CHECK(check_files(dir + "/ok_tet.mesh", dir + "/tet.off") == 0);  // what the bad ones are made of reads
   CHECK(check_files(dir + "/ok_tet.mesh", dir + "/colours.off", &json) == 2);
   CHECK(json.find("face colours are not supported") != std::string::npos);
   for (const char* f : {"bad.mesh", "trunc.msh", "bin.vtk", "missing.mesh", "x.stl", "t.obj", "huge.mesh", "huge.vtk",
-                        "twice.mesh", "v40.msh", "twice.vtk"}) {
+                        "twice.mesh", "v40.msh", "twice.vtk", "novert.mesh", "nul.mesh"}) {
     CAPTURE(f);
     CHECK(check_files(dir + "/" + f, dir + "/tet.off", &json) == 2);
     CHECK(json.find("\"readable\": false") != std::string::npos);

@@ -90,7 +90,7 @@ struct Builder {
 bool parse_double(const std::string& s, double& out) {
   char* end = nullptr;
   out = std::strtod(s.c_str(), &end);
-  return end != s.c_str() && *end == '\0';
+  return end != s.c_str() && end == s.c_str() + s.size();  // the whole token (a NUL inside it too)
 }
 
 void read_obj(const std::string& path, const std::string& data, Builder& b) {
@@ -118,7 +118,8 @@ void read_obj(const std::string& path, const std::string& data, Builder& b) {
         char* end = nullptr;
         errno = 0;
         const long long idx = std::strtoll(first.c_str(), &end, 10);
-        if (end == first.c_str() || *end != '\0' || idx == 0 || errno == ERANGE || idx < -n)
+        if (end == first.c_str() || end != first.c_str() + first.size() || idx == 0 || errno == ERANGE ||
+            idx < -n)
           fail(path, "line " + std::to_string(lineno) + ": bad face index '" + tok + "'");
         poly.push_back(idx > 0 ? idx - 1 : n + idx);  // negative: relative to the end
       }
@@ -425,14 +426,22 @@ void read_ply(const std::string& path, const std::string& data, Builder& b) {
 }
 
 // ---- STL ----
-void add_stl_triangle(const std::string& path, Builder& b, std::map<std::array<double, 3>, int>& index, const double p[9]) {
+// Corners are welded by their bits (+0 and -0 as one): a NaN compares equal to everything as a
+// double key (no strict weak order), which welded NaN corners onto other vertices and hid them
+// from the input check.
+using StlKey = std::array<uint64_t, 3>;
+void add_stl_triangle(const std::string& path, Builder& b, std::map<StlKey, int>& index, const double p[9]) {
   std::vector<long long> tri(3);
   for (int k = 0; k < 3; ++k) {
-    const std::array<double, 3> key{p[3 * k], p[3 * k + 1], p[3 * k + 2]};
+    StlKey key;
+    for (int c = 0; c < 3; ++c) {
+      const double v = p[3 * k + c] == 0.0 ? 0.0 : p[3 * k + c];
+      std::memcpy(&key[c], &v, 8);
+    }
     auto it = index.find(key);
     if (it == index.end()) {
       it = index.emplace(key, static_cast<int>(b.xyz.size() / 3)).first;
-      b.add_vertex(path, key.data());
+      b.add_vertex(path, p + 3 * k);
     }
     tri[k] = it->second;
   }
@@ -442,7 +451,7 @@ void add_stl_triangle(const std::string& path, Builder& b, std::map<std::array<d
 }
 
 void read_stl(const std::string& path, const std::string& data, Builder& b) {
-  std::map<std::array<double, 3>, int> index;
+  std::map<StlKey, int> index;
   // Binary STL may also start with "solid"; its size is exactly 84 + 50 n.
   bool binary = true;
   uint32_t n = 0;

@@ -68,7 +68,7 @@ bool read_obj(const std::string& path, const std::string& text, long long lim, E
         char* end = nullptr;
         if (!(ls >> t)) return error = path + ": line " + std::to_string(ln) + ": short vertex", false;
         xyz.push_back(std::strtod(t.c_str(), &end));
-        if (*end) return error = path + ": line " + std::to_string(ln) + ": bad number '" + t + "'", false;
+        if (end == t.c_str() || end != t.c_str() + t.size()) return error = path + ": line " + std::to_string(ln) + ": bad number '" + t + "'", false;
       }
     } else if (key == "f") {
       std::vector<long long> poly;
@@ -77,7 +77,7 @@ bool read_obj(const std::string& path, const std::string& text, long long lim, E
       while (ls >> corner) {
         char* end = nullptr;
         long long v = std::strtoll(corner.c_str(), &end, 10);
-        if (end == corner.c_str() || (*end && *end != '/') || v == 0)
+        if (end == corner.c_str() || (end != corner.c_str() + corner.size() && *end != '/') || v == 0)
           return error = path + ": line " + std::to_string(ln) + ": bad face corner '" + corner + "'", false;
         poly.push_back(v > 0 ? v - 1 : nv + v);
       }

@@ -24,6 +24,7 @@ std::string lower(std::string s) {
 bool fill(const std::vector<double>& xyz, const std::vector<long long>& tet, long long base,
           Eigen::MatrixXd& TV, Eigen::MatrixXi& T, std::string& error, const std::string& path) {
   const long long nv = static_cast<long long>(xyz.size() / 3);
+  if (nv == 0) return error = path + ": no vertices", false;
   TV.resize(nv, 3);
   for (long long i = 0; i < nv; ++i)
     for (int k = 0; k < 3; ++k) TV(i, k) = xyz[3 * i + k];

@@ -68,7 +68,8 @@ bool TextTokens::next_double(double& v, std::string& error, const char* what) {
   char* end = nullptr;
   errno = 0;
   v = std::strtod(t->c_str(), &end);  // glibc strtod rounds correctly: 17 digits round-trip exactly
-  if (end == t->c_str() || *end != '\0') return not_a_number(error, what, ln, *t);
+  // The whole token: "1\0x" (a NUL inside a token) is not 1.
+  if (end == t->c_str() || end != t->c_str() + t->size()) return not_a_number(error, what, ln, *t);
   return true;
 }
 
@@ -79,7 +80,8 @@ bool TextTokens::next_int(long long& v, std::string& error, const char* what) {
   char* end = nullptr;
   errno = 0;
   v = std::strtoll(t->c_str(), &end, 10);
-  if (end == t->c_str() || *end != '\0' || errno == ERANGE) return not_a_number(error, what, ln, *t);
+  if (end == t->c_str() || end != t->c_str() + t->size() || errno == ERANGE)
+    return not_a_number(error, what, ln, *t);
   return true;
 }
 
