@@ -115,7 +115,11 @@ def check(tool, mesh, against):
     return {0: "VALID", 1: "INVALID", 2: "unreadable"}.get(p.returncode, "exit %d" % p.returncode)
 
 
-CLASSES = (("not closed", "not closed (holes, boundary)"), ("repeats a vertex", "degenerate face (repeated vertex)"),
+CLASSES = (("cannot unfold fold", "--repair refused: a fold it cannot unfold"),
+           ("cannot fill holes", "--repair refused: filling makes the surface non-manifold"),
+           ("found no triangulation of a hole", "--repair refused: CGAL found no hole triangulation"),
+           ("a hole of ", "--repair refused: a hole over --max-hole-edges"),
+           ("not closed", "not closed (holes, boundary)"), ("repeats a vertex", "degenerate face (repeated vertex)"),
            ("zero area", "degenerate face (zero area)"), ("duplicates face", "duplicate faces"),
            ("used by no face", "unreferenced vertices"), ("needs at least 4 faces", "fewer than 4 faces"),
            ("not edge-manifold", "not edge-manifold"), ("vertex-manifold", "not vertex-manifold"),
@@ -142,7 +146,7 @@ def classify(row, check):
         return "over the per-file budget in " + (stage or "?")
     if v == "no_valid_map":
         return "no valid map (Ω)"
-    return v
+    return v + (" in " + stage if stage else "")
 
 
 def short_reason(row, work):
