@@ -7,6 +7,7 @@
 set(_h ${CMAKE_CURRENT_BINARY_DIR}/hostile)
 set(_m ${CMAKE_CURRENT_SOURCE_DIR}/../meshfix_vol/malformed)
 set(_coil ${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj)
+set(_lim ${CMAKE_CURRENT_SOURCE_DIR}/../meshfix_vol_map/limits)  # meshfix-check --max-elements
 add_test(NAME limits.make_inputs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/make_hostile_inputs.py ${_h})
 set_tests_properties(limits.make_inputs PROPERTIES FIXTURES_SETUP qiwarp_hostile_inputs LABELS cli)
 
@@ -63,6 +64,15 @@ set(_limits
   "meshfix-vol-apps|node|@H@/big.node,-o,@O@,--geodesic-from=0|2|declared, more than the limit of 50000000 (--max-elements)"
   "meshfix-vol-apps|mesh|@H@/big.mesh,-o,@O@,--geodesic-from=0|2|declared, more than the limit of 50000000 (--max-elements)"
   "meshfix-vol-apps|msh|@H@/big.msh,-o,@O@,--geodesic-from=0|2|declared, more than the limit of 50000000 (--max-elements)"
+  # meshfix-check --max-elements (default 50M, as meshfix-vol's): 60M nodes declared (a plain
+  # count above the limit, not an overflow), 10^12 OFF vertices in IN; the one-tet mesh (4
+  # vertices, 4 triangles, 1 tet) passes at 4 and is refused at 3, also through meshfix-vol --check.
+  "meshfix-check|max_elements_default|${_lim}/huge_nodes.msh,--against,${_lim}/one_tet.off|2|60000000 nodes declared, more than the limit of 50000000 (--max-elements)"
+  "meshfix-check|max_elements_default_in|${_lim}/one_tet.mesh,--against,@M@/huge_count.off|2|1000000000000 vertices declared, more than the limit of 50000000 (--max-elements)"
+  "meshfix-check|max_elements_4|${_lim}/one_tet.mesh,--against,${_lim}/one_tet.off,--max-elements=4|0|VALID: 1 tets, 4 vertices"
+  "meshfix-check|max_elements_3|${_lim}/one_tet.mesh,--against,${_lim}/one_tet.off,--max-elements=3|2|one_tet.mesh: 4 vertices declared, more than the limit of 3 (--max-elements)"
+  "meshfix-vol|check_max_elements_3|--check,${_lim}/one_tet.mesh,--against,${_lim}/one_tet.off,--max-elements=3|2|4 vertices declared, more than the limit of 3 (--max-elements)"
+  "meshfix-check|max_elements_0|${_lim}/one_tet.mesh,--against,${_lim}/one_tet.off,--max-elements=0|2|--max-elements: wants an integer in 1..2000000000, got '0'"
 )
 set(_out_ext_rt-warp .png)
 set(_out_ext_rt-camera .y4m)
