@@ -194,6 +194,10 @@ def folder(tool, d):
         e = run([tool] + args, 2)
         expect(msg in e, "%s: message %r not in:\n%s" % (args, msg, e))
 
+    e = subprocess.run([tool, "--batch", "--help"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    expect(e.returncode == 0 and "--file-seconds" in e.stdout and "exit status" in e.stdout,
+           "meshfix-vol --batch --help: exit %d\n%s%s" % (e.returncode, e.stdout, e.stderr))
+
     # Good files only, another format: exit 0.
     src2, out2 = os.path.join(d, "in2"), os.path.join(d, "out2")
     write(os.path.join(src2, "octa.off"), OCTA)

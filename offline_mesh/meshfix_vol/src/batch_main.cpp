@@ -137,6 +137,10 @@ SplitArgs split_args(int argc, char** argv) {
       s.pass.push_back(a);
     }
   }
+  // "meshfix-vol --batch --help": the help (not a folder named --help), whatever else is there.
+  for (int i = 1; i < argc; ++i)
+    for (const char* h : {"--help", "-h", "--version"})
+      if (std::strcmp(argv[i], h) == 0) s.own = {s.own[0], h};
   return s;
 }
 
@@ -507,13 +511,13 @@ int batch_main(int argc, char** argv) {
   cli::Parser p("meshfix-vol --batch",
                 "meshfix-vol --batch IN_DIR -o OUT_DIR [--jobs N] [--format mesh|msh|vtk|node]\n"
                 "            [--file-seconds S] [--file-memory MB] [--overwrite] [per-file options]",
-                "Runs meshfix-vol on every mesh file (.obj .off .ply .stl, any case) directly in IN_DIR (not in "
-                "subfolders), each in a process of its own (--jobs at a time). For IN_DIR/NAME it writes "
-                "OUT_DIR/NAME.<format> (or NAME.invalid.<format>, the best attempt), OUT_DIR/NAME.json (the report) "
-                "and OUT_DIR/NAME.log (the run's messages), then OUT_DIR/summary.csv and summary.json and a table "
-                "on stderr. Every other option (e.g. --repair, --omega-seconds) is passed to each file's run; "
-                "--report, --keep-intermediate and --check are not allowed. A file whose outputs exist is kept "
-                "(its row is its report's) unless --overwrite.");
+                "Runs meshfix-vol on every mesh file (.obj .off .ply .stl, any case) directly in IN_DIR (not in\n"
+                "subfolders), each in a process of its own (--jobs at a time). For IN_DIR/NAME it writes\n"
+                "OUT_DIR/NAME.<format> (or NAME.invalid.<format>, the best attempt), NAME.json (the report) and\n"
+                "NAME.log (the run's messages), then OUT_DIR/summary.csv and summary.json and a table on stderr.\n"
+                "Every other option (e.g. --repair, --omega-seconds) is passed to each file's run; --report,\n"
+                "--keep-intermediate and --check are not allowed. A file whose outputs exist is kept (its row is\n"
+                "its report's) unless --overwrite.");
   p.text("--batch", "IN_DIR", "the folder of input meshes", &in_dir)
       .text("-o", "OUT_DIR", "the output folder (created if missing; not IN_DIR)", &out_dir)
       .integer("--jobs", "N", "files run at once (each a process)", &jobs, 1, 256)
