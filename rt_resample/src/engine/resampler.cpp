@@ -205,9 +205,14 @@ struct Resampler::Impl {
       float* rf[8];
       uint8_t* ru[8];
       for (int c = 0; c < nc; ++c) {
-        if (arithmetic == Arithmetic::kFloat) pf[c] = g.planes_f[c].get();
-        else pq[c] = g.planes_q[c].get();
-        rf[c] = s.row_f.get() + std::size_t(c) * row_capacity;
+        // row_f exists for float arithmetic only (an offset from its null pointer is undefined).
+        if (arithmetic == Arithmetic::kFloat) {
+          pf[c] = g.planes_f[c].get();
+          rf[c] = s.row_f.get() + std::size_t(c) * row_capacity;
+        } else {
+          pq[c] = g.planes_q[c].get();
+          rf[c] = nullptr;
+        }
         ru[c] = s.row_u8.get() + std::size_t(c) * row_capacity;
       }
       // Strips of kGatherStrip output columns, all rows of the band in each: an input window then
