@@ -4,6 +4,8 @@ qiwarp_add_doctest(NAME rt_resample_reference_tests PORTABLE
   SOURCES reference_core_test.cpp warps_camera_test.cpp generated_kernels_test.cpp new_camera_matrix_test.cpp
   LIBS rt_resample
   LABELS rt_resample)
+target_compile_definitions(rt_resample_reference_tests PRIVATE
+  QIWARP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
 # Calibration files written by cv2.FileStorage and ROS camera_calibration, map files (numpy, PFM).
 qiwarp_add_doctest(NAME rt_resample_calibration_formats_tests

@@ -20,13 +20,9 @@ using namespace rt_resample;
 
 namespace {
 
-// The source tree's tests/data, from this file's path (this suite has no data-dir definition).
-std::string data_path(const std::string& name) {
-  std::string here = __FILE__;
-  const std::size_t slash = here.find_last_of('/');
-  here = slash == std::string::npos ? std::string(".") : here.substr(0, slash);
-  return here + "/../../data/" + name;
-}
+// The source tree's tests/data (not from __FILE__: ccache's base_dir makes it relative to the
+// build folder, and the test may run from another).
+std::string data_path(const std::string& name) { return std::string(QIWARP_TEST_DATA_DIR) + "/" + name; }
 
 struct Cv2Case {
   CameraModel camera;
