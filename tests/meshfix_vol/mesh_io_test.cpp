@@ -14,6 +14,7 @@
 
 #include "meshfix_vol/mesh_io.h"
 #include "meshfix_vol/shapes.h"
+#include "meshfix_vol_map/read_surface_mesh.h"
 
 using namespace meshfix_vol;
 
@@ -221,4 +222,46 @@ TEST_CASE("STL: a NaN corner stays a vertex of its own; tokens with a NUL inside
   static const char off_text[] = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\0x\n3 0 1 2\n";
   const std::string off(off_text, sizeof off_text - 1);
   CHECK_THROWS_WITH_AS(read_mesh_data("t.off", off, V, F), doctest::Contains("bad vertex 2"), MeshIoError);
+}
+
+// The validator (--check, meshfix-check) has its own OFF reader (it must not share meshfix-vol's
+// mistakes) but must read the same mesh from every OFF meshfix-vol reads: CGAL's cactus and dino
+// are COFF with RGBA vertex colours, quint_tris has face colours. Each variant is read by both and
+// compared with the plain tetrahedron; the refused ones are refused by both.
+TEST_CASE("the validator's OFF reader reads what meshfix-vol's reads, colours included") {
+  const std::string tet = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  const std::string faces = "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  Eigen::MatrixXd V0, V, W;
+  Eigen::MatrixXi F0, F, G;
+  read_mesh_data("plain.off", "OFF\n4 4 6\n" + tet + faces, V0, F0);
+  const std::vector<std::pair<const char*, std::string>> same = {
+      {"COFF, RGBA vertex colours", "COFF\n4 4 0\n0 0 0 192 192 192 255 \n1 0 0 1 2 3 4\n0 1 0 9 9 9 9\n"
+                                    "0 0 1 0 0 0 0\n" + faces},
+      {"face colours", "OFF\n4 4 6\n" + tet + "3 0 2 1 .7 0 0 \n3 0 1 3 255 0 0\n3 0 3 2 1 1 1 1\n3 1 2 3\n"},
+      {"NOFF normals", "NOFF\n4 4 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n0 0 1 0 0 1\n" + faces},
+      {"STCNOFF", "STCNOFF\n4 4 0\n0 0 0 0 0 1 .5 .5 .5 1 0 0\n1 0 0 0 0 1 .5 .5 .5 1 0 0\n"
+                  "0 1 0 0 0 1 .5 .5 .5 1 0 0\n0 0 1 0 0 1 .5 .5 .5 1 0 0\n" + faces},
+      {"comments, counts line with extra, a face over two lines",
+       "# c\nOFF 4 4 0 extra\n# v\n" + tet + "\n3 0 2\n 1\n3 0 1 3 # x\n3 0 3 2\n3 1 2 3\n"},
+  };
+  for (const auto& [what, text] : same) {
+    CAPTURE(what);
+    read_mesh_data("m.off", text, V, F);
+    CHECK(V == V0);
+    CHECK(F == F0);
+    std::string error;
+    REQUIRE_MESSAGE(meshfix_vol_map::read_surface_mesh_text("m.off", text, W, G, error), error);
+    CHECK(W == V0);
+    CHECK(G == F0);
+  }
+  // A vertex split over two lines (meshfix-vol reads a vertex per line), the 4OFF/nOFF dimensions.
+  const std::vector<std::string> refused = {"OFF\n4 4 0\n0 0\n0\n1 0 0\n0 1 0\n0 0 1\n" + faces,
+                                            "4OFF\n4 4 0\n" + tet + faces, "nOFF\n3\n4 4 0\n" + tet + faces};
+  for (const auto& text : refused) {
+    CAPTURE(text);
+    CHECK_THROWS_AS(read_mesh_data("m.off", text, V, F), MeshIoError);
+    std::string error;
+    CHECK_FALSE(meshfix_vol_map::read_surface_mesh_text("m.off", text, W, G, error));
+    CHECK(error.find("m.off") != std::string::npos);
+  }
 }

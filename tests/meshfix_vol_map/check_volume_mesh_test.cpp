@@ -288,8 +288,8 @@ TEST_CASE("run_check: unreadable inputs answer 2 with a JSON error") {
                                 "0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 2 4\nOFFSETS vtktypeint64\n0 99\nCONNECTIVITY vtktypeint64\n"
                                 "0 1 2 3\nCELL_TYPES 1\n10\n");
   // Files that would be misread (#17: never VALID for a file not fully understood): a second
-  // section that would replace the first, Gmsh 4.0 (laid out unlike 4.1), an OFF with face colours
-  // (the validator's OFF has none: the extra numbers would shift the faces).
+  // section that would replace the first, Gmsh 4.0 (laid out unlike 4.1). An OFF with face colours
+  // is read as meshfix-vol reads it (the rest of a face's line skipped: #16).
   const std::string tet_vertices = "Vertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\n";
   write_text(dir + "/twice.mesh", "MeshVersionFormatted 2\nDimension 3\n" + tet_vertices + tet_vertices +
                                       "Tetrahedra\n1\n1 2 3 4 0\nEnd\n");
@@ -308,8 +308,7 @@ TEST_CASE("run_check: unreadable inputs answer 2 with a JSON error") {
   std::string json;
   write_text(dir + "/ok_tet.mesh", "MeshVersionFormatted 2\nDimension 3\n" + tet_vertices + "Tetrahedra\n1\n1 2 3 4 0\nEnd\n");
   CHECK(check_files(dir + "/ok_tet.mesh", dir + "/tet.off") == 0);  // what the bad ones are made of reads
-  CHECK(check_files(dir + "/ok_tet.mesh", dir + "/colours.off", &json) == 2);
-  CHECK(json.find("face colours are not supported") != std::string::npos);
+  CHECK(check_files(dir + "/ok_tet.mesh", dir + "/colours.off", &json) == 0);
   for (const char* f : {"bad.mesh", "trunc.msh", "bin.vtk", "missing.mesh", "x.stl", "t.obj", "huge.mesh", "huge.vtk",
                         "twice.mesh", "v40.msh", "twice.vtk", "novert.mesh", "nul.mesh"}) {
     CAPTURE(f);

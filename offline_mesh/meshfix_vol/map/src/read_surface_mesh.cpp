@@ -92,10 +92,18 @@ bool read_obj(const std::string& path, const std::string& text, long long lim, E
   return finish(xyz, faces, V, F, error, path);
 }
 
+// OFF as meshfix-vol's reader reads it (offline_mesh/meshfix_vol/src/mesh_io.cpp), so that the
+// validator sees the mesh meshfix-vol meshed, not a shifted one: any header ending in "OFF"
+// (COFF, NOFF, CNOFF, STOFF, ...; not the 4OFF / nOFF dimensions), a vertex's three coordinates
+// on one line with whatever follows them (normal, colour, texture) skipped, a face's corner count
+// and corners (which may span lines) with the rest of its last corner's line (a colour) skipped.
 bool read_off(const std::string& path, const std::string& text, long long lim, Eigen::MatrixXd& V,
               Eigen::MatrixXi& F, std::string& error) {
   TextTokens tok(text, '#');
-  if (tok.next() != "OFF") return error = path + ": OFF header expected", false;
+  const std::string head = tok.next();
+  if (head.size() < 3 || head.compare(head.size() - 3, 3, "OFF") != 0 ||
+      head.find_first_of("4n") != std::string::npos)
+    return error = path + ": OFF header expected (OFF, COFF, NOFF, STOFF, ...), got '" + head + "'", false;
   long long nv = 0, nf = 0, ne = 0;
   if (!tok.next_int(nv, error, "vertex count") || !tok.next_int(nf, error, "face count") ||
       !tok.next_int(ne, error, "edge count") ||
@@ -103,9 +111,19 @@ bool read_off(const std::string& path, const std::string& text, long long lim, E
       !within_limit(nf, lim, "faces declared", error) || nv < 0 || nf < 0 ||
       nv > tok.remaining() / 3 || nf > tok.remaining())
     return error = path + ": " + (error.empty() ? "bad vertex or face count" : error), false;
+  tok.skip_line(tok.last_line());  // as meshfix-vol: the rest of the counts' line
   std::vector<double> xyz(3 * nv);
-  for (long long i = 0; i < 3 * nv; ++i)
-    if (!tok.next_double(xyz[i], error, "vertex coordinate")) return error = path + ": " + error, false;
+  for (long long i = 0; i < nv; ++i) {
+    const int ln = tok.line();
+    for (int k = 0; k < 3; ++k) {
+      if (!tok.done() && tok.line() != ln)
+        return error = path + ": vertex " + std::to_string(i) + " at line " + std::to_string(ln) +
+                       " has fewer than 3 coordinates",
+               false;
+      if (!tok.next_double(xyz[3 * i + k], error, "vertex coordinate")) return error = path + ": " + error, false;
+    }
+    tok.skip_line(ln);  // normal, colour, texture coordinates
+  }
   std::vector<long long> faces;
   for (long long f = 0; f < nf; ++f) {
     long long k = 0;
@@ -117,14 +135,13 @@ bool read_off(const std::string& path, const std::string& text, long long lim, E
     std::vector<long long> poly(k);
     for (long long i = 0; i < k; ++i)
       if (!tok.next_int(poly[i], error, "face corner")) return error = path + ": " + error, false;
-    // A colour may follow on the same line: it is not an index, skip numbers until the next face
-    // cannot be told apart from colour values in free-form OFF, so colours are not supported.
+    tok.skip_line(tok.last_line());  // a colour after the corners
     fan(poly, faces);
   }
-  // Anything left (face colours, a count that is too small) would have been misread.
+  // Anything left (a count that is too small) would have been misread.
   if (!tok.done())
     return error = path + ": unexpected '" + tok.peek() + "' at line " + std::to_string(tok.line()) +
-                   " after the " + std::to_string(nf) + " faces (face colours are not supported)",
+                   " after the " + std::to_string(nf) + " faces",
            false;
   return finish(xyz, faces, V, F, error, path);
 }

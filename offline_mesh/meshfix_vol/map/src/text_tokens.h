@@ -20,6 +20,12 @@ class TextTokens {
   const std::string& peek() const;
   int line() const;  // line of the next token (or of the last one at the end)
   std::string next();
+  // Line of the last token taken (0 before the first).
+  int last_line() const { return pos_ == 0 ? 0 : lines_[std::min(pos_, lines_.size()) - 1]; }
+  // Skips the tokens left on line `ln` (line-oriented formats: OFF's colours after a vertex or face).
+  void skip_line(int ln) {
+    while (!done() && lines_[pos_] == ln) ++pos_;
+  }
   // Numeric reads; on failure set `error` ("<what> expected at line L, got 'x'") and return false.
   bool next_double(double& v, std::string& error, const char* what);
   bool next_int(long long& v, std::string& error, const char* what);
