@@ -25,6 +25,9 @@ endfunction()
 # Runs the bundled undistortion for 20 frames and checks the summary and the stats line form.
 rt_camera_test(synthetic_frames "rt-camera: 20 frames in [0-9.]+ s: [0-9]+\\.[0-9] fps, latency p50 [0-9.]+ ms p99 [0-9.]+ ms, dropped 0"
   ${cam} --source synthetic --frames 20 --sink null)
+# 20 undistorted 1280x720 frames: seconds each under ASan+UBSan on a busy 2-core machine (the
+# timeout only guards a hang).
+set_tests_properties(rt_camera.synthetic_frames PROPERTIES TIMEOUT 600)
 rt_camera_test(no_such_device "cannot open /dev/video-qiwarp-none: No such file or directory"
   ${cam} --source v4l2:/dev/video-qiwarp-none)
 rt_camera_test(calib_size_mismatch "calibration .* is for 1280x720 images but the stream is 640x480"
