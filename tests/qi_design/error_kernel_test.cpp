@@ -17,10 +17,15 @@
 #include "test_kernels.h"
 
 #if defined(QI_TEST_FLOAT128)
+#if __has_include(<quadmath.h>)
 #include <quadmath.h>
+#else
+// clang (the fuzz preset) has __float128 but not GCC's quadmath.h: libquadmath's cosine itself.
+extern "C" __float128 cosq(__float128);
+#endif
 using quad = __float128;
 static quad qcos(quad x) { return cosq(x); }
-static quad qabs(quad x) { return fabsq(x); }
+static quad qabs(quad x) { return x < 0 ? -x : x; }
 #else
 using quad = long double;  // aarch64: long double is IEEE binary128
 static quad qcos(quad x) { return std::cos(x); }
