@@ -18,7 +18,8 @@
 #       says little). Never builds: between chunks it re-scans DIR/bin for fuzz_* binaries, so
 #       targets built into DIR later (rebuild DIR with cmake --build while it runs) join, and a
 #       rebuilt binary is picked up at its next chunk (each chunk runs a copy of the binary, so a
-#       rebuild never changes a running one). A target whose chunk crashed waits for a new binary
+#       rebuild never changes a running one; a chunk waits while a binary or a shared
+#       library in DIR is less than a minute old: the linker may still be writing it). A target whose chunk crashed waits for a new binary
 #       (the crash is recorded once, not found again and again). When every target has its
 #       minutes, it keeps re-scanning for new targets for --wait-new minutes (default 0) and ends.
 #       State per target in DIR/fuzz-campaign/<parser>/: cpu_seconds (all chunks),
@@ -267,8 +268,17 @@ needs_chunk() {
   [ "$(calc "$(cat "$d/cpu_seconds_binary") < $goal")" = 1.000 ]
 }
 
+# True while the linker may be writing what a chunk loads: a fuzz_* binary or a shared library
+# of the build folder changed within the last minute (a chunk started on a half-written file
+# would crash for nothing). Compiling does not hold chunks back, linking does, briefly.
+linking() {
+  [ -n "$(find "$build/bin" "$build" -maxdepth 5 \( -name 'fuzz_*' -o -name '*.so*' \) -newermt '-60 seconds' \
+          -not -path "$campaign/*" -print -quit 2>/dev/null)" ]
+}
+
 campaign_chunk() {
   local p=$1 d=$campaign/$1 n log out cpu rc
+  while linking; do sleep 20; done
   if binary_changed "$p"; then
     cp "$build/bin/fuzz_$p" "$d/bin.new" && mv "$d/bin.new" "$d/bin"
     echo 0 > "$d/cpu_seconds_binary"
