@@ -13,6 +13,7 @@ qiwarp_add_library(meshfix_vol
   src/mesh_io.cpp
   src/pipeline.cpp
   src/remove_degenerate_faces.cpp
+  src/reorient_components.cpp
   src/repair_surface.cpp
   src/reverse_flow.cpp
   src/rigid_register.cpp

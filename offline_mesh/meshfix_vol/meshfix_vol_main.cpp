@@ -356,7 +356,7 @@ int main(int argc, char** argv) {
   };
   std::string best_attempt;
   try {
-    if (opt.repair && state.repair.steps.size() == 4) {  // the repair stage completed
+    if (opt.repair && !state.repair.steps.empty()) {  // the repair stage completed (a refusal keeps none)
       const std::string tmp = make_temp_path(repaired_out);
       write_mesh(tmp, state.V0, state.F);
       pending.emplace_back(tmp, repaired_out);

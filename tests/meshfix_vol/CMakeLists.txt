@@ -100,14 +100,15 @@ set_tests_properties(meshfix_vol_repair_cases PROPERTIES FIXTURES_SETUP meshfix_
 # end to end to VALID against <stem>.repaired.off; a fold beyond --max-repair-displacement, and a
 # hole beyond --max-hole-edges, are refused with their size; a valid input is left bit for bit.
 set(_mf_repair_cases
-  "fold|fold.off|valid|--repair would unfold 1 fold, moving"
+  "fold|fold.off|valid|--repair would unfold 1 fold ("
   "hole|hole.off|valid|--repair welds duplicate vertices, drops degenerate and duplicate faces and fills small holes"
   "soup|soup.stl|valid|repeats a vertex (degenerate face) (--repair welds"
   "deep_fold|deep_fold.off|refused|mean edges across) within --max-repair-displacement 1 mean edges"
   "tight_fold|fold.off|refused|within --max-repair-displacement 0.1 mean edges|--max-repair-displacement=0.1"
   "big_hole|hole.off|refused|a hole of 4 edges|--max-hole-edges=3"
   "sphere|sphere.off|same|"
-  "bull750|bull750.off|valid|--repair would unfold 1 fold, moving")  # a real fold (decimated bull)
+  "inside_out|inside_out.off|valid|(--repair reorients an inside-out component that lies inside no other)"
+  "bull750|bull750.off|valid|--repair would unfold 1 fold (")  # a real fold (decimated bull)
 foreach(_case ${_mf_repair_cases})
   string(REPLACE "|" ";" _f "${_case}")
   list(GET _f 0 _name)

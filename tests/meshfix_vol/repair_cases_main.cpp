@@ -1,7 +1,7 @@
 // Test-only helper: writes the --repair test inputs (repair_cases.h) as files for the CLI tests:
 //   meshfix-vol-repair-cases DIR  ->  DIR/fold.off (a spike 0.3 mean edges through the opposite
 //   sheet), DIR/deep_fold.off (3 mean edges through), DIR/hole.off, DIR/soup.stl, DIR/sphere.off
-//   (nothing to repair).
+//   (nothing to repair), DIR/inside_out.off (that sphere with every face flipped).
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
     meshfix_vol::write_mesh(dir + "/hole.off", V, F);
     meshfix_vol::pulled_through_sphere(0.0, 10, 12, V, F);
     meshfix_vol::write_mesh(dir + "/sphere.off", V, F);
+    Eigen::MatrixXi G = F;
+    G.col(1).swap(G.col(2));
+    meshfix_vol::write_mesh(dir + "/inside_out.off", V, G);
     if (!meshfix_vol_test::write_jittered_stl(dir + "/soup.stl", V, F, 1e-6)) throw std::runtime_error("cannot write soup.stl");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "meshfix-vol-repair-cases: %s\n", e.what());

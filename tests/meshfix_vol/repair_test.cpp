@@ -186,3 +186,50 @@ TEST_CASE("a mesh that needs no repair is left bit for bit") {
     CHECK(s.faces_added + s.faces_removed == 0);
   }
 }
+
+// #16 follow-up: an inside-out component (winding -1 everywhere inside) was moved by the fold
+// step as one big fold (CGAL's beam, open_cube), and the validator then rejected the map.
+TEST_CASE("an inside-out component is reoriented before the fold step; a cavity is left alone") {
+  Eigen::MatrixXd V, RV;
+  Eigen::MatrixXi F, RF;
+  pulled_through_sphere(0.0, 10, 12, V, F);
+  Eigen::MatrixXi G = F;
+  G.col(1).swap(G.col(2));
+  CHECK(solid_angle_winding(V, G, Eigen::Vector3d(0, 0, 0)) < -0.5);  // independent: inside-out
+  CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("it is inside-out; flip its faces"), NegativeWindingInput);
+  CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("--repair reorients"), NegativeWindingInput);
+  const RepairReport r = repair_surface(V, G, RepairOptions{}, RV, RF);
+  REQUIRE(r.steps.size() == 5);
+  CHECK(r.steps[3].name == "orientation");
+  CHECK(r.steps[3].count == 1);
+  CHECK(r.steps[3].faces_flipped == F.rows());
+  CHECK(r.steps[3].vertices_moved == 0);
+  CHECK(r.steps[4].name == "folds");
+  CHECK(r.steps[4].count == 0);  // the fold step does not see it
+  CHECK(r.folds.empty());
+  CHECK(r.changed);
+  CHECK(same_bits(RV, V));
+  CHECK(RF == F);  // exactly the outward sphere
+  CHECK(solid_angle_winding(RV, RF, Eigen::Vector3d(0, 0, 0)) > 0.5);
+  CHECK_NOTHROW(check_input(RV, RF));
+
+  // A small inward sphere inside an outward one is a cavity (winding 0 inside it, 1 in the shell):
+  // valid as it is, nothing flipped. An inside-out sphere beside it (not nested) is flipped alone.
+  Eigen::MatrixXd S(2 * V.rows(), 3);
+  Eigen::MatrixXi T(2 * F.rows(), 3);
+  S << 3.0 * V, V;
+  T << F, G.array() + static_cast<int>(V.rows());
+  CHECK(solid_angle_winding(S, T, Eigen::Vector3d(0, 0, 0)) == doctest::Approx(0).epsilon(0.01));
+  CHECK_NOTHROW(check_input(S, T));
+  const RepairReport cavity = repair_surface(S, T, RepairOptions{}, RV, RF);
+  CHECK(cavity.steps[3].count == 0);
+  CHECK_FALSE(cavity.changed);
+  CHECK(RF == T);
+  S.bottomRows(V.rows()).col(0).array() += 10.0;  // now beside it
+  const RepairReport beside = repair_surface(S, T, RepairOptions{}, RV, RF);
+  CHECK(beside.steps[3].count == 1);
+  CHECK(beside.steps[3].faces_flipped == F.rows());
+  CHECK(RF.topRows(F.rows()) == F);
+  CHECK(RF.bottomRows(F.rows()) == Eigen::MatrixXi(F.array() + static_cast<int>(V.rows())));
+  CHECK_NOTHROW(check_input(RV, RF));
+}

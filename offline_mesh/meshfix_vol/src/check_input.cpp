@@ -197,8 +197,9 @@ InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool
       << "): ";
     if (r.signed_volume[static_cast<size_t>(c)] < 0)
       s << "component " << c << " is oriented inward (signed volume "
-        << r.signed_volume[static_cast<size_t>(c)] << " < 0); flip its faces if it is meant as a "
-        << "solid, or place it inside another component if it is meant as a cavity";
+        << r.signed_volume[static_cast<size_t>(c)] << " < 0): it is inside-out; flip its faces if it is "
+        << "meant as a solid (--repair reorients an inside-out component that lies inside no other), "
+        << "or place it inside another component if it is meant as a cavity";
     else
       s << "part of the surface has been pulled through another part, so inside and outside are "
            "not defined there: usually a local fold (a few triangles turned over their "

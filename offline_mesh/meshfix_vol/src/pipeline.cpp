@@ -11,6 +11,7 @@
 #include "meshfix_vol/massmatrix.h"
 #include "meshfix_vol/mean_edge_length.h"
 #include "meshfix_vol/mesh_io.h"
+#include "meshfix_vol/reorient_components.h"
 #include "meshfix_vol/winding_number.h"
 
 namespace meshfix_vol {
@@ -42,17 +43,48 @@ std::pair<double, double> area_log_ratio_stats(const Eigen::MatrixXd& V, const E
   return {quantile(0.5), quantile(0.99)};
 }
 
-std::string repair_preview(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const UnfoldOptions& options) {
-  Eigen::MatrixXd UV;
-  try {
-    const RepairStepReport r = unfold_folds(V, F, options, UV);
-    char b[256];
-    std::snprintf(b, sizeof b, "--repair would unfold %d fold%s, moving %d vertices by at most %.3g mean edge lengths",
-                  r.count, r.count == 1 ? "" : "s", r.vertices_moved, r.max_displacement / mean_edge_length(V, F));
-    return b;
-  } catch (const InvalidInput& e) {
-    return std::string("--repair would refuse: ") + e.what();
+// What --repair would do about the negative regions the check found, without doing it: the
+// unfolding itself costs as much as the repair (seconds to minutes on a large model: a full
+// self-intersection query per increment), so the fold part is an estimate from the check's own
+// survey. The orientation step is cheap (a winding query per vertex of the negative components)
+// and is run: its faces are exact.
+std::string repair_preview(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<Fold>& folds) {
+  Eigen::MatrixXi RF;
+  const RepairStepReport turned = reorient_components(V, F, RF);
+  const double h = mean_edge_length(V, F);
+  std::ostringstream s;
+  s.precision(3);
+  s << "--repair would ";
+  if (turned.count)
+    s << "reorient " << turned.count << (turned.count == 1 ? " inside-out component" : " inside-out components")
+      << " (" << turned.faces_flipped << " faces flipped)";
+  // The folds left: those with a face the orientation step does not flip.
+  int left = 0;
+  size_t vertices = 0;
+  std::ostringstream sizes;
+  sizes.precision(3);
+  for (const Fold& f : folds) {
+    bool all_flipped = true;
+    for (int g : f.faces) all_flipped = all_flipped && RF(g, 1) != F(g, 1);
+    if (all_flipped) continue;
+    Eigen::Vector3d lo = V.row(f.vertices[0]), hi = lo;
+    for (int v : f.vertices) {
+      lo = lo.cwiseMin(V.row(v).transpose());
+      hi = hi.cwiseMax(V.row(v).transpose());
+    }
+    if (left < 10) sizes << (left ? ", " : "") << f.vertices.size() << " vertices " << (h > 0 ? (hi - lo).norm() / h : 0.0) << " mean edges across";
+    ++left;
+    vertices += f.vertices.size();
   }
+  if (left) {
+    s << (turned.count ? " and " : "") << "unfold " << left << (left == 1 ? " fold (" : " folds (") << sizes.str()
+      << (left > 10 ? ", ..." : "") << "), moving about " << vertices
+      << " vertices (an estimate from the winding survey, not a dry run: the vertices of the faces bounding the "
+         "folds; the repair may grow rings around a fold, or refuse one that needs more than "
+         "--max-repair-displacement)";
+  }
+  if (!turned.count && !left) s << "not change the orientation or unfold anything here";
+  return s.str();
 }
 
 Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& last) {
@@ -94,7 +126,7 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
              s.report.input = check_input(s.V0, s.F, options.allow_negative_winding);
            } catch (const NegativeWindingInput& e) {
              if (options.repair) throw;
-             throw InvalidInput(std::string(e.what()) + ". " + repair_preview(s.V0, s.F, options.repair_options.unfold));
+             throw InvalidInput(std::string(e.what()) + ". " + repair_preview(s.V0, s.F, e.report.folds));
            } catch (const InvalidInput& e) {
              const std::string what = e.what();
              const bool repairable = what.find("not closed") != std::string::npos || what.find("repeats a vertex") != std::string::npos ||

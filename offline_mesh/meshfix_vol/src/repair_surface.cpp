@@ -11,6 +11,7 @@
 #include "meshfix_vol/mean_edge_length.h"
 #include "meshfix_vol/pipeline.h"  // json_text
 #include "meshfix_vol/remove_degenerate_faces.h"
+#include "meshfix_vol/reorient_components.h"
 #include "meshfix_vol/weld_vertices.h"
 
 namespace meshfix_vol {
@@ -42,10 +43,12 @@ RepairReport repair_surface(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, 
   record(weld_vertices(V, F, o.weld_tolerance * r.mean_edge, A, FA));
   record(remove_degenerate_faces(A, FA, B, FB));
   record(fill_holes(B, FB, o.max_hole_edges, A, FA));
+  // An inside-out component is at winding -1 everywhere: flipped here, not moved as a fold.
+  record(reorient_components(A, FA, RF));
   // The other rules first (the unfolding needs a closed manifold without degenerate faces), with
   // the winding survey that tells whether there is a fold at all.
-  if (check_input(A, FA, /*allow_negative_winding=*/true).min_winding < 0) {
-    record(unfold_folds(A, FA, o.unfold, RV, &r.folds));
+  if (check_input(A, RF, /*allow_negative_winding=*/true).min_winding < 0) {
+    record(unfold_folds(A, RF, o.unfold, RV, &r.folds));
   } else {
     RV = A;
     RepairStepReport none;
@@ -53,7 +56,6 @@ RepairReport repair_surface(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, 
     none.note = "no fold";
     record(none);
   }
-  RF = FA;
   r.vertices = static_cast<int>(RV.rows());
   r.faces = static_cast<int>(RF.rows());
   // Bit for bit: a step that had nothing to do hands its input on unchanged.
@@ -64,7 +66,8 @@ RepairReport repair_surface(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, 
 }
 
 std::string repair_step_summary(const RepairStepReport& s, double mean_edge, double bbox) {
-  if (s.count == 0 && s.vertices_moved + s.vertices_removed + s.vertices_added + s.faces_added + s.faces_removed == 0)
+  if (s.count == 0 &&
+      s.vertices_moved + s.vertices_removed + s.vertices_added + s.faces_added + s.faces_removed + s.faces_flipped == 0)
     return s.name + ": nothing to do";
   char b[512];
   std::snprintf(b, sizeof b,
@@ -91,7 +94,7 @@ std::string repair_report_json(const RepairReport& r) {
     s << (i ? ",\n      " : "\n      ") << "{\"name\": \"" << t.name << "\", \"count\": " << t.count
       << ", \"vertices_moved\": " << t.vertices_moved << ", \"vertices_removed\": " << t.vertices_removed
       << ", \"vertices_added\": " << t.vertices_added << ", \"faces_removed\": " << t.faces_removed
-      << ", \"faces_added\": " << t.faces_added
+      << ", \"faces_added\": " << t.faces_added << ", \"faces_flipped\": " << t.faces_flipped
       << ", \"max_displacement_mean_edges\": " << rel(t.max_displacement, r.mean_edge)
       << ", \"mean_displacement_mean_edges\": " << rel(t.mean_displacement, r.mean_edge)
       << ", \"max_displacement_bbox\": " << rel(t.max_displacement, r.bbox_diagonal)

@@ -6,12 +6,13 @@
 namespace meshfix_vol {
 
 struct RepairStepReport {
-  std::string name;            // "weld", "degenerate_faces", "holes", "folds"
+  std::string name;            // "weld", "degenerate_faces", "holes", "orientation", "folds"
   int count = 0;               // what the step repaired: vertices welded, faces dropped or flipped,
-                               // holes filled, folds unfolded
+                               // holes filled, components reoriented, folds unfolded
   int vertices_moved = 0;      // vertices whose position changed (welded ones: onto their partner)
   int vertices_removed = 0, vertices_added = 0;
   int faces_removed = 0, faces_added = 0;
+  int faces_flipped = 0;       // faces whose winding was reversed (orientation)
   double max_displacement = 0;   // input units, over the moved vertices
   double mean_displacement = 0;  // input units, mean over the moved vertices (0 when none moved)
   std::string note;              // details ("2 holes of 3 and 5 edges", "7 vertices in 1 ring")
