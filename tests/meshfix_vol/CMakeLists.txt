@@ -1,6 +1,6 @@
 qiwarp_add_doctest(NAME meshfix_vol_tests
-  SOURCES cgal_tetgen_smoke_test.cpp mesh_io_test.cpp check_input_test.cpp self_intersections_test.cpp
-  LIBS meshfix_vol meshfix_vol_map  # meshfix_vol_map: both OFF readers compared (mesh_io_test)
+  SOURCES cgal_tetgen_smoke_test.cpp mesh_io_test.cpp check_input_test.cpp self_intersections_test.cpp omega_test.cpp
+  LIBS meshfix_vol meshfix_vol_map  # meshfix_vol_map: both OFF readers compared (mesh_io_test), Ω (omega_test)
   LABELS meshfix_vol)
 
 # --repair's steps (issue #16): fold, hole, soup, degenerate faces, a valid mesh left alone.

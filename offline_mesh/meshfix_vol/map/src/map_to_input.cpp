@@ -418,6 +418,24 @@ void run_homotopy(const MatrixXd& U, const MatrixXi& T, const MatrixXd& V0, int 
   std::vector<double> history;  // s after each step, for stall detection
   bool at_target = false;
   std::string why;
+  // The end state first: when the tets with the boundary placed at V0 (interior as it is) are all
+  // positive by exact orientation (the acceptance test at the end), that already is a valid map,
+  // and walking the path to it only spends the budget (CGAL's fandisk_large: U_0 = V_0 up to
+  // rounding, out of time at s = 0.41). Safe: the state is accepted by exactly the test the path's
+  // end state must pass, then polished flip-free like it.
+  {
+    MatrixXd X = slim->X;
+    X.topRows(n) = V0;
+    const double e = count_nonpositive_tets(X, T) == 0 ? slim->energy(X) : kInf;
+    if (std::isfinite(e)) {
+      slim->X = std::move(X);
+      s = 1;
+      energy = e;
+      at_target = true;
+      res.path = "direct";
+      if (opt.progress) opt.progress("Ω: the boundary at V_0 already gives positive tets (exact): taken at once (direct path)");
+    }
+  }
   while (!at_target) {
     if (since(t0) > deadline) {
       why = "time budget of " + std::to_string(opt.max_seconds) + " s exhausted";

@@ -63,7 +63,9 @@ struct MapToInputResult {
   int steps = 0, slim_iterations = 0, refinements = 0;
   long long boundary_only_tets = 0, split_edges = 0, split_faces = 0, refined_edges = 0;
   double seconds = 0;
-  std::string path;           // boundary path of the reported attempt: "rotation-aware" or "straight"
+  // Boundary path of the reported attempt: "rotation-aware", "straight", or "direct" (the tets with
+  // the boundary placed at V_0 were already positive by exact orientation: taken at once, s = 1).
+  std::string path;
   double energy = 0;          // symmetric Dirichlet energy / total rest volume (6 = isometry)
   // Smallest dihedral angle of the valid map before and after improve_dihedral_angles, degrees,
   // and how many vertex moves that took (0 when it is off or the map is not valid).

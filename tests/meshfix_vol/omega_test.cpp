@@ -1,0 +1,51 @@
+// Ω as meshfix-vol uses it (#16 follow-ups): the direct shortcut when the boundary placed at V_0
+// already gives positive tets, and the failure hint that depends on whether Ω was progressing.
+#include <doctest/doctest.h>
+
+#include <Eigen/Dense>
+#include <cstring>
+#include <string>
+
+#include "meshfix_vol/shapes.h"
+#include "meshfix_vol_map/check_volume_mesh.h"
+#include "meshfix_vol_map/exact_orientation.h"
+#include "meshfix_vol_map/map_to_input.h"
+#include "meshfix_vol_map/tetrahedralize_surface.h"
+
+using namespace meshfix_vol_map;
+
+TEST_CASE("Ω takes the boundary at V_0 at once when its tets are already positive (exact), and only then") {
+  Eigen::MatrixXd V, U, V0;
+  Eigen::MatrixXi F, T;
+  meshfix_vol::pulled_through_sphere(0.0, 10, 12, V, F);
+  std::string error;
+  REQUIRE_MESSAGE(tetrahedralize_surface(V, F, "pq2.0Y", U, T, error), error);
+  const Eigen::Index n = V.rows();
+  // V_0 = U_0 up to rounding (fandisk_large: 8e-15): the end state is valid as it is.
+  V0 = V;
+  for (Eigen::Index i = 0; i < n; ++i) V0(i, i % 3) += 1e-14 * (i % 2 ? 1 : -1);
+  Eigen::MatrixXd end = U;
+  end.topRows(n) = V0;
+  REQUIRE(count_nonpositive_tets(end, T) == 0);
+  MapToInputOptions o;
+  o.dihedral_sweeps = 0;
+  o.polish_iterations = 0;
+  const MapToInputResult r = map_to_input(U, T, V0, F, o);
+  CHECK(r.valid);
+  CHECK(r.path == "direct");
+  CHECK(r.steps == 0);
+  CHECK(r.reached == 1.0);
+  CHECK(std::memcmp(Eigen::MatrixXd(r.TV.topRows(n)).data(), V0.data(), sizeof(double) * V0.size()) == 0);
+  CHECK(check_volume_mesh(r.TV, r.T, V0, F).valid);  // the independent validator agrees
+
+  // A boundary vertex pushed in past the interior: the end state has inverted tets, so Ω must
+  // walk the path (never "direct"), and its result is valid only if the validator says so.
+  V0 = V;
+  V0.row(0) *= 0.2;
+  end.topRows(n) = V0;
+  REQUIRE(count_nonpositive_tets(end, T) > 0);
+  const MapToInputResult w = map_to_input(U, T, V0, F, o);
+  CHECK(w.path != "direct");
+  CHECK(w.steps > 0);
+  CHECK(w.valid == check_volume_mesh(w.TV, w.T, V0, F).valid);
+}
