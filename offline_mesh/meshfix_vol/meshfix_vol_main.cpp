@@ -23,6 +23,7 @@
 #include "meshfix_vol/write_tet_mesh.h"
 #include "meshfix_vol_map/check_volume_mesh.h"
 #include "meshfix_vol_map/map_to_input.h"
+#include "meshfix_vol_map/omega_budget_hint.h"
 #include "meshfix_vol_map/run_check.h"
 #include "rt_resample/atomic_output.h"
 #include "rt_resample/cli.h"
@@ -420,10 +421,10 @@ int main(int argc, char** argv) {
     // why: no tet mesh with positive tets has a boundary enclosing negative winding).
     const bool impossible = r.input.min_winding < 0;
     if (!best_attempt.empty())
-      std::fprintf(stderr, "meshfix-vol: best attempt written to %s (not to %s)%s\n", best_attempt.c_str(), out.c_str(),
-                   impossible || map.message.find("budget") == std::string::npos
-                       ? ""
-                       : "; try a larger --omega-seconds");
+      std::fprintf(stderr, "meshfix-vol: best attempt written to %s (not to %s)\n", best_attempt.c_str(), out.c_str());
+    // Whether more time would help: only when Ω was still progressing at its budget.
+    const std::string hint = impossible ? std::string() : meshfix_vol_map::omega_budget_hint(map, map_opt.max_seconds);
+    if (!hint.empty()) std::fprintf(stderr, "meshfix-vol: %s\n", hint.c_str());
   }
   return rc;
 }

@@ -10,6 +10,7 @@
 #include "meshfix_vol_map/check_volume_mesh.h"
 #include "meshfix_vol_map/exact_orientation.h"
 #include "meshfix_vol_map/map_to_input.h"
+#include "meshfix_vol_map/omega_budget_hint.h"
 #include "meshfix_vol_map/tetrahedralize_surface.h"
 
 using namespace meshfix_vol_map;
@@ -48,4 +49,30 @@ TEST_CASE("Ω takes the boundary at V_0 at once when its tets are already positi
   CHECK(w.path != "direct");
   CHECK(w.steps > 0);
   CHECK(w.valid == check_volume_mesh(w.TV, w.T, V0, F).valid);
+}
+
+// The hint reads the result only (no clock): made-up results stand for the two situations.
+TEST_CASE("'try a larger --omega-seconds' only when Ω was still progressing at its budget") {
+  MapToInputResult r;
+  r.message = "map_to_input: no locally injective map found: time budget of 60 s exhausted (reached s = 0.406)";
+  r.reached = 0.406;
+  r.seconds = 60.2;
+  r.last_advance_seconds = 58.0;  // s still rising in the last tenth of the budget
+  CHECK(omega_budget_hint(r, 60).find("still progressing") != std::string::npos);
+  CHECK(omega_budget_hint(r, 60).find("try a larger --omega-seconds") != std::string::npos);
+  r.last_advance_seconds = 12.0;  // the issue's model: s = 0.58 in 12 s, then a crawl
+  const std::string stalled = omega_budget_hint(r, 60);
+  CHECK(stalled.find("stalled at s = 0.406") != std::string::npos);
+  CHECK(stalled.find("last 48 s of 60 s") != std::string::npos);
+  CHECK(stalled.find("try a larger") == std::string::npos);
+  CHECK(stalled.find("--max-volume") != std::string::npos);
+  r.seconds = 0.01;  // a budget too small for a single step is no stall
+  r.last_advance_seconds = 0.0;
+  CHECK(omega_budget_hint(r, 1e-9).find("try a larger --omega-seconds") != std::string::npos);
+  // Failures that are not the budget say why themselves; a valid map needs no hint.
+  r.message = "map_to_input: no locally injective map found: stalled at s = 0.4 after 30 refinements";
+  CHECK(omega_budget_hint(r, 60).empty());
+  r.message.clear();
+  r.valid = true;
+  CHECK(omega_budget_hint(r, 60).empty());
 }

@@ -14,6 +14,7 @@ qiwarp_add_library(meshfix_vol_map
   src/boundary_path.cpp
   src/improve_dihedral_angles.cpp
   src/map_to_input.cpp
+  src/omega_budget_hint.cpp
   src/tetrahedralize_surface.cpp
   src/bent_bar.cpp
   src/tet_fem.cpp

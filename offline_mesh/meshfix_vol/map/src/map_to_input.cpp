@@ -416,6 +416,8 @@ void run_homotopy(const MatrixXd& U, const MatrixXi& T, const MatrixXd& V0, int 
 
   double energy = slim->energy(slim->X);
   std::vector<double> history;  // s after each step, for stall detection
+  double s_mark = 0;  // s at the last advance of at least 1e-3 (res.last_advance_seconds)
+  res.last_advance_seconds = since(t0);
   bool at_target = false;
   std::string why;
   // The end state first: when the tets with the boundary placed at V0 (interior as it is) are all
@@ -481,6 +483,7 @@ void run_homotopy(const MatrixXd& U, const MatrixXi& T, const MatrixXd& V0, int 
     energy = relax(opt.relax_iterations);
     report("step", energy);
     history.push_back(s);
+    if (s - s_mark >= 1e-3) s_mark = s, res.last_advance_seconds = since(t0);
     const size_t w = 12;
     if (!at_target && history.size() > w && history.back() - history[history.size() - 1 - w] < 2e-3) {
       if (res.refinements >= opt.max_refinements) {

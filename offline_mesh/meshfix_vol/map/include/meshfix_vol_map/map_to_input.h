@@ -63,6 +63,9 @@ struct MapToInputResult {
   int steps = 0, slim_iterations = 0, refinements = 0;
   long long boundary_only_tets = 0, split_edges = 0, split_faces = 0, refined_edges = 0;
   double seconds = 0;
+  // When (seconds since the start of Ω) the reported attempt last raised s by at least 1e-3, or
+  // started: tells a budget that ran out while s was still rising from a stall (omega_budget_hint).
+  double last_advance_seconds = 0;
   // Boundary path of the reported attempt: "rotation-aware", "straight", or "direct" (the tets with
   // the boundary placed at V_0 were already positive by exact orientation: taken at once, s = 1).
   std::string path;
