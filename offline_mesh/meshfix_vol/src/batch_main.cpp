@@ -532,6 +532,8 @@ int batch_main(int argc, char** argv) {
               &file_seconds, cli::Range::at_least(0))
       .integer("--file-memory", "MB", "address-space limit of each file's process (0: none)", &file_memory, 0,
                1LL << 30)
+      // Not cli::kOverwriteHelp: without --overwrite the batch keeps a file's earlier outputs and
+      // goes on (its row is "kept"), where a single run refuses with exit 2, as that text says.
       .flag("--overwrite", "redo files whose outputs exist (passed to each run: it replaces them)", &overwrite)
       .flag("-q,--quiet", "no progress lines (the summary table is still printed)", &quiet)
       .epilog("exit status: 0 every file succeeded (valid; with --stop-after tets: written), 1 some file did not "
@@ -570,6 +572,10 @@ int batch_main(int argc, char** argv) {
     std::fprintf(stderr, "meshfix-vol --batch: %s\n", e.what());
     return 1;
   }
+  // Not cli::install_interrupt_cleanup(): that handler removes the temporary files and dies at
+  // once, but the batch must outlive the signal: stop starting files, SIGTERM its children and
+  // wait for them (they remove their own temporary files), remove their partial logs, say how
+  // many finished, and only then die by the signal (below). The handler only records it.
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
     struct sigaction sa;
     std::memset(&sa, 0, sizeof sa);
