@@ -83,7 +83,8 @@ done < <(find "$prefix" -type f)
 [ "$shared" = OFF ] || [ "$checked" -gt 0 ] || fail "no installed file links a qiwarp library"
 
 # The installed tools, with LD_LIBRARY_PATH unset: --help, and rt-warp warping a small PGM by whole
-# pixels, which must give its identity warp shifted (pixel centres land on pixel centres).
+# pixels, which must give its identity warp shifted (pixel centres land on pixel centres); run once per
+# prefix into the same files, hence --overwrite (existing outputs are kept without it).
 run_tools() {
   local p=$1
   for t in $tools; do
@@ -98,8 +99,8 @@ w, h = 24, 16
 px = bytes(int(round(128 + 90 * math.sin(0.4 * x) * math.cos(0.3 * y))) for y in range(h) for x in range(w))
 open(sys.argv[1], "wb").write(b"P5\n%d %d\n255\n" % (w, h) + px)
 PY
-    "$p/bin/rt-warp" --quiet --translate 0,0 "$tmp/in.pgm" "$tmp/same.pgm" || fail "rt-warp --translate 0,0"
-    "$p/bin/rt-warp" --quiet --translate 3,2 "$tmp/in.pgm" "$tmp/moved.pgm" || fail "rt-warp --translate 3,2"
+    "$p/bin/rt-warp" --quiet --overwrite --translate 0,0 "$tmp/in.pgm" "$tmp/same.pgm" || fail "rt-warp --translate 0,0"
+    "$p/bin/rt-warp" --quiet --overwrite --translate 3,2 "$tmp/in.pgm" "$tmp/moved.pgm" || fail "rt-warp --translate 3,2"
     python3 - "$tmp/same.pgm" "$tmp/moved.pgm" <<'PY' || fail "rt-warp's whole-pixel translation is not its identity output shifted"
 import sys
 def read(p):
