@@ -32,8 +32,11 @@ TEST_CASE("every format round-trips vertices (in order) and faces") {
   Eigen::MatrixXi F;
   coiled_capsule(1.0, 0.3, 1.2, 0.35, 20, 6, V, F);
   V(0, 0) = 0.1 + 1e-15;  // needs all 17 digits
-  for (const auto& [name, binary] : {std::pair{"m.obj", false}, {"m.off", false}, {"m.ply", false},
-                                     {"mb.ply", true}, {"m.stl", false}, {"mb.stl", true}}) {
+  // Named members, not a structured binding: clang's C++17 refuses INFO() of a binding (its lambda).
+  for (const auto& format : {std::pair{"m.obj", false}, {"m.off", false}, {"m.ply", false},
+                             {"mb.ply", true}, {"m.stl", false}, {"mb.stl", true}}) {
+    const char* const name = format.first;
+    const bool binary = format.second;
     INFO("format file " << name);
     const std::string p = tmp(name);
     write_mesh(p, V, F, binary);
@@ -174,8 +177,10 @@ TEST_CASE("declared counts are checked against the element limit and the file si
   Eigen::MatrixXd V1;
   Eigen::MatrixXi F1;
   coiled_capsule(1.0, 0.3, 1.2, 0.35, 8, 4, V1, F1);
-  for (const auto& [name, binary] : {std::pair{"lim.obj", false}, {"lim.off", false}, {"lim.ply", false},
-                                     {"limb.ply", true}, {"lim.stl", false}, {"limb.stl", true}}) {
+  for (const auto& format : {std::pair{"lim.obj", false}, {"lim.off", false}, {"lim.ply", false},
+                             {"limb.ply", true}, {"lim.stl", false}, {"limb.stl", true}}) {
+    const char* const name = format.first;
+    const bool binary = format.second;
     INFO(name);
     write_mesh(tmp(name), V1, F1, binary);
     CHECK_NOTHROW(read_mesh(tmp(name), V, F, F1.rows()));
@@ -244,7 +249,9 @@ TEST_CASE("the validator's OFF reader reads what meshfix-vol's reads, colours in
       {"comments, counts line with extra, a face over two lines",
        "# c\nOFF 4 4 0 extra\n# v\n" + tet + "\n3 0 2\n 1\n3 0 1 3 # x\n3 0 3 2\n3 1 2 3\n"},
   };
-  for (const auto& [what, text] : same) {
+  for (const auto& variant : same) {
+    const auto& what = variant.first;
+    const auto& text = variant.second;
     CAPTURE(what);
     read_mesh_data("m.off", text, V, F);
     CHECK(V == V0);
