@@ -57,6 +57,9 @@ release_stage() {
 #    ASan reserves terabytes of shadow address space at startup, so a sanitized tool cannot start
 #    under an address-space limit; the release stage runs them, and the fuzz targets cover the
 #    same parsers under the sanitizers.
+#  - meshfix_vol_cli_batch_crash: sends SIGSEGV to a child on purpose (a file's run must fail
+#    alone); ASan's SEGV handler turns that signal into a report and exit 99 instead of the death by
+#    signal the test checks; the release stage runs it.
 # Not even configured by the fuzz preset (CMakePresets.json says why): GStreamer and Python (their
 # modules are loaded by uninstrumented processes), the aarch64 cross suites, the package test.
 # Prints "SKIP_REGEX<TAB>TARGETS": a ctest -E regex of the skipped tests and the build targets the
@@ -81,7 +84,7 @@ for t in json.load(sys.stdin)["tests"]:
     labels = next((p["value"] for p in t.get("properties", []) if p["name"] == "LABELS"), [])
     exes, line = uses.get(t["name"], (set(), ""))
     if {"vm", "soak"} & set(labels) or "expect_bounded.cmake" in line or "ulimit -v" in line \
-            or t["name"] == "rt_hostile_inputs_tests":
+            or t["name"] in ("rt_hostile_inputs_tests", "meshfix_vol_cli_batch_crash"):
         skip.append(t["name"])
     else:
         targets |= exes
