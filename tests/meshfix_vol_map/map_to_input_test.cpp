@@ -149,8 +149,10 @@ TEST_CASE("map_to_input refuses a V0 that encloses negative winding, at once") {
   MESSAGE(r.message);
   CHECK_FALSE(r.valid);
   CHECK(r.message.find("no valid map exists: V_0 encloses a region of winding number -1") != std::string::npos);
-  CHECK(r.seconds < 10);
+  // "At once" counted, not timed: no step of the map was taken (a wall-clock bound would say how
+  // fast the machine is; the budget above is 600 s, so a search that ran would show steps).
   CHECK(r.steps == 0);
+  CHECK(r.slim_iterations == 0);
   CHECK(bit_identical(r.TV.topRows(V0.rows()), V0));
   const VolumeMeshCheck v = check_volume_mesh(r.TV, r.T, V0, F);
   CHECK_FALSE(v.valid);

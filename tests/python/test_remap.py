@@ -268,8 +268,8 @@ def test_the_gil_is_released_while_the_engine_runs():
     import time
 
     # A long switch interval: while the main thread holds the GIL, the counting thread gets it only
-    # if the main thread lets go (a GIL-holding remap would take 10 s to be preempted), so a count
-    # that advances during remap() shows the GIL was released. The counter sleeps(0) each step,
+    # if the main thread lets go (the interpreter would ask for it only after 10 s, and C code
+    # holding it never answers), so a count that advances during remap() shows the GIL was released. The counter sleeps(0) each step,
     # which releases the GIL, so the main thread gets it back as soon as remap() returns.
     src = textured(1200, 1600, 1, np.float32)
     mx, my = affine_maps(1200, 1600, 1200, 1600, degrees=3.0)
@@ -290,7 +290,13 @@ def test_the_gil_is_released_while_the_engine_runs():
         t.start()
         started.wait()
         advanced = False
-        for _ in range(5):  # a loaded machine may not schedule the counter during one call
+        # Whether the counter runs during one call is the scheduler's choice (a loaded machine may
+        # give its core to other processes for the whole call), so the test retries: with the GIL
+        # held the count can never advance during a call, however many calls run (C code holding
+        # the GIL is not preempted by the switch interval), so retrying cannot make a GIL-holding
+        # remap pass, and 200 calls (a 1600x1200 warp each) without one scheduling of a runnable thread on a
+        # 2-core machine do not happen. The loop ends at the first call that shows the release.
+        for _ in range(200):
             before = count[0]
             qiwarp.remap(src, mx, my)
             if count[0] > before:

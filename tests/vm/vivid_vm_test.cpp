@@ -342,7 +342,8 @@ TEST_CASE("vivid: 640x480 YUYV through the pipeline (undistortion) into vivid's 
   CHECK(last_input == Pipeline::Input::kView);
   CHECK(last_working.format == rt_resample::engine::PixelFormat::kYuyv);
   CHECK(sink.device_format() == PixelFormat::kYUYV);
-  CHECK(r.decode_ms < r.process_ms);
+  // (No timing check that decoding was skipped: last_input == kView above says it deterministically;
+  // decode_ms < process_ms said it through two wall-clock means of a loaded emulated guest.)
   CHECK(r.processed == 8);
   CHECK(sink.frames_written() == 8);
   CHECK(r.captured >= 8);
