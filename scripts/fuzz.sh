@@ -35,7 +35,7 @@
 #       Prints the campaign's state as a markdown table (docs/fuzzing.md keeps a copy).
 #
 # Examples:
-#   scripts/fuzz.sh 30 --jobs 2                       # CI: every target, 30 s each
+#   scripts/fuzz.sh 20 --jobs 2                       # CI: every target, 20 s each
 #   scripts/fuzz.sh 60 --only 'calib_.*'              # the calibration readers
 #   mkdir -p build/fuzz-long && setsid nohup nice -n 19 bash scripts/fuzz.sh --cpu-minutes 10 \
 #       --jobs 2 --build build/fuzz-long > build/fuzz-long/campaign.log 2>&1 &

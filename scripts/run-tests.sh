@@ -9,8 +9,10 @@
 #     tools their tests run and the fuzz_* targets. Then (a) ctest over that tree, skipping only
 #     what cannot run under the sanitizers (listed below, with the reason), with every sanitizer
 #     report fatal: reports go to build/fuzz/sanitizer-reports/ (so a test that hides a tool's
-#     stderr cannot hide one) and any report fails the stage; (b) scripts/fuzz.sh 30: every fuzz
-#     target over its corpus, then 30 s of fuzzing each.
+#     stderr cannot hide one) and any report fails the stage; (b) scripts/fuzz.sh 20: every fuzz
+#     target over its corpus, then 20 s of fuzzing each (21 targets, 2 at a time: ~4 min; 30 s
+#     each took 5m46s, and the whole .ci/run must stay well under 45 min on 2 cores: the hours of
+#     fuzzing are the long campaign's, docs/fuzzing.md).
 #
 # QIWARP_CI_STAGES=release or =sanitizers runs one stage only (default: both);
 # QIWARP_SANITIZER_BUILD=DIR puts the sanitizer stage's build in DIR (default build/fuzz).
@@ -127,7 +129,7 @@ sanitizers_stage() {
     for f in "$reports"/*; do echo "== $f" >&2; head -n 30 "$f" >&2; done
   fi
   local fuzz_line
-  logged "$dir/ci-fuzz.log" bash scripts/fuzz.sh 30 --build "$dir" --jobs "$jobs" || rc=1
+  logged "$dir/ci-fuzz.log" bash scripts/fuzz.sh 20 --build "$dir" --jobs "$jobs" || rc=1
   fuzz_line=$(grep -m1 '^fuzz.sh: ' "$dir/ci-fuzz.log" || echo "fuzz.sh: no summary")
   local line
   line=$(grep -m1 'tests passed, ' "$log" || echo "no ctest summary")
