@@ -101,6 +101,7 @@ set_tests_properties(meshfix_vol_repair_cases PROPERTIES FIXTURES_SETUP meshfix_
 # hole beyond --max-hole-edges, are refused with their size; a valid input is left bit for bit.
 set(_mf_repair_cases
   "fold|fold.off|valid|--repair would unfold 1 fold ("
+  "torus_fold|torus_fold.off|valid|--repair would unfold 1 fold ("  # genus 1 (a handle)
   "hole|hole.off|valid|--repair welds duplicate vertices, drops degenerate and duplicate faces and fills small holes"
   "soup|soup.stl|valid|repeats a vertex (degenerate face) (--repair welds"
   "deep_fold|deep_fold.off|refused|mean edges across) within --max-repair-displacement 1 mean edges"

@@ -34,6 +34,38 @@ inline int poked_pancake(double poke, Eigen::MatrixXd& V, Eigen::MatrixXi& F, do
   return tip;
 }
 
+// The genus-1 version of the pancake (issue #16: a model with a handle whose fold is repaired must
+// map): a torus of radii 1 and 0.25 around the z axis, flattened to half its height, with the top
+// vertex of its tube at angle 0.26 around the axis pushed down through the bottom sheet, `poke`
+// mean edge lengths below it (a third of an edge sideways). 48 x 16 vertices, outward oriented.
+// Returns the pushed vertex.
+inline int poked_torus(double poke, Eigen::MatrixXd& V, Eigen::MatrixXi& F) {
+  const int nu = 48, nv = 16;  // nv divisible by 4: a vertex at the top of the tube
+  const double R = 1, r = 0.25, c = 0.5, pi = 3.14159265358979323846;
+  V.resize(nu * nv, 3);
+  F.resize(2 * nu * nv, 3);
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * pi * i / nu, v = 2 * pi * j / nv;
+      V.row(i * nv + j) << (R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), c * r * std::sin(v);
+    }
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      // (a, b, c, d) = (i, j), (i+1, j), (i+1, j+1), (i, j+1): d/du x d/dv points outwards.
+      const int a = i * nv + j, b = ((i + 1) % nu) * nv + j, cc = ((i + 1) % nu) * nv + (j + 1) % nv,
+                d = i * nv + (j + 1) % nv;
+      F.row(2 * (i * nv + j)) << a, b, cc;
+      F.row(2 * (i * nv + j) + 1) << a, cc, d;
+    }
+  const double h = meshfix_vol::mean_edge_length(V, F);
+  const int tip = 2 * nv + nv / 4;  // i = 2 (u = 0.26), j = nv / 4 (the top of the tube)
+  const double x = V(tip, 0) + h / 3, y = V(tip, 1);
+  const double rho = std::hypot(x, y);
+  const double bottom = -c * std::sqrt(std::max(0.0, r * r - (rho - R) * (rho - R)));
+  V.row(tip) << x, y, bottom - poke * h;
+  return tip;
+}
+
 // The unit sphere with two neighbouring faces removed: one hole of four edges; every vertex
 // still used.
 inline void holed_sphere(Eigen::MatrixXd& V, Eigen::MatrixXi& F) {

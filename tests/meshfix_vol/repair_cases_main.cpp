@@ -1,6 +1,7 @@
 // Test-only helper: writes the --repair test inputs (repair_cases.h) as files for the CLI tests:
 //   meshfix-vol-repair-cases DIR  ->  DIR/fold.off (a spike 0.3 mean edges through the opposite
-//   sheet), DIR/deep_fold.off (3 mean edges through), DIR/hole.off, DIR/soup.stl, DIR/sphere.off
+//   sheet), DIR/deep_fold.off (3 mean edges through), DIR/torus_fold.off (genus 1: the same spike
+//   through a flattened torus), DIR/hole.off, DIR/soup.stl, DIR/sphere.off
 //   (nothing to repair), DIR/inside_out.off (that sphere with every face flipped).
 #include <cstdio>
 #include <exception>
@@ -23,6 +24,8 @@ int main(int argc, char** argv) {
     meshfix_vol::write_mesh(dir + "/fold.off", V, F);
     meshfix_vol_test::poked_pancake(3.0, V, F);
     meshfix_vol::write_mesh(dir + "/deep_fold.off", V, F);
+    meshfix_vol_test::poked_torus(0.3, V, F);
+    meshfix_vol::write_mesh(dir + "/torus_fold.off", V, F);
     meshfix_vol_test::holed_sphere(V, F);
     meshfix_vol::write_mesh(dir + "/hole.off", V, F);
     meshfix_vol::pulled_through_sphere(0.0, 10, 12, V, F);
