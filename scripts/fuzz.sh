@@ -17,7 +17,8 @@
 #       the shell's `times`: the campaign runs under `nice -n 19` on a busy machine, where wall time
 #       says little). Never builds: between chunks it re-scans DIR/bin for fuzz_* binaries, so
 #       targets built into DIR later (rebuild DIR with cmake --build while it runs) join, and a
-#       rebuilt binary is picked up at its next chunk (each chunk runs a copy of the binary, so a
+#       rebuilt binary (the executable or a shared library of DIR it loads: the parsers are in
+#       those) is picked up at its next chunk (each chunk runs a copy of the binary, so a
 #       rebuild never changes a running one; a chunk waits while a binary or a shared
 #       library in DIR is less than a minute old: the linker may still be writing it). A target whose chunk crashed waits for a new binary
 #       (the crash is recorded once, not found again and again). When every target has its
@@ -259,8 +260,24 @@ init_state() {
   echo 0 > "$d/chunks"; echo 0 > "$d/coverage"; echo "not run" > "$d/result"
 }
 # A target needs a chunk when it has less CPU time than the goal on its current binary... or, for
-# one that crashed, when its binary changed since (a fix was built).
-binary_changed() { ! cmp -s "$build/bin/fuzz_$1" "$campaign/$1/bin"; }
+# one that crashed, when its binary changed since (a fix was built). "Its binary" is the
+# executable and the build folder's shared libraries it loads: the parsers live in those
+# libraries (libqiwarp_*.so), and a fix to one leaves the harness's executable as it was.
+fingerprint() {
+  local exe=$build/bin/fuzz_$1 libs
+  libs=$(ldd "$exe" 2>/dev/null | awk -v b="$build/" 'index($3, b) == 1 {print $3}' | sort)
+  # shellcheck disable=SC2086  # one path a line, no spaces in a build folder's library names
+  cat "$exe" $libs 2>/dev/null | sha1sum | cut -c1-40
+}
+binary_changed() {
+  local d=$campaign/$1
+  if [ ! -f "$d/fingerprint" ]; then
+    # State of a campaign begun before fingerprints: the executable decides, once.
+    cmp -s "$build/bin/fuzz_$1" "$d/bin" || return 0
+    fingerprint "$1" > "$d/fingerprint"
+  fi
+  [ "$(fingerprint "$1")" != "$(cat "$d/fingerprint")" ]
+}
 needs_chunk() {
   local d=$campaign/$1
   if [ -f "$d/waiting_for_fix" ]; then binary_changed "$1" || return 1; fi
@@ -281,6 +298,7 @@ campaign_chunk() {
   while linking; do sleep 20; done
   if binary_changed "$p"; then
     cp "$build/bin/fuzz_$p" "$d/bin.new" && mv "$d/bin.new" "$d/bin"
+    fingerprint "$p" > "$d/fingerprint"
     echo 0 > "$d/cpu_seconds_binary"
     rm -f "$d/waiting_for_fix"
   fi
