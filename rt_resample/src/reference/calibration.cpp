@@ -83,7 +83,9 @@ struct Reader {
         const std::string& t = dt->scalar;
         std::size_t k = 0;
         int ch = 0;
-        while (k < t.size() && std::isdigit(static_cast<unsigned char>(t[k]))) ch = ch * 10 + (t[k++] - '0');
+        // Capped at 5 (any count above 4 is refused below), so a long run of digits cannot
+        // overflow the int (found by fuzz_calib_json: dt "2222222222...d").
+        while (k < t.size() && std::isdigit(static_cast<unsigned char>(t[k]))) ch = std::min(ch * 10 + (t[k++] - '0'), 5);
         if (dt->kind != Node::kScalar || k + 1 != t.size() || !std::strchr("ucwsifd", t[k]) || ch > 4)
           fail(*dt, key + ": dt '" + t + "' is not a single OpenCV element type (u c w s i f d)");
         channels = ch ? ch : 1;

@@ -284,6 +284,11 @@ TEST_CASE("calibration: malformed, truncated, ambiguous or singular input is ref
   CHECK(error_of(replace(kOpenCvJson, "\"dt\": \"d\",\n        \"data\": [ 0.01", "\"dt\": \"d\",\n        \"data\": [ 0.01,,")).find("line") != std::string::npos);
   CHECK(error_of("{ \"camera_matrix\": [1, 2] ").find("line") != std::string::npos);
   CHECK(error_of("just some text\n").find("key: value") != std::string::npos);
+  // A channel count of many digits is refused, not accumulated into an overflowing int (found by
+  // fuzz_calib_json; UBSan reports the overflow in the sanitizer stage without the cap).
+  CHECK(error_of(replace(kOpenCvYaml, "dt: d", "dt: 22222222222222d")).find("not a single OpenCV element type") !=
+        std::string::npos);
+  CHECK(error_of(replace(kOpenCvYaml, "dt: d", "dt: 5d")).find("not a single OpenCV element type") != std::string::npos);
   CHECK_THROWS_AS(read_calibration("/nonexistent/calib.yml", {}), std::runtime_error);
 }
 
