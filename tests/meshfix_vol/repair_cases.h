@@ -51,7 +51,7 @@ inline int poked_torus(double poke, Eigen::MatrixXd& V, Eigen::MatrixXi& F) {
     }
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j < nv; ++j) {
-      // (a, b, c, d) = (i, j), (i+1, j), (i+1, j+1), (i, j+1): d/du x d/dv points outwards.
+      // (a, b, cc, d) = (i, j), (i+1, j), (i+1, j+1), (i, j+1): d/du x d/dv points outwards.
       const int a = i * nv + j, b = ((i + 1) % nu) * nv + j, cc = ((i + 1) % nu) * nv + (j + 1) % nv,
                 d = i * nv + (j + 1) % nv;
       F.row(2 * (i * nv + j)) << a, b, cc;
