@@ -12,7 +12,8 @@
 #
 #   scripts/fuzz.sh --cpu-minutes M [--build DIR] [--jobs N] [--only REGEX] [--chunk SECONDS]
 #                   [--wait-new MINUTES]
-#       The long campaign: runs every target in chunks (default 300 s of wall time each) until it
+#       The long campaign: runs every target in chunks (default 300 s of wall time each; a
+#       target's last chunk only as long as the CPU time it still needs, + 15 s) until it
 #       has used at least M CPU-minutes (user + system time of the fuzzer process, measured with
 #       the shell's `times`: the campaign runs under `nice -n 19` on a busy machine, where wall time
 #       says little). Never builds: between chunks it re-scans DIR/bin for fuzz_* binaries, so
@@ -304,7 +305,16 @@ campaign_chunk() {
   fi
   n=$(( $(cat "$d/chunks") + 1 ))
   log=$d/logs/chunk-$n.log
-  out=$(run_chunk "$d/bin" "$p" "$chunk" "$d/corpus" "$log")
+  # The last chunk of a target is cut to what it still needs (+15 s; at least 60 s): a process
+  # gets at most its wall time in CPU time, so a full chunk for the last minute was wall time
+  # spent past the goal (more chunks follow when a loaded machine gave it less).
+  local secs need
+  need=$(awk -v g="$goal" -v c="$(cat "$d/cpu_seconds_binary")" 'BEGIN { n = g - c; printf "%d", n > 0 ? n + 15.999 : 0 }')
+  secs=$chunk
+  if [ ! -f "$d/waiting_for_fix" ] && [ "$need" -gt 0 ] && [ "$need" -lt "$chunk" ]; then
+    secs=$(( need > 60 ? need : 60 ))
+  fi
+  out=$(run_chunk "$d/bin" "$p" "$secs" "$d/corpus" "$log")
   cpu=${out% *} rc=${out#* }
   echo "$n" > "$d/chunks"
   calc "$(cat "$d/cpu_seconds") + $cpu" > "$d/cpu_seconds"
