@@ -309,7 +309,7 @@ campaign_chunk() {
   # gets at most its wall time in CPU time, so a full chunk for the last minute was wall time
   # spent past the goal (more chunks follow when a loaded machine gave it less).
   local secs need
-  need=$(awk -v g="$goal" -v c="$(cat "$d/cpu_seconds_binary")" 'BEGIN { n = g - c; printf "%d", n > 0 ? n + 15.999 : 0 }')
+  need=$(awk -v g="$goal" -v c="$(cat "$d/cpu_seconds_binary")" 'BEGIN { n = g - c; printf "%d", (n > 0 ? n + 15.999 : 0) }')
   secs=$chunk
   if [ ! -f "$d/waiting_for_fix" ] && [ "$need" -gt 0 ] && [ "$need" -lt "$chunk" ]; then
     secs=$(( need > 60 ? need : 60 ))
