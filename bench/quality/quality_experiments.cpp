@@ -34,6 +34,11 @@ Score compounded_rotations(const Image<double>& image, const KernelDef& k, int s
   return score(cur, image);
 }
 
+Score full_turn_rotations(const Image<double>& image, const KernelDef& k, int n) {
+  if (n < 1) throw std::invalid_argument("full_turn_rotations: n must be >= 1");
+  return compounded_rotations(image, k, n, 360.0 / n);
+}
+
 Score compounded_translations(const Image<double>& image, const KernelDef& k, int steps, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -20,6 +20,11 @@ struct Score {
 Score compounded_rotations(const rt_resample::Image<double>& image, const rt_resample::KernelDef& k,
                            int steps = 30, double degrees = 12.0);
 
+// The compounding curve's point n: n compounded rotations by 360/n degrees about the centre (a full
+// turn), compared with the input. full_turn_rotations(image, k, 30) is rot30x12 exactly (360.0 / 30
+// is 12.0 in double, the same code path).
+Score full_turn_rotations(const rt_resample::Image<double>& image, const rt_resample::KernelDef& k, int n);
+
 // `steps` compounded random translations (components uniform in [-1, 1]) whose sum is zero (the last
 // one brings the image back), compared with the input.
 Score compounded_translations(const rt_resample::Image<double>& image, const rt_resample::KernelDef& k,

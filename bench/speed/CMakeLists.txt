@@ -5,6 +5,7 @@ find_package(OpenCV QUIET COMPONENTS core imgproc)
 
 add_executable(rt-bench rt_bench_main.cpp)
 target_link_libraries(rt-bench PRIVATE rt_resample)
+target_include_directories(rt-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)  # bench_frames.h
 if(OpenCV_FOUND)
   target_compile_definitions(rt-bench PRIVATE QIWARP_HAVE_OPENCV=1)
   target_link_libraries(rt-bench PRIVATE ${OpenCV_LIBS})

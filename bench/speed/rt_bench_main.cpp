@@ -21,12 +21,13 @@
 #include <string>
 #include <vector>
 
-#include "rt_resample/camera_model.h"
 #include "rt_resample/cli.h"
 #include "rt_resample/engine/resampler.h"
 #include "rt_resample/kernels.h"
 #include "rt_resample/simd_targets.h"
 #include "rt_resample/warps.h"
+
+#include "bench_frames.h"  // make_map, make_frame, median, thread_cpu_ms, time_median
 
 #include "rt_resample/engine/static_map.h"
 #include "rt_resample/reference.h"
@@ -46,6 +47,12 @@ using namespace rt_resample;
 using engine::Arithmetic;
 using engine::PixelFormat;
 using Clock = std::chrono::steady_clock;
+using qiwarp_bench::make_frame;
+using qiwarp_bench::make_map;
+using qiwarp_bench::median;
+using qiwarp_bench::thread_cpu_ms;
+using qiwarp_bench::time_median;
+using qiwarp_bench::Timing;
 
 const char kAbout[] =
     "Speed of rt_resample's real-time engine (prefilter + gather, Resampler::process) against\n"
@@ -54,71 +61,6 @@ const char kAbout[] =
 [[noreturn]] void usage_error(const std::string& msg) {
   std::fprintf(stderr, "rt-bench: %s (see --help)\n", msg.c_str());
   std::exit(2);
-}
-
-CoordMap make_map(const std::string& name, int w, int h) {
-  if (name == "undistort") {
-    CameraModel cam;
-    const double s = w / 1920.0;  // the 1080p camera, scaled to other sizes
-    cam.K = {1400 * s, 0, 960 * s, 0, 1400 * s, 540 * s * (h / 1080.0) / s, 0, 0, 1};
-    cam.K[5] = 540.0 * h / 1080.0;
-    cam.distortion = {-0.28, 0.09, 0.001, -0.0005, -0.01};
-    cam.width = w;
-    cam.height = h;
-    return sample_map(w, h, undistort_rectify_map(cam));
-  }
-  if (name == "rotate7") return sample_map(w, h, projective_map(rotation(7.0, 0.5 * (w - 1), 0.5 * (h - 1)), w, h));
-  usage_error("unknown map '" + name + "' (undistort, rotate7)");
-}
-
-// A deterministic natural-looking test frame: smooth shading, edges and texture in every byte.
-std::vector<uint8_t> make_frame(PixelFormat f, int w, int h) {
-  std::vector<uint8_t> data(engine::packed_frame_bytes(f, w, h));
-  uint32_t s = 12345;
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    s = s * 1664525u + 1013904223u;
-    const std::size_t px = i / 3;
-    const double x = double(px % std::size_t(w)), y = double(px / std::size_t(w) % std::size_t(h));
-    double v = 128 + 60 * std::sin(0.021 * x + 0.3 * double(i % 3)) * std::cos(0.017 * y);
-    v += ((int(x) / 40 + int(y) / 30) % 2) ? 30 : -30;
-    v += double(s >> 27) - 16;
-    data[i] = uint8_t(std::min(255.0, std::max(0.0, v)));
-  }
-  return data;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-// CPU time of the calling thread: on a shared machine it leaves out the time other processes
-// hold the core, so single-thread medians stay comparable between runs (wall time is reported
-// too).
-double thread_cpu_ms() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-struct Timing {
-  double wall_ms = 0, cpu_ms = 0;
-};
-
-// Median wall and thread-CPU time of fn over `frames` runs after one warm-up run.
-template <typename Fn>
-Timing time_median(int frames, Fn&& fn) {
-  fn();  // warm-up: caches, page faults, lazily chosen dispatch
-  std::vector<double> wall, cpu;
-  for (int i = 0; i < frames; ++i) {
-    const double c0 = thread_cpu_ms();
-    const auto t0 = Clock::now();
-    fn();
-    wall.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-    cpu.push_back(thread_cpu_ms() - c0);
-  }
-  return {median(wall), median(cpu)};
 }
 
 // The same for two functions run alternately (a, b, a, b, ...), so that both see the same
