@@ -394,13 +394,27 @@ void GatherRowF32T(const float* const* planes, int channels, const StaticMap& ma
   detail::exceptions_f32(planes, channels, map, k, border, row, i0, i1, out);
 }
 
+// Calls f(std::integral_constant<int, W>()) for the supports with a compiled kernel (W = 2..6:
+// every generated kernel but nearest; 6 is the widest, sacht-quintic / bspline5 / omoms5), else
+// f(std::integral_constant<int, 0>()), the kernel that reads W at run time.
+template <class F>
+HWY_INLINE void WithSupport(int W, const F& f) {
+  switch (W) {
+    case 2: return f(std::integral_constant<int, 2>());
+    case 3: return f(std::integral_constant<int, 3>());
+    case 4: return f(std::integral_constant<int, 4>());
+    case 5: return f(std::integral_constant<int, 5>());
+    case 6: return f(std::integral_constant<int, 6>());
+    default: return f(std::integral_constant<int, 0>());
+  }
+}
+
 void GatherRowF32(const float* const* planes, int channels, const StaticMap& map,
                   const GatherKernel& k, BorderSpec border, int row, int i0, int i1, float* const* out) {
-  const bool poly = k.degree == k.support - 1;
-  if (poly && k.support == 2) return GatherRowF32T<2>(planes, channels, map, k, border, row, i0, i1, out);
-  if (poly && k.support == 3) return GatherRowF32T<3>(planes, channels, map, k, border, row, i0, i1, out);
-  if (poly && k.support == 4) return GatherRowF32T<4>(planes, channels, map, k, border, row, i0, i1, out);
-  GatherRowF32T<0>(planes, channels, map, k, border, row, i0, i1, out);
+  // The compiled kernels also fix the degree (W - 1).
+  WithSupport(k.degree == k.support - 1 ? k.support : 0, [&](auto w) {
+    GatherRowF32T<decltype(w)::value>(planes, channels, map, k, border, row, i0, i1, out);
+  });
 }
 
 // Pairwise int16 products summed into int32 lanes: acc + a.lo * b.lo + a.hi * b.hi, where each
@@ -421,14 +435,30 @@ HWY_INLINE V32 PairMulAdd(D32 d32, V32 a, V32 b, V32 acc) {
 
 int VectorLanes32() { return int(hn::Lanes(hn::ScalableTag<int32_t>())); }
 
-void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap& map,
-                    const GatherKernel& k, const FixedFormat& q, BorderSpec border, int row,
-                    int i0, int i1, uint8_t* const* out) {
+// kW > 0: the kernel has kW taps (known at compile time, as for GatherRowF32T; the degree does not
+// matter here, the weights come from tables); kW == 0: any support, read at run time.
+//
+// No int32 intermediate can overflow. Let L = max over phases of sum_t |weights_q[p][t]| / 2^sb
+// (the l1 norm of a phase's weights; 1 for the B-splines, whose weights are positive; it grows with
+// W only through the negative lobes). A coefficient is |c| <= 32767 (int16; coeff_bits keeps
+// coeff_bound * 2^coeff_bits below that). Row sum: |h| <= 32767 * L * 2^sb (plus the 2^(sb-1)
+// rounding), rounded to |h'| <= 32767 * L. Column sum: |acc| <= 32767 * L^2 * 2^sb, plus the
+// rounding 2^(out_shift-1) <= 2^20 (coeff_bound >= 255 gives coeff_bits <= 7). With sb = 14 that is
+// below 2^31 for L < 2 (32767 * 4 * 2^14 + 2^20 < 2^31), whatever W is: the taps enter only through
+// L (scale_bits < 14 only lowers the bounds). The pairwise multiply-add (_mm_madd_epi16) adds
+// partial row sums, within the same bound.
+// The test "fixed-point gather: every kernel's weights keep the int32 sums in range" checks L < 2
+// for every kernel of the table (today: 1 for the B-splines, OMOMS and sacht-*, W = 6 included;
+// 1.25 at most, keys and schaum3).
+template <int kW>
+void GatherRowFixedT(const int16_t* const* planes, int channels, const StaticMap& map,
+                     const GatherKernel& k, const FixedFormat& q, BorderSpec border, int row,
+                     int i0, int i1, uint8_t* const* out) {
   const hn::ScalableTag<int32_t> d32;
   const hn::Rebind<uint16_t, decltype(d32)> du16;
   const hn::Rebind<uint8_t, decltype(d32)> du8;
   const size_t N = hn::Lanes(d32);
-  const int W = k.support, K = k.pairs(), sb = k.scale_bits;
+  const int W = kW ? kW : k.support, K = (W + 1) / 2, sb = k.scale_bits;
   const int out_shift = q.coeff_bits + sb;
   const std::ptrdiff_t S = map.layout().stride;
   HWY_ALIGN int32_t wx[8 * detail::kMaxLanes];
@@ -509,6 +539,14 @@ void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap&
     }
   }
   detail::exceptions_fixed(planes, channels, map, k, q, border, row, i0, i1, out);
+}
+
+void GatherRowFixed(const int16_t* const* planes, int channels, const StaticMap& map,
+                    const GatherKernel& k, const FixedFormat& q, BorderSpec border, int row,
+                    int i0, int i1, uint8_t* const* out) {
+  WithSupport(k.support, [&](auto w) {
+    GatherRowFixedT<decltype(w)::value>(planes, channels, map, k, q, border, row, i0, i1, out);
+  });
 }
 
 }  // namespace HWY_NAMESPACE

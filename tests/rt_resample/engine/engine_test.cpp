@@ -16,6 +16,7 @@
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "../reference/test_kernels.h"
@@ -103,8 +104,18 @@ std::vector<uint8_t> to_u8(const std::vector<double>& v) {
   return o;
 }
 
-const char* const kKernels[] = {"sacht-published-quadratic", "sacht-published-linear", "bspline3",
-                                "keys", "bspline5", "omoms3"};
+// The prefilter and gather suites' kernels: baselines (W = 4, 5, 6; without IFIR: keys) and every
+// sacht-* kernel of the generated table (W = 2..6), so the kernels qi-design adds are tested as
+// soon as the header has them (~0.04 s per kernel and target, mostly the gather case).
+const std::vector<const char*>& engine_kernels() {
+  static const std::vector<const char*> names = [] {
+    std::vector<const char*> v = {"bspline3", "keys", "bspline4", "bspline5", "omoms3"};
+    for (const KernelDef& k : all_kernels())
+      if (k.name && std::string_view(k.name).substr(0, 6) == "sacht-") v.push_back(k.name);
+    return v;
+  }();
+  return names;
+}
 const Border kBorders[] = {Border::kHalfSymmetric, Border::kWholeSymmetric, Border::kClamp,
                            Border::kConstant};
 
@@ -195,7 +206,7 @@ TEST_CASE("float prefilter: SIMD equals its scalar definition and the double ref
   const int w = 53, h = 37;
   const auto img = test_image(w, h, 1, 255, 3);
   const auto bytes = to_u8(img);
-  for (const char* name : kKernels) {
+  for (const char* name : engine_kernels()) {
     const KernelDef& k = kernel(name);
     for (Border b : kBorders) {
       CAPTURE(std::string(name));
@@ -225,7 +236,7 @@ TEST_CASE("fixed-point prefilter: SIMD equals its scalar definition bit for bit,
   const int w = 61, h = 29;
   const auto img = test_image(w, h, 1, 255, 5);
   const auto bytes = to_u8(img);
-  for (const char* name : kKernels) {
+  for (const char* name : engine_kernels()) {
     const KernelDef& k = kernel(name);
     for (Border b : {Border::kHalfSymmetric, Border::kClamp}) {
       CAPTURE(std::string(name));
@@ -257,7 +268,7 @@ TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double 
   const int w = 47, h = 41, ow = 45, oh = 43;
   const auto img = test_image(w, h, 2, 255, 9);
   std::vector<uint8_t> bytes = to_u8(img);
-  for (const char* name : kKernels) {
+  for (const char* name : engine_kernels()) {
     const KernelDef& k = kernel(name);
     for (Border b : kBorders) {
       for (double deg : {0.0, 7.0, 33.0}) {
@@ -271,7 +282,10 @@ TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double 
         StaticMap untiled(raw, k.support, L, border);
         StaticMap tiled = untiled;
         tiled.plan_tiles(vector_lanes32());
-        if (deg == 7.0 && vector_lanes32() >= 2 * k.support) CHECK(tiled.tile_fraction() > 0.5);
+        // A tile's two vectors hold a chunk's spread (~N - 1 columns at this scale) plus W - 1
+        // taps when W <= N + 1: W = 5 on 4 lanes, W = 5, 6 on 8 (W = 6 on 4 lanes: gathers).
+        const int lanes = vector_lanes32();
+        if (deg == 7.0 && lanes >= 4 && k.support <= lanes + 1) CHECK(tiled.tile_fraction() > 0.5);
         for (const StaticMap* mp : {&untiled, &tiled}) {
         const StaticMap& map = *mp;
         CHECK(map.bytes_per_pixel() <= 8.0);
@@ -322,6 +336,23 @@ TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double 
         }
       }
     }
+  }
+}
+
+TEST_CASE("fixed-point gather: every kernel's weights keep the int32 sums in range") {
+  // gather.cpp (GatherRowFixedT) bounds every int32 intermediate for l1(weights) < 2 per phase.
+  for (const KernelDef& k : all_kernels()) {
+    const GatherKernel gk(k);
+    double l1 = 0;
+    for (int p = 0; p < StaticMap::kPhases; ++p) {
+      double s = 0;
+      for (int t = 0; t < gk.support; ++t) s += std::abs(gk.single_q[std::size_t(p) * gk.support + t]);
+      l1 = std::max(l1, s / double(1 << gk.scale_bits));
+    }
+    CAPTURE(std::string(k.name));
+    CAPTURE(l1);
+    CHECK(gk.scale_bits <= 14);
+    CHECK(l1 < 2.0);
   }
 }
 
