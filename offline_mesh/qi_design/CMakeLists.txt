@@ -14,6 +14,8 @@ qiwarp_add_library(qi_design
   src/polynomial.cpp
   src/quasi_interpolator.cpp
   src/shift_gain.cpp
+  src/shift_response.cpp
+  src/certify_shift_gain.cpp
   src/spectral_factorization.cpp
   src/write_kernel_files.cpp
 )

@@ -1,11 +1,15 @@
 // qi-design: reproduces the thesis's quasi-interpolator optimization (ch. III) and writes the
 // kernels rt_resample uses, rt_resample/generated/qi_kernels.{h,json}. See docs/qi_design.md.
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <fstream>
+#include <functional>
+#include <sstream>
 #include <string>
 #include <sys/stat.h>
 #include <vector>
@@ -32,7 +36,8 @@ const char kAbout[] =
 struct Options {
   std::string out_dir, plots_dir;
   bool regenerate = false, optimize = true, quiet = false, fast = false, continuous = false, overwrite = false;
-  std::vector<int> degrees = {1, 2, 3};
+  std::vector<int> degrees = {1, 2, 3, 4, 5};
+  std::vector<int> stable_degrees = {1, 2, 3};
   int starts = 40, threads = 2, bisection = 9, ifir_taps = 5, fir_taps = 1;
   unsigned long long seed = 20150601;
   double fixed_d = 0;
@@ -42,6 +47,26 @@ struct Options {
 [[noreturn]] void usage_error(const std::string& msg) {
   std::fprintf(stderr, "qi-design: %s (see --help)\n", msg.c_str());
   std::exit(2);
+}
+
+// A --degrees style list: comma-separated degrees 1..5, each once (every item, also an empty one,
+// is a degree); "none" for the empty list.
+std::function<void(const std::string&)> degree_list(std::vector<int>* out) {
+  return [out](const std::string& v) {
+    out->clear();
+    if (v == "none") return;
+    std::size_t b = 0;
+    for (;;) {
+      const std::size_t e = v.find(',', b);
+      const std::string item = v.substr(b, e == std::string::npos ? std::string::npos : e - b);
+      const int d = static_cast<int>(rt_resample::cli::parse_integer(item, 1, 5));
+      for (int x : *out)
+        if (x == d) throw std::invalid_argument("lists " + item + " twice");
+      out->push_back(d);
+      if (e == std::string::npos) break;
+      b = e + 1;
+    }
+  };
 }
 
 bool is_dir(const std::string& p) {
@@ -74,22 +99,11 @@ Options parse(int argc, char** argv) {
       .flag("--overwrite", cli::kOverwriteHelp, &o.overwrite)
       .flag("--quiet", "no progress lines", &o.quiet)
       .section("search")
-      .text("--degrees", "LIST", "comma-separated degrees to optimize, from 1..3",
-            [&](const std::string& v) {
-              o.degrees.clear();
-              std::size_t b = 0;
-              for (;;) {  // every item, also an empty one, is a degree
-                const std::size_t e = v.find(',', b);
-                const std::string item = v.substr(b, e == std::string::npos ? std::string::npos : e - b);
-                const int d = static_cast<int>(cli::parse_integer(item, 1, 3));
-                for (int x : o.degrees)
-                  if (x == d) throw std::invalid_argument("lists " + item + " twice");
-                o.degrees.push_back(d);
-                if (e == std::string::npos) break;
-                b = e + 1;
-              }
-            },
-            "1,2,3")
+      .text("--degrees", "LIST", "comma-separated degrees to optimize, from 1..5", degree_list(&o.degrees), "1,2,3,4,5")
+      .text("--stable-degrees", "LIST",
+            "degrees (of --degrees) that also get a '-stable' kernel, optimized under shift_gain <= 1 + 1e-3 "
+            "(section 3.5.1), or 'none'",
+            degree_list(&o.stable_degrees), "1,2,3")
       .flag("--no-optimize", "emit only the baselines and the published kernels", [&] { o.optimize = false; })
       .integer("--starts", "N", "Nelder-Mead starts per bandwidth", &o.starts, 1, 100000)
       .integer("--seed", "S", "seed of the deterministic start stream", &seed, 0, 1LL << 62)
@@ -107,7 +121,10 @@ Options parse(int argc, char** argv) {
   if (auto rc = p.parse(argc, argv)) std::exit(*rc);
   o.seed = static_cast<unsigned long long>(seed);
   // A non-default search may not overwrite the committed files (--regenerate).
-  o.nondefault_search = o.continuous || o.degrees != defaults.degrees || o.starts != defaults.starts ||
+  for (int d : o.stable_degrees)
+    if (std::find(o.degrees.begin(), o.degrees.end(), d) == o.degrees.end())
+      usage_error("--stable-degrees lists " + std::to_string(d) + ", which --degrees does not");
+  o.nondefault_search = o.continuous || o.degrees != defaults.degrees || o.stable_degrees != defaults.stable_degrees || o.starts != defaults.starts ||
                         o.seed != defaults.seed || o.bisection != defaults.bisection ||
                         o.ifir_taps != defaults.ifir_taps || o.fir_taps != defaults.fir_taps || o.fixed_d > 0;
   if (o.ifir_taps == 0 && o.fir_taps == 1) usage_error("--ifir-taps 0 needs --fir-taps > 1 (a filter to optimize)");
@@ -122,7 +139,7 @@ Options parse(int argc, char** argv) {
   if (!o.out_dir.empty()) outputs = {o.out_dir + "/qi_kernels.h", o.out_dir + "/qi_kernels.json"};
   if (!o.plots_dir.empty()) {
     outputs.push_back(o.plots_dir + "/kernels.md");
-    for (const char* deg : {"linear", "quadratic", "cubic"}) outputs.push_back(o.plots_dir + "/" + deg + ".svg");
+    for (const std::string& deg : qi_design::kernel_figure_names()) outputs.push_back(o.plots_dir + "/" + deg + ".svg");
   }
   try {
     cli::check_outputs(outputs, {}, o.overwrite);
@@ -141,7 +158,14 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-const char* degree_name(int n) { return n == 1 ? "linear" : n == 2 ? "quadratic" : "cubic"; }
+// The IFIR floor of the quartic and quintic (SearchOptions::min_ifir): a prefilter gain of at
+// most 8, which keeps them usable by the engine's streaming and fixed-point prefilters.
+constexpr double kMinIfirHighDegree = 0.125;
+
+const char* degree_name(int n) {
+  static const char* const names[] = {"", "linear", "quadratic", "cubic", "quartic", "quintic"};
+  return names[n];
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -165,40 +189,66 @@ int main(int argc, char** argv) {
     log(line);
 
     if (opt.optimize)
-      for (int n : opt.degrees) {
-        const auto t1 = std::chrono::steady_clock::now();
-        SearchOptions s;
-        s.name = std::string("sacht-") + degree_name(n);
-        if (opt.ifir_taps != 5 || opt.fir_taps != 1)
-          s.name += "-ifir" + std::to_string(opt.ifir_taps) + "-fir" + std::to_string(opt.fir_taps);
-        if (opt.continuous) s.name += "-c0";
-        s.degree = n;
-        s.continuous = opt.continuous;
-        s.ifir_half = opt.ifir_taps / 2;
-        s.fir_half = opt.fir_taps / 2;
-        s.starts = opt.fast ? std::min(opt.starts, 8) : opt.starts;
-        s.seed = opt.seed;
-        s.threads = opt.threads;
-        s.bisection_steps = opt.fast ? std::min(opt.bisection, 5) : opt.bisection;
-        if (opt.fast) s.nelder_mead.f_tolerance = 1e-10, s.nelder_mead.max_evaluations = 6000;
-        s.progress = log;
-        // The random starts never come near the thesis's published optimum: it is reached, not
-        // used (the published cubic is truncated, so there is nothing to exclude for N = 3).
-        if (n == 1) s.excluded = {sacht_published_linear()};
-        if (n == 2) s.excluded = {sacht_published_quadratic()};
-        QuasiInterpolator k;
-        if (opt.fixed_d > 0) {
-          const std::vector<LocalOptimum> r = minimize_F(s, opt.fixed_d);
-          k = r.front().kernel;
-        } else {
-          k = design_quasi_interpolator(s).kernel;
+      for (int n : opt.degrees)
+        for (bool stable : {false, true}) {
+          if (stable && std::find(opt.stable_degrees.begin(), opt.stable_degrees.end(), n) == opt.stable_degrees.end())
+            continue;
+          const auto t1 = std::chrono::steady_clock::now();
+          SearchOptions s;
+          s.name = std::string("sacht-") + degree_name(n);
+          if (opt.ifir_taps != 5 || opt.fir_taps != 1)
+            s.name += "-ifir" + std::to_string(opt.ifir_taps) + "-fir" + std::to_string(opt.fir_taps);
+          if (opt.continuous) s.name += "-c0";
+          if (stable) {
+            // The same objective at the unconstrained twin's bandwidth (just designed: the loop
+            // runs it first), under the constraint; smaller d only if that is not admissible.
+            // The thesis's rule (the largest admissible d) would trade the low band for
+            // bandwidth: the constraint keeps large-d optima admissible (a fast-mode cubic went
+            // to d = 0.48 with F(0.34) 100x the unconstrained one's).
+            s.name += "-stable";
+            s.max_shift_gain = kStableShiftGain;
+            s.d_max = records.back().kernel.d;
+            s.seeds = {records.back().kernel};  // (with --d: the twin at that d)
+          }
+          s.degree = n;
+          s.continuous = opt.continuous;
+          s.ifir_half = opt.ifir_taps / 2;
+          s.fir_half = opt.fir_taps / 2;
+          s.starts = opt.fast ? std::min(opt.starts, 8) : opt.starts;
+          s.seed = opt.seed;
+          s.threads = opt.threads;
+          s.bisection_steps = opt.fast ? std::min(opt.bisection, 5) : opt.bisection;
+          if (opt.fast) s.nelder_mead.f_tolerance = 1e-10, s.nelder_mead.max_evaluations = 6000;
+          s.progress = log;
+          // The penalized search costs ~10x per start (and 2-core CI machines regenerate nothing,
+          // but developers do): 8 random starts (of 40) plus the unconstrained twin as a seed,
+          // which is where the best stable cubic comes from.
+          if (stable) s.starts = std::max(1, s.starts / 5);
+          // Quartic and quintic: the taps by Nelder-Mead, the generator exactly (variable
+          // projection, optimize_quasi_interpolator.h); a 2-D (IFIR) search needs fewer starts.
+          if (n >= 4 && !stable) {
+            s.project_generator = true;
+            s.min_ifir = kMinIfirHighDegree;
+            s.starts = std::max(1, s.starts / 8);
+          }
+          // The random starts never come near the thesis's published optimum: it is reached, not
+          // used (the published cubic is truncated, so there is nothing to exclude for N = 3).
+          if (n == 1 && !stable) s.excluded = {sacht_published_linear()};
+          if (n == 2 && !stable) s.excluded = {sacht_published_quadratic()};
+          QuasiInterpolator k;
+          if (opt.fixed_d > 0) {
+            const std::vector<LocalOptimum> r = minimize_F(s, opt.fixed_d);
+            k = r.front().kernel;
+          } else {
+            k = design_quasi_interpolator(s).kernel;
+          }
+          records.push_back(derive_kernel_record(k, "optimized"));
+          const KernelRecord& r = records.back();
+          std::snprintf(line, sizeof line, "%s: d = %.5f, F(d) = %.9e, %s, shift gain %.6f, %.1f s", s.name.c_str(),
+                        k.d, r.F, r.admissibility.admissible ? "admissible" : "NOT admissible", r.shift.gain,
+                        seconds_since(t1));
+          log(line);
         }
-        records.push_back(derive_kernel_record(k, "optimized"));
-        const KernelRecord& r = records.back();
-        std::snprintf(line, sizeof line, "%s: d = %.5f, F(d) = %.9e, %s, %.1f s", s.name.c_str(), k.d, r.F,
-                      r.admissibility.admissible ? "admissible" : "NOT admissible", seconds_since(t1));
-        log(line);
-      }
 
     std::printf("%-26s %2s %2s %5s %7s %13s %13s %13s %11s %4s %7s\n", "kernel", "N", "W", "order", "d",
                 "F(d)", "F(0.34)", "F(0.5)", "C_asymp", "adm", "gain");
@@ -212,8 +262,12 @@ int main(int argc, char** argv) {
       files.emplace_back(opt.out_dir + "/qi_kernels.h", kernel_header_text(records));
       files.emplace_back(opt.out_dir + "/qi_kernels.json", kernel_json_text(records));
     }
-    if (!opt.plots_dir.empty())
-      for (auto& f : kernel_doc_files(records, opt.plots_dir)) files.push_back(std::move(f));
+    if (!opt.plots_dir.empty()) {
+      std::ifstream previous(opt.plots_dir + "/kernels.md");  // its measured-quality block is kept
+      std::ostringstream previous_md;
+      previous_md << previous.rdbuf();
+      for (auto& f : kernel_doc_files(records, opt.plots_dir, previous_md.str())) files.push_back(std::move(f));
+    }
     rt_resample::cli::write_files_atomically(files);
     if (!opt.out_dir.empty()) log("wrote " + opt.out_dir + "/qi_kernels.{h,json}");
     if (!opt.plots_dir.empty()) log("wrote plots and kernels.md into " + opt.plots_dir);

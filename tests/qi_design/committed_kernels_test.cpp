@@ -83,7 +83,9 @@ TEST_CASE("the committed header holds every kernel the issue asks for, in order"
   std::vector<std::string> want;
   for (const auto& k : baseline_kernels()) want.push_back(k.name);
   for (const auto& k : published_kernels()) want.push_back(k.name);
-  for (const char* n : {"sacht-linear", "sacht-quadratic", "sacht-cubic"}) want.push_back(n);
+  for (const char* n : {"sacht-linear", "sacht-linear-stable", "sacht-quadratic", "sacht-quadratic-stable", "sacht-cubic",
+                        "sacht-cubic-stable", "sacht-quartic", "sacht-quintic"})
+    want.push_back(n);
   REQUIRE(gen::kNumKernels == static_cast<int>(want.size()));
   for (int i = 0; i < gen::kNumKernels; ++i) CHECK(want[i] == gen::kKernels[i].name);
   // the baselines and published kernels are exactly what the library defines (not hand-edited)

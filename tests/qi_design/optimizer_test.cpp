@@ -9,6 +9,7 @@
 #include "qi_design/nelder_mead.h"
 #include "qi_design/objective.h"
 #include "qi_design/optimize_quasi_interpolator.h"
+#include "qi_design/shift_gain.h"
 #include "test_kernels.h"
 
 using namespace qi_design;
@@ -160,4 +161,43 @@ TEST_CASE("a continuous (R = 0) search keeps phi continuous and pays for it in F
   CHECK(generator_constraint_residual(2, 3, cont.kernel.pieces, true) < 1e-12);
   CHECK(generator_constraint_residual(2, 3, free.kernel.pieces, true) > 1e-4);  // the optimum is discontinuous
   CHECK(cont.F > free.F);
+}
+
+TEST_CASE("variable projection: the exact generator optimum for given taps beats Nelder-Mead over the generator") {
+  // For fixed taps F is a convex quadratic in the generator coordinates, so project_generator's
+  // answer is the minimum: Nelder-Mead started there cannot improve it, and from an arbitrary
+  // point it only gets close.
+  SearchOptions o;
+  o.degree = 4;
+  o.support = 5;
+  o.starts = 2;
+  const GeneratorSpace s = make_generator_space(4, 5, false);
+  const QuadratureBasis b = make_quadrature_basis(4, 5, 0.36);
+  for (const Eigen::VectorXd& x : search_starts(o, s)) {
+    const Eigen::VectorXd p = project_generator(o, s, b, x);
+    const double fp = search_objective(o, s, b, p);
+    CHECK(fp < search_objective(o, s, b, x));
+    auto over_theta = [&](const Eigen::VectorXd& th) {
+      Eigen::VectorXd y = p;
+      y.head(s.dim()) = th;
+      return search_objective(o, s, b, y);
+    };
+    CHECK(nelder_mead(over_theta, p.head(s.dim())).f >= fp * (1 - 1e-9));
+    CHECK(nelder_mead(over_theta, x.head(s.dim())).f >= fp * (1 - 1e-9));
+    CHECK((p.tail(p.size() - s.dim()) - x.tail(x.size() - s.dim())).norm() == 0);  // taps untouched
+  }
+}
+
+TEST_CASE("stable search, linear at d = 0.5: shift gain within the bound, F paid for it") {
+  SearchOptions o;
+  o.degree = 1;
+  o.starts = 4;
+  o.max_shift_gain = kStableShiftGain;
+  const LocalOptimum best = minimize_F(o, 0.5).front();
+  const double g = shift_gain(best.kernel).gain;
+  MESSAGE("stable linear: F(0.5) " << best.F << ", gain " << g);
+  CHECK(g <= kStableShiftGain);
+  CHECK(g > 1.0);  // the constraint is active: the optimum sits at its boundary
+  CHECK(best.F > objective_F(sacht_published_linear(), 0.5));
+  CHECK(best.F < objective_F(bspline_kernel(1), 0.5));  // and still better than linear interpolation
 }

@@ -20,7 +20,9 @@ namespace {
 
 // Max reconstruction error of f(x) = (x / 3)^p near the centre.
 double reproduction_error(const QuasiInterpolator& k, int p) {
-  const int n = 121, c = 60;  // samples at k = -60..60; the prefilter's taps decay below 1e-16 by then
+  // samples at k = -200..200: the prefilter's taps decay below 1e-16 by then (the quintic's IFIR,
+  // with a gain of ~150 at Nyquist, needed more than the 60 that sufficed up to the cubic)
+  const int n = 401, c = 200;
   Eigen::VectorXd f(n);
   for (int i = 0; i < n; ++i) f[i] = std::pow((i - c) / 3.0, p);
   Eigen::VectorXd coef = f;

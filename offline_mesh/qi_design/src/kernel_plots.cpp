@@ -136,16 +136,29 @@ double quasi_interpolator_impulse(const QuasiInterpolator& k, const std::vector<
   return v;
 }
 
+const std::vector<std::string>& kernel_figure_names() {
+  static const std::vector<std::string> names = {"linear", "quadratic", "cubic", "quartic", "quintic"};
+  return names;
+}
+
 std::vector<std::pair<std::string, std::string>> kernel_doc_files(const std::vector<KernelRecord>& records,
-                                                                  const std::string& dir) {
+                                                                  const std::string& dir,
+                                                                  const std::string& previous_md) {
   std::vector<std::pair<std::string, std::string>> files;
   std::map<std::string, const KernelRecord*> by_name;
   for (const KernelRecord& r : records) by_name[r.kernel.name] = &r;
   const std::map<std::string, std::vector<std::string>> figs = {
-      {"linear", {"sacht-linear", "sacht-published-linear", "bspline1", "bspline2"}},
-      {"quadratic", {"sacht-quadratic", "sacht-published-quadratic", "omoms2", "bspline2", "dodgson", "omoms3"}},
-      {"cubic", {"sacht-cubic", "omoms3", "bspline3", "keys", "mitchell", "omoms5"}}};
-  for (const auto& [deg, names] : figs) {
+      {"linear", {"sacht-linear", "sacht-linear-stable", "sacht-published-linear", "bspline1", "bspline2"}},
+      {"quadratic",
+       {"sacht-quadratic", "sacht-quadratic-stable", "sacht-published-quadratic", "omoms2", "bspline2", "dodgson",
+        "omoms3"}},
+      {"cubic", {"sacht-cubic", "sacht-cubic-stable", "omoms3", "bspline3", "keys", "mitchell", "omoms5"}},
+      {"quartic", {"sacht-quartic", "sacht-cubic", "bspline4", "omoms5"}},
+      {"quintic", {"sacht-quintic", "sacht-cubic", "omoms5", "bspline5"}}};
+  for (const std::string& deg : kernel_figure_names()) {
+    const auto fig = figs.find(deg);
+    if (fig == figs.end()) continue;
+    const std::vector<std::string>& names = fig->second;
     if (!by_name.count(names.front())) continue;
     std::vector<const KernelRecord*> ks;
     for (const std::string& n : names)
@@ -161,9 +174,13 @@ std::vector<std::pair<std::string, std::string>> kernel_doc_files(const std::vec
         "at the same bandwidths.\n"
         "- `C_asymp` is (2.70), `sqrt(E^(2L)(0)/(2L)!)` in angular frequency; `L` is the approximation order.\n"
         "- `adm` is the admissibility of section 3.4 ((3.23) overshoot, (3.24) aliasing for N >= 2, stable "
-        "prefilter); `gain` is the worst-case gain of one resampling step (section 3.5.1).\n\n"
-        "| kernel | kind | N | W | L | d | F(d) | F(0.34) | F(0.35) | F(0.5) | C_asymp | adm | gain |\n"
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+        "prefilter); `gain` is the worst-case gain of one resampling step (section 3.5.1), `sup |H|` over "
+        "shifts and frequencies on a 257 x 129 grid with refinement; `proof` is `certify_shift_gain`'s verdict on "
+        "`gain <= 1.001` over the continuum (branch and bound with rigorous derivative bounds; the proven "
+        "bound in brackets): only kernels with `proved` may be compounded without amplifying any frequency "
+        "by more than 1.001 per step.\n\n"
+        "| kernel | kind | N | W | L | d | F(d) | F(0.34) | F(0.35) | F(0.5) | C_asymp | adm | gain | proof |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const KernelRecord& r : records) {
     md << "| " << r.kernel.name << " | " << r.kind << " | " << r.kernel.degree << " | " << r.kernel.support << " | "
        << r.order << " | " << (r.kernel.d > 0 ? format_double(std::round(r.kernel.d * 1e5) / 1e5) : "-") << " | "
@@ -172,10 +189,28 @@ std::vector<std::pair<std::string, std::string>> kernel_doc_files(const std::vec
        << (r.admissibility.admissible ? "yes" : "no") << " | ";
     char b[32];
     std::snprintf(b, sizeof b, "%.4f", r.shift.gain);
-    md << b << " |\n";
+    md << b << " | " << verdict_name(r.stable_proof.verdict);
+    if (r.stable_proof.verdict == ShiftGainCertificate::Verdict::kProved) {
+      std::snprintf(b, sizeof b, " (%.6f)", r.stable_proof.upper_bound);
+      md << b;
+    }
+    md << " |\n";
   }
-  md << "\nFigures (like the thesis's Figs. 3.7 and 3.8): [linear](linear.svg), [quadratic](quadratic.svg), "
-        "[cubic](cubic.svg).\n";
+  md << "\nFigures (like the thesis's Figs. 3.7 and 3.8):";
+  const char* sep = " ";
+  for (const auto& f : files) {
+    const std::string stem = f.first.substr(dir.size() + 1, f.first.size() - dir.size() - 5);
+    md << sep << "[" << stem << "](" << stem << ".svg)";
+    sep = ", ";
+  }
+  md << ".\n\n## Measured quality and speed\n\n";
+  // The block rt-quality fills: carried over verbatim from the file being replaced.
+  const std::size_t b0 = previous_md.find(kQualityBlockBegin), b1 = previous_md.find(kQualityBlockEnd);
+  if (b0 != std::string::npos && b1 != std::string::npos && b1 > b0)
+    md << previous_md.substr(b0, b1 - b0) << kQualityBlockEnd << "\n";
+  else
+    md << kQualityBlockBegin << "\n(not measured yet: `build/release/bin/rt-quality --update-kernels-md "
+       << "docs/kernels/kernels.md`)\n" << kQualityBlockEnd << "\n";
   files.emplace_back(dir + "/kernels.md", md.str());
   return files;
 }

@@ -41,6 +41,14 @@ KernelRecord derive_kernel_record(const QuasiInterpolator& k, const std::string&
   for (double d : comparison_bandwidths()) r.F_at.emplace_back(d, static_cast<double>(objective_F(ek, d)));
   r.admissibility = check_admissibility(k);
   r.shift = shift_gain(k);
+  if (r.shift.gain <= kStableShiftGain) {
+    r.stable_proof = certify_shift_gain(k, kStableShiftGain);
+  } else {
+    r.stable_proof.verdict = ShiftGainCertificate::Verdict::kViolated;
+    r.stable_proof.limit = kStableShiftGain;
+    r.stable_proof.upper_bound = r.stable_proof.max_seen = r.shift.gain;
+    r.stable_proof.tau_max = r.shift.tau, r.stable_proof.w_max = r.shift.w;
+  }
   if (k.ifir.size() > 1) r.ifir_factor = spectral_factorization(k.ifir);
   r.phases = kFixedPointPhases;
   r.scale_bits = kFixedPointScaleBits;

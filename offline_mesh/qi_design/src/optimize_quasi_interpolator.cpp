@@ -1,5 +1,6 @@
 #include "qi_design/optimize_quasi_interpolator.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -12,9 +13,17 @@
 
 #include "qi_design/error_kernel.h"
 #include "qi_design/objective.h"
+#include "qi_design/shift_gain.h"
+#include "qi_design/shift_response.h"
 
 namespace qi_design {
 namespace {
+
+// The stability constraint's penalty (see the header).
+constexpr int kPenaltyGrid = 32;
+constexpr double kPenaltyWeight = 1e4, kPenaltyMargin = 5e-4, kExchangeMargin = 2.5e-4;
+constexpr int kExchangeRounds = 4;
+constexpr double kPenaltyAliasTo = 6, kPenaltyAliasMargin = 1e-3;
 
 int support_of(const SearchOptions& o) { return o.support > 0 ? o.support : o.degree + 1; }
 
@@ -36,11 +45,11 @@ Eigen::VectorXd full_taps(const Eigen::VectorXd& x, int offset, int half) {
   return t;
 }
 
-// Strict positivity of c_0 + 2 sum c_k cos(2 pi k w): exact for m <= 2 (a quadratic in cos),
-// a 512-point grid with a 1e-9 margin otherwise.
-bool positive_cosine_sum(const Eigen::VectorXd& t) {
+// c_0 + 2 sum c_k cos(2 pi k w) > floor for every w (floor = 1e-9: strict positivity): exact for
+// m <= 2 (a quadratic in cos), a 512-point grid otherwise.
+bool positive_cosine_sum(const Eigen::VectorXd& t, double floor = 1e-9) {
   const int m = static_cast<int>(t.size() / 2);
-  if (m == 0) return t[0] > 0;
+  if (m == 0) return t[0] > floor;
   auto at_c = [&](double c) {  // m <= 2: e0 + 2 e1 c + 2 e2 (2c^2 - 1)
     return t[m] + 2 * t[m + 1] * c + (m == 2 ? 2 * t[m + 2] * (2 * c * c - 1) : 0.0);
   };
@@ -50,13 +59,13 @@ bool positive_cosine_sum(const Eigen::VectorXd& t) {
       const double c = -t[m + 1] / (4 * t[m + 2]);
       if (c > -1 && c < 1) mn = std::min(mn, at_c(c));
     }
-    return mn > 1e-9;
+    return mn > floor;
   }
   for (int i = 0; i <= 512; ++i) {
     const double w = 0.5 * i / 512;
     double v = t[m];
     for (int k = 1; k <= m; ++k) v += 2 * t[m + k] * std::cos(2 * M_PI * k * w);
-    if (v <= 1e-9) return false;
+    if (v <= floor) return false;
   }
   return true;
 }
@@ -103,10 +112,25 @@ Eigen::VectorXd unknowns_from_kernel(const SearchOptions& o, const GeneratorSpac
 double search_objective(const SearchOptions& o, const GeneratorSpace& s, const QuadratureBasis& b,
                         const Eigen::VectorXd& x) {
   const QuasiInterpolator k = kernel_from_unknowns(o, s, x);
-  if (k.ifir.size() > 0 && !positive_cosine_sum(k.ifir)) return std::numeric_limits<double>::infinity();
+  if (k.ifir.size() > 0 && !positive_cosine_sum(k.ifir, std::max(1e-9, o.min_ifir)))
+    return std::numeric_limits<double>::infinity();
   const ErrorKernel ek(k);
-  const double f = static_cast<double>(objective_F(ek, b));
-  return std::isfinite(f) ? f : std::numeric_limits<double>::infinity();
+  double f = static_cast<double>(objective_F(ek, b));
+  if (!std::isfinite(f)) return std::numeric_limits<double>::infinity();
+  if (o.max_shift_gain > 0) {
+    const ShiftResponse r(k);
+    double g = shift_response_grid_max(r, kPenaltyGrid, kPenaltyGrid).gain;
+    for (const auto& p : o.shift_points) g = std::max(g, r(p.first, p.second));
+    double excess = std::max(0.0, g - (o.max_shift_gain - kPenaltyMargin));
+    if (o.degree >= 2) {  // (3.24) inside the search too (see the header)
+      double alias = 0;
+      for (double w = kAliasingFrom; w <= kPenaltyAliasTo; w += w < 3 ? 1.0 / 64 : 1.0 / 32)
+        alias = std::max(alias, std::fabs(static_cast<double>(ek.phi_qi_hat(w))));
+      excess += std::max(0.0, alias - (kAliasingLimit - kPenaltyAliasMargin));
+    }
+    if (excess > 0) f *= 1 + kPenaltyWeight * excess;
+  }
+  return f;
 }
 
 std::vector<Eigen::VectorXd> search_starts(const SearchOptions& o, const GeneratorSpace& s) {
@@ -121,7 +145,7 @@ std::vector<Eigen::VectorXd> search_starts(const SearchOptions& o, const Generat
       for (int c = 0; c < o.ifir_half; ++c) x[s.dim() + c] = c == 0 ? uniform(state, 0, 0.25) : uniform(state, -0.05, 0.05);
       for (int c = 0; c < o.fir_half; ++c) x[s.dim() + o.ifir_half + c] = uniform(state, -0.05, 0.05);
       const QuasiInterpolator k = kernel_from_unknowns(o, s, x);
-      if (k.ifir.size() > 0 && !positive_cosine_sum(k.ifir)) continue;
+      if (k.ifir.size() > 0 && !positive_cosine_sum(k.ifir, std::max(1e-9, o.min_ifir))) continue;
       bool near = false;
       for (const QuasiInterpolator& e : o.excluded) near = near || distance(k, e) < o.exclusion_radius;
       if (!near) break;
@@ -131,6 +155,52 @@ std::vector<Eigen::VectorXd> search_starts(const SearchOptions& o, const Generat
   return starts;
 }
 
+Eigen::VectorXd project_generator(const SearchOptions& o, const GeneratorSpace& s, const QuadratureBasis& b,
+                                  const Eigen::VectorXd& x) {
+  const int n = s.dim();
+  SearchOptions plain = o;
+  plain.max_shift_gain = 0;
+  Eigen::VectorXd y = x;
+  y.head(n).setZero();  // expand about the B-spline origin: the min-norm solution stays near it
+  auto F = [&](const Eigen::VectorXd& th) {
+    y.head(n) = th;
+    return search_objective(plain, s, b, y);
+  };
+  // F(theta) = F0 + g.theta + theta.H.theta / 2 exactly, so central differences of step h
+  // recover g and H up to rounding.
+  const double h = 0.0625;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+  const double f0 = F(zero);
+  if (!std::isfinite(f0)) return x;
+  Eigen::VectorXd g(n), fp(n), fm(n);
+  Eigen::MatrixXd H(n, n);
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd t = zero;
+    t[i] = h;
+    fp[i] = F(t);
+    t[i] = -h;
+    fm[i] = F(t);
+    g[i] = (fp[i] - fm[i]) / (2 * h);
+    H(i, i) = (fp[i] - 2 * f0 + fm[i]) / (h * h);
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      Eigen::VectorXd t = zero;
+      t[i] = t[j] = h;
+      H(i, j) = H(j, i) = (F(t) - fp[i] - fp[j] + f0) / (h * h);
+    }
+  // H is positive semi-definite (E is a sum of squares); directions F does not see within the
+  // band (eigenvalues below 1e-12 of the largest) are left at the origin.
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
+  const Eigen::VectorXd ev = es.eigenvalues();
+  const double cut = 1e-12 * ev.cwiseAbs().maxCoeff();
+  Eigen::VectorXd c = es.eigenvectors().transpose() * g;
+  for (int i = 0; i < n; ++i) c[i] = ev[i] > cut ? -c[i] / ev[i] : 0.0;
+  Eigen::VectorXd out = x;
+  out.head(n) = es.eigenvectors() * c;
+  return out;
+}
+
 std::vector<LocalOptimum> minimize_F(const SearchOptions& o, double d, const std::vector<Eigen::VectorXd>& extra) {
   if (!(d > 0 && d <= 0.5)) throw std::invalid_argument("bandwidth d must be in (0, 0.5]");
   const GeneratorSpace s = make_generator_space(o.degree, support_of(o), o.continuous);
@@ -138,6 +208,7 @@ std::vector<LocalOptimum> minimize_F(const SearchOptions& o, double d, const std
   std::vector<Eigen::VectorXd> starts = search_starts(o, s);
   const int n_random = static_cast<int>(starts.size());
   starts.insert(starts.end(), extra.begin(), extra.end());
+  for (const QuasiInterpolator& k : o.seeds) starts.push_back(unknowns_from_kernel(o, s, k));
   std::vector<LocalOptimum> result(starts.size());
   std::atomic<int> next{0};
   std::mutex mu;
@@ -145,15 +216,52 @@ std::vector<LocalOptimum> minimize_F(const SearchOptions& o, double d, const std
   int done = 0;
   auto worker = [&] {
     for (int i; (i = next++) < static_cast<int>(starts.size());) {
-      const NelderMeadResult r = nelder_mead(
-          [&](const Eigen::VectorXd& x) { return search_objective(o, s, b, x); }, starts[i], o.nelder_mead);
+      SearchOptions local = o;  // this start's exchange points
+      NelderMeadResult r;
+      r.x = starts[i];
+      int evaluations = 0;
+      for (int round = 0;; ++round) {
+        if (o.project_generator) {
+          // Nelder-Mead over the taps only; the generator is the exact optimum for them.
+          const int n = s.dim();
+          Eigen::VectorXd full = r.x;
+          auto inner = [&](Eigen::VectorXd& y) {
+            y = project_generator(local, s, b, y);
+            return search_objective(local, s, b, y);
+          };
+          auto g = [&](const Eigen::VectorXd& taps) {
+            full.tail(taps.size()) = taps;
+            return inner(full);
+          };
+          NelderMeadOptions nm = o.nelder_mead;
+          nm.initial_step = 0.01;
+          r = nelder_mead(g, r.x.tail(r.x.size() - n), nm);
+          Eigen::VectorXd best_x = r.x;
+          full.tail(best_x.size()) = best_x;
+          r.f = inner(full);
+          r.x = full;
+        } else {
+          r = nelder_mead([&](const Eigen::VectorXd& x) { return search_objective(local, s, b, x); }, r.x,
+                          o.nelder_mead);
+        }
+        evaluations += r.evaluations;
+        if (o.max_shift_gain <= 0 || !std::isfinite(r.f)) break;
+        const QuasiInterpolator k = kernel_from_unknowns(o, s, r.x);
+        const ShiftGain g = shift_gain(k);
+        if (g.gain <= o.max_shift_gain - kExchangeMargin) break;
+        if (round == kExchangeRounds) {
+          if (g.gain > o.max_shift_gain) r.f = std::numeric_limits<double>::infinity();
+          break;
+        }
+        local.shift_points.emplace_back(g.u, g.w);
+      }
       LocalOptimum& lo = result[i];
       lo.x = r.x;
       lo.F = r.f;
       lo.kernel = kernel_from_unknowns(o, s, r.x);
       lo.kernel.d = d;
       lo.start = i < n_random ? i : -1;
-      lo.evaluations = r.evaluations;
+      lo.evaluations = evaluations;
       std::lock_guard<std::mutex> lock(mu);
       best = std::min(best, r.f);
       ++done;
@@ -184,7 +292,8 @@ DesignResult design_quasi_interpolator(const SearchOptions& o) {
     int reached = 0;  // starts that reached the best value (a multimodality report)
     for (const auto& l : opt) reached += l.F <= opt.front().F * (1 + 1e-7);
     for (const auto& l : opt) res.evaluations += l.evaluations;
-    const Admissibility a = check_admissibility(opt.front().kernel);
+    Admissibility a = check_admissibility(opt.front().kernel);
+    if (o.max_shift_gain > 0 && !(shift_gain(opt.front().kernel).gain <= o.max_shift_gain)) a.admissible = false;
     res.steps.push_back({d, opt.front().F, a.admissible, a.overshoot_margin, a.aliasing_margin});
     if (o.progress) {
       char line[300];
@@ -207,8 +316,8 @@ DesignResult design_quasi_interpolator(const SearchOptions& o) {
     }
     return a.admissible;
   };
-  if (!try_d(0.5)) {
-    double lo = 0, hi = 0.5;
+  if (!try_d(o.d_max)) {
+    double lo = 0, hi = o.d_max;
     for (int i = 0; i < o.bisection_steps; ++i) {
       const double mid = 0.5 * (lo + hi);
       if (try_d(mid)) lo = mid;

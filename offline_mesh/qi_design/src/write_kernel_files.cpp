@@ -127,6 +127,9 @@ std::string kernel_json_text(const std::vector<KernelRecord>& records) {
       << ", \"tail_bound\": " << format_double(a.tail_bound) << "},\n"
       << "      \"shift_gain\": " << format_double(r.shift.gain) << ",\n"
       << "      \"shift_gain_at\": {\"tau\": " << format_double(r.shift.tau) << ", \"w\": " << format_double(r.shift.w) << "},\n"
+      << "      \"shift_gain_proof\": {\"limit\": " << format_double(r.stable_proof.limit) << ", \"verdict\": \""
+      << verdict_name(r.stable_proof.verdict) << "\", \"upper_bound\": " << format_double(r.stable_proof.upper_bound)
+      << ", \"cells\": " << r.stable_proof.cells << "},\n"
       << "      \"ifir_causal\": [" << list(r.ifir_factor.causal, 1000, "") << "],\n"
       << "      \"ifir_gain\": " << format_double(k.ifir.size() ? r.ifir_factor.gain : 1.0) << ",\n"
       << "      \"phases\": " << r.phases << ",\n      \"scale_bits\": " << r.scale_bits << ",\n"

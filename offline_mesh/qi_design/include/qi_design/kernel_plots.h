@@ -18,10 +18,20 @@ std::vector<double> inverse_prefilter_taps(const QuasiInterpolator& k, int kmax)
 // The impulse response phi_qi(x) = sum_k q_k phi(x - k) of the quasi-interpolator.
 double quasi_interpolator_impulse(const QuasiInterpolator& k, const std::vector<double>& q, double x);
 
-// The files of the docs/kernels/ material, as (path, content): dir/{linear,quadratic,cubic}.svg
-// (for the degrees present) and dir/kernels.md. qi-design writes them (all or none) through
-// rt_resample/atomic_output.h.
+// The degrees' figure names, linear..quintic: dir/<name>.svg.
+const std::vector<std::string>& kernel_figure_names();
+
+// The lines that delimit the measured-quality block of kernels.md, which `rt-quality
+// --update-kernels-md` fills (bench/quality) and qi-design carries over unchanged.
+inline constexpr const char* kQualityBlockBegin = "<!-- rt-quality:begin -->";
+inline constexpr const char* kQualityBlockEnd = "<!-- rt-quality:end -->";
+
+// The files of the docs/kernels/ material, as (path, content): dir/<degree>.svg (for the degrees
+// present) and dir/kernels.md, into which the quality block of `previous_md` (the kernels.md being
+// replaced, "" if none) is copied verbatim (a placeholder block when it has none). qi-design
+// writes them (all or none) through rt_resample/atomic_output.h.
 std::vector<std::pair<std::string, std::string>> kernel_doc_files(const std::vector<KernelRecord>& records,
-                                                                  const std::string& dir);
+                                                                  const std::string& dir,
+                                                                  const std::string& previous_md = "");
 
 }  // namespace qi_design

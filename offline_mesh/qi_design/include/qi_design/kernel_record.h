@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "qi_design/admissibility.h"
+#include "qi_design/certify_shift_gain.h"
 #include "qi_design/quasi_interpolator.h"
 #include "qi_design/shift_gain.h"
 #include "qi_design/spectral_factorization.h"
@@ -24,6 +25,9 @@ struct KernelRecord {
   std::vector<std::pair<double, double>> F_at;  // (d, F(d)) at the comparison bandwidths
   Admissibility admissibility;
   ShiftGain shift;
+  // certify_shift_gain(kernel, kStableShiftGain) when shift.gain <= kStableShiftGain (every other
+  // kernel: verdict kViolated at shift.gain, not re-run).
+  ShiftGainCertificate stable_proof;
   SpectralFactor ifir_factor;  // empty causal when there is no IFIR
   int phases = 0, scale_bits = 0;
   std::vector<int16_t> weights_q;
