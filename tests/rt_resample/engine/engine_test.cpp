@@ -116,6 +116,39 @@ const std::vector<const char*>& engine_kernels() {
   }();
   return names;
 }
+// The largest gain of the 1-D prefilter q = FIR / IFIR over frequency, from the taps' DTFTs on
+// a 1/1024 grid (independent of LinePlan's operator norms, which bound it from above).
+double prefilter_peak_gain(const KernelDef& k) {
+  auto dtft = [](const double* t, int n, double w) {
+    double v = 0;
+    for (int i = 0; i < n; ++i) v += t[i] * std::cos(2 * M_PI * w * (i - n / 2));
+    return v;
+  };
+  double g = 0;
+  for (int i = 0; i <= 512; ++i) {
+    const double w = i / 1024.0;
+    const double e = k.ifir_taps > 0 ? dtft(k.ifir, k.ifir_taps, w) : 1.0;
+    g = std::max(g, std::fabs(dtft(k.fir, k.fir_taps, w) / e));
+  }
+  return g;
+}
+
+// Whether the int16 path takes the kernel. It refuses when a 2-D prefiltered coefficient,
+// 255 (1 + g_rows g_cols) / 2 at most, cannot fit int16 (line_plan.cpp: fixed_format_for),
+// which a 1-D peak gain above 16 guarantees (g >= peak); such kernels (the quartic's IFIR has a
+// gain of ~31 at Nyquist, the quintic's ~150) must be refused with the message, not
+// mis-computed (line_plan.cpp refuses a coefficient >= 4 or a missing headroom, both "(use the
+// float path)"). Every other kernel must be accepted.
+bool fixed_point_accepted(const KernelDef& k, const LinePlan& rows, const LinePlan& cols, int scale_bits) {
+  const double peak = prefilter_peak_gain(k);
+  CAPTURE(peak);
+  if (peak > 16) {
+    CHECK_THROWS_WITH(fixed_format_for(rows, cols, scale_bits), doctest::Contains("(use the float path)"));
+    return false;
+  }
+  CHECK_NOTHROW(fixed_format_for(rows, cols, scale_bits));
+  return true;
+}
 const Border kBorders[] = {Border::kHalfSymmetric, Border::kWholeSymmetric, Border::kClamp,
                            Border::kConstant};
 
@@ -242,6 +275,7 @@ TEST_CASE("fixed-point prefilter: SIMD equals its scalar definition bit for bit,
       CAPTURE(std::string(name));
       const PlaneLayout L = plane_layout_for(w, h, k.support);
       const LinePlan rows(k, w, b), cols(k, h, b);
+      if (!fixed_point_accepted(k, rows, cols, 14)) continue;
       const FixedFormat q = fixed_format_for(rows, cols, 14);
       CHECK(q.coeff_bound * (1 << q.coeff_bits) <= 32767);
       std::vector<int16_t> simd(L.elements()), ref(L.elements());
@@ -293,7 +327,8 @@ TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double 
         const auto want = reference_output(img, w, h, 2, k, qmap, border);
         const LinePlan rows(k, w, b), cols(k, h, b);
         const GatherKernel gk(k);
-        const FixedFormat q = fixed_format_for(rows, cols, gk.scale_bits);
+        const bool fixed = fixed_point_accepted(k, rows, cols, gk.scale_bits);
+        const FixedFormat q = fixed ? fixed_format_for(rows, cols, gk.scale_bits) : FixedFormat{};
         std::vector<float> pf[2], scratch(prefilter_scratch_elements(L, cols));
         std::vector<int16_t> pq[2];
         std::vector<int32_t> iscratch(prefilter_scratch_elements(L, cols));
@@ -302,7 +337,7 @@ TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double 
           pq[c].resize(L.elements());
           const ChannelSource src{bytes.data() + c, 2 * w, 2, 1};
           prefilter_f32(src, rows, cols, L, pf[c].data(), scratch.data());
-          prefilter_fixed(src, rows, cols, q, L, iscratch.data(), pq[c].data());
+          if (fixed) prefilter_fixed(src, rows, cols, q, L, iscratch.data(), pq[c].data());
         }
         const float* planes_f[2] = {pf[0].data(), pf[1].data()};
         const int16_t* planes_q[2] = {pq[0].data(), pq[1].data()};
@@ -318,8 +353,10 @@ TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double 
         for (int j = 0; j < oh; ++j) {
           gather_row_f32(planes_f, 2, map, gk, border, j, pof);
           er::gather_row_f32(planes_f, 2, map, gk, border, j, prf);
-          gather_row_fixed(planes_q, 2, map, gk, q, border, j, poq);
-          er::gather_row_fixed(planes_q, 2, map, gk, q, border, j, prq);
+          if (fixed) {
+            gather_row_fixed(planes_q, 2, map, gk, q, border, j, poq);
+            er::gather_row_fixed(planes_q, 2, map, gk, q, border, j, prq);
+          }
           for (int c = 0; c < 2; ++c) {
             REQUIRE(oq[c] == rq[c]);
             for (int i = 0; i < ow; ++i) {
@@ -327,7 +364,7 @@ TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double 
               worst_f = std::max(worst_f, std::fabs(of[c][i] - r));
               REQUIRE(std::fabs(rf[c][i] - of[c][i]) <= 1e-4 * 255);
               const double rr = std::min(255.0, std::max(0.0, r));
-              worst_q = std::max(worst_q, int(std::ceil(std::fabs(oq[c][i] - rr) - 0.5)));
+              if (fixed) worst_q = std::max(worst_q, int(std::ceil(std::fabs(oq[c][i] - rr) - 0.5)));
             }
           }
         }
