@@ -38,6 +38,7 @@ struct Options {
   bool regenerate = false, optimize = true, quiet = false, fast = false, continuous = false, overwrite = false;
   std::vector<int> degrees = {1, 2, 3, 4, 5};
   std::vector<int> stable_degrees = {1, 2, 3};
+  bool stable_degrees_given = false;
   int starts = 40, threads = 2, bisection = 9, ifir_taps = 5, fir_taps = 1;
   unsigned long long seed = 20150601;
   double fixed_d = 0;
@@ -103,7 +104,11 @@ Options parse(int argc, char** argv) {
       .text("--stable-degrees", "LIST",
             "degrees (of --degrees) that also get a '-stable' kernel, optimized under shift_gain <= 1 + 1e-3 "
             "(section 3.5.1), or 'none'",
-            degree_list(&o.stable_degrees), "1,2,3")
+            [&](const std::string& v) {
+              degree_list(&o.stable_degrees)(v);
+              o.stable_degrees_given = true;
+            },
+            "1,2,3 of --degrees")
       .flag("--no-optimize", "emit only the baselines and the published kernels", [&] { o.optimize = false; })
       .integer("--starts", "N", "Nelder-Mead starts per bandwidth", &o.starts, 1, 100000)
       .integer("--seed", "S", "seed of the deterministic start stream", &seed, 0, 1LL << 62)
@@ -121,6 +126,14 @@ Options parse(int argc, char** argv) {
   if (auto rc = p.parse(argc, argv)) std::exit(*rc);
   o.seed = static_cast<unsigned long long>(seed);
   // A non-default search may not overwrite the committed files (--regenerate).
+  // Without --stable-degrees: the default's degrees that --degrees has (--degrees 2: 2 only).
+  if (!o.stable_degrees_given)
+    o.stable_degrees.erase(std::remove_if(o.stable_degrees.begin(), o.stable_degrees.end(),
+                                          [&](int d) {
+                                            return std::find(o.degrees.begin(), o.degrees.end(), d) ==
+                                                   o.degrees.end();
+                                          }),
+                           o.stable_degrees.end());
   for (int d : o.stable_degrees)
     if (std::find(o.degrees.begin(), o.degrees.end(), d) == o.degrees.end())
       usage_error("--stable-degrees lists " + std::to_string(d) + ", which --degrees does not");

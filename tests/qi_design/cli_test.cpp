@@ -48,6 +48,12 @@ TEST_CASE("bad command lines exit 2 with a message") {
 
 TEST_CASE("--help exits 0") { CHECK(run("--help").status == 0); }
 
+TEST_CASE("--degrees alone implies the stable twins of just those degrees") {
+  // The default --stable-degrees 1,2,3 is cut to --degrees; only an explicit list is checked.
+  const Run r = run("--no-optimize --degrees 4 --quiet");
+  CHECK(r.status == 0);
+}
+
 TEST_CASE("a baseline-only run writes both files; a failing write keeps the old ones") {
   const fs::path dir = fs::temp_directory_path() / ("qi_cli_" + std::to_string(::getpid()));
   fs::create_directories(dir);
