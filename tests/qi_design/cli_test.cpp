@@ -88,3 +88,31 @@ TEST_CASE("a baseline-only run writes both files; a failing write keeps the old 
   CHECK(fs::file_size(dir / "qi_kernels.json") > 1000);
   fs::remove_all(dir);
 }
+
+TEST_CASE("--plots keeps the rt-quality block of the kernels.md it replaces, byte for byte") {
+  const fs::path dir = fs::temp_directory_path() / ("qi_cli_md_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto read = [](const fs::path& p) {
+    std::ifstream f(p);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+  };
+  // No previous file: a placeholder block between the markers.
+  REQUIRE(run("--no-optimize --quiet --plots " + dir.string()).status == 0);
+  const std::string first = read(dir / "kernels.md");
+  CHECK(first.find("<!-- rt-quality:begin -->\n(not measured yet") != std::string::npos);
+  CHECK(first.find("<!-- rt-quality:end -->") != std::string::npos);
+  // A measured block survives regeneration unchanged; the text outside it is qi-design's.
+  const std::string block = "<!-- rt-quality:begin -->\n| measured | 1.5 |\nkeep me\n<!-- rt-quality:end -->\n";
+  {
+    std::ofstream f(dir / "kernels.md");
+    f << "# an old header line\n\n" << block;
+  }
+  REQUIRE(run("--no-optimize --quiet --overwrite --plots " + dir.string()).status == 0);
+  const std::string second = read(dir / "kernels.md");
+  CHECK(second.find(block) != std::string::npos);
+  CHECK(second.find("an old header line") == std::string::npos);
+  CHECK(second.find("# Kernels emitted by qi-design") == 0);
+  fs::remove_all(dir);
+}

@@ -203,7 +203,7 @@ std::vector<std::pair<std::string, std::string>> kernel_doc_files(const std::vec
     md << sep << "[" << stem << "](" << stem << ".svg)";
     sep = ", ";
   }
-  md << ".\n\n## Measured quality and speed\n\n";
+  md << ".\n\n";  // the block brings its own heading
   // The block rt-quality fills: carried over verbatim from the file being replaced.
   const std::size_t b0 = previous_md.find(kQualityBlockBegin), b1 = previous_md.find(kQualityBlockEnd);
   if (b0 != std::string::npos && b1 != std::string::npos && b1 > b0)
