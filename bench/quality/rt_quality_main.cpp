@@ -376,7 +376,10 @@ int run_compounding(const std::vector<const KernelDef*>& ks, const NamedImages& 
   csv << "kernel,image,steps,degrees,psnr_db,ssim,shift_gain,stable\n";
   std::vector<std::pair<std::string, std::string>> files;
   const int S = int(steps.size()), K = int(ks.size());
-  for (const auto& [name, img] : imgs) {
+  for (const auto& named : imgs) {
+    // (no structured binding: C++17 lambdas cannot capture one, and clang enforces it)
+    const std::string& name = named.first;
+    const auto& img = named.second;
     // Largest n first: the long tasks start early and the threads finish together.
     std::vector<quality::Score> scores(std::size_t(K) * S);
     std::vector<double> task_s(scores.size());
