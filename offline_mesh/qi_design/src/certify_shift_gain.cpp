@@ -62,7 +62,6 @@ ShiftGainCertificate certify_shift_gain(const QuasiInterpolator& k, double limit
     }
     // Split where the remainder is larger (the affine part shrinks linearly either way).
     const double gu = std::abs(hu) * cell.ru + cu, gw = std::abs(hw) * cell.rw + cw;
-    c.smallest_cell = std::min(c.smallest_cell, std::max(cell.ru, cell.rw));
     if (std::isfinite(m_ww) && gu >= gw) {  // an unbounded q^ (e^ near 0 on the band) splits w
       stack.push_back({cell.u - 0.5 * cell.ru, cell.w, 0.5 * cell.ru, cell.rw});
       stack.push_back({cell.u + 0.5 * cell.ru, cell.w, 0.5 * cell.ru, cell.rw});

@@ -24,7 +24,6 @@ struct ShiftGainCertificate {
   double max_seen = 0;     // largest |H| evaluated (a lower bound of the sup)
   double tau_max = 0, w_max = 0;
   long cells = 0;          // cells evaluated
-  double smallest_cell = 1;  // smallest half-width reached (max of r_u, r_w)
 };
 
 ShiftGainCertificate certify_shift_gain(const QuasiInterpolator& k, double limit, long max_cells = 20000000);

@@ -43,21 +43,17 @@ class ShiftResponse {
   // Rigorous bounds of |d2H_c/du2|, |d2H_c/du dw|, |d2H_c/dw2| on the cell's band [w - r, w + r]
   // (u anywhere in [0, 1]); +inf when e^ cannot be bounded away from 0 there.
   void second_derivative_bounds(double w, double r, double* m_uu, double* m_uw, double* m_ww) const;
-  // sum_j max_u |p_j(u)|, sum_j max_u |p_j'(u)|, sum_j |j - (W-1)/2| max_u |p_j(u)| (bounds
-  // from the coefficients' absolute values: max over [0, 1] of |sum c_i u^i| <= sum |c_i|).
-  double p_sum() const { return p_sum_; }
-  double dp_sum() const { return dp_sum_; }
-  double jp_sum() const { return jp_sum_; }
-  // |dP/dw| <= 2 pi jp_sum; |dP/du| <= dp_sum (with P centred at (W-1)/2, same modulus).
-
   int support() const { return W_; }
 
  private:
   int N_, W_;
   std::vector<double> pieces_;       // W x (N+1)
   std::vector<double> e_, d_;        // e_0..e_m, d_0..d_r (halves of the symmetric taps)
+  // Bounds over u in [0, 1] from the coefficients' absolute values (max |sum c_i u^i| <= sum |c_i|),
+  // summed over the pieces j, c = (W-1)/2: max|p_j|, max|p_j'|, |j-c| max|p_j|, max|p_j''|,
+  // |j-c| max|p_j'|, (j-c)^2 max|p_j|.
   double p_sum_ = 0, dp_sum_ = 0, jp_sum_ = 0;
-  double ddp_sum_ = 0, jdp_sum_ = 0, jjp_sum_ = 0;  // sum max|p''|, sum |j-c| max|p'|, sum (j-c)^2 max|p|
+  double ddp_sum_ = 0, jdp_sum_ = 0, jjp_sum_ = 0;
   double e_abs2_ = 0, d_abs2_ = 0;   // bounds of |c^''|
   double e_abs1_ = 0, d_abs1_ = 0;   // sum_k 2 pi k |c_k| (doubled for k > 0): |c^'| bounds
   double d_abs0_ = 0;                // |d_0| + 2 sum |d_k|: |d^| bound
