@@ -146,12 +146,19 @@ std::vector<std::string> default_kernels() {
 }
 
 // The issue's speed targets: kernel family -> (OpenCV peer, allowed ratio).
-bool target_for(const std::string& kernel, const char** peer, double* ratio) {
-  if (kernel.find("linear") != std::string::npos) { *peer = "linear"; *ratio = 1.0; return true; }
-  if (kernel.find("quadratic") != std::string::npos) { *peer = "linear"; *ratio = 1.2; return true; }
-  if (kernel.find("cubic") != std::string::npos) { *peer = "cubic"; *ratio = 0.4; return true; }
+// The speed targets of issue #14 (the second round; the first round's were 1.0 / 1.2 / 0.4 for
+// every format): the time allowed as a multiple of the OpenCV peer's. Interleaved RGB formats
+// take the RGB24 row, every other format (gray, YUYV, NV12, I420) the GRAY8 one.
+bool target_for(const std::string& kernel, PixelFormat f, const char** peer, double* ratio) {
+  const bool rgb = f == PixelFormat::kRgb24 || f == PixelFormat::kBgr24 || f == PixelFormat::kRgba32;
+  if (kernel.find("linear") != std::string::npos) { *peer = "linear"; *ratio = rgb ? 0.55 : 0.45; return true; }
+  if (kernel.find("quadratic") != std::string::npos) { *peer = "linear"; *ratio = rgb ? 0.65 : 0.50; return true; }
+  if (kernel.find("cubic") != std::string::npos) { *peer = "cubic"; *ratio = 0.20; return true; }
   return false;
 }
+
+// With more than one engine thread: the allowed wall time against one thread's (issue #14).
+constexpr double kThreadsTarget = 0.6;
 
 #if QIWARP_HAVE_PLATFORM
 // Double reference at a map: prefilter, then reconstruction (interleaved channels).
@@ -338,7 +345,7 @@ int main(int argc, char** argv) {
               };
               const char* peer = nullptr;
               double allowed = 0;
-              const bool has_target = target_for(kname, &peer, &allowed);
+              const bool has_target = target_for(kname, f, &peer, &allowed);
               Timing me, peer_t;
               if (cv.have && has_target) {
 #if QIWARP_HAVE_OPENCV
@@ -347,6 +354,20 @@ int main(int argc, char** argv) {
 #endif
               } else {
                 me = time_median(frames, ours);
+              }
+              // More threads: the same case on one thread, timed alternately with this one (wall
+              // time both), and its output compared byte for byte.
+              Timing one_t, many_t;
+              bool identical = true;
+              if (threads > 1) {
+                engine::ResamplerOptions o1 = o;
+                o1.threads = 1;
+                engine::Resampler r1(k, f, w, h, map, o1);
+                std::vector<uint8_t> out1(out.size());
+                const auto dst1 = engine::packed_frame(f, map.width, map.height, out1.data());
+                std::tie(one_t, many_t) =
+                    time_alternating(frames, [&] { r1.process(in, dst1); }, [&] { r.process(in, dst); });
+                identical = out1 == out;
               }
               // Single-thread comparisons use thread CPU time (robust on a shared machine).
               const bool use_cpu = threads == 1;
@@ -382,17 +403,30 @@ int main(int argc, char** argv) {
                                 "\"target_ratio\":%.2f,\"ratio\":%.4f,\"meets_target\":%s",
                                 peer, peer_ms, allowed, ratio, ratio <= allowed ? "true" : "false");
                 }
+                if (threads > 1)
+                  std::printf(",\"one_thread_wall_ms_median_alternated\":%.4f,\"threads_wall_ms_median_alternated\":%.4f,"
+                              "\"speedup_vs_1_thread\":%.3f,\"threads_target_ratio\":%.2f,\"meets_threads_target\":%s,"
+                              "\"bit_identical_to_1_thread\":%s",
+                              one_t.wall_ms, many_t.wall_ms, one_t.wall_ms / many_t.wall_ms, kThreadsTarget,
+                              many_t.wall_ms <= kThreadsTarget * one_t.wall_ms ? "true" : "false",
+                              identical ? "true" : "false");
                 std::printf("}\n");
               } else {
                 std::printf("  %-24s %-5s %-5s %7.2f ms (prefilter %5.2f, gather %5.2f; wall %6.2f) %6.1f Mpix/s map %.2f B/px",
                             kname.c_str(), a.c_str(), t.c_str(), ms, median(pre), median(gat), me.wall_ms, mpix,
                             r.map_bytes_per_pixel());
                 if (cv.have && has_target)
-                  std::printf("  vs OpenCV %s %.2f ms: x%.2f [target <= %.1f: %s]", peer, peer_ms, ratio, allowed,
+                  std::printf("  vs OpenCV %s %.2f ms: x%.2f [target <= %.2f: %s]", peer, peer_ms, ratio, allowed,
                               ratio <= allowed ? "met" : "MISSED");
+                if (threads > 1)
+                  std::printf("  vs 1 thread %.2f ms: x%.2f (speedup %.2f) [target <= %.1f: %s]%s", one_t.wall_ms,
+                              many_t.wall_ms / one_t.wall_ms, one_t.wall_ms / many_t.wall_ms, kThreadsTarget,
+                              many_t.wall_ms <= kThreadsTarget * one_t.wall_ms ? "met" : "MISSED",
+                              identical ? "" : " OUTPUT DIFFERS FROM 1 THREAD");
                 std::printf("\n");
               }
               std::fflush(stdout);
+              if (!identical) ++failures;
             } catch (const std::exception& e) {
               std::fprintf(stderr, "rt-bench: %s %s %s %s: %s\n", kname.c_str(), engine::pixel_format_name(f),
                            a.c_str(), t.c_str(), e.what());

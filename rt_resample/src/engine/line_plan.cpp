@@ -96,18 +96,22 @@ LinePlan::LinePlan(const KernelDef& kernel, int length, Border border_mode)
   }
   if (m > 4) throw std::invalid_argument(std::string("kernel '") + kernel.name + "': IFIRs up to 9 taps are supported");
   if (m > 0) {
-    // Impulse response of the backward recursion with the middle row's (steady) coefficients.
-    const double* u = &upper[std::size_t(n / 2) * m];
-    std::vector<double> x(400, 0.0);
-    x[0] = 1;
-    int last = 0;
-    for (int k = 1; k < int(x.size()); ++k) {
-      for (int l = 1; l <= m && l <= k; ++l) x[k] -= u[l - 1] * x[k - l];
-      if (std::fabs(x[k]) >= 1e-10) last = k;
-    }
-    if (last >= int(x.size()) - 1)
-      throw std::invalid_argument(std::string("kernel '") + kernel.name + "': its IFIR inverse decays too slowly");
-    settle_rows = last + 1;
+    // Impulse responses of the backward and the forward recursion with the middle row's (steady)
+    // coefficients: the rows after which they stay below 1e-10.
+    auto settle = [&](const double* c) {
+      std::vector<double> x(400, 0.0);
+      x[0] = 1;
+      int last = 0;
+      for (int k = 1; k < int(x.size()); ++k) {
+        for (int l = 1; l <= m && l <= k; ++l) x[k] -= c[l - 1] * x[k - l];
+        if (std::fabs(x[k]) >= 1e-10) last = k;
+      }
+      if (last >= int(x.size()) - 1)
+        throw std::invalid_argument(std::string("kernel '") + kernel.name + "': its IFIR inverse decays too slowly");
+      return last + 1;
+    };
+    settle_rows = settle(&upper[std::size_t(n / 2) * m]);
+    lead_rows = settle(&lower[std::size_t(n / 2) * m]);
   }
   auto to_f = [](const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); };
   auto to_q = [](const std::vector<double>& v) {

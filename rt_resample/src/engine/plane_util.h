@@ -38,10 +38,10 @@ void fill_padding_rows(T* plane, const PlaneLayout& l, Border mode) {
     std::memcpy(plane + l.index(-l.pad, y), plane + l.index(-l.pad, int(extend_index(y, l.height, mode))), row_bytes);
 }
 
-// Fills the plane's padding from its interior by the border rule: the columns of every interior
-// row (source columns computed once, the rule is the same for every row), then whole padded rows.
+// The left and right margins of the interior rows y0 <= y < y1 by the border rule (source
+// columns computed once, the rule is the same for every row).
 template <typename T>
-void fill_padding(T* plane, const PlaneLayout& l, Border mode) {
+void fill_padding_columns(T* plane, const PlaneLayout& l, Border mode, int y0, int y1) {
   constexpr int kMaxPad = 512;  // plane_layout_for() pads at most 256 + W + 2
   int left[kMaxPad], right[kMaxPad];
   const int pad = l.pad < kMaxPad ? l.pad : kMaxPad;
@@ -49,11 +49,18 @@ void fill_padding(T* plane, const PlaneLayout& l, Border mode) {
     left[k] = int(extend_index(-pad + k, l.width, mode));
     right[k] = int(extend_index(l.width + k, l.width, mode));
   }
-  for (int y = 0; y < l.height; ++y) {
+  for (int y = y0; y < y1; ++y) {
     T* row = plane + l.index(0, y);
     for (int k = 0; k < pad; ++k) row[-pad + k] = row[left[k]];
     for (int k = 0; k < pad; ++k) row[l.width + k] = row[right[k]];
   }
+}
+
+// Fills the plane's padding from its interior by the border rule: the margins of every interior
+// row, then whole padded rows.
+template <typename T>
+void fill_padding(T* plane, const PlaneLayout& l, Border mode) {
+  fill_padding_columns(plane, l, mode, 0, l.height);
   fill_padding_rows(plane, l, mode);
 }
 
@@ -76,6 +83,10 @@ inline int32_t round_shift(int32_t v, int bits) {
 
 constexpr int kMaxLanes = 64;      // the widest vector of 32-bit lanes on any Highway target
 constexpr int kVerticalBand = 64;  // output rows per backward sweep of the streaming prefilter
+// Rows per prefilter piece (stages.h, prefilter_pieces): 1080 rows make 2 pieces. Each piece
+// repeats lead_rows of the forward recursion above it (14-30 rows for the sacht kernels), so
+// more pieces cost more: see prefilter_pieces for the choice.
+constexpr int kPrefilterPieceRows = 512;
 constexpr int kMaxIfirHalf = 4;    // IFIR half-length m the engine supports (9 taps)
 
 // Row rings of the streaming prefilter for vectors of n lanes.

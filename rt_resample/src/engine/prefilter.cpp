@@ -380,15 +380,16 @@ HWY_INLINE int TransposeStoreBand(typename A::D d, const typename A::T* band, in
 }
 
 // Vertical forward step of row y over the whole width: row -= sum_l lower[y][l] prev[l-1] (prev:
-// the rows y-1, y-2, ...; only min(m, y) of them exist).
+// the rows y-1, y-2, ...; only min(m, y - first) of them exist: the recursion starts at row
+// `first`, from zero).
 template <class A>
-HWY_INLINE void RowForward(typename A::D d, const LinePlan& cols, int w, int y, typename A::T* row,
+HWY_INLINE void RowForward(typename A::D d, const LinePlan& cols, int w, int y, int first, typename A::T* row,
                            typename A::T* const* prev) {
   using T = typename A::T;
   const size_t N = hn::Lanes(d);
   const int m = cols.m;
   const T* L = A::lower(cols) + std::size_t(y) * m;
-  if (m == 2 && y >= 2) {
+  if (m == 2 && y - first >= 2) {
     const T l1 = L[0], l2 = L[1];
     const T* p1 = prev[0];
     const T* p2 = prev[1];
@@ -400,7 +401,7 @@ HWY_INLINE void RowForward(typename A::D d, const LinePlan& cols, int w, int y, 
   }
   for (int x = 0; x < w; x += int(N)) {
     auto v = hn::LoadU(d, row + x);
-    for (int l = 1; l <= m && l <= y; ++l) v = A::NegMulAdd(d, L[l - 1], hn::LoadU(d, prev[l - 1] + x), v);
+    for (int l = 1; l <= m && l <= y - first; ++l) v = A::NegMulAdd(d, L[l - 1], hn::LoadU(d, prev[l - 1] + x), v);
     hn::StoreU(v, d, row + x);
   }
 }
@@ -448,20 +449,22 @@ struct RowRing {
   T* row(int y) const { return base + std::ptrdiff_t(y % rows) * stride; }
 };
 
-// Rows, then columns, streaming: bands of N rows are filtered along x in transposed form and
-// written into a ring of rows, where they take the vertical FIR (if any) and the forward
-// recursion; every kVerticalBand output rows, the backward recursion runs from `settle` rows
-// below the band (from the true last row near the end: exact there) up through the band, and
-// hands each finished row to row_done(y, row). The look-ahead makes the truncated backward
-// recursion agree with the exact one to 1e-10 relative (LinePlan::settle_rows), and the working
-// set stays a few hundred rows instead of whole planes.
+// Rows, then columns, streaming, for the output rows [p0, p1) (a piece, prefilter_piece_row):
+// bands of N rows are filtered along x in transposed form and written into a ring of rows, where
+// they take the vertical FIR (if any) and the forward recursion, which starts lead_rows above p0
+// from zero (at row 0 exactly); every kVerticalBand output rows from p0, the backward recursion
+// runs from `settle` rows below the band (from the true last row near the end: exact there) up
+// through the band, and hands each finished row to row_done(y, row). The lead and the look-ahead
+// make the truncated recursions agree with the exact ones to 1e-10 relative
+// (LinePlan::lead_rows, settle_rows), and the working set stays a few hundred rows instead of
+// whole planes.
 // direct_out: when non-null, finished rows are written straight into this plane (layout
 // indexing) and row_done is not called (the float path: same type, no conversion).
 // kFloatSamples: float32 input samples (ChannelSource::bytes == 4, the float path only), a
 // separate instantiation so that the 8/16-bit one is compiled exactly as before it existed.
 template <class A, bool kFloatSamples = false, class RowDone>
 void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
-                    const PlaneLayout& layout, int input_shift, typename A::T* scratch,
+                    const PlaneLayout& layout, int p0, int p1, int input_shift, typename A::T* scratch,
                     typename A::T* direct_out, RowDone&& row_done) {
   using T = typename A::T;
   const typename A::D d;
@@ -482,7 +485,11 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
   const bool vertical_fir = !cols.fir.empty();
   const int r = int(cols.fir.size()) / 2;
   const RowRing<T>& hdst = vertical_fir ? hring : fring;
-  int h_done = 0, f_done = 0;
+  // The forward recursion's first row, and the first row filtered along x (the FIR's reach above
+  // it, rounded down to a multiple of N: a band of N rows is stored contiguously, so it must not
+  // wrap around the rings, whose sizes are multiples of N).
+  const int first = std::max(0, p0 - cols.lead_rows);
+  int h_done = std::max(0, first - r) / int(N) * int(N), f_done = first;
 
   // Loads and filters along x the band of rows y0.. (up to N) into buf; returns its row count.
   auto load_band = [&](int y0, T* buf) {
@@ -572,8 +579,8 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
     }
     if (m > 0) {
       T* prev[detail::kMaxIfirHalf];
-      for (int l = 1; l <= m; ++l) prev[l - 1] = y - l >= 0 ? fring.row(y - l) : nullptr;
-      RowForward<A>(d, cols, w, y, row, prev);
+      for (int l = 1; l <= m; ++l) prev[l - 1] = y - l >= first ? fring.row(y - l) : nullptr;
+      RowForward<A>(d, cols, w, y, first, row, prev);
     }
   };
 
@@ -586,8 +593,8 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
   };
 
   const int B = detail::kVerticalBand;
-  for (int y0 = 0; y0 < h; y0 += B) {
-    const int yb = std::min(h, y0 + B);
+  for (int y0 = p0; y0 < p1; y0 += B) {
+    const int yb = std::min(p1, y0 + B);
     const int y_end = yb + rs.settle >= h ? h : yb + rs.settle;
     produce_forward(y_end);
     // The recursion's state lives in the small ring (in cache); the band's rows also go to the
@@ -609,22 +616,22 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
   }
 }
 
-// detail::fill_padding with the left and right margins of every row copied by vectors (reversed
+// detail::fill_padding_columns for the rows y0 <= y < y1, the margins copied by vectors (reversed
 // rows for the symmetric rules, a broadcast for clamp) where the sizes allow; the same values.
 template <typename T>
-void FillPadding(T* plane, const PlaneLayout& l, Border mode) {
+void FillPaddingColumns(T* plane, const PlaneLayout& l, Border mode, int y0, int y1) {
   const hn::CappedTag<T, 16> d;
   const int N = int(hn::Lanes(d)), w = l.width, p = l.pad;
   const bool half = mode == Border::kHalfSymmetric || mode == Border::kConstant;
   const bool whole = mode == Border::kWholeSymmetric, clamp = mode == Border::kClamp;
   if (p % N != 0 || w < p + 2 || !(half || whole || clamp) || l.height < 1) {
-    detail::fill_padding(plane, l, mode);
+    detail::fill_padding_columns(plane, l, mode, y0, y1);
     return;
   }
   // Half-symmetric: row[-1 - k] = row[k] and row[w + k] = row[w - 1 - k]; whole-symmetric: one
   // sample further in (the edge sample is not repeated).
   const int in = whole ? 1 : 0;
-  for (int y = 0; y < l.height; ++y) {
+  for (int y = y0; y < y1; ++y) {
     T* row = plane + l.index(0, y);
     if (clamp) {
       const auto a = hn::Set(d, row[0]), b = hn::Set(d, row[w - 1]);
@@ -636,29 +643,31 @@ void FillPadding(T* plane, const PlaneLayout& l, Border mode) {
       hn::StoreU(hn::Reverse(d, hn::LoadU(d, row + w - k - N - in)), d, row + w + k);
     }
   }
-  detail::fill_padding_rows(plane, l, mode);
 }
 
-void PrefilterF32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
-                  const PlaneLayout& layout, float* plane, float* scratch) {
+// Piece k: its rows and their margins (the rows above and below the image come after every
+// piece, prefilter_finish_rows).
+void PrefilterPieceF32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                       const PlaneLayout& layout, int y0, int y1, float* plane, float* scratch) {
   if (in.bytes == 4) {
-    PrefilterPlane<FloatArith, true>(in, rows, cols, layout, 0, scratch, plane, [](int, const float*) {});
+    PrefilterPlane<FloatArith, true>(in, rows, cols, layout, y0, y1, 0, scratch, plane, [](int, const float*) {});
   } else {
-    PrefilterPlane<FloatArith>(in, rows, cols, layout, 0, scratch, plane, [](int, const float*) {});
+    PrefilterPlane<FloatArith>(in, rows, cols, layout, y0, y1, 0, scratch, plane, [](int, const float*) {});
   }
   hwy::FlushStream();  // the rows were written with streaming stores, which are weakly ordered
-  FillPadding(plane, layout, rows.mode);
+  FillPaddingColumns(plane, layout, rows.mode, y0, y1);
 }
 
-void PrefilterFixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
-                    const FixedFormat& q, const PlaneLayout& layout, int32_t* scratch, int16_t* plane) {
+void PrefilterPieceFixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                         const FixedFormat& q, const PlaneLayout& layout, int y0, int y1, int32_t* scratch,
+                         int16_t* plane) {
   // Q(work) int32 -> Q(coeff) int16, rounded and saturated, row by row as rows finish.
   const hn::ScalableTag<int32_t> d32;
   const hn::Rebind<int16_t, decltype(d32)> d16;
   const size_t N = hn::Lanes(d32);
   const int sh = q.work_bits - q.coeff_bits;
   const auto round = hn::Set(d32, sh ? 1 << (sh - 1) : 0);
-  PrefilterPlane<FixedArith>(in, rows, cols, layout, q.work_bits, scratch, nullptr, [&](int y, const int32_t* src) {
+  PrefilterPlane<FixedArith>(in, rows, cols, layout, y0, y1, q.work_bits, scratch, nullptr, [&](int y, const int32_t* src) {
     int16_t* dst = plane + layout.index(0, y);
     int x = 0;
     for (; x + int(N) <= layout.width; x += int(N)) {
@@ -667,7 +676,7 @@ void PrefilterFixed(const ChannelSource& in, const LinePlan& rows, const LinePla
     }
     for (; x < layout.width; ++x) dst[x] = detail::saturate_i16(detail::round_shift(src[x], sh));
   });
-  FillPadding(plane, layout, rows.mode);
+  FillPaddingColumns(plane, layout, rows.mode, y0, y1);
 }
 
 }  // namespace HWY_NAMESPACE
@@ -679,8 +688,8 @@ HWY_AFTER_NAMESPACE();
 namespace rt_resample {
 namespace engine {
 
-HWY_EXPORT(PrefilterF32);
-HWY_EXPORT(PrefilterFixed);
+HWY_EXPORT(PrefilterPieceF32);
+HWY_EXPORT(PrefilterPieceFixed);
 
 namespace {
 void check_plans(const LinePlan& rows, const LinePlan& cols, const PlaneLayout& layout) {
@@ -703,28 +712,69 @@ std::size_t prefilter_scratch_elements(const PlaneLayout& layout, const LinePlan
          std::size_t(rs.forward_rows + rs.fir_rows + cols.m + 1) * std::size_t(rs.stride(layout.width));
 }
 
+// Pieces of at least kPrefilterPieceRows rows (one piece below twice that): 2 at 1080p, 4 at 2160p.
+// Each piece after the first filters lead_rows more rows (14-30 for the sacht kernels: 1-3 % of a
+// 1080-row channel with 2 pieces; not measurable in rt-bench's one-thread prefilter times), and
+// two pieces per channel is what a 2-core machine needs for a gray frame; 4 threads share a
+// 1080p gray frame's prefilter 2 ways (smaller pieces would split it 4 ways at twice the lead).
+int prefilter_pieces(const LinePlan& cols) {
+  return std::max(1, std::min(64, cols.n / detail::kPrefilterPieceRows));
+}
+
+int prefilter_piece_row(const LinePlan& cols, int k) {
+  const int pieces = prefilter_pieces(cols);
+  if (k < 0 || k > pieces) throw std::invalid_argument("prefilter: piece " + std::to_string(k) + " of " + std::to_string(pieces));
+  // Equal pieces (threads sharing them finish together); each starts its own backward sweeps.
+  return int(int64_t(cols.n) * k / pieces);
+}
+
+void prefilter_piece_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                         const PlaneLayout& layout, int piece, float* plane, float* scratch) {
+  check_plans(rows, cols, layout);
+  const int y0 = prefilter_piece_row(cols, piece), y1 = prefilter_piece_row(cols, piece + 1);
+  HWY_DYNAMIC_DISPATCH(PrefilterPieceF32)(in, rows, cols, layout, y0, y1, plane, scratch);
+}
+
+void prefilter_piece_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                           const FixedFormat& q, const PlaneLayout& layout, int piece, int32_t* scratch,
+                           int16_t* plane) {
+  check_plans(rows, cols, layout);
+  check_fixed_source(in);
+  const int y0 = prefilter_piece_row(cols, piece), y1 = prefilter_piece_row(cols, piece + 1);
+  HWY_DYNAMIC_DISPATCH(PrefilterPieceFixed)(in, rows, cols, q, layout, y0, y1, scratch, plane);
+}
+
+void prefilter_finish_rows(float* plane, const PlaneLayout& layout, Border mode) {
+  detail::fill_padding_rows(plane, layout, mode == Border::kConstant ? Border::kHalfSymmetric : mode);
+}
+void prefilter_finish_rows(int16_t* plane, const PlaneLayout& layout, Border mode) {
+  detail::fill_padding_rows(plane, layout, mode == Border::kConstant ? Border::kHalfSymmetric : mode);
+}
+
 void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                    const PlaneLayout& layout, float* plane, float* scratch) {
-  check_plans(rows, cols, layout);
-  HWY_DYNAMIC_DISPATCH(PrefilterF32)(in, rows, cols, layout, plane, scratch);
+  for (int k = 0; k < prefilter_pieces(cols); ++k) prefilter_piece_f32(in, rows, cols, layout, k, plane, scratch);
+  prefilter_finish_rows(plane, layout, rows.mode);
 }
 
 void prefilter_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                      const FixedFormat& q, const PlaneLayout& layout, int32_t* scratch, int16_t* plane) {
-  check_plans(rows, cols, layout);
-  check_fixed_source(in);
-  HWY_DYNAMIC_DISPATCH(PrefilterFixed)(in, rows, cols, q, layout, scratch, plane);
+  for (int k = 0; k < prefilter_pieces(cols); ++k)
+    prefilter_piece_fixed(in, rows, cols, q, layout, k, scratch, plane);
+  prefilter_finish_rows(plane, layout, rows.mode);
 }
 
 namespace reference {
 
 namespace {
-// One line, in place, scalar: FIR, forward, backward. `band` > 0: the backward recursion in
-// sweeps of `band` samples, each started `settle` samples further on from zero (the streaming
-// kernel's order of work); 0: one exact sweep.
+// One line, in place, scalar: FIR, forward, backward. `streaming`: the streaming kernel's order
+// of work, in the pieces of prefilter_piece_row: per piece the forward recursion from zero
+// p.lead_rows before it (from the line's start for the first), then the backward recursion in
+// sweeps of kVerticalBand samples from the piece's start, each started p.settle_rows further on
+// from zero; otherwise one exact forward and one exact backward sweep.
 template <typename T, typename MulFn>
 void filter_line(const LinePlan& p, const T* fir, const T* lower, const T* upper, const T* inv,
-                 std::vector<T>& v, std::vector<T>& tmp, MulFn mul, int band, int settle) {
+                 std::vector<T>& v, std::vector<T>& tmp, MulFn mul, bool streaming) {
   const int n = p.n, m = p.m;
   if (!p.fir.empty()) {
     const int r = int(p.fir.size()) / 2;
@@ -736,21 +786,28 @@ void filter_line(const LinePlan& p, const T* fir, const T* lower, const T* upper
     }
   }
   if (m == 0) return;
-  for (int i = 1; i < n; ++i) {
-    for (int l = 1; l <= m && l <= i; ++l) v[i] = v[i] - mul(lower[i * m + l - 1], v[i - l]);
-  }
-  if (band <= 0) band = n;
+  const int pieces = streaming ? prefilter_pieces(p) : 1;
+  const int band = streaming ? detail::kVerticalBand : n, settle = streaming ? p.settle_rows : 0;
+  std::vector<T> f(static_cast<std::size_t>(n)), c(static_cast<std::size_t>(n));
   tmp.assign(std::size_t(n), T(0));
-  std::vector<T> c(static_cast<std::size_t>(n));
-  for (int i0 = 0; i0 < n; i0 += band) {
-    const int ib = std::min(n, i0 + band);
-    const int end = ib + settle >= n || band == n ? n : ib + settle;
-    for (int i = end - 1; i >= i0; --i) {
-      T s = mul(inv[i], v[i]);
-      for (int l = 1; l <= m && i + l < end; ++l) s = s - mul(upper[i * m + l - 1], c[i + l]);
-      c[i] = s;
+  for (int k = 0; k < pieces; ++k) {
+    const int p0 = streaming ? prefilter_piece_row(p, k) : 0, p1 = streaming ? prefilter_piece_row(p, k + 1) : n;
+    const int first = std::max(0, p0 - p.lead_rows);
+    const int last = p1 + settle >= n || band == n ? n : p1 + settle;  // the last sweep's end
+    for (int i = first; i < last; ++i) {
+      f[i] = v[i];
+      for (int l = 1; l <= m && l <= i - first; ++l) f[i] = f[i] - mul(lower[i * m + l - 1], f[i - l]);
     }
-    for (int i = i0; i < ib; ++i) tmp[i] = c[i];
+    for (int i0 = p0; i0 < p1; i0 += band) {
+      const int ib = std::min(p1, i0 + band);
+      const int end = ib + settle >= n || band == n ? n : ib + settle;
+      for (int i = end - 1; i >= i0; --i) {
+        T s = mul(inv[i], f[i]);
+        for (int l = 1; l <= m && i + l < end; ++l) s = s - mul(upper[i * m + l - 1], c[i + l]);
+        c[i] = s;
+      }
+      for (int i = i0; i < ib; ++i) tmp[i] = c[i];
+    }
   }
   v = tmp;
 }
@@ -767,14 +824,13 @@ void prefilter_plane(const ChannelSource& in, const LinePlan& rows, const LinePl
     } else {
       for (int x = 0; x < layout.width; ++x) v[x] = T(detail::read_sample(in, x, y)) * T(1 << shift);
     }
-    filter_line(rows, rc[0], rc[1], rc[2], rc[3], v, tmp, mul, 0, 0);
+    filter_line(rows, rc[0], rc[1], rc[2], rc[3], v, tmp, mul, false);
     for (int x = 0; x < layout.width; ++x) work[layout.index(x, y)] = v[x];
   }
   v.resize(layout.height);
   for (int x = 0; x < layout.width; ++x) {
     for (int y = 0; y < layout.height; ++y) v[y] = work[layout.index(x, y)];
-    filter_line(cols, cc[0], cc[1], cc[2], cc[3], v, tmp, mul, banded_columns ? detail::kVerticalBand : 0,
-                cols.settle_rows);
+    filter_line(cols, cc[0], cc[1], cc[2], cc[3], v, tmp, mul, banded_columns);
     for (int y = 0; y < layout.height; ++y) work[layout.index(x, y)] = v[y];
   }
 }

@@ -145,16 +145,47 @@ struct Resampler::Impl {
     return c;
   }
 
-  // Prefilter task t of `tasks` (one per pool thread): channels t, t + tasks, ... with scratch t,
-  // so no two running tasks share scratch.
-  void prefilter_task(int task, int tasks) {
-    for (int ch = task; ch < channels_total(); ch += tasks) prefilter_channel(ch, scratch[std::size_t(task)]);
+  // The grid of channel ch (channels numbered across the grids) and its index there.
+  Grid& grid_of(int ch, int& c) {
+    int gi = 0;
+    c = ch;
+    while (c >= int(grids[gi].places.size())) c -= int(grids[gi++].places.size());
+    return grids[gi];
   }
 
-  void prefilter_channel(int task, Scratch& s) {
-    int gi = 0, c = task;
-    while (c >= int(grids[gi].places.size())) c -= int(grids[gi++].places.size());
-    Grid& g = grids[gi];
+  // The prefilter's work items: the pieces of rows of every channel (prefilter_pieces, fixed by
+  // the channel's height, never by the thread count, so the planes are the same for any count).
+  int prefilter_items() {
+    int items = 0, c;
+    for (int ch = 0; ch < channels_total(); ++ch) items += prefilter_pieces(grid_of(ch, c).cols);
+    return items;
+  }
+
+  // Prefilter task t of `tasks` (one per pool thread): items t, t + tasks, ... with scratch t, so
+  // no two running tasks share scratch. One channel's pieces go to different tasks: a gray frame
+  // splits too.
+  void prefilter_task(int task, int tasks) {
+    int item = 0, c;
+    for (int ch = 0; ch < channels_total(); ++ch) {
+      const int pieces = prefilter_pieces(grid_of(ch, c).cols);
+      for (int k = 0; k < pieces; ++k, ++item)
+        if (item % tasks == task) prefilter_piece(ch, k, scratch[std::size_t(task)]);
+    }
+  }
+
+  // The padding rows above and below the image, after every piece: channels t, t + tasks, ...
+  void finish_task(int task, int tasks) {
+    int c;
+    for (int ch = task; ch < channels_total(); ch += tasks) {
+      Grid& g = grid_of(ch, c);
+      if (arithmetic == Arithmetic::kFloat) prefilter_finish_rows(g.planes_f[c].get(), g.layout, g.rows.mode);
+      else prefilter_finish_rows(g.planes_q[c].get(), g.layout, g.rows.mode);
+    }
+  }
+
+  void prefilter_piece(int ch, int piece, Scratch& s) {
+    int c;
+    Grid& g = grid_of(ch, c);
     const ChannelPlace& pl = g.places[c];
     ChannelSource src;
     src.bytes = sample_bytes(format);
@@ -168,9 +199,9 @@ struct Resampler::Impl {
       src.step = pl.step;
     }
     if (arithmetic == Arithmetic::kFloat) {
-      prefilter_f32(src, g.rows, g.cols, g.layout, g.planes_f[c].get(), s.f.get());
+      prefilter_piece_f32(src, g.rows, g.cols, g.layout, piece, g.planes_f[c].get(), s.f.get());
     } else {
-      prefilter_fixed(src, g.rows, g.cols, g.q, g.layout, s.i.get(), g.planes_q[c].get());
+      prefilter_piece_fixed(src, g.rows, g.cols, g.q, g.layout, piece, s.i.get(), g.planes_q[c].get());
     }
   }
 
@@ -436,10 +467,16 @@ void Resampler::process(const ConstFrameView& in, const FrameView& out) {
     auto* b = static_cast<BandCtx*>(c);
     b->impl->unpack_band(t, b->tasks);
   }, &ctx);
-  m.pool->run(std::min(channels, ctx.tasks), [](void* c, int t) {
+  BandCtx pieces{&m, std::min(m.prefilter_items(), ctx.tasks)};
+  m.pool->run(pieces.tasks, [](void* c, int t) {
     auto* b = static_cast<BandCtx*>(c);
-    b->impl->prefilter_task(t, std::min(b->impl->channels_total(), b->tasks));
-  }, &ctx);
+    b->impl->prefilter_task(t, b->tasks);
+  }, &pieces);
+  BandCtx finish{&m, std::min(channels, ctx.tasks)};
+  m.pool->run(finish.tasks, [](void* c, int t) {
+    auto* b = static_cast<BandCtx*>(c);
+    b->impl->finish_task(t, b->tasks);
+  }, &finish);
   const auto t1 = Clock::now();
   m.times.prefilter_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   const double c1 = thread_cpu_ms();

@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <cstdlib>
 #include <new>
@@ -263,6 +264,80 @@ TEST_CASE("float prefilter: SIMD equals its scalar definition and the double ref
         }
     }
   }
+}
+
+// The planes agree on every sample of the padded image (not the alignment slack after it).
+template <typename T>
+bool same_padded_plane(const std::vector<T>& a, const std::vector<T>& b, const PlaneLayout& L) {
+  for (int y = -L.pad; y < L.height + L.pad; ++y)
+    for (int x = -L.pad; x < L.width + L.pad; ++x)
+      if (std::memcmp(&a[L.index(x, y)], &b[L.index(x, y)], sizeof(T)) != 0) return false;
+  return true;
+}
+
+TEST_CASE("prefilter in pieces of rows: any order of pieces gives the whole call's plane, float near the exact solve, fixed equal to its definition") {
+  // 1100 and 1600 rows: two and three pieces (prefilter_pieces); the forward recursion of a
+  // piece starts lead_rows above it from zero, so the pieces must meet the exact solve there too.
+  const int w = 24;
+  for (int h : {1100, 1600}) {
+    const auto img = test_image(w, h, 1, 255, 7);
+    const auto bytes = to_u8(img);
+    for (const char* name : {"sacht-linear", "sacht-quadratic", "sacht-cubic", "bspline3", "omoms5"}) {
+      const KernelDef& k = kernel(name);
+      for (Border b : {Border::kHalfSymmetric, Border::kClamp}) {
+        CAPTURE(std::string(name));
+        CAPTURE(h);
+        const PlaneLayout L = plane_layout_for(w, h, k.support);
+        const LinePlan rows(k, w, b), cols(k, h, b);
+        const int pieces = prefilter_pieces(cols);
+        REQUIRE(pieces == h / 512);
+        CHECK(cols.lead_rows > 5);
+        CHECK(cols.lead_rows < 80);
+        CHECK(prefilter_piece_row(cols, 0) == 0);
+        CHECK(prefilter_piece_row(cols, pieces) == h);
+        const ChannelSource src{bytes.data(), w, 1, 1};
+        std::vector<float> whole(L.elements()), parts(L.elements(), -1.0f);
+        std::vector<float> scratch(prefilter_scratch_elements(L, cols));
+        prefilter_f32(src, rows, cols, L, whole.data(), scratch.data());
+        for (int piece = pieces - 1; piece >= 0; --piece)  // reversed: no piece relies on another
+          prefilter_piece_f32(src, rows, cols, L, piece, parts.data(), scratch.data());
+        prefilter_finish_rows(parts.data(), L, b);
+        REQUIRE(same_padded_plane(parts, whole, L));
+        std::vector<double> exact = img;
+        rr::prefilter(interleaved_view(exact.data(), w, h, 1), k, {b, 0.0});
+        double peak = 0, worst = 0;
+        for (double v : exact) peak = std::max(peak, std::fabs(v));
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) worst = std::max(worst, std::fabs(whole[L.index(x, y)] - exact[y * w + x]));
+        CHECK(worst <= 1e-5 * peak);
+        if (!fixed_point_accepted(k, rows, cols, 14)) continue;
+        const FixedFormat q = fixed_format_for(rows, cols, 14);
+        std::vector<int16_t> simd(L.elements()), ref(L.elements()), qparts(L.elements(), int16_t(-1));
+        std::vector<int32_t> iscratch(prefilter_scratch_elements(L, cols));
+        prefilter_fixed(src, rows, cols, q, L, iscratch.data(), simd.data());
+        er::prefilter_fixed(src, rows, cols, q, L, iscratch.data(), ref.data());
+        REQUIRE(simd == ref);
+        for (int piece = pieces - 1; piece >= 0; --piece)
+          prefilter_piece_fixed(src, rows, cols, q, L, piece, iscratch.data(), qparts.data());
+        prefilter_finish_rows(qparts.data(), L, b);
+        REQUIRE(same_padded_plane(qparts, simd, L));
+        double qworst = 0;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x)
+            qworst = std::max(qworst, std::fabs(simd[L.index(x, y)] / double(1 << q.coeff_bits) - exact[y * w + x]));
+        // As in the fixed-point test below, with 0.04 for the recursions: omoms5 (coeff_bits 1)
+        // reaches 0.034 on these taller images, in rows far from the pieces' starts (measured;
+        // 0.03 held on that test's 53 x 37 image).
+        CHECK(qworst <= 0.5 / (1 << q.coeff_bits) + 0.04);
+      }
+    }
+  }
+  const KernelDef& k = kernel("sacht-cubic");
+  const LinePlan cols(k, 1080, Border::kHalfSymmetric);
+  CHECK(prefilter_pieces(cols) == 2);
+  CHECK(prefilter_piece_row(cols, 1) == 540);
+  CHECK(prefilter_pieces(LinePlan(k, 1023, Border::kHalfSymmetric)) == 1);
+  CHECK_THROWS_AS(prefilter_piece_row(cols, 3), std::invalid_argument);
 }
 
 TEST_CASE("fixed-point prefilter: SIMD equals its scalar definition bit for bit, near the reference") {
@@ -660,6 +735,41 @@ TEST_CASE("Resampler: bit-identical output for 1 and 4 threads, and no allocatio
     CHECK(g_allocations.load() == 0);
     CHECK(out1 == out4);
     CHECK(r4.map_bytes_per_pixel() <= 8.0);
+  }
+}
+
+TEST_CASE("Resampler: a channel's prefilter split into pieces across threads, bit-identical for 1 to 4 threads") {
+  // 1100 rows: two prefilter pieces per channel, so two threads share a gray frame's prefilter.
+  const KernelDef& k = kernel("sacht-cubic");
+  const int w = 48, h = 1100;
+  for (PixelFormat f : {PixelFormat::kGray8, PixelFormat::kRgb24}) {
+    const int ch = f == PixelFormat::kGray8 ? 1 : 3;
+    const auto img = test_image(w, h, ch, 255, 33);
+    const std::vector<uint8_t> in(img.begin(), img.end());
+    const CoordMap map = warp_map(w, h, w, h, 3.0, 1.0);
+    for (Arithmetic a : {Arithmetic::kFixed, Arithmetic::kFloat}) {
+      CAPTURE(ch);
+      CAPTURE(int(a));
+      std::vector<uint8_t> want(in.size());
+      ResamplerOptions o;
+      o.arithmetic = a;
+      Resampler r1(k, f, w, h, map, o);
+      r1.process(interleaved_view<const uint8_t>(in.data(), w, h, ch), interleaved_view(want.data(), w, h, ch));
+      // Against the double reference, so that the pieces are checked for what they compute too.
+      const std::vector<double> samples(in.begin(), in.end());
+      const auto ref = reference_output(samples, w, h, ch, k, StaticMap(map, k.support, plane_layout_for(w, h, k.support), {}).quantized_positions(), {});
+      double worst = 0;
+      for (std::size_t i = 0; i < want.size(); ++i) worst = std::max(worst, std::fabs(want[i] - std::min(255.0, std::max(0.0, ref[i]))));
+      CHECK(worst <= 1.0);
+      for (int threads : {2, 3, 4}) {
+        CAPTURE(threads);
+        o.threads = threads;
+        Resampler rt(k, f, w, h, map, o);
+        std::vector<uint8_t> got(in.size());
+        rt.process(interleaved_view<const uint8_t>(in.data(), w, h, ch), interleaved_view(got.data(), w, h, ch));
+        CHECK(got == want);
+      }
+    }
   }
 }
 

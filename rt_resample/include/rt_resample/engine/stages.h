@@ -68,6 +68,9 @@ struct LinePlan {
   // prefilter starts each backward sweep this far below its band (from zero), so the truncated
   // sweep agrees with the exact one to that relative precision (exactly at the image's end).
   int settle_rows = 0;
+  // The same for the forward recursion: a prefilter piece (prefilter_piece_row) starts its forward
+  // recursion this many rows above its first row, from zero.
+  int lead_rows = 0;
 };
 
 // Q formats of the fixed-point path for 8-bit input (all chosen from the kernel's gains so that
@@ -99,6 +102,25 @@ void prefilter_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan
 // Fixed point: int32 scratch, the int16 result plane.
 void prefilter_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
                      const FixedFormat& q, const PlaneLayout& layout, int32_t* scratch, int16_t* plane);
+
+// The same in pieces of rows, so that threads can share one channel (Resampler does): piece k of
+// prefilter_pieces(cols) computes the plane's rows [prefilter_piece_row(cols, k),
+// prefilter_piece_row(cols, k + 1)) with their left and right margins, from the rows' horizontal
+// filter and a vertical forward recursion started cols.lead_rows above the piece from zero (the
+// backward one already starts settle_rows below each band); after every piece,
+// prefilter_finish_rows fills the rows above and below the image. The pieces depend on the
+// column plan only, never on a thread count, and prefilter_f32 / prefilter_fixed are exactly
+// these steps in order: the plane is the same however the pieces are shared out. Each running
+// piece needs its own scratch.
+int prefilter_pieces(const LinePlan& cols);
+int prefilter_piece_row(const LinePlan& cols, int k);  // k = 0 .. pieces; k = pieces gives n
+void prefilter_piece_f32(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                         const PlaneLayout& layout, int piece, float* plane, float* scratch);
+void prefilter_piece_fixed(const ChannelSource& in, const LinePlan& rows, const LinePlan& cols,
+                           const FixedFormat& q, const PlaneLayout& layout, int piece, int32_t* scratch,
+                           int16_t* plane);
+void prefilter_finish_rows(float* plane, const PlaneLayout& layout, Border mode);
+void prefilter_finish_rows(int16_t* plane, const PlaneLayout& layout, Border mode);
 
 // Per-kernel weight data for the gather: float pieces for Horner (float path) and the Q tables
 // (fixed path) built from KernelDef::weights_q (from the pieces when the kernel has none).
