@@ -435,6 +435,18 @@ HWY_INLINE V32 PairMulAdd(D32 d32, V32 a, V32 b, V32 acc) {
 
 int VectorLanes32() { return int(hn::Lanes(hn::ScalableTag<int32_t>())); }
 
+// The W single weights of every lane's phase as int32, w[t * N + lane], from the table of packed
+// pairs (GatherKernel::pair_q, ceil(W/2) entries per phase; idx = phase * ceil(W/2)): one gather
+// per pair, split by sign-extending shifts. The same values as GatherKernel::single_q.
+template <class D32>
+HWY_INLINE void SplitPairs(D32 d32, const int32_t* pairs, hn::Vec<D32> idx, int W, size_t N, int32_t* w) {
+  for (int kk = 0; 2 * kk < W; ++kk) {
+    const auto v = hn::GatherIndex(d32, pairs + kk, idx);
+    hn::Store(hn::ShiftRight<16>(hn::ShiftLeft<16>(v)), d32, w + 2 * kk * N);
+    if (2 * kk + 1 < W) hn::Store(hn::ShiftRight<16>(v), d32, w + (2 * kk + 1) * N);
+  }
+}
+
 // kW > 0: the kernel has kW taps (known at compile time, as for GatherRowF32T; the degree does not
 // matter here, the weights come from tables); kW == 0: any support, read at run time.
 //
@@ -483,11 +495,13 @@ void GatherRowFixedT(const int16_t* const* planes, int channels, const StaticMap
     const auto px = hn::And(p, hn::Set(d32, 255));
     const auto py = hn::ShiftRight<8>(p);
     const auto pxK = hn::Mul(px, hn::Set(d32, K));
-    const auto pyW = hn::Mul(py, hn::Set(d32, W));
-    for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, pyW), d32, wy + t * N);
+    // The weights of a phase come two at a time from the table of packed pairs: one 32-bit gather
+    // per pair of taps instead of one per tap (hardware gathers were most of what the fixed path
+    // spent beyond the float one, which computes its weights by Horner).
+    SplitPairs(d32, k.pair_q.data(), hn::Mul(py, hn::Set(d32, K)), W, N, wy);
     if (rc.tile_rows && n == int(N) && rc.tile_rows[chunk]) {
-      // Gather-free: single weights (x from the table of singles), window rows promoted to int32.
-      for (int t = 0; t < W; ++t) hn::Store(hn::GatherIndex(d32, k.single_q.data() + t, hn::Mul(px, hn::Set(d32, W))), d32, wxs + t * N);
+      // Gather-free: single weights, window rows promoted to int32.
+      SplitPairs(d32, k.pair_q.data(), pxK, W, N, wxs);
       int R;
       int32_t tb;
       hn::Vec<decltype(d32)> dx;
