@@ -555,6 +555,8 @@ def main():
         os.symlink(HWY_INCLUDE, link)
 
     root = SRC
+    if args.rev:  # resolved once: the branch may move while this runs
+        args.rev = run(["git", "-C", REPO, "rev-parse", "--verify", args.rev + "^{commit}"]).stdout.strip() or args.rev
     if args.rev:
         # The engine sources of a commit (git archive), not the work tree.
         r = subprocess.run(["git", "-C", REPO, "archive", "--format=tar", args.rev, "rt_resample"],
