@@ -92,30 +92,69 @@ struct OpenCvPeers {
 };
 
 #if QIWARP_HAVE_OPENCV
+// The OpenCV peer of a case: remap of the frame (gray, RGB, RGBA, gray16), or for the formats with
+// a chroma grid the same work on planes, untimed splitting aside: the luma plane with the map and
+// the chroma plane(s) with the chroma grid's map (engine::chroma_grid_map), U and V interleaved
+// (YUYV, NV12: one CV_8UC2 remap) or planar (I420: two CV_8UC1 remaps).
 OpenCvPeers time_opencv(PixelFormat f, const std::vector<uint8_t>& frame, int w, int h,
                         const CoordMap& map, int frames) {
   OpenCvPeers p;
   p.run = nullptr;
-  int type = 0;
+  struct Job {
+    explicit Job(cv::Mat s) : src(std::move(s)) {}
+    cv::Mat src, m1, m2, dst;
+  };
+  auto maps_of = [](const CoordMap& m, Job& j) {
+    cv::Mat mx(m.height, m.width, CV_32FC1), my(m.height, m.width, CV_32FC1);
+    for (int y = 0; y < m.height; ++y)
+      for (int x = 0; x < m.width; ++x) {
+        mx.at<float>(y, x) = float(m.x[std::size_t(y) * m.width + x]);
+        my.at<float>(y, x) = float(m.y[std::size_t(y) * m.width + x]);
+      }
+    cv::convertMaps(mx, my, j.m1, j.m2, CV_16SC2);
+  };
+  auto jobs = std::make_shared<std::vector<Job>>();
+  const uint8_t* data = frame.data();
+  const auto plane = [&](int rows, int cols, int type, const uint8_t* base, std::size_t stride) {
+    cv::Mat m(rows, cols, type);
+    for (int y = 0; y < rows; ++y) std::memcpy(m.ptr(y), base + std::size_t(y) * stride, m.cols * m.elemSize());
+    return m;
+  };
+  const CoordMap chroma = engine::chroma_grid_map(f, map);
   switch (f) {
-    case PixelFormat::kGray8: type = CV_8UC1; break;
+    case PixelFormat::kGray8: jobs->emplace_back(plane(h, w, CV_8UC1, data, w)); break;
     case PixelFormat::kRgb24:
-    case PixelFormat::kBgr24: type = CV_8UC3; break;
-    case PixelFormat::kRgba32: type = CV_8UC4; break;
-    case PixelFormat::kGray16: type = CV_16UC1; break;
-    default: return p;  // no OpenCV remap of YUYV / NV12 as such
-  }
-  cv::setNumThreads(1);
-  cv::Mat src(h, w, type, const_cast<uint8_t*>(frame.data()));
-  cv::Mat mx(map.height, map.width, CV_32FC1), my(map.height, map.width, CV_32FC1);
-  for (int j = 0; j < map.height; ++j)
-    for (int i = 0; i < map.width; ++i) {
-      mx.at<float>(j, i) = float(map.x[std::size_t(j) * map.width + i]);
-      my.at<float>(j, i) = float(map.y[std::size_t(j) * map.width + i]);
+    case PixelFormat::kBgr24: jobs->emplace_back(plane(h, w, CV_8UC3, data, 3 * std::size_t(w))); break;
+    case PixelFormat::kRgba32: jobs->emplace_back(plane(h, w, CV_8UC4, data, 4 * std::size_t(w))); break;
+    case PixelFormat::kGray16: jobs->emplace_back(plane(h, w, CV_16UC1, data, 2 * std::size_t(w))); break;
+    case PixelFormat::kYuyv: {
+      cv::Mat y(h, w, CV_8UC1), uv(h, w / 2, CV_8UC2);
+      for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+          const uint8_t* px = data + std::size_t(j) * 2 * w + 2 * i;
+          y.at<uint8_t>(j, i) = px[0];
+          uv.ptr<uint8_t>(j)[i] = px[1];  // U at even i, V at odd i: interleaved U,V at half width
+        }
+      jobs->emplace_back(y);
+      jobs->emplace_back(uv);
+      break;
     }
-  auto m1 = std::make_shared<cv::Mat>(), m2 = std::make_shared<cv::Mat>(), dst = std::make_shared<cv::Mat>();
-  cv::convertMaps(mx, my, *m1, *m2, CV_16SC2);
-  p.run = [src, m1, m2, dst](int interp) { cv::remap(src, *dst, *m1, *m2, interp, cv::BORDER_REFLECT); };
+    case PixelFormat::kNv12:
+      jobs->emplace_back(plane(h, w, CV_8UC1, data, w));
+      jobs->emplace_back(plane(h / 2, w / 2, CV_8UC2, data + std::size_t(w) * h, w));
+      break;
+    case PixelFormat::kI420:
+      jobs->emplace_back(plane(h, w, CV_8UC1, data, w));
+      jobs->emplace_back(plane(h / 2, w / 2, CV_8UC1, data + std::size_t(w) * h, w / 2));
+      jobs->emplace_back(plane(h / 2, w / 2, CV_8UC1, data + std::size_t(w) * h * 5 / 4, w / 2));
+      break;
+    default: return p;  // gray float: no peer
+  }
+  for (std::size_t i = 0; i < jobs->size(); ++i) maps_of(i == 0 ? map : chroma, (*jobs)[i]);
+  cv::setNumThreads(1);
+  p.run = [jobs](int interp) {
+    for (Job& j : *jobs) cv::remap(j.src, j.dst, j.m1, j.m2, interp, cv::BORDER_REFLECT);
+  };
   p.have = true;
   p.linear = time_median(frames, [&] { p.run(cv::INTER_LINEAR); });
   p.cubic = time_median(frames, [&] { p.run(cv::INTER_CUBIC); });

@@ -363,19 +363,16 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
       break;
     case PixelFormat::kYuyv:
       specs.push_back({in_width, in_height, map, {{0, 0, 2}}});
-      specs.push_back({in_width / 2, in_height, chroma_map(map, map.width / 2, map.height, 1, 0.0),
-                       {{0, 1, 4}, {0, 3, 4}}});
+      specs.push_back({in_width / 2, in_height, chroma_grid_map(format, map), {{0, 1, 4}, {0, 3, 4}}});
       break;
     case PixelFormat::kNv12:
       specs.push_back({in_width, in_height, map, {{0, 0, 1}}});
-      specs.push_back({in_width / 2, in_height / 2,
-                       chroma_map(map, map.width / 2, map.height / 2, 2, 0.5), {{1, 0, 2}, {1, 1, 2}}});
+      specs.push_back({in_width / 2, in_height / 2, chroma_grid_map(format, map), {{1, 0, 2}, {1, 1, 2}}});
       break;
     case PixelFormat::kI420:
       // NV12's chroma grid; U and V are two planar channels (no unpack, written row by row).
       specs.push_back({in_width, in_height, map, {{0, 0, 1}}});
-      specs.push_back({in_width / 2, in_height / 2,
-                       chroma_map(map, map.width / 2, map.height / 2, 2, 0.5), {{1, 0, 1}, {2, 0, 1}}});
+      specs.push_back({in_width / 2, in_height / 2, chroma_grid_map(format, map), {{1, 0, 1}, {2, 0, 1}}});
       break;
   }
   // Scratch for the vector width of the target dispatch selects now (the CPU's widest unless a
@@ -582,6 +579,15 @@ int Resampler::in_height() const { return impl_->in_h; }
 int Resampler::out_width() const { return impl_->out_w; }
 int Resampler::out_height() const { return impl_->out_h; }
 int Resampler::threads() const { return impl_->pool->threads(); }
+
+CoordMap chroma_grid_map(PixelFormat format, const CoordMap& luma) {
+  switch (format) {
+    case PixelFormat::kYuyv: return chroma_map(luma, luma.width / 2, luma.height, 1, 0.0);
+    case PixelFormat::kNv12:
+    case PixelFormat::kI420: return chroma_map(luma, luma.width / 2, luma.height / 2, 2, 0.5);
+    default: return luma;
+  }
+}
 const KernelDef& Resampler::kernel() const { return *impl_->kernel; }
 const StageTimes& Resampler::last_times() const { return impl_->times; }
 

@@ -95,5 +95,11 @@ class Resampler {
   std::unique_ptr<Impl> impl_;
 };
 
+// The map of a format's chroma grid as the Resampler builds it from the luma map: YUYV's at half
+// width, NV12's and I420's at half width and height with MPEG-2 siting (pixel_format.h); the luma
+// map itself for formats without a chroma grid. For callers doing the same work another way
+// (rt-bench's OpenCV peers remap the chroma plane with it).
+CoordMap chroma_grid_map(PixelFormat format, const CoordMap& luma);
+
 }  // namespace engine
 }  // namespace rt_resample
