@@ -4,15 +4,16 @@
     python3 bench/speed/tables.py bench/speed/results-epyc-avx512.jsonl
 
 Prints: the OpenCV peers per map and format, the undistortion table on the widest target, the
-per-target table (ms / ratio to the alternated peer), and the rotation table.
+per-target table (ms / ratio to the alternated peer), and the rotation table; for a run with
+--threads N, the wall time against one thread's (timed alternately in the same run). The allowed
+ratios are the run's own (`target_ratio`: rt-bench's targets when it ran).
 """
 import json
 import sys
 
-TARGET = {"sacht-linear": ("linear", "≤ 1.0"), "sacht-quadratic": ("linear", "≤ 1.2"),
-          "sacht-cubic": ("cubic", "≤ 0.4")}
 KERNELS = ["sacht-linear", "sacht-quadratic", "sacht-cubic"]
-FORMATS = ["gray8", "rgb24"]
+ALL_FORMATS = ["gray8", "rgb24", "bgr24", "rgba32", "yuyv", "nv12", "i420", "gray16"]
+FORMATS = ALL_FORMATS
 
 
 def load(path):
@@ -28,6 +29,8 @@ def main():
     if len(sys.argv) != 2:
         sys.exit("usage: tables.py RESULTS.jsonl")
     rows = load(sys.argv[1])
+    global FORMATS
+    FORMATS = [f for f in ALL_FORMATS if pick(rows, format=f)]
     targets = [t for t in ["AVX3", "AVX2", "SSE4", "SVE2", "SVE", "NEON"] if pick(rows, target=t)]
     if not targets:
         sys.exit("tables.py: no rows with a known target in " + sys.argv[1])
@@ -37,7 +40,7 @@ def main():
     for m in ["undistort", "rotate7"]:
         for f in FORMATS:
             r = pick(rows, map=m, format=f, target=best)
-            if r:
+            if r and "opencv_linear_ms_median" in r[0]:
                 r = r[0]
                 print(f"- {m} {f}: {r['opencv_linear_ms_median']:.2f} / {r['opencv_cubic_ms_median']:.2f} / "
                       f"{r['opencv_lanczos4_ms_median']:.2f}")
@@ -53,12 +56,14 @@ def main():
                     if not r:
                         continue
                     r = r[0]
-                    peer, allowed = TARGET[k]
+                    if "ratio" not in r:
+                        continue
+                    peer = r["target_peer"].replace("opencv_", "")
                     ratio = r["ratio"]
                     bold = f"**{ratio:.2f}**" if a == "float" else f"{ratio:.2f}"
                     print(f"| {f} | {k} | {a} | {r['ms_median']:.2f} | {r['prefilter_ms_median']:.2f} | "
                           f"{r['gather_ms_median']:.2f} | {r['mpix_per_s']:.0f} | {peer} "
-                          f"{r['target_peer_ms_median_alternated']:.2f} | {bold} | {allowed} | "
+                          f"{r['target_peer_ms_median_alternated']:.2f} | {bold} | ≤ {r['target_ratio']:.2f} | "
                           f"{'met' if r['meets_target'] else 'missed'} |")
 
     print(f"Undistortion map (the targets' case), {best}:\n")
@@ -73,7 +78,7 @@ def main():
                 cells = []
                 for t in targets:
                     r = pick(rows, map="undistort", format=f, kernel=k, arithmetic=a, target=t)
-                    cells.append(f"{r[0]['ms_median']:.2f} / {r[0]['ratio']:.2f}" if r else "")
+                    cells.append(f"{r[0]['ms_median']:.2f} / {r[0]['ratio']:.2f}" if r and "ratio" in r[0] else "")
                 print(f"| {f} | {k} | {a} | " + " | ".join(cells) + " |")
     print()
     print(f"Rotation (7°), {best}:\n")
@@ -81,6 +86,25 @@ def main():
     print()
     mem = sorted({(r["target"], round(r["map_bytes_per_pixel"], 2)) for r in pick(rows, map="undistort")})
     print("Map bytes per output pixel: " + ", ".join(f"{t} {b}" for t, b in mem))
+    threaded = [r for r in rows if "speedup_vs_1_thread" in r]
+    if threaded:
+        print()
+        print(f"Threads ({threaded[0]['threads']}, wall time, alternated with one thread in the same run), {best}:\n")
+        print("| map | format | kernel | arithmetic | 1 thread ms | threads ms | ratio | speedup | target | | bit-identical |")
+        print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+        for m in ["undistort", "rotate7"]:
+            for a in ["float", "fixed"]:
+                for f in FORMATS:
+                    for k in KERNELS:
+                        r = pick(threaded, map=m, format=f, kernel=k, arithmetic=a, target=best)
+                        if not r:
+                            continue
+                        r = r[0]
+                        one, many = r["one_thread_wall_ms_median_alternated"], r["threads_wall_ms_median_alternated"]
+                        print(f"| {m} | {f} | {k} | {a} | {one:.2f} | {many:.2f} | {many / one:.2f} | "
+                              f"{r['speedup_vs_1_thread']:.2f} | ≤ {r['threads_target_ratio']:.1f} | "
+                              f"{'met' if r['meets_threads_target'] else 'missed'} | "
+                              f"{'yes' if r['bit_identical_to_1_thread'] else 'NO'} |")
 
 
 if __name__ == "__main__":
