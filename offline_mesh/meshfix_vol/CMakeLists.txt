@@ -19,6 +19,7 @@ qiwarp_add_library(meshfix_vol
   src/rigid_register.cpp
   src/self_intersections.cpp
   src/shapes.cpp
+  src/smooth_flaps.cpp
   src/surface_queries.cpp
   src/tetgen_input.cpp
   src/tetrahedralize.cpp

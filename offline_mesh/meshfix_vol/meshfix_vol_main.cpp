@@ -146,10 +146,11 @@ int main(int argc, char** argv) {
       .flag("--repair",
             "repair the input first (off by default: the boundary is then exactly IN): weld duplicate vertices, "
             "drop degenerate and duplicate faces, fill holes up to --max-hole-edges, unfold folds of negative "
-            "winding number moving vertices at most --max-repair-displacement; the repaired surface is written "
-            "to <OUT stem>.repaired.off and is the output's boundary",
+            "winding number and smooth faces turned over their neighbours, moving vertices at most "
+            "--max-repair-displacement; the repaired surface is written to <OUT stem>.repaired.off and is the "
+            "output's boundary",
             &opt.repair)
-      .number("--max-repair-displacement", "X", "--repair: largest vertex move unfolding a fold, in mean edge lengths",
+      .number("--max-repair-displacement", "X", "--repair: largest vertex move unfolding a fold or smoothing a flap, in mean edge lengths",
               &opt.repair_options.unfold.max_displacement, Range::above(0))
       .integer("--max-hole-edges", "N", "--repair: largest hole filled, in boundary edges", &opt.repair_options.max_hole_edges,
                3, 100000000)

@@ -51,12 +51,14 @@ set_tests_properties(meshfix_vol_cli_tets PROPERTIES LABELS meshfix_vol
   PASS_REGULAR_EXPRESSION "tets, [0-9]+ vertices, 0 flipped")
 
 # Public closed meshes from the Debian package libcgal-demo (CGAL's data archive): the bull as
-# shipped (it self-intersects), the bull, cow and elephant decimated by the tests until they do.
+# shipped (it self-intersects), the bull, cow and elephant decimated by the tests until they do;
+# the elk as shipped (a fold and a flap, the repair_elk case below).
 set(_mf_tar /usr/share/doc/libcgal-dev/data.tar.gz)
 set(_mf_pkg ${CMAKE_CURRENT_BINARY_DIR}/cgal_data)
-if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/cow.off)
+if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/elk.off)
   file(MAKE_DIRECTORY ${_mf_pkg})
   execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf ${_mf_tar} data/meshes/elephant.off data/meshes/bull.off data/meshes/cow.off
+                          data/meshes/elk.off
                   WORKING_DIRECTORY ${_mf_pkg} RESULT_VARIABLE _mf_rc)
 endif()
 target_compile_definitions(meshfix_vol_pipeline_tests PRIVATE
@@ -109,7 +111,10 @@ set(_mf_repair_cases
   "big_hole|hole.off|refused|a hole of 4 edges|--max-hole-edges=3"
   "sphere|sphere.off|same|"
   "inside_out|inside_out.off|valid|(--repair reorients an inside-out component that lies inside no other)"
-  "bull750|bull750.off|valid|--repair would unfold 1 fold (")  # a real fold (decimated bull)
+  "bull750|bull750.off|valid|--repair would unfold 1 fold ("  # a real fold (decimated bull)
+  # CGAL's elk as shipped: a fold, and a flap (face 2611) that makes its 3 intersecting pairs;
+  # Ω used to stall at s = 0.857 for the whole budget, now the repaired elk maps directly.
+  "elk|${_mf_pkg}/data/meshes/elk.off|valid|--repair would unfold 1 fold (")
 foreach(_case ${_mf_repair_cases})
   string(REPLACE "|" ";" _f "${_case}")
   list(GET _f 0 _name)
@@ -122,11 +127,14 @@ foreach(_case ${_mf_repair_cases})
     list(GET _f 4 _extra)
   endif()
   set(_moved "")  # the fold's vertices move: --check against IN names the displacement
-  if(_name MATCHES "fold|bull750")
+  if(_name MATCHES "fold|bull750|elk")
     set(_moved -DMOVED=1)
   endif()
+  if(NOT IS_ABSOLUTE "${_in}")
+    set(_in ${_mf_data}/${_in})
+  endif()
   add_test(NAME meshfix_vol_cli_repair_${_name}
-    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> -DIN=${_mf_data}/${_in}
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> -DIN=${_in}
             -DOUT=${_mf_data}/repair_${_name}.mesh -DEXPECT=${_expect} "-DEXPECT_MESSAGE=${_msg}" "-DEXTRA_ARGS=${_extra}"
             ${_moved} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_repair.cmake)
   set_tests_properties(meshfix_vol_cli_repair_${_name} PROPERTIES

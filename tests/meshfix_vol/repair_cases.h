@@ -34,6 +34,27 @@ inline int poked_pancake(double poke, Eigen::MatrixXd& V, Eigen::MatrixXi& F, do
   return tip;
 }
 
+// The pancake with one vertex of its top sheet moved `shift` mean edges sideways (+x) and `dz`
+// mean edges above the top sheet there (dz < 0: below it, inside): the faces of its umbrella on
+// the +x side turn over their outer neighbours, one of them folded back along two edges (a
+// flap, smooth_flaps.h). With shift 1.2, dz -0.05: valid input (no intersecting pair, no
+// negative winding) with one flap. Returns the moved vertex.
+inline int flapped_pancake(double shift, double dz, Eigen::MatrixXd& V, Eigen::MatrixXi& F, double c = 0.15) {
+  meshfix_vol::pulled_through_sphere(0.0, 12, 16, V, F);
+  V.col(2) *= c;
+  const double h = meshfix_vol::mean_edge_length(V, F);
+  int tip = -1;  // the top vertex closest to (0.45, 0.1), as poked_pancake's
+  double best = 1e300;
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    if (V(i, 2) <= 0.05 * c) continue;
+    const double d = std::hypot(V(i, 0) - 0.45, V(i, 1) - 0.1);
+    if (d < best) best = d, tip = static_cast<int>(i);
+  }
+  const double x = V(tip, 0) + shift * h, y = V(tip, 1);
+  V.row(tip) << x, y, c * std::sqrt(std::max(0.0, 1 - x * x - y * y)) + dz * h;
+  return tip;
+}
+
 // The genus-1 version of the pancake (issue #16: a model with a handle whose fold is repaired must
 // map): a torus of radii 1 and 0.25 around the z axis, flattened to half its height, with the top
 // vertex of its tube at angle 0.26 around the axis pushed down through the bottom sheet, `poke`

@@ -17,6 +17,7 @@
 #include "meshfix_vol/repair_surface.h"
 #include "meshfix_vol/self_intersections.h"
 #include "meshfix_vol/shapes.h"
+#include "meshfix_vol/smooth_flaps.h"
 #include "meshfix_vol/unfold_folds.h"
 #include "meshfix_vol/weld_vertices.h"
 #include "repair_cases.h"
@@ -173,6 +174,51 @@ TEST_CASE("a degenerate face is dropped or flipped only where the surface stays 
   CHECK_NOTHROW(check_input(RV, RF));
 }
 
+// #16: CGAL's elk has a face folded back over its neighbours (edges turned 179, 179, 165
+// degrees) that makes all its intersecting pairs; the reverse flow unfolds it and Ω stalled
+// folding it back (the CLI case repair_elk maps the elk itself). Here a generated flap.
+TEST_CASE("a face turned over its neighbours: found, smoothed away within the bound, left alone without an intersection") {
+  Eigen::MatrixXd V, UV, RV;
+  Eigen::MatrixXi F, RF;
+  const int tip = meshfix_vol_test::flapped_pancake(1.2, -0.05, V, F);
+  const double h = mean_edge_length(V, F);
+  const std::vector<int> flaps = flap_faces(V, F);
+  REQUIRE(flaps.size() == 1);
+  CHECK((F(flaps[0], 0) == tip || F(flaps[0], 1) == tip || F(flaps[0], 2) == tip));  // a face of the moved vertex
+  // Valid input as it is: no intersecting pair, no negative winding; --repair leaves it bit for
+  // bit (an intersection-free flap is meshed as it is) and says so.
+  CHECK(SelfIntersections(F).intersecting_pairs(V).empty());
+  CHECK(check_input(V, F).min_winding == 0);
+  const RepairReport r = repair_surface(V, F, RepairOptions{}, RV, RF);
+  CHECK_FALSE(r.changed);
+  CHECK(same_bits(RV, V));
+  REQUIRE(r.steps.back().name == "flaps");
+  CHECK(r.steps.back().count == 0);
+  CHECK(r.steps.back().note.find("1 flap without an intersecting pair around it left as it is") != std::string::npos);
+  // The smoothing itself (as for a flap next to an intersection): no flap left, the flap's three
+  // vertices moved within the bound, every other vertex bit-identical, still valid.
+  FlapOptions o;
+  o.only_intersecting = false;
+  const RepairStepReport rep = smooth_flaps(V, F, o, UV);
+  CHECK(rep.count == 1);
+  CHECK(rep.vertices_moved == 3);
+  CHECK(rep.max_displacement <= 1.0 * h);
+  CHECK(rep.max_displacement > 0.1 * h);
+  CHECK(flap_faces(UV, F).empty());
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const bool of_flap = F(flaps[0], 0) == i || F(flaps[0], 1) == i || F(flaps[0], 2) == i;
+    if (!of_flap) CHECK(same_bits(UV.row(i), V.row(i)));
+  }
+  CHECK(SelfIntersections(F).intersecting_pairs(UV).empty());
+  CHECK(check_input(UV, F).min_winding == 0);
+  // A bound too small to clear it: left, and named.
+  o.max_displacement = 0.05;
+  const RepairStepReport tight = smooth_flaps(V, F, o, UV);
+  CHECK(tight.count == 0);
+  CHECK(same_bits(UV, V));
+  CHECK(tight.note.find("left as they are: face " + std::to_string(flaps[0])) != std::string::npos);
+}
+
 TEST_CASE("a mesh that needs no repair is left bit for bit") {
   Eigen::MatrixXd V, RV;
   Eigen::MatrixXi F, RF;
@@ -199,7 +245,7 @@ TEST_CASE("an inside-out component is reoriented before the fold step; a cavity 
   CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("it is inside-out; flip its faces"), NegativeWindingInput);
   CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("--repair reorients"), NegativeWindingInput);
   const RepairReport r = repair_surface(V, G, RepairOptions{}, RV, RF);
-  REQUIRE(r.steps.size() == 5);
+  REQUIRE(r.steps.size() == 6);  // weld, degenerate_faces, holes, orientation, folds, flaps
   CHECK(r.steps[3].name == "orientation");
   CHECK(r.steps[3].count == 1);
   CHECK(r.steps[3].faces_flipped == F.rows());

@@ -48,14 +48,18 @@ RepairReport repair_surface(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, 
   // The other rules first (the unfolding needs a closed manifold without degenerate faces), with
   // the winding survey that tells whether there is a fold at all.
   if (check_input(A, RF, /*allow_negative_winding=*/true).min_winding < 0) {
-    record(unfold_folds(A, RF, o.unfold, RV, &r.folds));
+    record(unfold_folds(A, RF, o.unfold, B, &r.folds));
   } else {
-    RV = A;
+    B = A;
     RepairStepReport none;
     none.name = "folds";
     none.note = "no fold";
     record(none);
   }
+  // Faces turned over their neighbours: valid input, but Ω cannot fold them back (smooth_flaps.h).
+  FlapOptions flaps = o.flaps;
+  flaps.max_displacement = o.unfold.max_displacement;  // one bound: --max-repair-displacement
+  record(smooth_flaps(B, RF, flaps, RV));
   r.vertices = static_cast<int>(RV.rows());
   r.faces = static_cast<int>(RF.rows());
   // Bit for bit: a step that had nothing to do hands its input on unchanged.

@@ -9,6 +9,7 @@
 #include "meshfix_vol/check_input.h"
 #include "meshfix_vol/mean_edge_length.h"
 #include "meshfix_vol/self_intersections.h"
+#include "umbrella_step.h"
 
 namespace meshfix_vol {
 namespace {
@@ -138,16 +139,9 @@ RepairStepReport unfold_folds(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
       };
       take();
       for (int it = 1; it <= o.max_increments; ++it) {
-        Eigen::MatrixXd Z = Y;
-        double moved = 0, disp = 0;
-        for (int v : S) {
-          Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
-          for (int w : nbrs[static_cast<size_t>(v)]) c += Y.row(w);
-          c /= static_cast<double>(nbrs[static_cast<size_t>(v)].size());
-          Z.row(v) = Y.row(v) + o.step * (c - Y.row(v));
-          moved = std::max(moved, (Z.row(v) - Y.row(v)).norm());
-          disp = std::max(disp, (Z.row(v) - V.row(v)).norm());
-        }
+        Eigen::MatrixXd Z;
+        double moved = 0;
+        const double disp = detail::umbrella_step(Y, S, nbrs, o.step, V, Z, &moved);
         if (disp > limit || moved < 1e-9 * mean_edge) break;
         Y = std::move(Z);
         reached = std::max(reached, disp);

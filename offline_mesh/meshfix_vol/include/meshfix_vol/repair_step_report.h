@@ -6,9 +6,9 @@
 namespace meshfix_vol {
 
 struct RepairStepReport {
-  std::string name;            // "weld", "degenerate_faces", "holes", "orientation", "folds"
+  std::string name;            // "weld", "degenerate_faces", "holes", "orientation", "folds", "flaps"
   int count = 0;               // what the step repaired: vertices welded, faces dropped or flipped,
-                               // holes filled, components reoriented, folds unfolded
+                               // holes filled, components reoriented, folds unfolded, flaps smoothed
   int vertices_moved = 0;      // vertices whose position changed (welded ones: onto their partner)
   int vertices_removed = 0, vertices_added = 0;
   int faces_removed = 0, faces_added = 0;

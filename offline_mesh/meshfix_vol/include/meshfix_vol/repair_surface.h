@@ -1,5 +1,6 @@
-// meshfix-vol --repair: the smallest change that makes a triangle mesh meshable, in five steps
-// (weld_vertices, remove_degenerate_faces, fill_holes, reorient_components, unfold_folds), each reported.
+// meshfix-vol --repair: the smallest change that makes a triangle mesh meshable, in six steps
+// (weld_vertices, remove_degenerate_faces, fill_holes, reorient_components, unfold_folds,
+// smooth_flaps), each reported.
 #pragma once
 
 #include <Eigen/Core>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "meshfix_vol/repair_step_report.h"
+#include "meshfix_vol/smooth_flaps.h"
 #include "meshfix_vol/unfold_folds.h"
 
 namespace meshfix_vol {
@@ -16,10 +18,11 @@ struct RepairOptions {
   double weld_tolerance = 1e-3;  // in mean edge lengths
   int max_hole_edges = 100;      // larger holes are refused
   UnfoldOptions unfold;          // unfold.max_displacement: --max-repair-displacement
+  FlapOptions flaps;             // its max_displacement is unfold.max_displacement's (one bound)
 };
 
 struct RepairReport {
-  std::vector<RepairStepReport> steps;  // weld, degenerate_faces, holes, orientation, folds (in that order)
+  std::vector<RepairStepReport> steps;  // weld, degenerate_faces, holes, orientation, folds, flaps (in that order)
   std::vector<FoldRepair> folds;        // per fold (unfold_folds)
   double mean_edge = 0, bbox_diagonal = 0;  // of the input: the units of the displacements
   int input_vertices = 0, input_faces = 0, vertices = 0, faces = 0;
@@ -27,7 +30,7 @@ struct RepairReport {
   std::string refused;   // why a step refused (the steps before it are in `steps`), "" = not refused
 };
 
-// Runs the five steps on (V, F) into (RV, RF). Throws InvalidInput (from a step) when a repair
+// Runs the six steps on (V, F) into (RV, RF). Throws InvalidInput (from a step) when a repair
 // is refused: a hole above the bound, a fold that needs more than the displacement bound, a
 // surface the steps cannot make manifold. step_done(report) after each step.
 RepairReport repair_surface(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const RepairOptions& options,
