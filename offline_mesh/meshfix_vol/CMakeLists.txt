@@ -3,6 +3,7 @@
 # fill_holes.cpp, self_intersections.cpp, surface_queries.cpp) to hold CI compile time down.
 # CGAL and tetgen::tetgen: found by offline_mesh/CMakeLists.txt.
 qiwarp_add_library(meshfix_vol
+  src/advance_towards_input.cpp
   src/check_input.cpp
   src/cmcf_flow.cpp
   src/cotmatrix.cpp

@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
   meshfix_vol_map::MapToInputOptions map_opt;
   std::string in, out, report_path, stop_after;
   PipelineOptions opt;
-  bool binary = false, quiet = false, overwrite = false;
+  bool binary = false, quiet = false, overwrite = false, no_advance = false;
   long long max_elements = kDefaultMaxElements;
   cli::Parser p("meshfix-vol",
                 "meshfix-vol IN -o OUT [--report R.json] [--keep-intermediate DIR]\n"
@@ -156,6 +156,10 @@ int main(int argc, char** argv) {
                3, 100000000)
       .number("--weld-tolerance", "X", "--repair: vertices closer than X mean edge lengths are welded",
               &opt.repair_options.weld_tolerance, Range::at_least(0))
+      .flag("--no-advance",
+            "start the map from the reverse flow's U_0, as the thesis does (by default from U_0 moved towards "
+            "IN away from its intersections as far as it stays intersection-free: the advance stage)",
+            &no_advance)
       .flag("--allow-negative-winding",
             "report faces bounding negative winding regions instead of rejecting (for inputs with known tiny "
             "fold-overs; such regions cannot be meshed)",
@@ -196,6 +200,7 @@ int main(int argc, char** argv) {
       .flag("-q,--quiet", "no progress bar", &quiet)
       .epilog("exit status: 0 success, 1 invalid input or failure (no valid map: OUT.invalid.<ext>), 2 usage error.");
   if (auto rc = p.parse(argc, argv)) return *rc;
+  opt.advance = !no_advance;
   if (in.empty()) return usage_error("no input file");
   if (out.empty()) return usage_error("no output file (-o OUT)");
   const bool omega = stop_after.empty();

@@ -29,6 +29,7 @@ add_test(NAME meshfix_vol_cli_omega_budget_exhausted
   COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol>
           -DIN=${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj
           -DOUT=${_mf_data}/budget.mesh -DREPORT=${_mf_data}/budget.json -DOMEGA_SECONDS=1e-9
+          -DEXTRA_ARGS=--no-advance  # from Ψ's U_0 the coil needs the homotopy (advanced: maps at once)
           -DEXPECT=invalid -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.cmake)
 set_tests_properties(meshfix_vol_cli_end_to_end meshfix_vol_cli_omega_budget_exhausted PROPERTIES
   LABELS meshfix_vol)
@@ -52,17 +53,27 @@ set_tests_properties(meshfix_vol_cli_tets PROPERTIES LABELS meshfix_vol
 
 # Public closed meshes from the Debian package libcgal-demo (CGAL's data archive): the bull as
 # shipped (it self-intersects), the bull, cow and elephant decimated by the tests until they do;
-# the elk as shipped (a fold and a flap, the repair_elk case below).
+# the elk as shipped (a fold and a flap, the repair_elk case below); the camel as shipped (below).
 set(_mf_tar /usr/share/doc/libcgal-dev/data.tar.gz)
 set(_mf_pkg ${CMAKE_CURRENT_BINARY_DIR}/cgal_data)
-if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/elk.off)
+if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/camel.off)
   file(MAKE_DIRECTORY ${_mf_pkg})
   execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf ${_mf_tar} data/meshes/elephant.off data/meshes/bull.off data/meshes/cow.off
-                          data/meshes/elk.off
+                          data/meshes/elk.off data/meshes/camel.off
                   WORKING_DIRECTORY ${_mf_pkg} RESULT_VARIABLE _mf_rc)
 endif()
 target_compile_definitions(meshfix_vol_pipeline_tests PRIVATE
   MESHFIX_PACKAGED_MESHES="${_mf_pkg}/data/meshes")
+
+# CGAL's camel as shipped (19,536 faces, 20 intersecting pairs, valid input): from Ψ's U_0 the
+# map stalled at s = 0.58 for the whole budget (issue #16: the homotopy carried every boundary
+# vertex from U_0, which Ψ leaves short of the input everywhere); from the advance stage's start
+# it maps (advance_towards_input.h).
+add_test(NAME meshfix_vol_cli_camel
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> -DIN=${_mf_pkg}/data/meshes/camel.off
+          -DOUT=${_mf_data}/camel.mesh -DREPORT=${_mf_data}/camel.json -DEXPECT=valid
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.cmake)
+set_tests_properties(meshfix_vol_cli_camel PROPERTIES LABELS meshfix_vol TIMEOUT 900)
 
 # The tool on decimated public meshes (the suite's decimation, written by meshfix-vol-decimate):
 # the cow decimated to 1000 faces is valid self-intersecting input and maps end to end; the bull

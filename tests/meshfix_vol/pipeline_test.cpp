@@ -10,10 +10,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "solid_angle_winding.h"
+#include "meshfix_vol/advance_towards_input.h"
 #include "meshfix_vol/check_input.h"
 #include "meshfix_vol/mesh_io.h"
 #include "meshfix_vol/pipeline.h"
@@ -79,7 +81,29 @@ void run_and_check(const std::string& name, const Eigen::MatrixXd& V, const Eige
                 << "\n  Hausdorff to V_0: U_0 " << r.hausdorff_u0 << ", V_t* " << r.hausdorff_vtstar
                 << " (bbox diagonal " << r.bbox_diagonal << ")");
   CHECK(r.intersecting_pairs > 0);
+  // s.U0 is the map's start after the advance stage: intersection-free by the independent count
+  // too; where the weight is 0 (next to the input's intersections) it is Ψ's U_0 bit for bit, where
+  // it is 1 Ψ's U_0 moved the fraction advance_s of the way to V_0, and it is no farther from V_0.
   CHECK(brute_force_intersections(s.U0, F) == 0);
+  const Eigen::MatrixXd U_psi = s.normalization.invert(s.reverse.U0);
+  const Eigen::VectorXd W = advance_weights(V, F, SelfIntersections(F));
+  CHECK(r.advance_s >= 0);
+  CHECK(r.advance_s <= 1);
+  int zero = 0, one = 0;
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    if (W(i) == 0) {
+      ++zero;
+      CHECK(std::memcmp(s.U0.row(i).eval().data(), U_psi.row(i).eval().data(), 3 * sizeof(double)) == 0);
+    } else if (W(i) == 1) {
+      ++one;
+      const Eigen::RowVector3d want = U_psi.row(i) + r.advance_s * (V.row(i) - U_psi.row(i));
+      CHECK((s.U0.row(i) - want).norm() <= 1e-12 * r.bbox_diagonal);
+    }
+  }
+  CHECK(zero > 0);
+  CHECK(r.hausdorff_start <= r.hausdorff_u0 * (1 + 1e-12));
+  MESSAGE("  advance: s = " << r.advance_s << " (" << one << " vertices at weight 1, " << zero
+                            << " at 0); Hausdorff to V_0 " << r.hausdorff_u0 << " -> " << r.hausdorff_start);
   // Reverse flow restores the intrinsic shape; V_t* alone is far worse.
   CHECK(r.area_log_ratio_median <= 0.02);
   CHECK(r.area_log_ratio_p99 <= 0.25);

@@ -65,7 +65,7 @@ bool numeric_column(const std::string& header) {
 }  // namespace
 
 std::vector<std::string> batch_stage_columns(const std::vector<BatchRow>& rows) {
-  std::vector<std::string> order = {"repair", "check", "phi", "psi", "measure", "tets", "omega"}, seen;
+  std::vector<std::string> order = {"repair", "check", "phi", "psi", "measure", "advance", "tets", "omega"}, seen;
   for (const BatchRow& r : rows)
     for (const auto& st : r.stage_seconds)
       if (std::find(seen.begin(), seen.end(), st.first) == seen.end()) seen.push_back(st.first);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "meshfix_vol/advance_towards_input.h"
 #include "meshfix_vol/massmatrix.h"
 #include "meshfix_vol/mean_edge_length.h"
 #include "meshfix_vol/mesh_io.h"
@@ -206,6 +207,26 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
            s.report.hausdorff_u0 = hausdorff_distance(s.U0, s.F, s.V0, s.F);
            s.report.hausdorff_vtstar = hausdorff_distance(s.normalization.invert(s.flow.states.back()), s.F, s.V0, s.F);
          }});
+  p.add({"advance", [options](PipelineState& s, const ProgressFn&) {
+           // Nothing to advance when the input was intersection-free (U_0 is the input).
+           s.report.advance_s = s.flow.states.size() == 1 ? 1 : 0;
+           s.report.hausdorff_start = s.report.hausdorff_u0;
+           if (!options.advance || s.flow.states.size() == 1) return;
+           AdvanceOptions ao;
+           ao.margin = options.margin_edge_fraction * mean_edge_length(s.V0, s.F);
+           AdvanceResult a = advance_towards_input(s.U0, s.V0, s.F, *s.detector,
+                                                   advance_weights(s.V0, s.F, *s.detector), ao);
+           s.report.advance_s = a.s;
+           s.report.advance_tests = a.tests;
+           if (a.s > 0) {
+             s.U0 = std::move(a.U);
+             s.report.hausdorff_start = hausdorff_distance(s.U0, s.F, s.V0, s.F);
+           }
+           if (!options.keep_intermediate.empty()) {
+             std::filesystem::create_directories(options.keep_intermediate);
+             write_mesh(intermediate_path(options, "start.obj"), s.U0, s.F);
+           }
+         }});
   if (last == "surface") return p;
   p.add({"tets", [options](PipelineState& s, const ProgressFn&) {
            tetrahedralize(s.U0, s.F, options.tets, s.TV, s.TT);
@@ -282,6 +303,9 @@ std::string report_json(const PipelineReport& r) {
   s << "  \"area_log_ratio_median\": " << num(r.area_log_ratio_median) << ",\n";
   s << "  \"area_log_ratio_p99\": " << num(r.area_log_ratio_p99) << ",\n";
   s << "  \"hausdorff_u0\": " << num(r.hausdorff_u0) << ",\n";
+  s << "  \"advance_s\": " << num(r.advance_s) << ",\n";
+  s << "  \"advance_tests\": " << r.advance_tests << ",\n";
+  s << "  \"hausdorff_start\": " << num(r.hausdorff_start) << ",\n";
   s << "  \"hausdorff_vtstar\": " << num(r.hausdorff_vtstar) << ",\n";
   s << "  \"flipped\": " << r.flipped << ",\n";
   s << "  \"vertices\": " << r.input.vertices << ",\n";

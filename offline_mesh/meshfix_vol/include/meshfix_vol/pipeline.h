@@ -36,6 +36,9 @@ struct PipelineOptions {
   // repair would do (a dry run of unfold_folds with repair_options.unfold).
   bool repair = false;
   RepairOptions repair_options;
+  // Start the map from U_0 moved towards the input away from its intersections while it stays
+  // intersection-free (advance_towards_input.h); false: from Ψ's U_0 as the thesis does.
+  bool advance = true;
   std::function<void(const std::string&)> repair_log;  // one line per repair step, when set
 };
 
@@ -64,6 +67,10 @@ struct PipelineReport {
   long long arap_iterations = 0;
   int registrations_dropped = 0;
   double margin = 0, min_separation_u0 = 0;       // input units
+  // The advance stage (advance_towards_input.h): the map starts from B(s) = U_0 + s W (V_0 - U_0),
+  // the surfaces it tested, and the Hausdorff distance of that start to V_0 (input units).
+  double advance_s = 0, hausdorff_start = 0;
+  int advance_tests = 0;
   std::vector<std::pair<std::string, double>> stage_seconds;
   // The run's outcome, filled by the tool (meshfix-vol writes a report for every run):
   // status "valid" | "written" (--stop-after) | "no_valid_map" | "invalid_input" | "unreadable" |
@@ -87,7 +94,7 @@ struct PipelineState {
   std::unique_ptr<SelfIntersections> detector;
   CmcfResult flow;
   ReverseFlowResult reverse;
-  Eigen::MatrixXd U0;  // reverse flow result, input units
+  Eigen::MatrixXd U0;  // reverse flow result, input units; after the advance stage, the map's start
   Eigen::MatrixXd TV;  // tet mesh of U0: rows 0..#V0-1 are U0
   Eigen::MatrixXi TT;
   PipelineReport report;
