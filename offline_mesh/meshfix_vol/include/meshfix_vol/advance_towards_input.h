@@ -19,8 +19,11 @@
 //   - keeps every triangle's area at least min_area_ratio of the smaller of its areas at U_0 and
 //     V_0, its normal within 90 degrees of U_0's (TetGen meshes a surface no worse shaped than
 //     the ends; the weights' slope or a far-turning face would otherwise collapse triangles).
-// B(0) = U_0 qualifies; camel advances to s = 0.64 (U_0's Hausdorff distance to V_0 0.030 ->
-// 0.017) and maps in 5 s.
+// B(0) = U_0 qualifies; camel advances to s = 1 (the Hausdorff distance to V_0 0.030 -> 0.017,
+// what is left being next to the intersections) and maps in 4.3 s. The ramp of W (4 to 16 hops)
+// was chosen on the bull and the camel: 2 to 8 hops made the bull's Ω 27 steps and a refinement
+// instead of 6 (11 s against 3.6 s, min dihedral 1.9 against 2.2 degrees), 6 to 24 the camel's 23
+// steps instead of 6.
 #pragma once
 
 #include <Eigen/Core>
@@ -51,6 +54,6 @@ AdvanceResult advance_towards_input(const Eigen::MatrixXd& U0, const Eigen::Matr
 // Per-vertex weights: 0 within `inner` edge hops of a vertex of a face in an intersecting pair
 // of V0, rising linearly to 1 at `outer` hops and beyond (1 everywhere when none intersect).
 Eigen::VectorXd advance_weights(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& F, const SelfIntersections& detector,
-                                int inner = 2, int outer = 8);
+                                int inner = 4, int outer = 16);
 
 }  // namespace meshfix_vol
