@@ -169,15 +169,7 @@ RepairStepReport smooth_flaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
     ++done;
     out << ": " << S.size() << " vertices";
   }
-  double sum = 0;
-  for (Eigen::Index i = 0; i < V.rows(); ++i) {
-    const double d = (UV.row(i) - V.row(i)).norm();
-    if (d == 0) continue;
-    ++report.vertices_moved;
-    sum += d;
-    report.max_displacement = std::max(report.max_displacement, d);
-  }
-  report.mean_displacement = report.vertices_moved ? sum / report.vertices_moved : 0;
+  record_displacements(V, UV, report);
   report.count = done;
   std::string note = smoothed.str();
   if (left.tellp() > 0) note += (note.empty() ? "" : "; ") + std::string("left as they are: ") + left.str();

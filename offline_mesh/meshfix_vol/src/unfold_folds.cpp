@@ -221,15 +221,7 @@ RepairStepReport unfold_folds(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
   if (after.min_winding < 0)
     throw InvalidInput("--repair: after unfolding " + std::to_string(survey.folds.size()) +
                        " folds the surface still encloses negative winding (" + describe_folds(after.folds) + ")");
-  double sum = 0;
-  for (Eigen::Index i = 0; i < V.rows(); ++i) {
-    const double d = (UV.row(i) - V.row(i)).norm();
-    if (d == 0) continue;
-    ++report.vertices_moved;
-    sum += d;
-    report.max_displacement = std::max(report.max_displacement, d);
-  }
-  report.mean_displacement = report.vertices_moved ? sum / report.vertices_moved : 0;
+  record_displacements(V, UV, report);
   report.count = static_cast<int>(survey.folds.size());
   report.note = note.str();
   return report;

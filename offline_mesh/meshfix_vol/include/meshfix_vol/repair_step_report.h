@@ -1,6 +1,8 @@
 // What one step of the surface repair (meshfix-vol --repair) changed.
 #pragma once
 
+#include <Eigen/Core>
+#include <algorithm>
 #include <string>
 
 namespace meshfix_vol {
@@ -17,5 +19,19 @@ struct RepairStepReport {
   double mean_displacement = 0;  // input units, mean over the moved vertices (0 when none moved)
   std::string note;              // details ("2 holes of 3 and 5 edges", "7 vertices in 1 ring")
 };
+
+// Fills vertices_moved, max_displacement and mean_displacement from the positions before and
+// after a step that only moves vertices (same rows).
+inline void record_displacements(const Eigen::MatrixXd& before, const Eigen::MatrixXd& after, RepairStepReport& r) {
+  double sum = 0;
+  for (Eigen::Index i = 0; i < before.rows(); ++i) {
+    const double d = (after.row(i) - before.row(i)).norm();
+    if (d == 0) continue;
+    ++r.vertices_moved;
+    sum += d;
+    r.max_displacement = std::max(r.max_displacement, d);
+  }
+  r.mean_displacement = r.vertices_moved ? sum / r.vertices_moved : 0;
+}
 
 }  // namespace meshfix_vol
