@@ -18,7 +18,8 @@ std::string omega_budget_hint(const MapToInputResult& r, double budget) {
                   "Ω stalled at s = %.3g: s had not moved for the last %.0f s of %.0f s, so a larger --omega-seconds "
                   "is unlikely to help (the thesis's limitation: the homotopy from U_0 to V_0 gets stuck where tets "
                   "flatten); what may help: a U_0 closer to the input (more reverse-flow --iterations, a smaller "
-                  "--tolerance), a finer tet mesh (--max-volume), or --repair if the model has folds",
+                  "--tolerance), a finer tet mesh (--max-volume), or --repair if the model has folds or faces turned over "
+                  "their neighbours (flaps)",
                   r.reached, idle, r.seconds);
   }
   return b;
