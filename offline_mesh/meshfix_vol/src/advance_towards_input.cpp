@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "vertex_rings.h"
+
 namespace meshfix_vol {
 
 namespace {
@@ -19,10 +21,7 @@ Eigen::VectorXd advance_weights(const Eigen::MatrixXd& V0, const Eigen::MatrixXi
                                 int inner, int outer) {
   const Eigen::Index n = V0.rows();
   std::vector<int> hops(static_cast<size_t>(n), -1);
-  std::vector<std::vector<int>> nbrs(static_cast<size_t>(n));
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) nbrs[static_cast<size_t>(F(f, k))].push_back(F(f, (k + 1) % 3)),
-                                nbrs[static_cast<size_t>(F(f, (k + 1) % 3))].push_back(F(f, k));
+  const auto nbrs = detail::vertex_neighbours(F, n);
   std::vector<int> queue;
   for (const auto& [a, b] : detector.intersecting_pairs(V0))
     for (int f : {a, b})

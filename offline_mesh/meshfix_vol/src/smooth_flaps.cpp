@@ -10,7 +10,7 @@
 #include "meshfix_vol/mean_edge_length.h"
 #include "meshfix_vol/self_intersections.h"
 #include "meshfix_vol/winding_survey.h"
-#include "umbrella_step.h"
+#include "vertex_rings.h"
 
 namespace meshfix_vol {
 namespace {
@@ -72,17 +72,8 @@ RepairStepReport smooth_flaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
     report.note = "no flap";
     return report;
   }
-  std::vector<std::vector<int>> nbrs(static_cast<size_t>(V.rows())), vfaces(static_cast<size_t>(V.rows()));
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      nbrs[static_cast<size_t>(F(f, k))].push_back(F(f, (k + 1) % 3));
-      nbrs[static_cast<size_t>(F(f, k))].push_back(F(f, (k + 2) % 3));
-      vfaces[static_cast<size_t>(F(f, k))].push_back(static_cast<int>(f));
-    }
-  for (auto& nb : nbrs) {
-    std::sort(nb.begin(), nb.end());
-    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
-  }
+  const auto nbrs = detail::vertex_neighbours(F, V.rows());
+  const auto vfaces = detail::vertex_faces(F, V.rows());
   // Groups: flap faces sharing a vertex (union-find over the flaps).
   std::vector<int> parent(flaps.size());
   for (size_t i = 0; i < flaps.size(); ++i) parent[i] = static_cast<int>(i);
@@ -132,23 +123,18 @@ RepairStepReport smooth_flaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
       return survey_winding(X, F, pairs, &zone).min_winding >= 0;
     };
     // The smoothing trajectory, up to the displacement bound; the first clearing increment.
+    // After the clearing increment, past_clearing of the increments again (at least 2), within the
+    // bound; none if that would pass max_increments.
     std::vector<Eigen::MatrixXd> traj{UV};
-    int cleared_at = -1;
-    for (int it = 1; it <= o.max_increments; ++it) {
+    int cleared_at = -1, last = o.max_increments;
+    for (int it = 1; it <= last; ++it) {
       Eigen::MatrixXd Z;
       if (detail::umbrella_step(traj.back(), S, nbrs, o.step, V, Z) > limit) break;
       traj.push_back(std::move(Z));
       if (cleared_at < 0 && flaps_among(traj.back(), F, edge_faces, cos_limit, &zone).empty()) {
         cleared_at = it;
-        // Then past_clearing of the increments again (at least 2), within the bound.
         const int extra = std::max(2, static_cast<int>(std::ceil(o.past_clearing * it)));
-        if (it + extra > o.max_increments) break;
-        for (int e = 0; e < extra; ++e) {
-          Eigen::MatrixXd Q;
-          if (detail::umbrella_step(traj.back(), S, nbrs, o.step, V, Q) > limit) break;
-          traj.push_back(std::move(Q));
-        }
-        break;
+        last = it + extra > o.max_increments ? it : it + extra;
       }
     }
     // The furthest state from the clearing one on that passes the checks (the further one has

@@ -9,7 +9,7 @@
 #include "meshfix_vol/check_input.h"
 #include "meshfix_vol/mean_edge_length.h"
 #include "meshfix_vol/self_intersections.h"
-#include "umbrella_step.h"
+#include "vertex_rings.h"
 
 namespace meshfix_vol {
 namespace {
@@ -52,16 +52,9 @@ RepairStepReport unfold_folds(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
     return report;
   }
   const double mean_edge = mean_edge_length(V, F), limit = o.max_displacement * mean_edge;
-  std::vector<std::vector<int>> nbrs(static_cast<size_t>(V.rows())), vfaces(static_cast<size_t>(V.rows()));
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      nbrs[static_cast<size_t>(F(f, k))].push_back(F(f, (k + 1) % 3));
-      vfaces[static_cast<size_t>(F(f, k))].push_back(static_cast<int>(f));
-    }
-  for (auto& n : nbrs) {
-    std::sort(n.begin(), n.end());
-    n.erase(std::unique(n.begin(), n.end()), n.end());
-  }
+  // (Closed and manifold here: each edge is traversed both ways, so the rings are complete.)
+  const auto nbrs = detail::vertex_neighbours(F, V.rows());
+  const auto vfaces = detail::vertex_faces(F, V.rows());
   auto faces_of = [&](const std::vector<int>& verts) {
     std::vector<char> mask(static_cast<size_t>(F.rows()), 0);
     for (int v : verts)

@@ -1,0 +1,57 @@
+// Vertex rings of a triangle mesh and one increment of umbrella smoothing over them, shared by
+// the steps that move a few vertices (unfold_folds, smooth_flaps) and the advance stage's hop
+// distances (advance_towards_input).
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <vector>
+
+namespace meshfix_vol {
+namespace detail {
+
+// For each of the n vertices, its neighbours through the edges of F, sorted, each once.
+inline std::vector<std::vector<int>> vertex_neighbours(const Eigen::MatrixXi& F, Eigen::Index n) {
+  std::vector<std::vector<int>> nbrs(static_cast<size_t>(n));
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      nbrs[static_cast<size_t>(F(f, k))].push_back(F(f, (k + 1) % 3));
+      nbrs[static_cast<size_t>(F(f, k))].push_back(F(f, (k + 2) % 3));
+    }
+  for (auto& nb : nbrs) {
+    std::sort(nb.begin(), nb.end());
+    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+  }
+  return nbrs;
+}
+
+// For each of the n vertices, the faces using it, in increasing order.
+inline std::vector<std::vector<int>> vertex_faces(const Eigen::MatrixXi& F, Eigen::Index n) {
+  std::vector<std::vector<int>> faces(static_cast<size_t>(n));
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) faces[static_cast<size_t>(F(f, k))].push_back(static_cast<int>(f));
+  return faces;
+}
+
+// Z = Y with every vertex v of S moved `step` of the way to the mean of its neighbours in Y.
+// Returns the largest distance of a moved vertex from its position in V (the input) and sets
+// `moved` to the largest move of this increment.
+inline double umbrella_step(const Eigen::MatrixXd& Y, const std::vector<int>& S,
+                            const std::vector<std::vector<int>>& nbrs, double step, const Eigen::MatrixXd& V,
+                            Eigen::MatrixXd& Z, double* moved = nullptr) {
+  Z = Y;
+  double disp = 0, most = 0;
+  for (int v : S) {
+    Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
+    for (int w : nbrs[static_cast<size_t>(v)]) c += Y.row(w);
+    c /= static_cast<double>(nbrs[static_cast<size_t>(v)].size());
+    Z.row(v) = Y.row(v) + step * (c - Y.row(v));
+    most = std::max(most, (Z.row(v) - Y.row(v)).norm());
+    disp = std::max(disp, (Z.row(v) - V.row(v)).norm());
+  }
+  if (moved) *moved = most;
+  return disp;
+}
+
+}  // namespace detail
+}  // namespace meshfix_vol
