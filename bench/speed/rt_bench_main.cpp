@@ -184,7 +184,6 @@ std::vector<std::string> default_kernels() {
   return out;
 }
 
-// The issue's speed targets: kernel family -> (OpenCV peer, allowed ratio).
 // The speed targets of issue #14 (the second round; the first round's were 1.0 / 1.2 / 0.4 for
 // every format): the time allowed as a multiple of the OpenCV peer's. Interleaved RGB formats
 // take the RGB24 row, every other format (gray, YUYV, NV12, I420) the GRAY8 one.
@@ -408,6 +407,7 @@ int main(int argc, char** argv) {
                     time_alternating(frames, [&] { r1.process(in, dst1); }, [&] { r.process(in, dst); });
                 identical = out1 == out;
               }
+              const bool threads_met = threads > 1 && many_t.wall_ms <= kThreadsTarget * one_t.wall_ms;
               // Single-thread comparisons use thread CPU time (robust on a shared machine).
               const bool use_cpu = threads == 1;
               const double ms = use_cpu ? me.cpu_ms : me.wall_ms;
@@ -447,8 +447,7 @@ int main(int argc, char** argv) {
                               "\"speedup_vs_1_thread\":%.3f,\"threads_target_ratio\":%.2f,\"meets_threads_target\":%s,"
                               "\"bit_identical_to_1_thread\":%s",
                               one_t.wall_ms, many_t.wall_ms, one_t.wall_ms / many_t.wall_ms, kThreadsTarget,
-                              many_t.wall_ms <= kThreadsTarget * one_t.wall_ms ? "true" : "false",
-                              identical ? "true" : "false");
+                              threads_met ? "true" : "false", identical ? "true" : "false");
                 std::printf("}\n");
               } else {
                 std::printf("  %-24s %-5s %-5s %7.2f ms (prefilter %5.2f, gather %5.2f; wall %6.2f) %6.1f Mpix/s map %.2f B/px",
@@ -460,8 +459,7 @@ int main(int argc, char** argv) {
                 if (threads > 1)
                   std::printf("  vs 1 thread %.2f ms: x%.2f (speedup %.2f) [target <= %.1f: %s]%s", one_t.wall_ms,
                               many_t.wall_ms / one_t.wall_ms, one_t.wall_ms / many_t.wall_ms, kThreadsTarget,
-                              many_t.wall_ms <= kThreadsTarget * one_t.wall_ms ? "met" : "MISSED",
-                              identical ? "" : " OUTPUT DIFFERS FROM 1 THREAD");
+                              threads_met ? "met" : "MISSED", identical ? "" : " OUTPUT DIFFERS FROM 1 THREAD");
                 std::printf("\n");
               }
               std::fflush(stdout);

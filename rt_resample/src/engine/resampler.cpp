@@ -112,6 +112,16 @@ double ms_since(Clock::time_point t0) {
 
 }  // namespace
 
+// Each format's chroma grid through chroma_map (declared in resampler.h).
+CoordMap chroma_grid_map(PixelFormat format, const CoordMap& luma) {
+  switch (format) {
+    case PixelFormat::kYuyv: return chroma_map(luma, luma.width / 2, luma.height, 1, 0.0);
+    case PixelFormat::kNv12:
+    case PixelFormat::kI420: return chroma_map(luma, luma.width / 2, luma.height / 2, 2, 0.5);
+    default: return luma;
+  }
+}
+
 struct Resampler::Impl {
   const KernelDef* kernel = nullptr;
   PixelFormat format = PixelFormat::kGray8;
@@ -580,14 +590,6 @@ int Resampler::out_width() const { return impl_->out_w; }
 int Resampler::out_height() const { return impl_->out_h; }
 int Resampler::threads() const { return impl_->pool->threads(); }
 
-CoordMap chroma_grid_map(PixelFormat format, const CoordMap& luma) {
-  switch (format) {
-    case PixelFormat::kYuyv: return chroma_map(luma, luma.width / 2, luma.height, 1, 0.0);
-    case PixelFormat::kNv12:
-    case PixelFormat::kI420: return chroma_map(luma, luma.width / 2, luma.height / 2, 2, 0.5);
-    default: return luma;
-  }
-}
 const KernelDef& Resampler::kernel() const { return *impl_->kernel; }
 const StageTimes& Resampler::last_times() const { return impl_->times; }
 
