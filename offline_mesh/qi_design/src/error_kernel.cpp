@@ -8,26 +8,15 @@
 #include <mutex>
 
 #include "polynomial.h"
+#include "symmetric_filter.h"
 #include "qi_design/objective.h"
 
 namespace qi_design {
 namespace {
 
-constexpr long double kPi = 3.141592653589793238462643383279502884L;
-
-std::vector<long double> half_taps(const Eigen::VectorXd& taps) {
-  if (taps.size() == 0) return {1.0L};
-  const int m = static_cast<int>(taps.size() / 2);
-  std::vector<long double> h(m + 1);
-  for (int k = 0; k <= m; ++k) h[k] = taps[m + k];
-  return h;
-}
-
-long double cosine_sum(const std::vector<long double>& h, long double w) {
-  long double v = h[0];
-  for (size_t k = 1; k < h.size(); ++k) v += 2 * h[k] * std::cos(2 * kPi * k * w);
-  return v;
-}
+constexpr long double kPi = filter::kPi<long double>;
+using filter::cosine_sum;
+const auto half_taps = filter::half_taps<long double>;
 
 using Series = std::vector<long double>;
 

@@ -15,6 +15,7 @@
 #include "qi_design/objective.h"
 #include "qi_design/shift_gain.h"
 #include "qi_design/shift_response.h"
+#include "symmetric_filter.h"
 
 namespace qi_design {
 namespace {
@@ -61,12 +62,9 @@ bool positive_cosine_sum(const Eigen::VectorXd& t, double floor = 1e-9) {
     }
     return mn > floor;
   }
-  for (int i = 0; i <= 512; ++i) {
-    const double w = 0.5 * i / 512;
-    double v = t[m];
-    for (int k = 1; k <= m; ++k) v += 2 * t[m + k] * std::cos(2 * M_PI * k * w);
-    if (v <= floor) return false;
-  }
+  const std::vector<double> half = filter::half_taps<double>(t);
+  for (int i = 0; i <= 512; ++i)
+    if (filter::cosine_sum(half, 0.5 * i / 512) <= floor) return false;
   return true;
 }
 

@@ -4,22 +4,13 @@
 #include <complex>
 #include <limits>
 
+#include "symmetric_filter.h"
+
 namespace qi_design {
 
 namespace {
-// c_0 + 2 sum c_k cos(2 pi k w) from the half c_0..c_m.
-double cosine_sum(const std::vector<double>& c, double w) {
-  double v = c[0];
-  for (std::size_t k = 1; k < c.size(); ++k) v += 2 * c[k] * std::cos(2 * M_PI * static_cast<double>(k) * w);
-  return v;
-}
-std::vector<double> half_taps(const Eigen::VectorXd& t) {
-  if (t.size() == 0) return {1.0};
-  const int m = static_cast<int>(t.size() / 2);
-  std::vector<double> h(static_cast<std::size_t>(m) + 1);
-  for (int k = 0; k <= m; ++k) h[static_cast<std::size_t>(k)] = t[m + k];
-  return h;
-}
+using filter::cosine_sum;
+const auto half_taps = filter::half_taps<double>;
 // sum_{k >= 1} 2 (2 pi k)^n |c_k|: a bound of the n-th derivative of c_0 + 2 sum c_k cos(2 pi k w).
 double derivative_bound(const std::vector<double>& c, int n = 1) {
   double s = 0;
