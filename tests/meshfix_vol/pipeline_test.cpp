@@ -86,7 +86,7 @@ void run_and_check(const std::string& name, const Eigen::MatrixXd& V, const Eige
   // it is 1 Ψ's U_0 moved the fraction advance_s of the way to V_0, and it is no farther from V_0.
   CHECK(brute_force_intersections(s.U0, F) == 0);
   const Eigen::MatrixXd U_psi = s.normalization.invert(s.reverse.U0);
-  const Eigen::VectorXd W = advance_weights(V, F, SelfIntersections(F));
+  const Eigen::VectorXd W = advance_weights(F, V.rows(), s.input_pairs);
   CHECK(r.advance_s >= 0);
   CHECK(r.advance_s <= 1);
   int zero = 0, one = 0;

@@ -17,13 +17,12 @@ Eigen::Vector3d face_normal(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, 
 
 }  // namespace
 
-Eigen::VectorXd advance_weights(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& F, const SelfIntersections& detector,
+Eigen::VectorXd advance_weights(const Eigen::MatrixXi& F, Eigen::Index n, const std::vector<std::pair<int, int>>& pairs,
                                 int inner, int outer) {
-  const Eigen::Index n = V0.rows();
   std::vector<int> hops(static_cast<size_t>(n), -1);
   const auto nbrs = detail::vertex_neighbours(F, n);
   std::vector<int> queue;
-  for (const auto& [a, b] : detector.intersecting_pairs(V0))
+  for (const auto& [a, b] : pairs)
     for (int f : {a, b})
       for (int k = 0; k < 3; ++k)
         if (hops[static_cast<size_t>(F(f, k))] < 0) hops[static_cast<size_t>(F(f, k))] = 0, queue.push_back(F(f, k));

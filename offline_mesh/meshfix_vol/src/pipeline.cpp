@@ -154,7 +154,8 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
                         "step " + std::to_string(k) + (pairs >= 0 ? ", " + std::to_string(pairs) + " intersecting pairs" : ", still intersecting"));
            });
            s.report.phi_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-           s.report.intersecting_pairs = static_cast<int>(s.detector->intersecting_pairs(V0n).size());  // PMP's count
+           s.input_pairs = s.detector->intersecting_pairs(V0n);  // PMP's pairs
+           s.report.intersecting_pairs = static_cast<int>(s.input_pairs.size());
            s.report.flow_steps = static_cast<int>(s.flow.states.size()) - 1;
            s.report.detect_seconds = s.flow.detect_seconds;
            s.report.detect_calls = static_cast<long long>(s.flow.states.size());
@@ -215,7 +216,7 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
            AdvanceOptions ao;
            ao.margin = options.margin_edge_fraction * mean_edge_length(s.V0, s.F);
            AdvanceResult a = advance_towards_input(s.U0, s.V0, s.F, *s.detector,
-                                                   advance_weights(s.V0, s.F, *s.detector), ao);
+                                                   advance_weights(s.F, s.V0.rows(), s.input_pairs), ao);
            s.report.advance_s = a.s;
            s.report.advance_tests = a.tests;
            if (a.s > 0) {

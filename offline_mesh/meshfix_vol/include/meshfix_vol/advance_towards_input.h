@@ -27,6 +27,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <utility>
+#include <vector>
 
 #include "meshfix_vol/self_intersections.h"
 
@@ -51,9 +53,10 @@ AdvanceResult advance_towards_input(const Eigen::MatrixXd& U0, const Eigen::Matr
                                     const SelfIntersections& detector, const Eigen::VectorXd& W,
                                     const AdvanceOptions& options = {});
 
-// Per-vertex weights: 0 within `inner` edge hops of a vertex of a face in an intersecting pair
-// of V0, rising linearly to 1 at `outer` hops and beyond (1 everywhere when none intersect).
-Eigen::VectorXd advance_weights(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& F, const SelfIntersections& detector,
+// Per-vertex weights for the n vertices of F: 0 within `inner` edge hops of a vertex of a face in
+// one of the input's intersecting pairs (SelfIntersections::intersecting_pairs of V0), rising
+// linearly to 1 at `outer` hops and beyond (1 everywhere when none intersect).
+Eigen::VectorXd advance_weights(const Eigen::MatrixXi& F, Eigen::Index n, const std::vector<std::pair<int, int>>& pairs,
                                 int inner = 4, int outer = 16);
 
 }  // namespace meshfix_vol

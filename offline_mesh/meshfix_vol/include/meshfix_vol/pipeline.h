@@ -92,6 +92,7 @@ struct PipelineState {
   RepairReport repair;      // filled by the repair stage
   Normalization normalization;
   std::unique_ptr<SelfIntersections> detector;
+  std::vector<std::pair<int, int>> input_pairs;  // V0's intersecting pairs (the phi stage)
   CmcfResult flow;
   ReverseFlowResult reverse;
   Eigen::MatrixXd U0;  // reverse flow result, input units; after the advance stage, the map's start
