@@ -12,6 +12,7 @@ qiwarp_add_library(meshfix_vol
   src/massmatrix.cpp
   src/mean_edge_length.cpp
   src/mesh_io.cpp
+  src/orient_faces.cpp
   src/pipeline.cpp
   src/remove_degenerate_faces.cpp
   src/reorient_components.cpp

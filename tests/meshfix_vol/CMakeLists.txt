@@ -56,10 +56,10 @@ set_tests_properties(meshfix_vol_cli_tets PROPERTIES LABELS meshfix_vol
 # the elk as shipped (a fold and a flap, the repair_elk case below); the camel as shipped (below).
 set(_mf_tar /usr/share/doc/libcgal-dev/data.tar.gz)
 set(_mf_pkg ${CMAKE_CURRENT_BINARY_DIR}/cgal_data)
-if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/camel.off)
+if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/blobby-shuffled.off)
   file(MAKE_DIRECTORY ${_mf_pkg})
   execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf ${_mf_tar} data/meshes/elephant.off data/meshes/bull.off data/meshes/cow.off
-                          data/meshes/elk.off data/meshes/camel.off
+                          data/meshes/elk.off data/meshes/camel.off data/meshes/blobby-shuffled.off
                   WORKING_DIRECTORY ${_mf_pkg} RESULT_VARIABLE _mf_rc)
 endif()
 target_compile_definitions(meshfix_vol_pipeline_tests PRIVATE
@@ -125,7 +125,10 @@ set(_mf_repair_cases
   "bull750|bull750.off|valid|--repair would unfold 1 fold ("  # a real fold (decimated bull)
   # CGAL's elk as shipped: a fold, and a flap (face 2611) that makes its 3 intersecting pairs;
   # Ω used to stall at s = 0.857 for the whole budget, now the repaired elk maps directly.
-  "elk|${_mf_pkg}/data/meshes/elk.off|valid|--repair would unfold 1 fold (")
+  "elk|${_mf_pkg}/data/meshes/elk.off|valid|--repair would unfold 1 fold ("
+  # CGAL's blobby-shuffled as shipped: half its faces written with the other winding; the hole
+  # step used to refuse it (CGAL cannot build the mesh), now the face orientation step flips them.
+  "shuffled|${_mf_pkg}/data/meshes/blobby-shuffled.off|valid|--repair flips such faces to agree with their neighbours")
 foreach(_case ${_mf_repair_cases})
   string(REPLACE "|" ";" _f "${_case}")
   list(GET _f 0 _name)

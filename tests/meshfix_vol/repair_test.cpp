@@ -13,6 +13,7 @@
 #include "meshfix_vol/check_input.h"
 #include "meshfix_vol/mean_edge_length.h"
 #include "meshfix_vol/mesh_io.h"
+#include "meshfix_vol/orient_faces.h"
 #include "meshfix_vol/remove_degenerate_faces.h"
 #include "meshfix_vol/repair_surface.h"
 #include "meshfix_vol/self_intersections.h"
@@ -31,6 +32,14 @@ namespace {
 
 bool same_bits(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
   return A.rows() == B.rows() && A.cols() == B.cols() && std::memcmp(A.data(), B.data(), sizeof(double) * A.size()) == 0;
+}
+
+// The report of the step called `name` (the steps' order is repair_surface's business).
+const RepairStepReport& step(const RepairReport& r, const std::string& name) {
+  for (const RepairStepReport& t : r.steps)
+    if (t.name == name) return t;
+  FAIL("no repair step " << name);
+  return r.steps.front();
 }
 
 }  // namespace
@@ -108,9 +117,8 @@ TEST_CASE("a hole is filled; the input's vertices and faces keep their indices a
   CHECK_THROWS_WITH_AS(check_input(V, F), doctest::Contains("not closed"), InvalidInput);
   const RepairReport r = repair_surface(V, F, RepairOptions{}, RV, RF);
   CHECK(r.changed);
-  CHECK(r.steps[2].name == "holes");
-  CHECK(r.steps[2].count == 1);
-  CHECK(r.steps[2].faces_added >= 2);
+  CHECK(step(r, "holes").count == 1);
+  CHECK(step(r, "holes").faces_added >= 2);
   CHECK(same_bits(RV.topRows(V.rows()), V));
   CHECK(RF.topRows(F.rows()) == F);
   CHECK_NOTHROW(check_input(RV, RF));
@@ -133,9 +141,9 @@ TEST_CASE("an STL soup is welded; two closed fans touching at one point stay apa
   const RepairReport r = repair_surface(SV, SF, RepairOptions{}, RV, RF);
   CHECK(RV.rows() == V.rows());
   CHECK(RF.rows() == F.rows());  // the needle dropped
-  CHECK(r.steps[0].count == SV.rows() - V.rows());
-  CHECK(r.steps[0].max_displacement <= 2e-6 * 1.8 * mean_edge_length(V, F));
-  CHECK(r.steps[1].faces_removed == 1);
+  CHECK(step(r, "weld").count == SV.rows() - V.rows());
+  CHECK(step(r, "weld").max_displacement <= 2e-6 * 1.8 * mean_edge_length(V, F));
+  CHECK(step(r, "degenerate_faces").faces_removed == 1);
   CHECK_NOTHROW(check_input(RV, RF));
 
   // Two octahedra touching at a vertex, as a soup: the shared point stays two vertices.
@@ -245,13 +253,14 @@ TEST_CASE("an inside-out component is reoriented before the fold step; a cavity 
   CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("it is inside-out; flip its faces"), NegativeWindingInput);
   CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("--repair reorients"), NegativeWindingInput);
   const RepairReport r = repair_surface(V, G, RepairOptions{}, RV, RF);
-  REQUIRE(r.steps.size() == 6);  // weld, degenerate_faces, holes, orientation, folds, flaps
-  CHECK(r.steps[3].name == "orientation");
-  CHECK(r.steps[3].count == 1);
-  CHECK(r.steps[3].faces_flipped == F.rows());
-  CHECK(r.steps[3].vertices_moved == 0);
-  CHECK(r.steps[4].name == "folds");
-  CHECK(r.steps[4].count == 0);  // the fold step does not see it
+  REQUIRE(r.steps.size() == 7);  // weld, degenerate_faces, face_orientation, holes, orientation, folds, flaps
+  CHECK(r.steps[4].name == "orientation");
+  CHECK(r.steps[5].name == "folds");
+  CHECK(step(r, "face_orientation").faces_flipped == 0);  // consistent, only the wrong side out
+  CHECK(step(r, "orientation").count == 1);
+  CHECK(step(r, "orientation").faces_flipped == F.rows());
+  CHECK(step(r, "orientation").vertices_moved == 0);
+  CHECK(step(r, "folds").count == 0);  // the fold step does not see it
   CHECK(r.folds.empty());
   CHECK(r.changed);
   CHECK(same_bits(RV, V));
@@ -268,14 +277,74 @@ TEST_CASE("an inside-out component is reoriented before the fold step; a cavity 
   CHECK(solid_angle_winding(S, T, Eigen::Vector3d(0, 0, 0)) == doctest::Approx(0).epsilon(0.01));
   CHECK_NOTHROW(check_input(S, T));
   const RepairReport cavity = repair_surface(S, T, RepairOptions{}, RV, RF);
-  CHECK(cavity.steps[3].count == 0);
+  CHECK(step(cavity, "orientation").count == 0);
   CHECK_FALSE(cavity.changed);
   CHECK(RF == T);
   S.bottomRows(V.rows()).col(0).array() += 10.0;  // now beside it
   const RepairReport beside = repair_surface(S, T, RepairOptions{}, RV, RF);
-  CHECK(beside.steps[3].count == 1);
-  CHECK(beside.steps[3].faces_flipped == F.rows());
+  CHECK(step(beside, "orientation").count == 1);
+  CHECK(step(beside, "orientation").faces_flipped == F.rows());
   CHECK(RF.topRows(F.rows()) == F);
   CHECK(RF.bottomRows(F.rows()) == Eigen::MatrixXi(F.array() + static_cast<int>(V.rows())));
   CHECK_NOTHROW(check_input(RV, RF));
+}
+
+// #16 corpus: CGAL's *-shuffled.off (cube, tet, cube4, oblong, blobby) flip faces at random; the
+// hole step refused them as non-manifold, because CGAL cannot build a mesh from them.
+TEST_CASE("faces flipped against their neighbours are flipped back, the fewer of the two ways") {
+  Eigen::MatrixXd V, RV;
+  Eigen::MatrixXi F, RF;
+  pulled_through_sphere(0.0, 10, 12, V, F);
+  Eigen::MatrixXi G = F;
+  int flipped = 0;
+  for (Eigen::Index f = 0; f < F.rows(); f += 7, ++flipped) std::swap(G(f, 1), G(f, 2));
+  CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("not consistently oriented"), InvalidInput);
+  CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("--repair flips"), InvalidInput);
+  const RepairReport r = repair_surface(V, G, RepairOptions{}, RV, RF);
+  REQUIRE(r.steps.size() == 7);
+  CHECK(r.steps[2].name == "face_orientation");  // before the hole step, which needs it
+  CHECK(r.steps[3].name == "holes");
+  CHECK(step(r, "face_orientation").count == 1);
+  CHECK(step(r, "face_orientation").faces_flipped == flipped);
+  CHECK(step(r, "orientation").count == 0);  // the majority was outward already
+  CHECK(r.changed);
+  CHECK(same_bits(RV, V));
+  CHECK(RF == F);  // the sphere as generated
+  CHECK(solid_angle_winding(RV, RF, Eigen::Vector3d(0, 0, 0)) > 0.5);
+  CHECK_NOTHROW(check_input(RV, RF));
+
+  // All but three faces flipped: the three are flipped (the fewer), and the orientation step then
+  // turns the inside-out sphere outward: again the sphere as generated.
+  Eigen::MatrixXi H = F;
+  H.col(1).swap(H.col(2));
+  for (int f : {0, 40, 90}) std::swap(H(f, 1), H(f, 2));
+  const RepairReport most = repair_surface(V, H, RepairOptions{}, RV, RF);
+  CHECK(step(most, "face_orientation").faces_flipped == 3);
+  CHECK(step(most, "orientation").faces_flipped == F.rows());
+  CHECK(RF == F);
+
+  // Nothing to flip: the faces are handed on as they are.
+  Eigen::MatrixXi same;
+  CHECK(orient_faces(F, same).faces_flipped == 0);
+  CHECK(same == F);
+}
+
+TEST_CASE("a one-sided surface (a Moebius band) cannot be oriented and is refused with an edge") {
+  // n quads around a loop, the last one joined to the first with its two sides swapped.
+  const int n = 9;
+  Eigen::MatrixXi F(2 * n, 3);
+  for (int i = 0; i < n; ++i) {
+    const int a0 = 2 * i, a1 = 2 * i + 1;
+    const bool twist = i == n - 1;
+    const int b0 = twist ? 1 : 2 * (i + 1), b1 = twist ? 0 : 2 * (i + 1) + 1;
+    F.row(2 * i) << a0, b0, b1;
+    F.row(2 * i + 1) << a0, b1, a1;
+  }
+  Eigen::MatrixXi RF;
+  CHECK_THROWS_WITH_AS(orient_faces(F, RF), doctest::Contains("one-sided"), InvalidInput);
+  // Without the twist the same band (a cylinder) is oriented as written.
+  F.row(2 * n - 2) << 2 * n - 2, 0, 1;
+  F.row(2 * n - 1) << 2 * n - 2, 1, 2 * n - 1;
+  CHECK(orient_faces(F, RF).faces_flipped == 0);
+  CHECK(RF == F);
 }

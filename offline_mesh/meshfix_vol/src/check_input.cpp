@@ -116,14 +116,15 @@ InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool
     const std::string name = "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
     if (e.count == 1)
       reject("the mesh is not closed: " + name + " of " + face_str(F, e.face) +
-             " has only one face (a hole or boundary); fill holes first");
+             " has only one face (a hole or boundary); fill holes first (--repair fills holes of up to "
+             "--max-hole-edges edges)");
     if (e.count > 2)
       reject("the mesh is not edge-manifold: " + name + " is shared by " + std::to_string(e.count) +
              " faces");
     if (e.forward != 1)
       reject("the mesh is not consistently oriented: the two faces at " + name +
              " traverse it in the same direction (one of them, e.g. " + face_str(F, e.face) +
-             ", is flipped)");
+             ", is flipped; --repair flips such faces to agree with their neighbours)");
   }
   r.edges = static_cast<int>(edges.size());
 

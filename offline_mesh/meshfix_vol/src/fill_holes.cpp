@@ -29,12 +29,25 @@ RepairStepReport fill_holes(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, 
   r.name = "holes";
   Mesh mesh;
   for (Eigen::Index i = 0; i < V.rows(); ++i) mesh.add_vertex(K::Point_3(V(i, 0), V(i, 1), V(i, 2)));
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    if (mesh.add_face(Mesh::Vertex_index(F(f, 0)), Mesh::Vertex_index(F(f, 1)), Mesh::Vertex_index(F(f, 2))) ==
-        Mesh::null_face())
-      throw InvalidInput("cannot fill holes: face " + std::to_string(f) + " (" + std::to_string(F(f, 0)) + ", " +
-                         std::to_string(F(f, 1)) + ", " + std::to_string(F(f, 2)) +
-                         ") makes the surface non-manifold or inconsistently oriented");
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Mesh::Vertex_index c[3] = {Mesh::Vertex_index(F(f, 0)), Mesh::Vertex_index(F(f, 1)),
+                                     Mesh::Vertex_index(F(f, 2))};
+    if (mesh.add_face(c[0], c[1], c[2]) != Mesh::null_face()) continue;
+    // Why CGAL refused it: an edge already run this way by another face (after the orientation
+    // step: a third face on an edge), or a corner where it would join two separate fans.
+    std::string why = "a corner where it would join separate fans of faces (a non-manifold vertex)";
+    for (int k = 0; k < 3; ++k) {
+      const Mesh::Halfedge_index h = mesh.halfedge(c[k], c[(k + 1) % 3]);
+      if (h != Mesh::null_halfedge() && !mesh.is_border(h)) {
+        why = "edge (" + std::to_string(F(f, k)) + ", " + std::to_string(F(f, (k + 1) % 3)) + ") already has face " +
+              std::to_string(mesh.face(h).idx()) + " running it the same way (a third face on an edge)";
+        break;
+      }
+    }
+    throw InvalidInput("cannot fill holes: face " + std::to_string(f) + " (" + std::to_string(F(f, 0)) + ", " +
+                       std::to_string(F(f, 1)) + ", " + std::to_string(F(f, 2)) +
+                       ") leaves the surface non-manifold: " + why);
+  }
   // One border halfedge per loop.
   std::vector<Mesh::Halfedge_index> loops;
   std::vector<char> seen(mesh.number_of_halfedges(), 0);

@@ -9,6 +9,7 @@
 #include "meshfix_vol/check_input.h"
 #include "meshfix_vol/fill_holes.h"
 #include "meshfix_vol/mean_edge_length.h"
+#include "meshfix_vol/orient_faces.h"
 #include "meshfix_vol/pipeline.h"  // json_text
 #include "meshfix_vol/remove_degenerate_faces.h"
 #include "meshfix_vol/reorient_components.h"
@@ -39,10 +40,12 @@ RepairReport repair_surface(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, 
     if (step_done) step_done(s);
   };
   Eigen::MatrixXd A, B;
-  Eigen::MatrixXi FA, FB;
+  Eigen::MatrixXi FA, FB, FC;
   record(weld_vertices(V, F, o.weld_tolerance * r.mean_edge, A, FA));
   record(remove_degenerate_faces(A, FA, B, FB));
-  record(fill_holes(B, FB, o.max_hole_edges, A, FA));
+  // Hole filling needs every edge run both ways: faces flipped against their neighbours first.
+  record(orient_faces(FB, FC));
+  record(fill_holes(B, FC, o.max_hole_edges, A, FA));
   // An inside-out component is at winding -1 everywhere: flipped here, not moved as a fold.
   record(reorient_components(A, FA, RF));
   // The other rules first (the unfolding needs a closed manifold without degenerate faces), with

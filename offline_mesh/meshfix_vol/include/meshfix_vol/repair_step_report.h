@@ -8,8 +8,9 @@
 namespace meshfix_vol {
 
 struct RepairStepReport {
-  std::string name;            // "weld", "degenerate_faces", "holes", "orientation", "folds", "flaps"
+  std::string name;            // "weld", "degenerate_faces", "face_orientation", "holes", "orientation", "folds", "flaps"
   int count = 0;               // what the step repaired: vertices welded, faces dropped or flipped,
+                               // patches with faces flipped,
                                // holes filled, components reoriented, folds unfolded, flaps smoothed
   int vertices_moved = 0;      // vertices whose position changed (welded ones: onto their partner)
   int vertices_removed = 0, vertices_added = 0;
