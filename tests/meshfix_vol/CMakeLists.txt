@@ -56,10 +56,11 @@ set_tests_properties(meshfix_vol_cli_tets PROPERTIES LABELS meshfix_vol
 # the elk as shipped (a fold and a flap, the repair_elk case below); the camel as shipped (below).
 set(_mf_tar /usr/share/doc/libcgal-dev/data.tar.gz)
 set(_mf_pkg ${CMAKE_CURRENT_BINARY_DIR}/cgal_data)
-if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/blobby-shuffled.off)
+if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/pig.stl)
   file(MAKE_DIRECTORY ${_mf_pkg})
   execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf ${_mf_tar} data/meshes/elephant.off data/meshes/bull.off data/meshes/cow.off
                           data/meshes/elk.off data/meshes/camel.off data/meshes/blobby-shuffled.off
+                          data/meshes/pig.stl
                   WORKING_DIRECTORY ${_mf_pkg} RESULT_VARIABLE _mf_rc)
 endif()
 target_compile_definitions(meshfix_vol_pipeline_tests PRIVATE
@@ -128,7 +129,11 @@ set(_mf_repair_cases
   "elk|${_mf_pkg}/data/meshes/elk.off|valid|--repair would unfold 1 fold ("
   # CGAL's blobby-shuffled as shipped: half its faces written with the other winding; the hole
   # step used to refuse it (CGAL cannot build the mesh), now the face orientation step flips them.
-  "shuffled|${_mf_pkg}/data/meshes/blobby-shuffled.off|valid|--repair flips such faces to agree with their neighbours")
+  "shuffled|${_mf_pkg}/data/meshes/blobby-shuffled.off|valid|--repair flips such faces to agree with their neighbours"
+  # CGAL's pig as shipped (STL, 16,848 faces): 410 holes, mostly single missing triangles; at 14
+  # vertices every other triangle is missing and the border passes the vertex two or three times,
+  # which CGAL's hole filling cannot triangulate (the repair used to refuse it).
+  "pig|${_mf_pkg}/data/meshes/pig.stl|valid|(--repair fills holes of up to --max-hole-edges edges)")
 foreach(_case ${_mf_repair_cases})
   string(REPLACE "|" ";" _f "${_case}")
   list(GET _f 0 _name)

@@ -348,3 +348,111 @@ TEST_CASE("a one-sided surface (a Moebius band) cannot be oriented and is refuse
   CHECK(orient_faces(F, RF).faces_flipped == 0);
   CHECK(RF == F);
 }
+
+// #16 corpus: CGAL's pig.stl has 410 holes, most of them single missing triangles; at 14 vertices
+// every other triangle around the vertex is missing, and the border loop passes the vertex two or
+// three times, which CGAL's hole filling cannot triangulate.
+TEST_CASE("every other triangle missing around a vertex: the loop through it is cut there and closed") {
+  Eigen::MatrixXd V, RV;
+  Eigen::MatrixXi F, RF;
+  pulled_through_sphere(0.0, 10, 12, V, F);
+  // A vertex of valence 6 away from the poles, and its faces in order around it.
+  int hub = -1;
+  std::vector<int> around;
+  for (Eigen::Index v = 0; v < V.rows() && hub < 0; ++v) {
+    if (std::abs(V(v, 2)) > 0.5) continue;
+    around.clear();
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      if ((F.row(f).array() == static_cast<int>(v)).any()) around.push_back(static_cast<int>(f));
+    if (around.size() == 6) hub = static_cast<int>(v);
+  }
+  REQUIRE(hub >= 0);
+  // Order the six by walking across shared edges.
+  std::vector<int> ring{around[0]};
+  while (ring.size() < around.size())
+    for (int f : around) {
+      if (std::find(ring.begin(), ring.end(), f) != ring.end()) continue;
+      int shared = 0;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) shared += F(ring.back(), i) == F(f, j);
+      if (shared == 2) {
+        ring.push_back(f);
+        break;
+      }
+    }
+  // The three faces left around it come first in the file, as in the pig: the mesh is built face by
+  // face, each of them starts its own fan at the vertex, and the border through it then runs from
+  // one gap into the next (one loop of 9 edges through the vertex three times, not three loops).
+  const std::set<int> removed{ring[0], ring[2], ring[4]};
+  Eigen::MatrixXi G(F.rows() - 3, 3);
+  G.topRows(3) << F.row(ring[1]), F.row(ring[3]), F.row(ring[5]);
+  for (Eigen::Index f = 0, n = 3; f < F.rows(); ++f)
+    if (!removed.count(static_cast<int>(f)) && f != ring[1] && f != ring[3] && f != ring[5]) G.row(n++) = F.row(f);
+  CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("not closed"), InvalidInput);
+  const RepairReport r = repair_surface(V, G, RepairOptions{}, RV, RF);
+  const RepairStepReport& holes = step(r, "holes");
+  INFO(holes.note);
+  CHECK(holes.note.find("passes a vertex more than once: cut there into 3 loops") != std::string::npos);
+  CHECK(holes.faces_added == 3);     // the three triangles themselves
+  CHECK(holes.vertices_added == 0);
+  CHECK(same_bits(RV, V));
+  CHECK(RF.topRows(G.rows()) == G);
+  CHECK_NOTHROW(check_input(RV, RF));  // closed, manifold, oriented, no intersection
+  // The three new faces are the removed ones (same vertices, same winding up to rotation).
+  for (Eigen::Index f = G.rows(); f < RF.rows(); ++f) {
+    bool found = false;
+    for (int g : removed)
+      for (int k = 0; k < 3; ++k)
+        found = found || (RF(f, 0) == F(g, k) && RF(f, 1) == F(g, (k + 1) % 3) && RF(f, 2) == F(g, (k + 2) % 3));
+    CHECK(found);
+  }
+
+  // The same, and also the face across ring[0]'s outer edge: that hole has 4 edges, and is closed
+  // by a fan from a new vertex.
+  int across = -1;
+  for (Eigen::Index f = 0; f < F.rows() && across < 0; ++f) {
+    if (f == ring[0] || (F.row(f).array() == hub).any()) continue;
+    int shared = 0;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) shared += F(ring[0], i) == F(f, j);
+    if (shared == 2) across = static_cast<int>(f);
+  }
+  REQUIRE(across >= 0);
+  Eigen::MatrixXi H(G.rows() - 1, 3);
+  for (Eigen::Index f = 0, n = 0; f < G.rows(); ++f)
+    if (G.row(f) != F.row(across)) H.row(n++) = G.row(f);
+  const RepairReport two = repair_surface(V, H, RepairOptions{}, RV, RF);
+  const RepairStepReport& h2 = step(two, "holes");
+  INFO(h2.note);
+  CHECK(h2.note.find("cut there into 3 loops") != std::string::npos);
+  CHECK(h2.faces_added == 4 + 1 + 1);
+  CHECK(h2.vertices_added == 1);
+  REQUIRE(RV.rows() == V.rows() + 1);
+  CHECK(same_bits(RV.topRows(V.rows()), V));
+  CHECK(RF.topRows(H.rows()) == H);
+  // The new vertex is the centroid of the 4-edge loop: near the vertex, just inside the sphere.
+  CHECK((RV.row(V.rows()) - V.row(hub)).norm() < 2 * mean_edge_length(V, F));
+  CHECK(RV.row(V.rows()).norm() < 1.0);
+  CHECK_NOTHROW(check_input(RV, RF));
+}
+
+TEST_CASE("a stray face, sharing no edge, is dropped; the surface it touches is left as it was") {
+  Eigen::MatrixXd V, RV;
+  Eigen::MatrixXi F, RF;
+  pulled_through_sphere(0.0, 10, 12, V, F);
+  // A lone triangle touching the sphere at one vertex, sticking out of it.
+  const int at = F(5, 0);
+  Eigen::MatrixXd S(V.rows() + 2, 3);
+  S << V, 1.5 * V.row(at) + Eigen::RowVector3d(0.1, 0, 0), 1.5 * V.row(at) + Eigen::RowVector3d(0, 0.1, 0);
+  Eigen::MatrixXi T(F.rows() + 1, 3);
+  T << F, Eigen::RowVector3i(at, static_cast<int>(V.rows()), static_cast<int>(V.rows()) + 1);
+  CHECK_THROWS_AS(check_input(S, T), InvalidInput);
+  const RepairReport r = repair_surface(S, T, RepairOptions{}, RV, RF);
+  const RepairStepReport& d = step(r, "degenerate_faces");
+  CHECK(d.faces_removed == 1);
+  CHECK(d.vertices_removed == 2);
+  CHECK(d.note.find("1 of them stray") != std::string::npos);
+  CHECK(step(r, "holes").count == 0);
+  CHECK(same_bits(RV, V));
+  CHECK(RF == F);
+}

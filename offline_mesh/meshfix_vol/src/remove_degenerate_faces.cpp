@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <map>
+#include <utility>
 #include <vector>
 
 #include "meshfix_vol/exact_predicates.h"
@@ -130,6 +131,26 @@ RepairStepReport remove_degenerate_faces(const Eigen::MatrixXd& V, const Eigen::
     }
     if (!changed) break;
   }
+  // 3. Stray faces: no edge shared with another face (a lone triangle touching the surface at
+  // most at its corners). It bounds nothing; left in, the hole step would close its back into a
+  // zero-volume pillow (a duplicate face) or a loop through one vertex twice.
+  int stray = 0;
+  {
+    std::map<std::pair<int, int>, int> edge_faces;
+    for (Eigen::Index f = 0; f < nf; ++f)
+      if (keep[static_cast<size_t>(f)])
+        for (int k = 0; k < 3; ++k)
+          ++edge_faces[std::minmax(G(f, k), G(f, (k + 1) % 3))];
+    for (Eigen::Index f = 0; f < nf; ++f) {
+      if (!keep[static_cast<size_t>(f)]) continue;
+      bool alone = true;
+      for (int k = 0; k < 3 && alone; ++k) alone = edge_faces[std::minmax(G(f, k), G(f, (k + 1) % 3))] == 1;
+      if (alone) {
+        keep[static_cast<size_t>(f)] = 0;
+        ++stray;
+      }
+    }
+  }
   int dropped = 0;
   RF.resize(nf, 3);
   Eigen::Index n = 0;
@@ -141,7 +162,8 @@ RepairStepReport remove_degenerate_faces(const Eigen::MatrixXd& V, const Eigen::
   r.vertices_removed = remove_unused_vertices(RV, RF);
   r.count = dropped + flipped;
   r.faces_removed = dropped;
-  r.note = std::to_string(dropped) + " faces dropped, " + std::to_string(flipped) + " zero-area faces flipped" +
+  r.note = std::to_string(dropped) + " faces dropped (" + std::to_string(stray) + " of them stray: no edge shared), " +
+           std::to_string(flipped) + " zero-area faces flipped" +
            (refused ? ", " + std::to_string(refused) + " zero-area faces left (no flip keeps the surface manifold)" : "");
   return r;
 }

@@ -14,7 +14,8 @@ namespace meshfix_vol {
 // exactly collinear corners (zero area) is flipped with the neighbour across its longest edge,
 // which splits that neighbour at the middle corner, when the new edge is not already there and
 // both new faces have nonzero area (exact predicates). Unused vertices are dropped, keeping the
-// order of the others. Nothing to do: RV == V, RF == F.
+// order of the others. Stray faces, which share no edge with another face (a lone triangle touching
+// the surface at most at its corners), are dropped too. Nothing to do: RV == V, RF == F.
 RepairStepReport remove_degenerate_faces(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                          Eigen::MatrixXd& RV, Eigen::MatrixXi& RF);
 
