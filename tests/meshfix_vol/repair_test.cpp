@@ -456,3 +456,47 @@ TEST_CASE("a stray face, sharing no edge, is dropped; the surface it touches is 
   CHECK(same_bits(RV, V));
   CHECK(RF == F);
 }
+
+// #16 corpus: CGAL's oblong-shuffled has two vertices twice (at identical positions) along a slit
+// of 6 edges, and faces with random windings. The weld refused to join faces that ran the slit the
+// same way, the hole step filled the slit (folded flat: 76 intersecting pairs) and Ω stalled.
+TEST_CASE("a slit between vertices at identical positions is welded across windings, then oriented") {
+  Eigen::MatrixXd V, RV;
+  Eigen::MatrixXi F, RF;
+  pulled_through_sphere(0.0, 10, 12, V, F);
+  // The faces south of the latitude ring nearest the equator take copies of its vertices (a slit
+  // all around) and the other winding.
+  double ring_z = 1;
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    if (std::abs(V(i, 2)) < std::abs(ring_z)) ring_z = V(i, 2);
+  std::vector<int> copy_of(static_cast<size_t>(V.rows()), -1);
+  std::vector<Eigen::RowVector3d> extra;
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    if (std::abs(V(i, 2) - ring_z) < 1e-12) {
+      copy_of[static_cast<size_t>(i)] = static_cast<int>(V.rows() + static_cast<Eigen::Index>(extra.size()));
+      extra.push_back(V.row(i));
+    }
+  REQUIRE(extra.size() >= 3);
+  Eigen::MatrixXd S(V.rows() + static_cast<Eigen::Index>(extra.size()), 3);
+  S.topRows(V.rows()) = V;
+  for (size_t k = 0; k < extra.size(); ++k) S.row(V.rows() + static_cast<Eigen::Index>(k)) = extra[k];
+  Eigen::MatrixXi T = F;
+  int south = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    if (V.row(F(f, 0)).z() + V.row(F(f, 1)).z() + V.row(F(f, 2)).z() >= 3 * ring_z) continue;
+    ++south;
+    for (int k = 0; k < 3; ++k)
+      if (copy_of[static_cast<size_t>(F(f, k))] >= 0) T(f, k) = copy_of[static_cast<size_t>(F(f, k))];
+    std::swap(T(f, 1), T(f, 2));
+  }
+  REQUIRE(south > 0);
+  CHECK_THROWS_WITH_AS(check_input(S, T), doctest::Contains("not closed"), InvalidInput);
+  const RepairReport r = repair_surface(S, T, RepairOptions{}, RV, RF);
+  CHECK(step(r, "weld").count == static_cast<int>(extra.size()));
+  CHECK(step(r, "weld").max_displacement == 0);  // identical positions
+  CHECK(step(r, "face_orientation").faces_flipped > 0);
+  CHECK(step(r, "holes").count == 0);  // nothing left open
+  CHECK(same_bits(RV, V));
+  CHECK(RF == F);  // the sphere as generated
+  CHECK_NOTHROW(check_input(RV, RF));
+}

@@ -129,27 +129,28 @@ RepairStepReport weld_vertices(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
     }
   }
   // Merge, split into fans, and undo clusters whose merge overloads an edge (more than two
-  // faces, or two faces in the same direction) until none does.
+  // faces) until none does. Two faces running a welded edge the same way stay welded: the
+  // face orientation step (orient_faces.h) flips one of them (CGAL's oblong-shuffled: a slit
+  // of 6 edges between vertices at identical positions, its two sides written with random
+  // windings, was left open and then filled as a hole, folded flat).
   for (int round = 0;; ++round) {
     std::vector<char> merged(static_cast<size_t>(nv), 0);
     for (Eigen::Index i = 0; i < nv; ++i)
       if (rep[static_cast<size_t>(i)] != i) merged[static_cast<size_t>(rep[static_cast<size_t>(i)])] = 1;
     WF = welded_faces(F, rep, merged);
-    std::map<std::pair<int, int>, std::pair<int, int>> uses;  // undirected edge -> (faces, forward)
+    std::map<std::pair<int, int>, int> uses;  // undirected edge -> faces
     for (Eigen::Index f = 0; f < WF.rows(); ++f) {
       // A face the merge made degenerate (a repeated vertex) is remove_degenerate_faces' to drop.
       if (WF(f, 0) == WF(f, 1) || WF(f, 1) == WF(f, 2) || WF(f, 2) == WF(f, 0)) continue;
       for (int k = 0; k < 3; ++k) {
         const int a = WF(f, k), b = WF(f, (k + 1) % 3);
-        auto& u = uses[{std::min(a, b), std::max(a, b)}];
-        ++u.first;
-        u.second += a < b;
+        ++uses[{std::min(a, b), std::max(a, b)}];
       }
     }
     std::vector<char> undo(static_cast<size_t>(nv), 0);
     bool any = false;
     for (const auto& [e, u] : uses) {
-      if (u.first <= 2 && !(u.first == 2 && u.second != 1)) continue;
+      if (u <= 2) continue;
       for (const int v : {e.first, e.second}) {
         const int root = rep[static_cast<size_t>(v)];
         if (merged[static_cast<size_t>(root)]) undo[static_cast<size_t>(root)] = 1, any = true;

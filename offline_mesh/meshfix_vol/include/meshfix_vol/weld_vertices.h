@@ -12,7 +12,8 @@ namespace meshfix_vol {
 // result stays manifold: the faces around a merged vertex are split into fans (faces joined
 // through edges that have exactly two faces), each fan keeps its own vertex (two closed fans that
 // touch at one point stay apart), and clusters whose merge would give an edge more than two
-// faces are not merged. Unused vertices are dropped. Vertices keep their input order (a removed
+// faces are not merged (two faces running a welded edge the same way are welded: the face
+// orientation step flips one of them). Unused vertices are dropped. Vertices keep their input order (a removed
 // vertex's successors move up); with nothing to merge and every vertex used, WV == V, WF == F.
 RepairStepReport weld_vertices(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double tolerance,
                                Eigen::MatrixXd& WV, Eigen::MatrixXi& WF);
