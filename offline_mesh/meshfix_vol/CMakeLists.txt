@@ -22,6 +22,7 @@ qiwarp_add_library(meshfix_vol
   src/self_intersections.cpp
   src/shapes.cpp
   src/smooth_flaps.cpp
+  src/split_nonmanifold_vertices.cpp
   src/surface_queries.cpp
   src/tetgen_input.cpp
   src/tetrahedralize.cpp

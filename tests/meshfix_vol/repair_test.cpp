@@ -19,6 +19,7 @@
 #include "meshfix_vol/self_intersections.h"
 #include "meshfix_vol/shapes.h"
 #include "meshfix_vol/smooth_flaps.h"
+#include "meshfix_vol/split_nonmanifold_vertices.h"
 #include "meshfix_vol/unfold_folds.h"
 #include "meshfix_vol/weld_vertices.h"
 #include "repair_cases.h"
@@ -253,9 +254,10 @@ TEST_CASE("an inside-out component is reoriented before the fold step; a cavity 
   CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("it is inside-out; flip its faces"), NegativeWindingInput);
   CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("--repair reorients"), NegativeWindingInput);
   const RepairReport r = repair_surface(V, G, RepairOptions{}, RV, RF);
-  REQUIRE(r.steps.size() == 7);  // weld, degenerate_faces, face_orientation, holes, orientation, folds, flaps
-  CHECK(r.steps[4].name == "orientation");
-  CHECK(r.steps[5].name == "folds");
+  REQUIRE(r.steps.size() == 9);  // weld, degenerate_faces, face_orientation, split_vertices, holes,
+                                 // split_vertices_after_holes, orientation, folds, flaps
+  CHECK(r.steps[6].name == "orientation");
+  CHECK(r.steps[7].name == "folds");
   CHECK(step(r, "face_orientation").faces_flipped == 0);  // consistent, only the wrong side out
   CHECK(step(r, "orientation").count == 1);
   CHECK(step(r, "orientation").faces_flipped == F.rows());
@@ -301,9 +303,9 @@ TEST_CASE("faces flipped against their neighbours are flipped back, the fewer of
   CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("not consistently oriented"), InvalidInput);
   CHECK_THROWS_WITH_AS(check_input(V, G), doctest::Contains("--repair flips"), InvalidInput);
   const RepairReport r = repair_surface(V, G, RepairOptions{}, RV, RF);
-  REQUIRE(r.steps.size() == 7);
+  REQUIRE(r.steps.size() == 9);
   CHECK(r.steps[2].name == "face_orientation");  // before the hole step, which needs it
-  CHECK(r.steps[3].name == "holes");
+  CHECK(r.steps[4].name == "holes");
   CHECK(step(r, "face_orientation").count == 1);
   CHECK(step(r, "face_orientation").faces_flipped == flipped);
   CHECK(step(r, "orientation").count == 0);  // the majority was outward already
@@ -499,4 +501,55 @@ TEST_CASE("a slit between vertices at identical positions is welded across windi
   CHECK(same_bits(RV, V));
   CHECK(RF == F);  // the sphere as generated
   CHECK_NOTHROW(check_input(RV, RF));
+}
+
+// #16 corpus: assimp's Wuson (OBJ, STL) has 5 vertices where separate fans of faces touch; CGAL
+// cannot build such a vertex, so the hole step refused the model.
+TEST_CASE("a vertex where two solids touch is split, one vertex per fan, nothing moved") {
+  // Two octahedra sharing one vertex index: A's vertex 0 at (1, 0, 0) is B's vertex 1.
+  Eigen::MatrixXd A, B, RV;
+  Eigen::MatrixXi FA, FB, RF;
+  meshfix_vol_test::octahedron(1.0, Eigen::RowVector3d::Zero(), A, FA);
+  meshfix_vol_test::octahedron(1.0, Eigen::RowVector3d(2, 0, 0), B, FB);
+  Eigen::MatrixXd V(11, 3);
+  V << A, B.row(0), B.bottomRows(4);
+  auto b_index = [](int i) { return i == 1 ? 0 : i == 0 ? 6 : i + 5; };  // B's vertex -> V's row
+  Eigen::MatrixXi F(16, 3);
+  F.topRows(8) = FA;
+  for (int f = 0; f < 8; ++f)
+    for (int k = 0; k < 3; ++k) F(8 + f, k) = b_index(FB(f, k));
+  CHECK_THROWS_WITH_AS(check_input(V, F), doctest::Contains("not vertex-manifold"), InvalidInput);
+  CHECK_THROWS_WITH_AS(check_input(V, F), doctest::Contains("--repair splits it"), InvalidInput);
+  const RepairReport r = repair_surface(V, F, RepairOptions{}, RV, RF);
+  const RepairStepReport& s = step(r, "split_vertices");
+  CHECK(s.count == 1);
+  CHECK(s.vertices_added == 1);
+  CHECK(s.vertices_moved == 0);
+  REQUIRE(RV.rows() == 12);
+  CHECK(same_bits(RV.topRows(11), V));
+  CHECK(RV.row(11) == V.row(0));  // the copy, at the same position
+  CHECK(RF.topRows(8) == FA);     // the first fan keeps the vertex
+  for (int f = 8; f < 16; ++f)
+    for (int k = 0; k < 3; ++k) CHECK(RF(f, k) == (F(f, k) == 0 ? 11 : F(f, k)));
+  CHECK(check_input(RV, RF).components == 2);
+
+  // A closed octahedron touching an open one (a face missing) at that vertex: the closed fan gets
+  // its own vertex before the hole filling, which then closes the other.
+  Eigen::MatrixXi G(15, 3);
+  G << F.topRows(8), F.block(9, 0, 7, 3);
+  Eigen::MatrixXd SV;
+  Eigen::MatrixXi SF;
+  const RepairStepReport pre = split_nonmanifold_vertices(V, G, /*closed_fans_only=*/true, SV, SF);
+  CHECK(pre.count == 1);
+  CHECK(pre.vertices_added == 1);
+  const RepairReport open = repair_surface(V, G, RepairOptions{}, RV, RF);
+  CHECK(step(open, "split_vertices").count == 1);
+  CHECK(step(open, "holes").count == 1);
+  CHECK(step(open, "split_vertices_after_holes").count == 0);
+  CHECK(check_input(RV, RF).components == 2);
+
+  // Nothing to split: handed on as it is.
+  CHECK(split_nonmanifold_vertices(A, FA, false, SV, SF).count == 0);
+  CHECK(same_bits(SV, A));
+  CHECK(SF == FA);
 }

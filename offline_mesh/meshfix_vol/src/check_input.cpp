@@ -147,7 +147,7 @@ InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool
       } while (v != s[0].first && steps <= s.size());
       if (steps != s.size())
         reject("the mesh is not vertex-manifold: the faces around vertex " + std::to_string(i) +
-               " form more than one fan (surfaces touching at a single vertex)");
+               " form more than one fan (surfaces touching at a single vertex; --repair splits it, one vertex per fan)");
     }
   }
 

@@ -13,6 +13,7 @@
 #include "meshfix_vol/pipeline.h"  // json_text
 #include "meshfix_vol/remove_degenerate_faces.h"
 #include "meshfix_vol/reorient_components.h"
+#include "meshfix_vol/split_nonmanifold_vertices.h"
 #include "meshfix_vol/weld_vertices.h"
 
 namespace meshfix_vol {
@@ -45,7 +46,11 @@ RepairReport repair_surface(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, 
   record(remove_degenerate_faces(A, FA, B, FB));
   // Hole filling needs every edge run both ways: faces flipped against their neighbours first.
   record(orient_faces(FB, FC));
-  record(fill_holes(B, FC, o.max_hole_edges, A, FA));
+  // A vertex where separate fans touch: closed fans get their own vertex before the hole filling
+  // (CGAL cannot build such a vertex), every other fan after it (what the filling did not join).
+  record(split_nonmanifold_vertices(B, FC, /*closed_fans_only=*/true, A, FA));
+  record(fill_holes(A, FA, o.max_hole_edges, B, FB));
+  record(split_nonmanifold_vertices(B, FB, /*closed_fans_only=*/false, A, FA));
   // An inside-out component is at winding -1 everywhere: flipped here, not moved as a fold.
   record(reorient_components(A, FA, RF));
   // The other rules first (the unfolding needs a closed manifold without degenerate faces), with

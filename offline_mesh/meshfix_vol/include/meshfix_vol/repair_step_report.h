@@ -8,7 +8,8 @@
 namespace meshfix_vol {
 
 struct RepairStepReport {
-  std::string name;            // "weld", "degenerate_faces", "face_orientation", "holes", "orientation", "folds", "flaps"
+  std::string name;            // "weld", "degenerate_faces", "face_orientation", "split_vertices", "holes",
+                               // "split_vertices_after_holes", "orientation", "folds", "flaps"
   int count = 0;               // what the step repaired: vertices welded, faces dropped or flipped,
                                // patches with faces flipped,
                                // holes filled, components reoriented, folds unfolded, flaps smoothed
