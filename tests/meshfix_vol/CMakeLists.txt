@@ -243,3 +243,15 @@ add_test(NAME meshfix_vol_cli_batch_crash
           ${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj ${_mf_data}/batch_crash)
 set_tests_properties(meshfix_vol_cli_batch_crash PROPERTIES LABELS meshfix_vol TIMEOUT 600
   PASS_REGULAR_EXPRESSION "batch-crash-ok")
+
+# assimp's spider (assimp-testmodels, installed by scripts/install-deps.sh): repaired (welded,
+# degenerate faces dropped, faces flipped back, 6 holes filled), its eyes, closed components of
+# 1/800 of the area set into the head, shrink to points in cMCF's first steps and the flow's
+# system becomes singular; the error names the component (a Φ failure, exit 1, no crash).
+set(_mf_spider /usr/share/assimp/models/OBJ/spider.obj)
+if(EXISTS ${_mf_spider})
+  add_test(NAME meshfix_vol_cli_spider_collapse
+    COMMAND meshfix-vol ${_mf_spider} -o ${_mf_data}/spider.mesh --repair --overwrite -q)
+  set_tests_properties(meshfix_vol_cli_spider_collapse PROPERTIES LABELS meshfix_vol
+    PASS_REGULAR_EXPRESSION "singular at step [0-9]+: component [0-9]+ of 18 \\(60 faces from face [0-9]+, 0.0012[0-9]* of the surface's area at the start\\) has shrunk to a point")
+endif()

@@ -3,10 +3,14 @@
 
 #include <Eigen/SparseCholesky>
 #include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
 #include <stdexcept>
 
 #include "meshfix_vol/cotmatrix.h"
 #include "meshfix_vol/massmatrix.h"
+#include "vertex_rings.h"
 
 namespace meshfix_vol {
 namespace {
@@ -19,6 +23,38 @@ void renormalize(Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   const Normalization n = unit_area_normalization(V, F);
   V = n.apply(V);
 }
+// Why the flow's system is singular, when it is because a component lost its area: cMCF shrinks
+// a small closed component (assimp's spider: its eyes) to a point long before the rest, and L_0
+// cannot hold a component without mass. "" when no component shrank below 1e-6 of its share.
+std::string collapsed_component(const Eigen::MatrixXd& V0, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  std::vector<int> comp;
+  const int n = detail::face_components(F, V.rows(), comp);
+  if (n < 2) return "";
+  const Eigen::VectorXd a0 = face_areas(V0, F), a = face_areas(V, F);
+  std::vector<double> c0(static_cast<size_t>(n), 0.0), c(static_cast<size_t>(n), 0.0);
+  std::vector<int> faces(static_cast<size_t>(n), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    c0[static_cast<size_t>(comp[static_cast<size_t>(f)])] += a0(f);
+    c[static_cast<size_t>(comp[static_cast<size_t>(f)])] += a(f);
+    ++faces[static_cast<size_t>(comp[static_cast<size_t>(f)])];
+  }
+  int worst = 0;
+  for (int i = 1; i < n; ++i)
+    if (c[static_cast<size_t>(i)] * c0[static_cast<size_t>(worst)] < c[static_cast<size_t>(worst)] * c0[static_cast<size_t>(i)])
+      worst = i;
+  const size_t w = static_cast<size_t>(worst);
+  if (!(c[w] < 1e-6 * c0[w])) return "";
+  Eigen::Index first = 0;
+  while (comp[static_cast<size_t>(first)] != worst) ++first;
+  char b[400];
+  std::snprintf(b, sizeof b,
+                ": component %d of %d (%d faces from face %ld, %.3g of the surface's area at the start) has shrunk "
+                "to a point (area %.3g of its own at the start); cMCF shrinks small closed components first, "
+                "and a component without area holds the system no more (remove it, or mesh it on its own)",
+                worst, n, faces[w], static_cast<long>(first), c0[w], c[w] / c0[w]);
+  return b;
+}
+
 }  // namespace
 
 Eigen::MatrixXd Normalization::apply(const Eigen::MatrixXd& V) const {
@@ -71,8 +107,8 @@ CmcfResult cmcf_flow(const Eigen::MatrixXd& V0n, const Eigen::MatrixXi& F,
     }
     llt.factorize(A);
     if (llt.info() != Eigen::Success)
-      throw std::runtime_error("cMCF: the flow's linear system became singular at step " +
-                               std::to_string(k));
+      throw std::runtime_error("cMCF: the flow's linear system became singular at step " + std::to_string(k) +
+                               collapsed_component(V0n, V, F));
     Eigen::MatrixXd next = llt.solve(D * V);
     if (!next.allFinite()) throw std::runtime_error("cMCF: non-finite positions at step " + std::to_string(k));
     renormalize(next, F);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "meshfix_vol/winding_number.h"
+#include "vertex_rings.h"
 
 namespace meshfix_vol {
 
@@ -13,28 +14,8 @@ RepairStepReport reorient_components(const Eigen::MatrixXd& V, const Eigen::Matr
   RepairStepReport r;
   r.name = "orientation";
   RF = F;
-  // Components by flooding faces through their vertices.
-  std::vector<std::vector<int>> faces_of(static_cast<size_t>(V.rows()));
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) faces_of[static_cast<size_t>(F(f, k))].push_back(static_cast<int>(f));
-  std::vector<int> comp(static_cast<size_t>(F.rows()), -1);
-  int components = 0;
-  for (Eigen::Index seed = 0; seed < F.rows(); ++seed) {
-    if (comp[static_cast<size_t>(seed)] >= 0) continue;
-    std::vector<int> stack{static_cast<int>(seed)};
-    comp[static_cast<size_t>(seed)] = components;
-    while (!stack.empty()) {
-      const int f = stack.back();
-      stack.pop_back();
-      for (int k = 0; k < 3; ++k)
-        for (int g : faces_of[static_cast<size_t>(F(f, k))])
-          if (comp[static_cast<size_t>(g)] < 0) {
-            comp[static_cast<size_t>(g)] = components;
-            stack.push_back(g);
-          }
-    }
-    ++components;
-  }
+  std::vector<int> comp;
+  const int components = detail::face_components(F, V.rows(), comp);
   std::vector<double> volume(static_cast<size_t>(components), 0.0);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));

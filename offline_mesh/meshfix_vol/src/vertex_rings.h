@@ -1,6 +1,6 @@
 // Vertex rings of a triangle mesh and one increment of umbrella smoothing over them, shared by
 // the steps that move a few vertices (unfold_folds, smooth_flaps) and the advance stage's hop
-// distances (advance_towards_input).
+// distances (advance_towards_input); face components (reorient_components, cmcf_flow's error).
 #pragma once
 
 #include <Eigen/Core>
@@ -31,6 +31,32 @@ inline std::vector<std::vector<int>> vertex_faces(const Eigen::MatrixXi& F, Eige
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) faces[static_cast<size_t>(F(f, k))].push_back(static_cast<int>(f));
   return faces;
+}
+
+// Components of the faces joined through shared vertices: comp[f] in 0..count-1, numbered in the
+// order of their lowest face. n: the number of vertices.
+inline int face_components(const Eigen::MatrixXi& F, Eigen::Index n, std::vector<int>& comp) {
+  const std::vector<std::vector<int>> faces_of = vertex_faces(F, n);
+  comp.assign(static_cast<size_t>(F.rows()), -1);
+  int count = 0;
+  std::vector<int> stack;
+  for (Eigen::Index seed = 0; seed < F.rows(); ++seed) {
+    if (comp[static_cast<size_t>(seed)] >= 0) continue;
+    stack.assign(1, static_cast<int>(seed));
+    comp[static_cast<size_t>(seed)] = count;
+    while (!stack.empty()) {
+      const int f = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k)
+        for (int g : faces_of[static_cast<size_t>(F(f, k))])
+          if (comp[static_cast<size_t>(g)] < 0) {
+            comp[static_cast<size_t>(g)] = count;
+            stack.push_back(g);
+          }
+    }
+    ++count;
+  }
+  return count;
 }
 
 // Z = Y with every vertex v of S moved `step` of the way to the mean of its neighbours in Y.
