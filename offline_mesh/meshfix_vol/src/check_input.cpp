@@ -15,8 +15,10 @@
 #include "meshfix_vol/massmatrix.h"
 #include "meshfix_vol/self_intersections.h"
 #include "meshfix_vol/winding_survey.h"
+#include "vertex_rings.h"
 
 namespace meshfix_vol {
+using detail::find_root;
 namespace {
 
 [[noreturn]] void reject(const std::string& why) { throw InvalidInput(why); }
@@ -25,11 +27,6 @@ std::string face_str(const Eigen::MatrixXi& F, Eigen::Index f) {
   std::ostringstream s;
   s << "face " << f << " (" << F(f, 0) << ", " << F(f, 1) << ", " << F(f, 2) << ")";
   return s.str();
-}
-
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
-  return x;
 }
 
 }  // namespace

@@ -7,15 +7,10 @@
 #include <utility>
 #include <vector>
 
+#include "vertex_rings.h"
+
 namespace meshfix_vol {
-namespace {
-
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[static_cast<size_t>(i)] != i) i = parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
-  return i;
-}
-
-}  // namespace
+using detail::find_root;
 
 RepairStepReport split_nonmanifold_vertices(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool closed_fans_only,
                                             Eigen::MatrixXd& RV, Eigen::MatrixXi& RF) {

@@ -1,6 +1,8 @@
 // Vertex rings of a triangle mesh and one increment of umbrella smoothing over them, shared by
 // the steps that move a few vertices (unfold_folds, smooth_flaps) and the advance stage's hop
-// distances (advance_towards_input); face components (reorient_components, cmcf_flow's error).
+// distances (advance_towards_input); face components (reorient_components, cmcf_flow's error)
+// and the union-find of the steps that join corners or faces (check_input, weld_vertices,
+// winding_survey, split_nonmanifold_vertices).
 #pragma once
 
 #include <Eigen/Core>
@@ -31,6 +33,13 @@ inline std::vector<std::vector<int>> vertex_faces(const Eigen::MatrixXi& F, Eige
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) faces[static_cast<size_t>(F(f, k))].push_back(static_cast<int>(f));
   return faces;
+}
+
+// Union-find: the root of x's set, halving the path on the way.
+inline int find_root(std::vector<int>& parent, int x) {
+  while (parent[static_cast<size_t>(x)] != x)
+    x = parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
+  return x;
 }
 
 // Components of the faces joined through shared vertices: comp[f] in 0..count-1, numbered in the

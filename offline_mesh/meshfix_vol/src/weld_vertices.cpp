@@ -8,16 +8,13 @@
 #include <unordered_map>
 #include <vector>
 
+#include "vertex_rings.h"
+
 namespace meshfix_vol {
+using detail::find_root;
 namespace {
 
 using Cell = std::tuple<long long, long long, long long>;
-
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[static_cast<size_t>(x)] != x)
-    x = parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
-  return x;
-}
 
 // Faces after mapping every corner i to rep[i], then each merged vertex's faces split into fans:
 // a fan's corners become the smallest input vertex among them.

@@ -6,16 +6,10 @@
 
 #include "meshfix_vol/winding_number.h"
 #include "meshfix_vol/winding_probes.h"
+#include "vertex_rings.h"
 
 namespace meshfix_vol {
-namespace {
-
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[static_cast<size_t>(x)] != x) x = parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
-  return x;
-}
-
-}  // namespace
+using detail::find_root;
 
 WindingSurvey survey_winding(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                              const std::vector<std::pair<int, int>>& pairs,
