@@ -77,10 +77,7 @@ RepairStepReport smooth_flaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
   // Groups: flap faces sharing a vertex (union-find over the flaps).
   std::vector<int> parent(flaps.size());
   for (size_t i = 0; i < flaps.size(); ++i) parent[i] = static_cast<int>(i);
-  auto root = [&](int i) {
-    while (parent[static_cast<size_t>(i)] != i) i = parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
-    return i;
-  };
+  auto root = [&](int i) { return detail::find_root(parent, i); };
   std::map<int, int> first_flap_of_vertex;
   for (size_t i = 0; i < flaps.size(); ++i)
     for (int k = 0; k < 3; ++k) {
