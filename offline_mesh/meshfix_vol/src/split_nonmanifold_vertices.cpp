@@ -1,8 +1,6 @@
 #include "meshfix_vol/split_nonmanifold_vertices.h"
 
 #include <algorithm>
-#include <map>
-#include <numeric>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,28 +17,8 @@ RepairStepReport split_nonmanifold_vertices(const Eigen::MatrixXd& V, const Eige
   RV = V;
   RF = F;
   const Eigen::Index nf = F.rows();
-  std::map<std::pair<int, int>, std::vector<int>> edge_faces;  // undirected edge -> faces
-  for (Eigen::Index f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k)
-      edge_faces[std::minmax(F(f, k), F(f, (k + 1) % 3))].push_back(static_cast<int>(f));
-  // Corners c = 3 f + k, joined with the corner at the same vertex across each edge at that
-  // vertex with exactly two faces: the classes are the fans.
-  std::vector<int> parent(static_cast<size_t>(3 * nf));
-  std::iota(parent.begin(), parent.end(), 0);
-  std::vector<char> open(static_cast<size_t>(3 * nf), 0);  // the corner has a border edge at its vertex
-  for (Eigen::Index f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int v = F(f, k);
-      for (const int w : {F(f, (k + 1) % 3), F(f, (k + 2) % 3)}) {
-        const std::vector<int>& fs = edge_faces[std::minmax(v, w)];
-        if (fs.size() == 1) open[static_cast<size_t>(3 * f + k)] = 1;
-        if (fs.size() != 2) continue;
-        const int g = fs[0] == f ? fs[1] : fs[0];
-        for (int l = 0; l < 3; ++l)
-          if (F(g, l) == v)
-            parent[static_cast<size_t>(find_root(parent, static_cast<int>(3 * f + k)))] = find_root(parent, 3 * g + l);
-      }
-    }
+  std::vector<char> open;  // per corner: a border edge at its vertex
+  std::vector<int> parent = detail::corner_fans(F, &open);
   // Per vertex, its fans in the order of their lowest corner (faces are visited in order).
   std::vector<std::vector<int>> fans_of(static_cast<size_t>(V.rows()));  // fan roots
   std::vector<char> fan_open(static_cast<size_t>(3 * nf), 0);              // per root

@@ -2,11 +2,14 @@
 // the steps that move a few vertices (unfold_folds, smooth_flaps) and the advance stage's hop
 // distances (advance_towards_input); face components (reorient_components, cmcf_flow's error)
 // and the union-find of the steps that join corners or faces (check_input, weld_vertices,
-// winding_survey, split_nonmanifold_vertices).
+// winding_survey, split_nonmanifold_vertices), with the corners' fans (weld_vertices,
+// split_nonmanifold_vertices).
 #pragma once
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <map>
+#include <utility>
 #include <vector>
 
 namespace meshfix_vol {
@@ -40,6 +43,38 @@ inline int find_root(std::vector<int>& parent, int x) {
   while (parent[static_cast<size_t>(x)] != x)
     x = parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
   return x;
+}
+
+// The fans of F's corners (c = 3 f + k, at vertex F(f, k)): each corner is joined with the corner
+// at the same vertex across each edge at that vertex that has exactly two faces. Faces repeating a
+// vertex count for no edge and their corners join nothing. Returns the union-find parent over all
+// corners (find_root gives a corner's fan); `open`, when given, is set per corner: an edge at its
+// vertex has only one face (a border). Shared by the weld (the fans of a merged vertex keep
+// apart) and the vertex split.
+inline std::vector<int> corner_fans(const Eigen::MatrixXi& F, std::vector<char>* open = nullptr) {
+  const Eigen::Index nf = F.rows();
+  auto degenerate = [&](Eigen::Index f) { return F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 2) == F(f, 0); };
+  std::map<std::pair<int, int>, std::vector<int>> edge_faces;  // undirected edge -> faces
+  for (Eigen::Index f = 0; f < nf; ++f)
+    for (int k = 0; k < 3 && !degenerate(f); ++k)
+      edge_faces[std::minmax(F(f, k), F(f, (k + 1) % 3))].push_back(static_cast<int>(f));
+  std::vector<int> parent(static_cast<size_t>(3 * nf));
+  for (size_t c = 0; c < parent.size(); ++c) parent[c] = static_cast<int>(c);
+  if (open) open->assign(static_cast<size_t>(3 * nf), 0);
+  for (Eigen::Index f = 0; f < nf; ++f)
+    for (int k = 0; k < 3 && !degenerate(f); ++k) {
+      const int v = F(f, k);
+      for (const int w : {F(f, (k + 1) % 3), F(f, (k + 2) % 3)}) {
+        const std::vector<int>& fs = edge_faces[std::minmax(v, w)];
+        if (open && fs.size() == 1) (*open)[static_cast<size_t>(3 * f + k)] = 1;
+        if (fs.size() != 2) continue;
+        const int g = fs[0] == f ? fs[1] : fs[0];
+        for (int l = 0; l < 3; ++l)
+          if (F(g, l) == v)
+            parent[static_cast<size_t>(find_root(parent, static_cast<int>(3 * f + k)))] = find_root(parent, 3 * g + l);
+      }
+    }
+  return parent;
 }
 
 // Components of the faces joined through shared vertices: comp[f] in 0..count-1, numbered in the

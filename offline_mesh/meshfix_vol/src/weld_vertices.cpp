@@ -5,7 +5,6 @@
 #include <map>
 #include <numeric>
 #include <tuple>
-#include <unordered_map>
 #include <vector>
 
 #include "vertex_rings.h"
@@ -24,50 +23,23 @@ Eigen::MatrixXi welded_faces(const Eigen::MatrixXi& F, const std::vector<int>& r
   Eigen::MatrixXi W(nf, 3);
   for (Eigen::Index f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) W(f, k) = rep[static_cast<size_t>(F(f, k))];
-  // Undirected edge -> faces, to join the corners of a merged vertex into fans.
-  // Faces the merge made degenerate keep the cluster's vertex and join no fan (they are
-  // remove_degenerate_faces' to drop).
+  // The corners at merged vertices, split into fans. Faces the merge made degenerate keep the
+  // cluster's vertex and join no fan (they are remove_degenerate_faces' to drop).
+  std::vector<int> parent = detail::corner_fans(W);
   auto degenerate = [&](Eigen::Index f) { return W(f, 0) == W(f, 1) || W(f, 1) == W(f, 2) || W(f, 2) == W(f, 0); };
-  std::map<std::pair<int, int>, std::vector<int>> edge_faces;
-  for (Eigen::Index f = 0; f < nf; ++f)
-    for (int k = 0; k < 3 && !degenerate(f); ++k) {
-      const int a = W(f, k), b = W(f, (k + 1) % 3);
-      if (a != b) edge_faces[{std::min(a, b), std::max(a, b)}].push_back(static_cast<int>(f));
-    }
-  // Corners (f, k) at merged vertices, joined through manifold edges at that vertex.
-  std::unordered_map<long long, int> corner_parent_index;  // f*3+k -> slot
   std::vector<long long> corners;
   for (Eigen::Index f = 0; f < nf; ++f)
     for (int k = 0; k < 3 && !degenerate(f); ++k)
-      if (merged[static_cast<size_t>(W(f, k))]) {
-        corner_parent_index[3 * f + k] = static_cast<int>(corners.size());
-        corners.push_back(3 * f + k);
-      }
-  std::vector<int> parent(corners.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  for (size_t c = 0; c < corners.size(); ++c) {
-    const long long f = corners[c] / 3;
-    const int k = static_cast<int>(corners[c] % 3), v = W(f, k);
-    for (const int w : {W(f, (k + 1) % 3), W(f, (k + 2) % 3)}) {
-      if (w == v) continue;
-      const auto& fs = edge_faces[{std::min(v, w), std::max(v, w)}];
-      if (fs.size() != 2) continue;
-      const int g = fs[0] == f ? fs[1] : fs[0];
-      for (int l = 0; l < 3; ++l)
-        if (W(g, l) == v)
-          parent[static_cast<size_t>(find_root(parent, static_cast<int>(c)))] =
-              find_root(parent, corner_parent_index.at(3LL * g + l));
-    }
-  }
-  std::vector<int> fan_vertex(corners.size(), -1);  // per root: smallest input vertex of the fan
-  for (size_t c = 0; c < corners.size(); ++c) {
+      if (merged[static_cast<size_t>(W(f, k))]) corners.push_back(3 * f + k);
+  std::vector<int> fan_vertex(parent.size(), -1);  // per root: smallest input vertex of the fan
+  for (const long long c : corners) {
     const int root = find_root(parent, static_cast<int>(c));
-    const int orig = F(corners[c] / 3, static_cast<int>(corners[c] % 3));
+    const int orig = F(c / 3, static_cast<int>(c % 3));
     int& fv = fan_vertex[static_cast<size_t>(root)];
     fv = fv < 0 ? orig : std::min(fv, orig);
   }
-  for (size_t c = 0; c < corners.size(); ++c)
-    W(corners[c] / 3, static_cast<int>(corners[c] % 3)) = fan_vertex[static_cast<size_t>(find_root(parent, static_cast<int>(c)))];
+  for (const long long c : corners)
+    W(c / 3, static_cast<int>(c % 3)) = fan_vertex[static_cast<size_t>(find_root(parent, static_cast<int>(c)))];
   return W;
 }
 

@@ -9,7 +9,8 @@
 
 namespace meshfix_vol {
 
-// Fans: the faces around a vertex joined through its edges that have exactly two faces. At each
+// Fans: the faces around a vertex joined through its edges that have exactly two faces (F, as the
+// repair hands it on, has no face repeating a vertex; such a face would join no fan). At each
 // vertex with more than one fan, the fans after the first (the one with the lowest face) get a
 // copy of the vertex each, appended to RV in the order of the vertices and fans; with
 // closed_fans_only, only fans without a border edge at the vertex are split off (open fans
