@@ -4,9 +4,9 @@
 #include <Eigen/SparseCholesky>
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
-#include <stdexcept>
 
 #include "meshfix_vol/cotmatrix.h"
 #include "meshfix_vol/massmatrix.h"
@@ -23,6 +23,7 @@ void renormalize(Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   const Normalization n = unit_area_normalization(V, F);
   V = n.apply(V);
 }
+
 // Why the flow's system is singular, when it is because a component lost its area: cMCF shrinks
 // a small closed component (assimp's spider: its eyes) to a point long before the rest, and L_0
 // cannot hold a component without mass. "" when no component shrank below 1e-6 of its share.

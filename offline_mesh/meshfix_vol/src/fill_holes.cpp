@@ -128,9 +128,10 @@ RepairStepReport fill_holes(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, 
         // The loop passes a vertex twice or more: holes touching at a corner (in CGAL's pig.stl,
         // triangles missing every other one around a vertex), whose faces there form separate
         // fans. Cut at such vertices into simple loops, each closed by its triangle (3 edges) or
-        // a fan from a new vertex at its centroid, which joins the fans into one. The halfedge mesh cannot take these faces one by one (its border at that
-        // vertex runs from each hole into the other, and re-linking it needs a third gap), so
-        // they go straight to the arrays, unrefined; the mesh keeps the loop as border, skipped.
+        // a fan from a new vertex at its centroid, which joins the fans into one. The halfedge
+        // mesh cannot take these faces one by one (its border at that vertex runs from each hole
+        // into the other, and re-linking it needs a third gap), so they go straight to the
+        // arrays, unrefined; the mesh keeps the loop as border, skipped.
         for (const std::vector<Mesh::Vertex_index>& l : simple_loops(ring)) {
           if (l.size() == 3) {  // a missing triangle (STL drop-outs): the triangle itself
             pinched_faces.push_back({static_cast<int>(l[0].idx()), static_cast<int>(l[1].idx()), static_cast<int>(l[2].idx())});
@@ -169,10 +170,7 @@ RepairStepReport fill_holes(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, 
   const Eigen::Index mesh_faces = static_cast<Eigen::Index>(mesh.number_of_faces());
   FV.resize(mesh_vertices + static_cast<Eigen::Index>(hubs.size()), 3);
   for (size_t k = 0; k < hubs.size(); ++k) FV.row(mesh_vertices + static_cast<Eigen::Index>(k)) = hubs[k];
-  for (Mesh::Vertex_index v : mesh.vertices()) {
-    const K::Point_3& p = mesh.point(v);
-    FV.row(static_cast<Eigen::Index>(v.idx())) << p.x(), p.y(), p.z();
-  }
+  for (Mesh::Vertex_index v : mesh.vertices()) FV.row(static_cast<Eigen::Index>(v.idx())) = mesh_point(mesh, v);
   for (Eigen::Index i = 0; i < V.rows(); ++i) FV.row(i) = V.row(i);  // bit-exact, whatever CGAL did
   FF.resize(mesh_faces + static_cast<Eigen::Index>(pinched_faces.size()), 3);
   for (size_t k = 0; k < pinched_faces.size(); ++k)
