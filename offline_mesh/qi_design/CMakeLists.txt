@@ -16,6 +16,7 @@ qiwarp_add_library(qi_design
   src/shift_gain.cpp
   src/shift_response.cpp
   src/certify_shift_gain.cpp
+  src/compounding_error.cpp
   src/spectral_factorization.cpp
   src/write_kernel_files.cpp
 )

@@ -15,8 +15,10 @@
 #include <vector>
 
 #include "qi_design/baseline_kernels.h"
+#include "qi_design/error_kernel.h"
 #include "qi_design/kernel_plots.h"
 #include "qi_design/kernel_set.h"
+#include "qi_design/objective.h"
 #include "qi_design/optimize_quasi_interpolator.h"
 #include "qi_design/write_kernel_files.h"
 #include "rt_resample/atomic_output.h"
@@ -42,6 +44,7 @@ struct Options {
   int starts = 40, threads = 2, bisection = 9, ifir_taps = 5, fir_taps = 1;
   unsigned long long seed = 20150601;
   double fixed_d = 0;
+  std::string stable_objective = "compounding";
   bool nondefault_search = false;
 };
 
@@ -109,6 +112,15 @@ Options parse(int argc, char** argv) {
               o.stable_degrees_given = true;
             },
             "1,2,3 of --degrees")
+      .text("--stable-objective", "OBJ",
+            "what the '-stable' kernels of degree >= 2 minimize: 'compounding' (the compounded-rotation "
+            "model C_30, compounding_error.h, started from the F-optimal stable kernel) or 'F' (F(d), "
+            "as the linear always does)",
+            [&](const std::string& v) {
+              if (v != "compounding" && v != "F") usage_error("--stable-objective must be 'compounding' or 'F'");
+              o.stable_objective = v;
+            },
+            "compounding")
       .flag("--no-optimize", "emit only the baselines and the published kernels", [&] { o.optimize = false; })
       .integer("--starts", "N", "Nelder-Mead starts per bandwidth", &o.starts, 1, 100000)
       .integer("--seed", "S", "seed of the deterministic start stream", &seed, 0, 1LL << 62)
@@ -139,7 +151,8 @@ Options parse(int argc, char** argv) {
       usage_error("--stable-degrees lists " + std::to_string(d) + ", which --degrees does not");
   o.nondefault_search = o.continuous || o.degrees != defaults.degrees || o.stable_degrees != defaults.stable_degrees || o.starts != defaults.starts ||
                         o.seed != defaults.seed || o.bisection != defaults.bisection ||
-                        o.ifir_taps != defaults.ifir_taps || o.fir_taps != defaults.fir_taps || o.fixed_d > 0;
+                        o.ifir_taps != defaults.ifir_taps || o.fir_taps != defaults.fir_taps || o.fixed_d > 0 ||
+                        o.stable_objective != defaults.stable_objective;
   if (o.ifir_taps == 0 && o.fir_taps == 1) usage_error("--ifir-taps 0 needs --fir-taps > 1 (a filter to optimize)");
   if (o.regenerate && !o.out_dir.empty()) usage_error("--regenerate and --out-dir exclude each other");
   if (o.regenerate && (o.fast || o.nondefault_search || !o.optimize))
@@ -254,6 +267,23 @@ int main(int argc, char** argv) {
             k = r.front().kernel;
           } else {
             k = design_quasi_interpolator(s).kernel;
+          }
+          if (stable && opt.stable_objective == "compounding" && n >= 2) {
+            // Second stage: the compounding model from the F-optimal stable kernel (the best start
+            // by far: from the unconstrained twin or random starts Nelder-Mead ends 0.3-1.5 dB of
+            // the model lower for the cubic) and the twin, plus a few random starts. The kernel
+            // keeps the first stage's d: F(d) is reported there. Not for the linear: the model's
+            // optimum gains 0.35 dB on the rotations but falls below linear interpolation on the
+            // Fig. 3.12 translations, which the rotation model does not describe (docs/qi_design.md).
+            std::snprintf(line, sizeof line, "%s: F-optimal stable kernel F(d) = %.9e at d = %.5f; now the compounding model",
+                          s.name.c_str(), static_cast<double>(objective_F(ErrorKernel(k), k.d)), k.d);
+            log(line);
+            SearchOptions c = s;
+            c.compounding_objective = true;
+            c.seeds = {k, records.back().kernel};
+            c.starts = std::max(1, s.starts / 2);
+            c.d_max = k.d;
+            k = opt.fixed_d > 0 ? minimize_F(c, opt.fixed_d).front().kernel : design_quasi_interpolator(c).kernel;
           }
           records.push_back(derive_kernel_record(k, "optimized"));
           const KernelRecord& r = records.back();

@@ -35,7 +35,7 @@ Run run(const std::string& args) {
 TEST_CASE("bad command lines exit 2 with a message") {
   const char* bad[] = {"--bogus", "--d 0.7", "--d abc", "--starts 0", "--degrees 1,1", "--degrees 6",
                        "--degrees 1,2 --stable-degrees 3", "--stable-degrees 2,2", "--stable-degrees 0",
-                       "--regenerate --stable-degrees none",
+                       "--regenerate --stable-degrees none", "--stable-objective G", "--regenerate --stable-objective F",
                        "--ifir-taps 4", "--out-dir /nonexistent/dir", "--regenerate --fast",
                        "--regenerate --starts 3", "--regenerate --out-dir /tmp", "--starts"};
   for (const char* a : bad) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "qi_design/baseline_kernels.h"
+#include "qi_design/compounding_error.h"
 #include "qi_design/generator_space.h"
 #include "qi_design/nelder_mead.h"
 #include "qi_design/objective.h"
@@ -200,4 +201,22 @@ TEST_CASE("stable search, linear at d = 0.5: shift gain within the bound, F paid
   CHECK(g > 1.0);  // the constraint is active: the optimum sits at its boundary
   CHECK(best.F > objective_F(sacht_published_linear(), 0.5));
   CHECK(best.F < objective_F(bspline_kernel(1), 0.5));  // and still better than linear interpolation
+}
+
+TEST_CASE("stable search on the compounding model: the objective is the model, within the bound, better than its seed") {
+  SearchOptions o;
+  o.degree = 1;
+  o.starts = 1;
+  o.max_shift_gain = kStableShiftGain;
+  o.compounding_objective = true;
+  o.seeds = {bspline_kernel(1)};
+  o.nelder_mead.max_evaluations = 1500;
+  o.nelder_mead.f_tolerance = 1e-8;
+  const LocalOptimum best = minimize_F(o, 0.5).front();
+  const double c = compounding_error(ErrorKernel(best.kernel));
+  MESSAGE("compounding-stable linear: C_30 " << c << " (" << compounding_error_db(ErrorKernel(best.kernel))
+                                             << " dB), linear interpolation " << compounding_error(ErrorKernel(bspline_kernel(1))));
+  CHECK(best.F == doctest::Approx(c).epsilon(1e-12));  // feasible: no penalty factor
+  CHECK(shift_gain(best.kernel).gain <= kStableShiftGain);
+  CHECK(c < compounding_error(ErrorKernel(bspline_kernel(1))));
 }

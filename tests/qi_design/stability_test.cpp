@@ -11,6 +11,7 @@
 
 #include "qi_design/baseline_kernels.h"
 #include "qi_design/certify_shift_gain.h"
+#include "qi_design/compounding_error.h"
 #include "qi_design/error_kernel.h"
 #include "qi_design/kernel_set.h"
 #include "qi_design/objective.h"
@@ -133,8 +134,26 @@ TEST_CASE("committed stable kernels: the guarantee costs F, and the stable linea
     // at the unconstrained kernel's d the constrained optimum cannot be better
     CHECK(objective_F(s, u.d) >= objective_F(u, u.d) * (1 - 1e-9));
   }
-  // The stable linear is a better approximation than linear interpolation in the band.
-  CHECK(objective_F(committed("sacht-linear-stable"), 0.34) < objective_F(bspline_kernel(1), 0.34));
+}
+
+TEST_CASE("committed stable kernels: better than every stable baseline of their support in their objective") {
+  // The -stable kernels minimize the compounding model (compounding_error.h); the baselines whose
+  // shift gain is proved <= 1.001 and that have the same support are the competition a user could
+  // compound instead (linear: linear interpolation; quadratic: B-spline 2 and O-MOMS2 interpolation,
+  // Dodgson; cubic: B-spline 3 interpolation, Keys, Mitchell-Netravali, Schaum).
+  for (const char* n : {"linear", "quadratic", "cubic"}) {
+    const QuasiInterpolator s = committed(("sacht-" + std::string(n) + "-stable").c_str());
+    const double c = compounding_error(ErrorKernel(s));
+    int rivals = 0;
+    for (const QuasiInterpolator& b : baseline_kernels()) {
+      if (b.support != s.support || shift_gain(b).gain > kStableShiftGain) continue;
+      ++rivals;
+      CAPTURE(n);
+      CAPTURE(b.name);
+      CHECK(c < compounding_error(ErrorKernel(b)));
+    }
+    CHECK(rivals >= 1);
+  }
 }
 
 TEST_CASE("quartic and quintic: admissible, and better than every baseline of degree >= 4 at their d") {

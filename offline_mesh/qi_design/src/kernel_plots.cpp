@@ -178,16 +178,21 @@ std::vector<std::pair<std::string, std::string>> kernel_doc_files(const std::vec
         "shifts and frequencies on a 257 x 129 grid with refinement; `proof` is `certify_shift_gain`'s verdict on "
         "`gain <= 1.001` over the continuum (branch and bound with rigorous derivative bounds; the proven "
         "bound in brackets): only kernels with `proved` may be compounded without amplifying any frequency "
-        "by more than 1.001 per step.\n\n"
-        "| kernel | kind | N | W | L | d | F(d) | F(0.34) | F(0.35) | F(0.5) | C_asymp | adm | gain | proof |\n"
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+        "by more than 1.001 per step.\n"
+        "- `C30` is the compounding model's `-10 log10 C_30` in dB (`compounding_error.h`: 30 compounded "
+        "12-degree rotations plus 30 translations by random offsets, spectrum `|w|^-2.5`), the objective "
+        "of the `-stable` kernels of degree >= 2; higher is better, and up to a constant it follows the "
+        "mean of rt-quality's rot30x12 and Fig. 3.12 PSNRs (below; docs/qi_design.md has the fit).\n\n"
+        "| kernel | kind | N | W | L | d | F(d) | F(0.34) | F(0.35) | F(0.5) | C_asymp | C30 | adm | gain | proof |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const KernelRecord& r : records) {
     md << "| " << r.kernel.name << " | " << r.kind << " | " << r.kernel.degree << " | " << r.kernel.support << " | "
        << r.order << " | " << (r.kernel.d > 0 ? format_double(std::round(r.kernel.d * 1e5) / 1e5) : "-") << " | "
        << (r.kernel.d > 0 ? sci(r.F) : "-") << " | " << sci(r.F_at[0].second) << " | " << sci(r.F_at[1].second)
-       << " | " << sci(r.F_at[2].second) << " | " << sci(r.asymptotic_constant) << " | "
-       << (r.admissibility.admissible ? "yes" : "no") << " | ";
+       << " | " << sci(r.F_at[2].second) << " | " << sci(r.asymptotic_constant) << " | ";
     char b[32];
+    std::snprintf(b, sizeof b, "%.2f", r.compounding_db);
+    md << b << " | " << (r.admissibility.admissible ? "yes" : "no") << " | ";
     std::snprintf(b, sizeof b, "%.4f", r.shift.gain);
     md << b << " | " << verdict_name(r.stable_proof.verdict);
     if (r.stable_proof.verdict == ShiftGainCertificate::Verdict::kProved) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "qi_design/compounding_error.h"
 #include "qi_design/error_kernel.h"
 #include "qi_design/fixed_point_weights.h"
 #include "qi_design/objective.h"
@@ -40,6 +41,7 @@ KernelRecord derive_kernel_record(const QuasiInterpolator& k, const std::string&
   r.F = k.d > 0 ? static_cast<double>(objective_F(ek, k.d)) : 0.0;
   for (double d : comparison_bandwidths()) r.F_at.emplace_back(d, static_cast<double>(objective_F(ek, d)));
   r.admissibility = check_admissibility(k);
+  r.compounding_db = compounding_error_db(ek);
   r.shift = shift_gain(k);
   if (r.shift.gain <= kStableShiftGain) {
     r.stable_proof = certify_shift_gain(k, kStableShiftGain);

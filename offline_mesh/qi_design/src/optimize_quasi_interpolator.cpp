@@ -113,7 +113,7 @@ double search_objective(const SearchOptions& o, const GeneratorSpace& s, const Q
   if (k.ifir.size() > 0 && !positive_cosine_sum(k.ifir, std::max(1e-9, o.min_ifir)))
     return std::numeric_limits<double>::infinity();
   const ErrorKernel ek(k);
-  double f = static_cast<double>(objective_F(ek, b));
+  double f = o.compounding_objective ? compounding_error(ek, o.compounding) : static_cast<double>(objective_F(ek, b));
   if (!std::isfinite(f)) return std::numeric_limits<double>::infinity();
   if (o.max_shift_gain > 0) {
     const ShiftResponse r(k);
@@ -265,8 +265,8 @@ std::vector<LocalOptimum> minimize_F(const SearchOptions& o, double d, const std
       ++done;
       if (o.progress) {
         char line[200];
-        std::snprintf(line, sizeof line, "%s d=%.5f start %d/%zu: F=%.9e (best %.9e), %d evaluations",
-                      o.name.c_str(), d, done, starts.size(), r.f, best, r.evaluations);
+        std::snprintf(line, sizeof line, "%s d=%.5f start %d/%zu: %s=%.9e (best %.9e), %d evaluations",
+                      o.name.c_str(), d, done, starts.size(), o.compounding_objective ? "C" : "F", r.f, best, r.evaluations);
         o.progress(line);
       }
     }
@@ -296,9 +296,9 @@ DesignResult design_quasi_interpolator(const SearchOptions& o) {
     if (o.progress) {
       char line[300];
       std::snprintf(line, sizeof line,
-                    "%s d=%.5f: best F=%.9e (reached by %d/%zu starts), %s (overshoot margin %.3e, aliasing "
+                    "%s d=%.5f: best %s=%.9e (reached by %d/%zu starts), %s (overshoot margin %.3e, aliasing "
                     "margin %.3e), %.1f s",
-                    o.name.c_str(), d, opt.front().F, reached, opt.size(), a.admissible ? "admissible" : "NOT admissible",
+                    o.name.c_str(), d, o.compounding_objective ? "C" : "F", opt.front().F, reached, opt.size(), a.admissible ? "admissible" : "NOT admissible",
                     a.overshoot_margin, a.aliasing_margin,
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count());
       o.progress(line);
@@ -314,7 +314,7 @@ DesignResult design_quasi_interpolator(const SearchOptions& o) {
     }
     return a.admissible;
   };
-  if (!try_d(o.d_max)) {
+  if (!try_d(o.d_max) && !o.compounding_objective) {
     double lo = 0, hi = o.d_max;
     for (int i = 0; i < o.bisection_steps; ++i) {
       const double mid = 0.5 * (lo + hi);

@@ -125,6 +125,7 @@ std::string kernel_json_text(const std::vector<KernelRecord>& records) {
       << ", \"aliasing_margin\": " << format_double(a.aliasing_margin)
       << ", \"out_band_checked_to\": " << format_double(a.out_band_checked_to)
       << ", \"tail_bound\": " << format_double(a.tail_bound) << "},\n"
+      << "      \"compounding_db\": " << format_double(r.compounding_db) << ",\n"
       << "      \"shift_gain\": " << format_double(r.shift.gain) << ",\n"
       << "      \"shift_gain_at\": {\"tau\": " << format_double(r.shift.tau) << ", \"w\": " << format_double(r.shift.w) << "},\n"
       << "      \"shift_gain_proof\": {\"limit\": " << format_double(r.stable_proof.limit) << ", \"verdict\": \""

@@ -24,6 +24,7 @@ struct KernelRecord {
   double F = 0;              // F(d) at the kernel's d
   std::vector<std::pair<double, double>> F_at;  // (d, F(d)) at the comparison bandwidths
   Admissibility admissibility;
+  double compounding_db = 0;  // -10 log10 C_30 (compounding_error.h): the compounded-rotation model
   ShiftGain shift;
   // certify_shift_gain(kernel, kStableShiftGain) when shift.gain <= kStableShiftGain (every other
   // kernel: verdict kViolated at shift.gain, not re-run).

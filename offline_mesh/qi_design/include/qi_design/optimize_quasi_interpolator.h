@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "qi_design/admissibility.h"
+#include "qi_design/compounding_error.h"
 #include "qi_design/generator_space.h"
 #include "qi_design/nelder_mead.h"
 #include "qi_design/quasi_interpolator.h"
@@ -76,13 +77,18 @@ struct SearchOptions {
   // (u, w) points where |H| is evaluated in addition to the objective's grid (the exchange set;
   // grown per start by minimize_F).
   std::vector<std::pair<double, double>> shift_points;
+  // true: minimize the compounding model C_n (compounding_error.h) instead of F(d), the
+  // "-stable" kernels' objective; d then only names the bandwidth at which F(d) is reported, no
+  // bisection runs (C_n does not depend on d) and LocalOptimum::F holds C_n.
+  bool compounding_objective = false;
+  CompoundingModel compounding;
   std::function<void(const std::string&)> progress;  // called with one line per event
 };
 
 struct LocalOptimum {
   QuasiInterpolator kernel;
   Eigen::VectorXd x;
-  double F = 0;
+  double F = 0;          // the objective's value: F(d), or C_n with compounding_objective
   int start = -1;        // index of the start (-1: an extra start)
   int evaluations = 0;
 };
