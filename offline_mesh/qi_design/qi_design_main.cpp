@@ -113,9 +113,9 @@ Options parse(int argc, char** argv) {
             },
             "1,2,3 of --degrees")
       .text("--stable-objective", "OBJ",
-            "what the '-stable' kernels of degree >= 2 minimize: 'compounding' (the compounded-rotation "
-            "model C_30, compounding_error.h, started from the F-optimal stable kernel) or 'F' (F(d), "
-            "as the linear always does)",
+            "what the '-stable' kernels of degree >= 2 minimize: 'compounding' (the model C_30 of 30 "
+            "compounded rotations and translations, compounding_error.h, started from the F-optimal "
+            "stable kernel) or 'F' (F(d), as the linear always does)",
             [&](const std::string& v) {
               if (v != "compounding" && v != "F") usage_error("--stable-objective must be 'compounding' or 'F'");
               o.stable_objective = v;
@@ -269,12 +269,12 @@ int main(int argc, char** argv) {
             k = design_quasi_interpolator(s).kernel;
           }
           if (stable && opt.stable_objective == "compounding" && n >= 2) {
-            // Second stage: the compounding model from the F-optimal stable kernel (the best start
-            // by far: from the unconstrained twin or random starts Nelder-Mead ends 0.3-1.5 dB of
-            // the model lower for the cubic) and the twin, plus a few random starts. The kernel
-            // keeps the first stage's d: F(d) is reported there. Not for the linear: the model's
-            // optimum gains 0.35 dB on the rotations but falls below linear interpolation on the
-            // Fig. 3.12 translations, which the rotation model does not describe (docs/qi_design.md).
+            // Second stage: the compounding model from the F-optimal stable kernel and the twin plus
+            // a few random starts (the model is multimodal: the committed cubic's six starts ended
+            // between -9.2 and -5.2 dB of it). The kernel keeps the first stage's d: F(d) is
+            // reported there. Not for the linear: every stage-2 linear tried gained 0.35-0.38 dB
+            // on the rotations but fell below linear interpolation on Fig. 3.12 on some image
+            // (docs/qi_design.md, "What the guarantee costs").
             std::snprintf(line, sizeof line, "%s: F-optimal stable kernel F(d) = %.9e at d = %.5f; now the compounding model",
                           s.name.c_str(), static_cast<double>(objective_F(ErrorKernel(k), k.d)), k.d);
             log(line);
