@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "qi_design/baseline_kernels.h"
-#include "qi_design/error_kernel.h"
 #include "qi_design/kernel_plots.h"
 #include "qi_design/kernel_set.h"
 #include "qi_design/objective.h"
@@ -276,7 +275,7 @@ int main(int argc, char** argv) {
             // on the rotations but fell below linear interpolation on Fig. 3.12 on some image
             // (docs/qi_design.md, "What the guarantee costs").
             std::snprintf(line, sizeof line, "%s: F-optimal stable kernel F(d) = %.9e at d = %.5f; now the compounding model",
-                          s.name.c_str(), static_cast<double>(objective_F(ErrorKernel(k), k.d)), k.d);
+                          s.name.c_str(), objective_F(k, k.d), k.d);
             log(line);
             SearchOptions c = s;
             c.compounding_objective = true;

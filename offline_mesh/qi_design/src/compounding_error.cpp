@@ -36,11 +36,17 @@ double compounding_error(const ErrorKernel& ek, const CompoundingModel& m) {
       const double a = period * (ia + 0.5) / angles + s * period;
       cx[ia * m.steps + s] = std::cos(a), sy[ia * m.steps + s] = std::sin(a);
     }
+  // The translation part is even in w_x and w_y: a quarter turn of angles.
+  const int quarter = (m.angles + 3) / 4;
+  std::vector<double> qx(static_cast<size_t>(quarter)), qy(qx.size());
+  for (int ia = 0; ia < quarter; ++ia) {
+    const double a = 0.5 * M_PI * (ia + 0.5) / quarter;
+    qx[static_cast<size_t>(ia)] = std::cos(a), qy[static_cast<size_t>(ia)] = std::sin(a);
+  }
   double c = 0;
   for (int ir = 0; ir < m.radii; ++ir) {
-    const double rho = (ir + 0.5) * dr;
-    const double weight =
-        2 * M_PI * std::pow(rho, 1 - m.spectrum_exponent) * dr / angles;  // rho d(rho) d(angle)
+    const double rho = (ir + 0.5) * dr, spectrum = std::pow(rho, 1 - m.spectrum_exponent);
+    const double weight = 2 * M_PI * spectrum * dr / angles;  // rho d(rho) d(angle)
     for (int ia = 0; ia < angles; ++ia) {
       double p = 1, scattered = 0;
       for (int s = 0; s < m.steps; ++s) {
@@ -53,15 +59,12 @@ double compounding_error(const ErrorKernel& ek, const CompoundingModel& m) {
     }
     if (m.translation_weight > 0) {
       // n translations by independent uniform offsets returning to the start: the expected
-      // squared error at w is exactly E|prod G|^2 - 2 Re E prod G + 1 = T^n - 2 R^n + 1. Even in
-      // w_x and w_y: a quarter turn of angles.
-      const int quarter = (m.angles + 3) / 4;
+      // squared error at w is exactly E|prod G|^2 - 2 Re E prod G + 1 = T^n - 2 R^n + 1.
       for (int ia = 0; ia < quarter; ++ia) {
-        const double a = 0.5 * M_PI * (ia + 0.5) / quarter;
-        const double wx = rho * std::cos(a), wy = rho * std::sin(a);
+        const double wx = rho * qx[static_cast<size_t>(ia)], wy = rho * qy[static_cast<size_t>(ia)];
         const double r = lookup(tab, wx) * lookup(tab, wy), t = lookup(tot, wx) * lookup(tot, wy);
-        c += m.translation_weight * 2 * M_PI * std::pow(rho, 1 - m.spectrum_exponent) * dr /
-             quarter * (std::pow(t, m.steps) - 2 * std::pow(r, m.steps) + 1);
+        c += m.translation_weight * 2 * M_PI * spectrum * dr / quarter *
+             (std::pow(t, m.steps) - 2 * std::pow(r, m.steps) + 1);
       }
     }
   }
