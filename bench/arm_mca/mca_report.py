@@ -79,7 +79,8 @@ TARGETS = [
          alternate=False, sig=(MUL_OPS, 9 + 3)),
     dict(key="fixed_tile_w3", file="gather.cpp", label="gather fixed-point tile, W=3",
          asm=[r"N_NEON::GatherRowFixedT<3>\("], func="GatherRowFixedT", anchor=[r"for \(int rr = 0"],
-         iters_per_unit=3 / NEON_LANES, unit="pixel·channel", note=W_ROW.format(W=3), alternate=False, sig=(TBL_OPS, 2 * 3)),
+         iters_per_unit=3 / NEON_LANES, unit="pixel·channel", note=W_ROW.format(W=3), alternate=False,
+         sig=(TBL_OPS, 2 * 2)),  # two taps per lookup: 2 TBL per pair, ceil(3 / 2) = 2 pairs per window row
     dict(key="f32_row_fwd", file="prefilter.cpp", label="prefilter f32 vertical forward (RowForward, m=2)",
          asm=F32_PLANE,
          func="RowForward", anchor=[r"if \(m == 2", r"for \("], iters_per_unit=1 / NEON_LANES,

@@ -2,7 +2,7 @@
 //
 // One vector holds N consecutive output pixels. Float: tap weights by Horner from the quantized
 // phase, one gather per tap and channel. Fixed point: the taps of a row are fetched two at a time
-// (one 32-bit gather yields two adjacent int16 coefficients) and weighted by a pairwise
+// (one 32-bit lookup or gather yields two adjacent int16 coefficients) and weighted by a pairwise
 // int16 x int16 -> int32 multiply-add with the packed weight pair of the phase (one gather from a
 // 1-2 KiB table per pair); the row sums are rounded to the coefficient's Q format and weighted
 // vertically in int32. Pixels in the map's exception list (taps beyond the padding, or outside for
@@ -425,6 +425,20 @@ HWY_INLINE V32 PairMulAdd(D32 d32, V32 a, V32 b, V32 acc) {
   const hn::Repartition<int16_t, D32> d16;
   V32 unused = hn::Zero(d32);
   return hn::ReorderWidenMulAccumulate(d32, hn::BitCast(d16, a), hn::BitCast(d16, b), acc, unused);
+#elif HWY_TARGET == HWY_NEON && HWY_ARCH_ARM_A64
+  // Highway's ReorderWidenMulAccumulate returns the low and high products in separate sums on
+  // NEON; widening multiplies of both halves and one pairwise add give the x86 lane order.
+  (void)d32;
+  const hn::Repartition<int16_t, D32> d16;
+  const int16x8_t a16 = hn::BitCast(d16, a).raw, b16 = hn::BitCast(d16, b).raw;
+  return hn::Add(acc, V32(vpaddq_s32(vmull_s16(vget_low_s16(a16), vget_low_s16(b16)), vmull_high_s16(a16, b16))));
+#elif HWY_TARGET == HWY_SVE || HWY_TARGET == HWY_SVE2 || HWY_TARGET == HWY_SVE_256 || HWY_TARGET == HWY_SVE2_128
+  // On SVE the two sums hold the low and the high products of each 32-bit lane (SVE2: the
+  // widening multiply-adds svmlalb / svmlalt), so their sum is the pairwise one.
+  const hn::Repartition<int16_t, D32> d16;
+  V32 high = hn::Zero(d32);
+  const V32 low = hn::ReorderWidenMulAccumulate(d32, hn::BitCast(d16, a), hn::BitCast(d16, b), acc, high);
+  return hn::Add(low, high);
 #else
   (void)d32;
   const V32 alo = hn::ShiftRight<16>(hn::ShiftLeft<16>(a)), ahi = hn::ShiftRight<16>(a);
@@ -481,10 +495,11 @@ void GatherRowFixedT(const int16_t* const* planes, int channels, const StaticMap
   const auto zero = hn::Zero(d32);
   const auto max8 = hn::Set(d32, 255);
   const auto max_off = hn::Set(d32, map.max_offset());
-  const hn::Rebind<int16_t, decltype(d32)> d16h;
-  HWY_ALIGN int32_t wxs[16 * detail::kMaxLanes];
+#if HWY_TARGET != HWY_SCALAR
+  const hn::Repartition<int16_t, decltype(d32)> d16;
   HWY_ALIGN int32_t wv[(StaticMap::kMaxTileRows + 16) * detail::kMaxLanes];
   const float Sf = float(S), inv_S = float(1.0 / double(S));
+#endif
   const RowChunks rc = RowChunksOf(map, row, i0, N);
   ChunkTail chunk_tail;
   for (int i = i0, chunk = 0; i < i1; i += int(N), ++chunk) {
@@ -499,24 +514,36 @@ void GatherRowFixedT(const int16_t* const* planes, int channels, const StaticMap
     // per pair of taps instead of one per tap (hardware gathers were most of what the fixed path
     // spent beyond the float one, which computes its weights by Horner).
     SplitPairs(d32, k.pair_q.data(), hn::Mul(py, hn::Set(d32, K)), W, N, wy);
+    // Horizontal weights as packed pairs (taps 2kk, 2kk + 1; for odd W the last pair's second
+    // weight is 0), the operand of the pairwise multiply-add on both paths.
+    for (int kk = 0; kk < K; ++kk) hn::Store(hn::GatherIndex(d32, k.pair_q.data() + kk, pxK), d32, wx + kk * N);
+#if HWY_TARGET != HWY_SCALAR  // (tiles need two lanes or more: StaticMap::plan_tiles)
     if (rc.tile_rows && n == int(N) && rc.tile_rows[chunk]) {
-      // Gather-free: single weights, window rows promoted to int32.
-      SplitPairs(d32, k.pair_q.data(), pxK, W, N, wxs);
+      // Gather-free, two taps per lookup: the window row read as int32 lanes holds pairs of
+      // adjacent int16 coefficients, (s[2j], s[2j + 1]) from s = src and (s[2j + 1], s[2j + 2])
+      // from s = src + 1, so the pair (src[dx + 2kk], src[dx + 2kk + 1]) of every lane is lane
+      // dx / 2 of the view read at src + 2kk (even dx) or src + 2kk + 1 (odd dx): one two-table
+      // lookup with the same index for every pair and row, then one int16 x int16 pairwise
+      // multiply-add. Half the lookups of one per tap and no widening of the window to int32
+      // (exactly the same integer sums: the products are summed in int32 either way). The loads
+      // reach at most W - 1 samples past the 2N of a window row, within the stride's slack
+      // (plane_layout_for). Tiles hold dx + W - 1 < 2N, so dx / 2 < N.
       int R;
       int32_t tb;
       hn::Vec<decltype(d32)> dx;
       const int32_t* wrow = TileWindow(d32, rc, chunk, off, N, W, Sf, inv_S, wy, wv, R, tb, dx);
+      const auto pair_idx = hn::Add(hn::ShiftRight<1>(dx), hn::Mul(hn::And(dx, hn::Set(d32, 1)), hn::Set(d32, int32_t(N))));
       for (int c = 0; c < channels; ++c) {
         auto acc = zero;
         for (int rr = 0; rr < R; ++rr) {
           const int16_t* src = planes[c] + tb + rr * S;
           hwy::Prefetch(src + 4 * N);
-          auto lo = hn::PromoteTo(d32, hn::LoadU(d16h, src)), hi = hn::PromoteTo(d32, hn::LoadU(d16h, src + N));
-          PinRegister(lo);
-          PinRegister(hi);
-          auto h = hn::Mul(hn::Load(d32, wxs), Lookup2(d32, lo, hi, dx));
-          for (int tx = 1; tx < W; ++tx)
-            h = hn::Add(h, hn::Mul(hn::Load(d32, wxs + tx * N), Lookup2(d32, lo, hi, hn::Add(dx, hn::Set(d32, tx)))));
+          auto h = zero;
+          for (int kk = 0; kk < K; ++kk) {
+            const auto even = hn::BitCast(d32, hn::LoadU(d16, src + 2 * kk));
+            const auto odd = hn::BitCast(d32, hn::LoadU(d16, src + 2 * kk + 1));
+            h = PairMulAdd(d32, Lookup2(d32, even, odd, pair_idx), hn::Load(d32, wx + kk * N), h);
+          }
           h = hn::ShiftRightSame(hn::Add(h, row_round), sb);
           acc = hn::Add(acc, hn::Mul(h, hn::Load(d32, wrow + rr * N)));
         }
@@ -526,7 +553,7 @@ void GatherRowFixedT(const int16_t* const* planes, int channels, const StaticMap
       }
       continue;
     }
-    for (int kk = 0; kk < K; ++kk) hn::Store(hn::GatherIndex(d32, k.pair_q.data() + kk, pxK), d32, wx + kk * N);
+#endif
     const auto o = hn::Min(hn::Max(hn::LoadU(d32, off), zero), max_off);  // clamped into the plane
     const auto ob = hn::ShiftLeft<1>(o);  // byte offsets of the first taps
     for (int c = 0; c < channels; ++c) {
