@@ -28,9 +28,9 @@ namespace rt_resample {
 namespace engine {
 
 enum class Arithmetic {
-  kAuto,   // float: the fastest and most accurate path on every Highway target (rt-bench: the
-           // fixed-point path takes 1.4-1.9x its time on AVX-512); kFixed is the opt-in for
-           // integer-only pipelines
+  kAuto,   // float: the most accurate path and the faster one in every rt-bench case but the
+           // RGB24 cubic, where they are level (the fixed-point path takes 0.94-1.68x its time
+           // on AVX2); kFixed is the opt-in for integer-only pipelines
   kFloat,  // float32 prefilter and gather
   kFixed,  // int32 prefilter, int16 coefficients, int16 x int16 -> int32 gather (8-bit formats)
 };
