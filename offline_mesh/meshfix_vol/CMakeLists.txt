@@ -26,6 +26,7 @@ qiwarp_add_library(meshfix_vol
   src/surface_queries.cpp
   src/tetgen_input.cpp
   src/tetrahedralize.cpp
+  src/tetrahedralize_components.cpp
   src/unfold_folds.cpp
   src/weld_vertices.cpp
   src/winding_probes.cpp

@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
   meshfix_vol_map::MapToInputOptions map_opt;
   std::string in, out, report_path, stop_after;
   PipelineOptions opt;
-  bool binary = false, quiet = false, overwrite = false, no_advance = false;
+  bool binary = false, quiet = false, overwrite = false, no_advance = false, no_components_apart = false;
   long long max_elements = kDefaultMaxElements;
   cli::Parser p("meshfix-vol",
                 "meshfix-vol IN -o OUT [--report R.json] [--keep-intermediate DIR]\n"
@@ -160,6 +160,11 @@ int main(int argc, char** argv) {
             "start the map from the reverse flow's U_0, as the thesis does (by default from U_0 moved towards "
             "IN away from its intersections as far as it stays intersection-free: the advance stage)",
             &no_advance)
+      .flag("--no-components-apart",
+            "flow the whole surface even when its components intersect only each other (by default each "
+            "component is then tetrahedralized on its own, without the flows: winding numbers add over "
+            "components)",
+            &no_components_apart)
       .flag("--allow-negative-winding",
             "report faces bounding negative winding regions instead of rejecting (for inputs with known tiny "
             "fold-overs; such regions cannot be meshed)",
@@ -201,6 +206,7 @@ int main(int argc, char** argv) {
       .epilog("exit status: 0 success, 1 invalid input or failure (no valid map: OUT.invalid.<ext>), 2 usage error.");
   if (auto rc = p.parse(argc, argv)) return *rc;
   opt.advance = !no_advance;
+  opt.components_apart = !no_components_apart;
   if (in.empty()) return usage_error("no input file");
   if (out.empty()) return usage_error("no output file (-o OUT)");
   const bool omega = stop_after.empty();
@@ -404,6 +410,9 @@ int main(int argc, char** argv) {
       if (std::find(produced.begin(), produced.end(), o) == produced.end()) std::remove(o.c_str());
   if (rc != 0 && !map_failed) return rc;
 
+  if (r.components_meshed_apart > 0)
+    std::fprintf(stderr, "the %d components intersect only each other: no flow, each tetrahedralized on its own\n",
+                 r.components_meshed_apart);
   std::fprintf(stderr,
                "%d faces, %d intersecting pairs; flow: %d steps (phi %.3f s, %.0f pairs/s detection), "
                "psi %.3f s (%d contact re-solves)\n"

@@ -53,14 +53,15 @@ set_tests_properties(meshfix_vol_cli_tets PROPERTIES LABELS meshfix_vol
 
 # Public closed meshes from the Debian package libcgal-demo (CGAL's data archive): the bull as
 # shipped (it self-intersects), the bull, cow and elephant decimated by the tests until they do;
-# the elk as shipped (a fold and a flap, the repair_elk case below); the camel as shipped (below).
+# the elk as shipped (a fold and a flap, the repair_elk case below); the camel as shipped (below);
+# the pig and blobby_3cc as shipped (repair cases below).
 set(_mf_tar /usr/share/doc/libcgal-dev/data.tar.gz)
 set(_mf_pkg ${CMAKE_CURRENT_BINARY_DIR}/cgal_data)
-if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/pig.stl)
+if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/blobby_3cc.off)
   file(MAKE_DIRECTORY ${_mf_pkg})
   execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf ${_mf_tar} data/meshes/elephant.off data/meshes/bull.off data/meshes/cow.off
                           data/meshes/elk.off data/meshes/camel.off data/meshes/blobby-shuffled.off
-                          data/meshes/pig.stl
+                          data/meshes/pig.stl data/meshes/blobby_3cc.off
                   WORKING_DIRECTORY ${_mf_pkg} RESULT_VARIABLE _mf_rc)
 endif()
 target_compile_definitions(meshfix_vol_pipeline_tests PRIVATE
@@ -133,7 +134,11 @@ set(_mf_repair_cases
   # CGAL's pig as shipped (STL, 16,848 faces): 410 holes, mostly single missing triangles; at 14
   # vertices every other triangle is missing and the border passes the vertex two or three times,
   # which CGAL's hole filling cannot triangulate (the repair used to refuse it).
-  "pig|${_mf_pkg}/data/meshes/pig.stl|valid|(--repair fills holes of up to --max-hole-edges edges)")
+  "pig|${_mf_pkg}/data/meshes/pig.stl|valid|(--repair fills holes of up to --max-hole-edges edges)"
+  # CGAL's blobby_3cc as shipped: three blobs through each other (240 pairs, all between two of
+  # them; each blob alone is embedded) and 4 holes. cMCF left 2752 pairs after 5000 steps; now each
+  # blob is tetrahedralized on its own, without a flow (tetrahedralize_components.h).
+  "blobby_3cc|${_mf_pkg}/data/meshes/blobby_3cc.off|valid|(--repair fills holes of up to --max-hole-edges edges)")
 foreach(_case ${_mf_repair_cases})
   string(REPLACE "|" ";" _f "${_case}")
   list(GET _f 0 _name)
@@ -148,6 +153,9 @@ foreach(_case ${_mf_repair_cases})
   set(_moved "")  # the fold's vertices move: --check against IN names the displacement
   if(_name MATCHES "fold|bull750|elk")
     set(_moved -DMOVED=1)
+  endif()
+  if(_name STREQUAL "blobby_3cc")
+    set(_moved -DEXPECT_APART=3)
   endif()
   if(NOT IS_ABSOLUTE "${_in}")
     set(_in ${_mf_data}/${_in})
@@ -245,13 +253,16 @@ set_tests_properties(meshfix_vol_cli_batch_crash PROPERTIES LABELS meshfix_vol T
   PASS_REGULAR_EXPRESSION "batch-crash-ok")
 
 # assimp's spider (assimp-testmodels, installed by scripts/install-deps.sh): repaired (welded,
-# degenerate faces dropped, faces flipped back, 6 holes filled), its eyes, closed components of
-# 1/800 of the area set into the head, shrink to points in cMCF's first steps and the flow's
-# system becomes singular; the error names the component (a Φ failure, exit 1, no crash).
+# degenerate faces dropped, faces flipped back, 6 holes filled), 18 closed components that
+# intersect only each other (401 pairs: its eyes, 1/800 of the area, are set into the head). cMCF
+# shrank the eyes to points in its first steps (a singular system, a Φ failure); now every
+# component is tetrahedralized on its own, without a flow, and the result is VALID.
 set(_mf_spider /usr/share/assimp/models/OBJ/spider.obj)
 if(EXISTS ${_mf_spider})
-  add_test(NAME meshfix_vol_cli_spider_collapse
-    COMMAND meshfix-vol ${_mf_spider} -o ${_mf_data}/spider.mesh --repair --overwrite -q)
-  set_tests_properties(meshfix_vol_cli_spider_collapse PROPERTIES LABELS meshfix_vol
-    PASS_REGULAR_EXPRESSION "singular at step [0-9]+: component [0-9]+ of 18 \\(60 faces from face [0-9]+, 0.0012[0-9]* of the surface's area at the start\\) has shrunk to a point")
+  add_test(NAME meshfix_vol_cli_repair_spider
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> -DIN=${_mf_spider}
+            -DOUT=${_mf_data}/repair_spider.mesh -DEXPECT=valid
+            "-DEXPECT_MESSAGE=has zero area (its corners are exactly collinear)" -DEXPECT_APART=18
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_repair.cmake)
+  set_tests_properties(meshfix_vol_cli_repair_spider PROPERTIES LABELS meshfix_vol)
 endif()

@@ -10,6 +10,7 @@
 #   same:    OUT with and without --repair byte-identical, the repaired surface too (to IN's
 #            bits: compared through --check against both).
 #   [-DEXPECT_MESSAGE=text] stderr of the run without --repair (valid) or with it (refused).
+#   [-DEXPECT_APART=N] valid: the report's components_meshed_apart is N.
 get_filename_component(_dir ${OUT} DIRECTORY)
 get_filename_component(_stem ${OUT} NAME_WE)
 set(REPAIRED ${_dir}/${_stem}.repaired.off)
@@ -96,4 +97,10 @@ string(JSON changed GET "${rep}" repair changed)
 string(JSON status GET "${rep}" status)
 if(NOT changed OR NOT status STREQUAL "valid")
   message(FATAL_ERROR "report: repair.changed ${changed}, status ${status}")
+endif()
+if(DEFINED EXPECT_APART)  # components meshed one by one (tetrahedralize_components.h)
+  string(JSON apart GET "${rep}" components_meshed_apart)
+  if(NOT apart EQUAL EXPECT_APART)
+    message(FATAL_ERROR "report: components_meshed_apart ${apart}, expected ${EXPECT_APART}")
+  endif()
 endif()

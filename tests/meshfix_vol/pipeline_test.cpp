@@ -21,6 +21,7 @@
 #include "meshfix_vol/pipeline.h"
 #include "meshfix_vol/self_intersections.h"
 #include "meshfix_vol/shapes.h"
+#include "meshfix_vol/tetrahedralize_components.h"
 #include "meshfix_vol/write_tet_mesh.h"
 #include "decimate.h"
 
@@ -250,4 +251,108 @@ TEST_CASE("tet mesh writers: counts and 1-based indices") {
   CHECK(written.size() == 3);
   CHECK(slurp((dir / "t.ele").string()) == "1 4 0\n0 0 1 2 3\n");
   CHECK_THROWS_AS(write_tet_mesh((dir / "t.xyz").string(), TV, TT, F), MeshIoError);
+}
+
+namespace {
+// Appends (V2, F2) to (V, F) as a separate component.
+void append_component(Eigen::MatrixXd& V, Eigen::MatrixXi& F, const Eigen::MatrixXd& V2, const Eigen::MatrixXi& F2) {
+  const Eigen::Index nv = V.rows(), nf = F.rows();
+  V.conservativeResize(nv + V2.rows(), 3);
+  V.bottomRows(V2.rows()) = V2;
+  F.conservativeResize(nf + F2.rows(), 3);
+  F.bottomRows(F2.rows()) = F2.array() + static_cast<int>(nv);
+}
+
+// How many tets of (TV, TT) contain p strictly inside (exact orientation tests).
+int tets_containing(const Eigen::MatrixXd& TV, const Eigen::MatrixXi& TT, const Eigen::Vector3d& p) {
+  const K::Point_3 q(p.x(), p.y(), p.z());
+  static const int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+  int n = 0;
+  for (Eigen::Index t = 0; t < TT.rows(); ++t) {
+    bool inside = true;
+    for (const auto& fc : kFace)
+      inside = inside && CGAL::orientation(P(TV, TT(t, fc[0])), P(TV, TT(t, fc[1])), P(TV, TT(t, fc[2])), q) ==
+                             CGAL::NEGATIVE;
+    n += inside;
+  }
+  return n;
+}
+}  // namespace
+
+TEST_CASE("components that intersect only each other: meshed one by one, covering = winding number") {
+  // Three capsules, each embedded on its own: one along x, one along y crossing it, and a short
+  // one inside the crossing (winding 3 there). No flow can be needed, and one TetGen call cannot
+  // take the surface (its faces cross).
+  Eigen::MatrixXd V, V2;
+  Eigen::MatrixXi F, F2;
+  tube_mesh([](double s) { return Eigen::Vector3d(-2 + 4 * s, 0, 0); }, 0.5, 24, 16, 4, V, F);
+  tube_mesh([](double s) { return Eigen::Vector3d(0.1, -2 + 4 * s, 0.05); }, 0.45, 24, 16, 4, V2, F2);
+  append_component(V, F, V2, F2);
+  tube_mesh([](double s) { return Eigen::Vector3d(-0.02, 0.03, -0.3 + 0.6 * s); }, 0.2, 8, 12, 3, V2, F2);
+  append_component(V, F, V2, F2);
+  REQUIRE(brute_force_intersections(V, F) > 0);
+
+  PipelineState s;
+  s.V0 = V;
+  s.F = F;
+  Pipeline::standard(PipelineOptions{}, "tets").run(s, {});
+  const PipelineReport& r = s.report;
+  CHECK(r.components_meshed_apart == 3);
+  CHECK(r.intersecting_pairs > 0);
+  CHECK(r.flow_steps == 0);
+  CHECK(s.U0 == V);  // no flow: the input itself, bit for bit
+  REQUIRE(s.TT.rows() > 0);
+  CHECK(s.TV.topRows(V.rows()) == V);
+  CHECK(check_tet_mesh(s.TV, s.TT, F).ok());
+  int non_positive = 0;
+  for (int t = 0; t < s.TT.rows(); ++t)
+    non_positive += CGAL::orientation(P(s.TV, s.TT(t, 0)), P(s.TV, s.TT(t, 1)), P(s.TV, s.TT(t, 2)),
+                                      P(s.TV, s.TT(t, 3))) != CGAL::POSITIVE;
+  CHECK(non_positive == 0);
+  // The consistent overlap: at points inside one, two and three capsules (and outside), the
+  // number of tets containing the point equals the surface's winding number there (independent
+  // solid-angle sum).
+  int counts[4] = {0, 0, 0, 0};
+  for (int i = 0; i < 9; ++i)
+    for (int j = 0; j < 9; ++j)
+      for (int k = 0; k < 5; ++k) {
+        const Eigen::Vector3d p(-1.23 + 0.31 * i, -1.17 + 0.29 * j, -0.47 + 0.23 * k);
+        const double w = solid_angle_winding(V, F, p);
+        const double nearest = std::round(w);
+        if (std::abs(w - nearest) > 0.05) continue;  // too close to the surface to decide in float64
+        CHECK(tets_containing(s.TV, s.TT, p) == static_cast<int>(nearest));
+        if (nearest >= 0 && nearest <= 3) ++counts[static_cast<int>(nearest)];
+      }
+  MESSAGE("sample points by winding number 0/1/2/3: " << counts[0] << "/" << counts[1] << "/" << counts[2] << "/"
+                                                       << counts[3]);
+  CHECK(counts[2] > 0);
+  CHECK(counts[3] > 0);
+}
+
+TEST_CASE("components_apart: not for one self-intersecting component, nor with an inside-out component") {
+  Eigen::MatrixXd V, V2;
+  Eigen::MatrixXi F, F2;
+  coiled_capsule(1.0, 0.3, 1.25, 0.35, 150, 10, V, F);
+  const SelfIntersections coil(F);
+  ComponentsApart a = components_apart(V, F, coil.intersecting_pairs(V));
+  CHECK(a.components == 1);
+  CHECK(a.within_pairs > 0);
+  CHECK_FALSE(a.apart);
+  // Two crossing capsules apart; with the second one turned inside out (a cavity-like component),
+  // no longer.
+  tube_mesh([](double s) { return Eigen::Vector3d(-2 + 4 * s, 0, 0); }, 0.5, 24, 16, 4, V, F);
+  tube_mesh([](double s) { return Eigen::Vector3d(0.1, -2 + 4 * s, 0.05); }, 0.45, 24, 16, 4, V2, F2);
+  append_component(V, F, V2, F2);
+  const SelfIntersections two(F);
+  a = components_apart(V, F, two.intersecting_pairs(V));
+  CHECK(a.components == 2);
+  CHECK(a.cross_pairs > 0);
+  CHECK(a.within_pairs == 0);
+  CHECK(a.apart);
+  Eigen::MatrixXi Fi = F;
+  for (Eigen::Index f = F.rows() - F2.rows(); f < F.rows(); ++f) std::swap(Fi(f, 1), Fi(f, 2));
+  const SelfIntersections inverted(Fi);
+  a = components_apart(V, Fi, inverted.intersecting_pairs(V));
+  CHECK(a.inside_out == 1);
+  CHECK_FALSE(a.apart);
 }

@@ -13,6 +13,7 @@
 #include "meshfix_vol/mean_edge_length.h"
 #include "meshfix_vol/mesh_io.h"
 #include "meshfix_vol/reorient_components.h"
+#include "meshfix_vol/tetrahedralize_components.h"
 #include "meshfix_vol/winding_number.h"
 
 namespace meshfix_vol {
@@ -144,6 +145,25 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
   p.add({"phi", [options](PipelineState& s, const ProgressFn& progress) {
            const auto t0 = Clock::now();
            const Eigen::MatrixXd V0n = s.normalization.apply(s.V0);
+           s.input_pairs = s.detector->intersecting_pairs(V0n);  // PMP's pairs
+           s.report.intersecting_pairs = static_cast<int>(s.input_pairs.size());
+           // Components that intersect only each other are meshed one by one, without a flow
+           // (tetrahedralize_components.h): the input is then its own U_0.
+           const ComponentsApart apart = components_apart(V0n, s.F, s.input_pairs);
+           s.components_apart = apart.apart && options.components_apart;
+           s.report.components_meshed_apart = s.components_apart ? apart.components : 0;
+           if (s.components_apart) {
+             s.flow = CmcfResult{};
+             s.flow.states.push_back(V0n);
+             s.flow.pairs.push_back(0);
+             s.flow.intersection_free = true;
+             if (progress)
+               progress("phi", 1.0,
+                        "no flow: the " + std::to_string(apart.components) + " components intersect only each other (" +
+                            std::to_string(apart.cross_pairs) + " pairs): each is meshed on its own");
+             s.report.phi_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+             return;
+           }
            int first_pairs = -1, last_counted = 0;
            s.flow = cmcf_flow(V0n, s.F, *s.detector, options.cmcf, [&](int k, int pairs) {
              if (first_pairs < 0) first_pairs = pairs;
@@ -154,8 +174,6 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
                         "step " + std::to_string(k) + (pairs >= 0 ? ", " + std::to_string(pairs) + " intersecting pairs" : ", still intersecting"));
            });
            s.report.phi_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-           s.input_pairs = s.detector->intersecting_pairs(V0n);  // PMP's pairs
-           s.report.intersecting_pairs = static_cast<int>(s.input_pairs.size());
            s.report.flow_steps = static_cast<int>(s.flow.states.size()) - 1;
            s.report.detect_seconds = s.flow.detect_seconds;
            s.report.detect_calls = static_cast<long long>(s.flow.states.size());
@@ -179,6 +197,18 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
            const auto t0 = Clock::now();
            ReverseFlowOptions ro = options.reverse;
            ro.margin = options.margin_edge_fraction * mean_edge_length(s.flow.states.front(), s.F);
+           if (s.components_apart) {
+             // Nothing to reverse: each component is intersection-free on its own, and the
+             // components are meshed apart, so the input is U_0 (bit-exact).
+             s.reverse = ReverseFlowResult{};
+             s.reverse.U0 = s.flow.states.front();
+             s.reverse.intersection_free = true;
+             s.reverse.min_separation = ro.margin;
+             s.U0 = s.V0;
+             s.report.margin = ro.margin / s.normalization.scale;
+             s.report.min_separation_u0 = s.report.margin;
+             return;
+           }
            s.reverse = reverse_flow(s.flow.states, s.F, *s.detector, ro, [&](int done, int total) {
              if (progress) progress("psi", total > 0 ? static_cast<double>(done) / total : 1.0, "step " + std::to_string(done) + "/" + std::to_string(total));
            });
@@ -230,7 +260,8 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
          }});
   if (last == "surface") return p;
   p.add({"tets", [options](PipelineState& s, const ProgressFn&) {
-           tetrahedralize(s.U0, s.F, options.tets, s.TV, s.TT);
+           if (s.components_apart) tetrahedralize_components(s.U0, s.F, options.tets, s.TV, s.TT);
+           else tetrahedralize(s.U0, s.F, options.tets, s.TV, s.TT);
            s.report.tets = static_cast<int>(s.TT.rows());
            s.report.tet_vertices = static_cast<int>(s.TV.rows());
            s.report.flipped = check_tet_mesh(s.TV, s.TT, s.F).non_positive;
@@ -311,6 +342,7 @@ std::string report_json(const PipelineReport& r) {
   s << "  \"flipped\": " << r.flipped << ",\n";
   s << "  \"vertices\": " << r.input.vertices << ",\n";
   s << "  \"components\": " << r.input.components << ",\n";
+  s << "  \"components_meshed_apart\": " << r.components_meshed_apart << ",\n";
   s << "  \"negative_winding_faces\": " << r.input.negative_winding_faces << ",\n";
   s << "  \"genus\": [";
   for (size_t i = 0; i < r.input.genus.size(); ++i) s << (i ? ", " : "") << r.input.genus[i];

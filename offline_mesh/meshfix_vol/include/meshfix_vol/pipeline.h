@@ -1,6 +1,7 @@
 // meshfix-vol as a pipeline of named stages over one shared state, with a report.
 // Stages: [repair (--repair)] -> check -> phi (forward cMCF) -> psi (reverse flow) -> measure ->
-// tets (TetGen).
+// tets (TetGen). A surface whose components intersect only each other skips the flow and is
+// meshed component by component (tetrahedralize_components.h).
 // The volumetric map Ω lives in meshfix_vol_map (which does not depend on this library); the
 // meshfix-vol tool adds it as one more stage "omega" after "tets" that fills
 // report.omega_seconds, tets, tet_vertices, flipped, min_dihedral_deg and max_boundary_deviation.
@@ -39,6 +40,9 @@ struct PipelineOptions {
   // Start the map from U_0 moved towards the input away from its intersections while it stays
   // intersection-free (advance_towards_input.h); false: from Ψ's U_0 as the thesis does.
   bool advance = true;
+  // Mesh a surface whose components intersect only each other component by component, without
+  // the flows (tetrahedralize_components.h); false: the whole surface goes through Φ and Ψ.
+  bool components_apart = true;
   std::function<void(const std::string&)> repair_log;  // one line per repair step, when set
 };
 
@@ -66,6 +70,8 @@ struct PipelineReport {
   int contact_rounds = 0, max_fixed_vertices = 0, near_pairs_u0 = 0, relaxation_steps = 0;
   long long arap_iterations = 0;
   int registrations_dropped = 0;
+  // Components meshed one by one (tetrahedralize_components.h), 0 when the surface went whole.
+  int components_meshed_apart = 0;
   double margin = 0, min_separation_u0 = 0;       // input units
   // The advance stage (advance_towards_input.h): the map starts from B(s) = U_0 + s W (V_0 - U_0),
   // the surfaces it tested, and the Hausdorff distance of that start to V_0 (input units).
@@ -94,6 +100,7 @@ struct PipelineState {
   std::unique_ptr<SelfIntersections> detector;
   std::vector<std::pair<int, int>> input_pairs;  // V0's intersecting pairs (the phi stage)
   CmcfResult flow;
+  bool components_apart = false;  // the phi stage found components_apart(): no flow, tets per component
   ReverseFlowResult reverse;
   Eigen::MatrixXd U0;  // reverse flow result, input units; after the advance stage, the map's start
   Eigen::MatrixXd TV;  // tet mesh of U0: rows 0..#V0-1 are U0

@@ -1,0 +1,40 @@
+// Meshing the connected components of a surface one by one, for surfaces whose components
+// intersect only each other (assimp's spider: eyes set into the head; CGAL's blobby_3cc: three
+// blobs through each other).
+#pragma once
+
+#include <Eigen/Core>
+#include <utility>
+#include <vector>
+
+#include "meshfix_vol/tetrahedralize.h"
+
+namespace meshfix_vol {
+
+// Whether (V, F), closed and outward oriented, can be meshed component by component: it has more
+// than one component (faces joined through shared vertices), none of `pairs` (its intersecting
+// face pairs, e.g. SelfIntersections::intersecting_pairs) lies within one component, and every
+// component encloses a positive signed volume. Each component is then an embedded closed surface
+// around a solid of winding number 1, and winding numbers add over components: the union of the
+// components' tet meshes covers every point as often as (V, F) winds around it, with F as its
+// boundary. That needs no flow at all, where one TetGen call cannot take the surface (its faces
+// cross) and cMCF shrinks the small components to points (a singular system) or does not
+// separate them. An inside-out component (a cavity inside another) keeps the whole surface
+// together: it cancels winding only together with the component around it.
+struct ComponentsApart {
+  bool apart = false;
+  int components = 0;
+  int cross_pairs = 0;   // pairs between two components
+  int within_pairs = 0;  // pairs within one component (apart needs 0)
+  int inside_out = 0;    // components of signed volume <= 0 (apart needs 0)
+};
+ComponentsApart components_apart(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                 const std::vector<std::pair<int, int>>& pairs);
+
+// tetrahedralize() of every connected component of (V, F) on its own, merged: TV's first #V rows
+// are V unchanged, then each component's interior Steiner points in component order; TT indexes
+// TV, component by component. Throws TetGenError naming the component that TetGen refused.
+void tetrahedralize_components(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                               const TetrahedralizeOptions& options, Eigen::MatrixXd& TV, Eigen::MatrixXi& TT);
+
+}  // namespace meshfix_vol

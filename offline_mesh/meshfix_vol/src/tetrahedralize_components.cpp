@@ -1,0 +1,93 @@
+#include "meshfix_vol/tetrahedralize_components.h"
+
+#include <Eigen/Geometry>
+#include <string>
+
+#include "vertex_rings.h"
+
+namespace meshfix_vol {
+
+ComponentsApart components_apart(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                 const std::vector<std::pair<int, int>>& pairs) {
+  ComponentsApart r;
+  std::vector<int> comp;
+  r.components = detail::face_components(F, V.rows(), comp);
+  for (const auto& [f, g] : pairs) {
+    if (comp[static_cast<size_t>(f)] == comp[static_cast<size_t>(g)]) ++r.within_pairs;
+    else ++r.cross_pairs;
+  }
+  // Six times the signed volume per component (divergence theorem, origin-independent for a
+  // closed component); the sign is all that matters here.
+  std::vector<double> volume6(static_cast<size_t>(r.components), 0.0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    volume6[static_cast<size_t>(comp[static_cast<size_t>(f)])] += a.dot(b.cross(c));
+  }
+  for (double v : volume6) r.inside_out += !(v > 0);
+  r.apart = r.components > 1 && r.within_pairs == 0 && r.inside_out == 0;
+  return r;
+}
+
+void tetrahedralize_components(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                               const TetrahedralizeOptions& options, Eigen::MatrixXd& TV, Eigen::MatrixXi& TT) {
+  std::vector<int> comp;
+  const int n = detail::face_components(F, V.rows(), comp);
+  std::vector<Eigen::MatrixXd> extra(static_cast<size_t>(n));   // each component's Steiner points
+  std::vector<Eigen::MatrixXi> tets(static_cast<size_t>(n));    // in local indices
+  std::vector<std::vector<int>> global(static_cast<size_t>(n)); // local vertex -> V's row
+  std::vector<int> local(static_cast<size_t>(V.rows()), -1);
+  Eigen::Index extra_rows = 0, tet_rows = 0;
+  for (int c = 0; c < n; ++c) {
+    std::vector<int>& g = global[static_cast<size_t>(c)];
+    std::vector<Eigen::Index> faces;
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      if (comp[static_cast<size_t>(f)] != c) continue;
+      faces.push_back(f);
+      for (int k = 0; k < 3; ++k) {
+        int& l = local[static_cast<size_t>(F(f, k))];
+        if (l < 0) {
+          l = static_cast<int>(g.size());
+          g.push_back(F(f, k));
+        }
+      }
+    }
+    Eigen::MatrixXd Vc(static_cast<Eigen::Index>(g.size()), 3);
+    for (size_t i = 0; i < g.size(); ++i) Vc.row(static_cast<Eigen::Index>(i)) = V.row(g[i]);
+    Eigen::MatrixXi Fc(static_cast<Eigen::Index>(faces.size()), 3);
+    for (size_t i = 0; i < faces.size(); ++i)
+      for (int k = 0; k < 3; ++k) Fc(static_cast<Eigen::Index>(i), k) = local[static_cast<size_t>(F(faces[i], k))];
+    Eigen::MatrixXd TVc;
+    Eigen::MatrixXi TTc;
+    try {
+      tetrahedralize(Vc, Fc, options, TVc, TTc);
+    } catch (const TetGenError& e) {
+      throw TetGenError("component " + std::to_string(c) + " of " + std::to_string(n) + " (" +
+                        std::to_string(faces.size()) + " faces from face " + std::to_string(faces.front()) +
+                        "): " + e.what());
+    }
+    extra[static_cast<size_t>(c)] = TVc.bottomRows(TVc.rows() - Vc.rows());
+    tets[static_cast<size_t>(c)] = std::move(TTc);
+    extra_rows += extra[static_cast<size_t>(c)].rows();
+    tet_rows += tets[static_cast<size_t>(c)].rows();
+  }
+  TV.resize(V.rows() + extra_rows, 3);
+  TV.topRows(V.rows()) = V;
+  TT.resize(tet_rows, 4);
+  Eigen::Index next_vertex = V.rows(), next_tet = 0;
+  for (int c = 0; c < n; ++c) {
+    const std::vector<int>& g = global[static_cast<size_t>(c)];
+    const Eigen::MatrixXd& X = extra[static_cast<size_t>(c)];
+    TV.middleRows(next_vertex, X.rows()) = X;
+    const Eigen::MatrixXi& T = tets[static_cast<size_t>(c)];
+    for (Eigen::Index t = 0; t < T.rows(); ++t)
+      for (int k = 0; k < 4; ++k) {
+        const int l = T(t, k);
+        TT(next_tet + t, k) = l < static_cast<int>(g.size()) ? g[static_cast<size_t>(l)]
+                                                              : static_cast<int>(next_vertex + (l - static_cast<int>(g.size())));
+      }
+    next_vertex += X.rows();
+    next_tet += T.rows();
+  }
+}
+
+}  // namespace meshfix_vol
