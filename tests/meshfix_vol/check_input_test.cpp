@@ -105,6 +105,27 @@ TEST_CASE("each broken rule is rejected with its reason") {
   CHECK_THROWS_WITH_AS(check_input(V, F), doctest::Contains("used by no face"), InvalidInput);
   V = V0;
 
+  {
+    // A flat quad closed by its other diagonal on the back (what filling an open flat patch's hole
+    // gives): closed, manifold, oriented, no duplicate face, but it encloses no volume. Beside the
+    // torus: the message names the flat component.
+    Eigen::MatrixXd Q(4, 3);
+    Q << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
+    Eigen::MatrixXi QF(4, 3);
+    QF << 0, 1, 2, 0, 2, 3, 1, 0, 3, 1, 3, 2;
+    CHECK_THROWS_WITH_AS(check_input(Q, QF), doctest::Contains("encloses no volume (signed volume 0"), InvalidInput);
+    Eigen::MatrixXd VQ(V0.rows() + 4, 3);
+    VQ << V0, Q.rowwise() + Eigen::RowVector3d(5, 0, 0);
+    Eigen::MatrixXi FQ(F0.rows() + 4, 3);
+    FQ << F0, QF.array() + static_cast<int>(V0.rows());
+    const std::string names = "component 1 (from face " + std::to_string(F0.rows()) + " (";
+    CHECK_THROWS_WITH_AS(check_input(VQ, FQ), doctest::Contains(names.c_str()), InvalidInput);
+    // The same quad lifted into a thin tent (apex height 1e-3 of its size) is a solid.
+    Q(2, 2) = 1e-3;
+    QF << 0, 1, 2, 0, 2, 3, 1, 0, 3, 1, 3, 2;
+    CHECK_NOTHROW(check_input(Q, QF));
+  }
+
   // Two octahedra glued at one vertex: every edge has two faces but the vertex has two fans.
   Eigen::MatrixXd A, B;
   Eigen::MatrixXi FA, FB;

@@ -166,13 +166,42 @@ InputReport check_input(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool
   for (Eigen::Index i = 0; i < V.rows(); ++i) ++nv[comp[static_cast<size_t>(i)]];
   for (const auto& [key, e] : edges) ++ne[comp[static_cast<size_t>(key / n)]];
   r.signed_volume.assign(static_cast<size_t>(r.components), 0.0);
+  // About the bounding box's centre: the divergence-theorem sum does not depend on the origin in
+  // exact arithmetic, but in float64 far from the origin (a mesh at 1e9) it cancels to nothing.
+  const Eigen::RowVector3d o = 0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff());
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const int c = comp[static_cast<size_t>(F(f, 0))];
     ++nf[c];
-    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
+    const Eigen::Vector3d a = V.row(F(f, 0)) - o, b = V.row(F(f, 1)) - o, d = V.row(F(f, 2)) - o;
     r.signed_volume[static_cast<size_t>(c)] += a.dot(b.cross(d)) / 6.0;
   }
   for (int c = 0; c < r.components; ++c) r.genus.push_back(static_cast<int>((2 - (nv[c] - ne[c] + nf[c])) / 2));
+  // A component that encloses no volume is a flat or doubled sheet, not the boundary of a solid:
+  // no tet can have it as boundary, and the flows only chase its coplanar "intersections" (CGAL's
+  // in.off, quad.off, plane.off: open flat patches that --repair closed by filling their hole
+  // failed in cMCF after 5000 steps). "No volume": |V| <= 1e-9 A^(3/2), a thickness of ~1e-9 of
+  // its size, far below TetGen's relative tolerance of 1e-8 (tetrahedralize.h).
+  {
+    std::vector<double> area(static_cast<size_t>(r.components), 0.0);
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), d = V.row(F(f, 2));
+      area[static_cast<size_t>(comp[static_cast<size_t>(F(f, 0))])] += 0.5 * (b - a).cross(d - a).norm();
+    }
+    for (int c = 0; c < r.components; ++c) {
+      const double A = area[static_cast<size_t>(c)], vol = r.signed_volume[static_cast<size_t>(c)];
+      if (std::abs(vol) <= 1e-9 * A * std::sqrt(A)) {
+        Eigen::Index first = 0;
+        while (comp[static_cast<size_t>(F(first, 0))] != c) ++first;
+        std::ostringstream s;
+        s.precision(3);
+        s << "component " << c << " (from " << face_str(F, static_cast<int>(first)) << ", " << nf[c]
+          << " faces) encloses no volume (signed volume " << vol << " for an area of " << A
+          << "): it is a flat or doubled sheet, not the boundary of a solid (e.g. an open flat patch "
+          << "closed by filling its hole), and no tetrahedral mesh can have it as its boundary";
+        throw InvalidInput(s.str());
+      }
+    }
+  }
 
   // Winding numbers a hair off the surface: both sides of every face, and the four sectors
   // around every piece of every intersection segment (winding_probes.h). Any region of negative

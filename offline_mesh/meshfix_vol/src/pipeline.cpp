@@ -179,10 +179,15 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
            s.report.detect_calls = static_cast<long long>(s.flow.states.size());
            s.report.pairs_per_second =
                s.flow.counted_seconds > 0 ? static_cast<double>(s.flow.detected_pairs) / s.flow.counted_seconds : 0;
-           if (!s.flow.intersection_free)
+           if (!s.flow.intersection_free) {
+             // The last state is counted only when the flow counts it (-1: "some"); count it here.
+             const long long left = s.flow.pairs.back() >= 0
+                                        ? s.flow.pairs.back()
+                                        : static_cast<long long>(s.detector->intersecting_pairs(s.flow.states.back()).size());
              throw std::runtime_error("cMCF did not remove all self-intersections within " +
-                                      std::to_string(options.cmcf.max_steps) + " steps (" +
-                                      std::to_string(s.flow.pairs.back()) + " pairs remain); shapes of genus > 0 need not become intersection-free (thesis §5.5.1)");
+                                      std::to_string(options.cmcf.max_steps) + " steps (" + std::to_string(left) +
+                                      " pairs remain); shapes of genus > 0 need not become intersection-free (thesis §5.5.1)");
+           }
            if (!options.keep_intermediate.empty()) {
              std::filesystem::create_directories(options.keep_intermediate);
              for (size_t k = 0; k < s.flow.states.size(); ++k) {

@@ -17,10 +17,13 @@ ComponentsApart components_apart(const Eigen::MatrixXd& V, const Eigen::MatrixXi
     else ++r.cross_pairs;
   }
   // Six times the signed volume per component (divergence theorem, origin-independent for a
-  // closed component); the sign is all that matters here.
+  // closed component), about the bounding box's centre so that float64 does not cancel it away
+  // far from the origin.
   std::vector<double> volume6(static_cast<size_t>(r.components), 0.0);
+  Eigen::RowVector3d o = Eigen::RowVector3d::Zero();
+  if (V.rows() > 0) o = 0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff());
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Eigen::Vector3d a = V.row(F(f, 0)) - o, b = V.row(F(f, 1)) - o, c = V.row(F(f, 2)) - o;
     volume6[static_cast<size_t>(comp[static_cast<size_t>(f)])] += a.dot(b.cross(c));
   }
   for (double v : volume6) r.inside_out += !(v > 0);
