@@ -115,7 +115,8 @@ def check(tool, mesh, against):
     return {0: "VALID", 1: "INVALID", 2: "unreadable"}.get(p.returncode, "exit %d" % p.returncode)
 
 
-CLASSES = (("cannot unfold fold", "--repair refused: a fold it cannot unfold"),
+CLASSES = (("encloses no volume", "no volume: a flat or doubled sheet, not a solid"),
+           ("cannot unfold fold", "--repair refused: a fold it cannot unfold"),
            ("cannot fill holes", "--repair refused: filling makes the surface non-manifold"),
            ("found no triangulation of a hole", "--repair refused: CGAL found no hole triangulation"),
            ("a hole of ", "--repair refused: a hole over --max-hole-edges"),

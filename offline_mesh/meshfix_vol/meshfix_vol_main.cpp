@@ -410,7 +410,11 @@ int main(int argc, char** argv) {
       if (std::find(produced.begin(), produced.end(), o) == produced.end()) std::remove(o.c_str());
   if (rc != 0 && !map_failed) return rc;
 
-  if (r.components_meshed_apart > 0)
+  if (r.components_flowed > 0)
+    std::fprintf(stderr, "%d of %d components intersect themselves and went through the flows; the other %d, "
+                 "tetrahedralized on their own, stayed at the input\n",
+                 r.components_flowed, r.components_flowed + r.components_meshed_apart, r.components_meshed_apart);
+  else if (r.components_meshed_apart > 0)
     std::fprintf(stderr, "the %d components intersect only each other: no flow, each tetrahedralized on its own\n",
                  r.components_meshed_apart);
   std::fprintf(stderr,

@@ -252,6 +252,17 @@ add_test(NAME meshfix_vol_cli_batch_crash
 set_tests_properties(meshfix_vol_cli_batch_crash PROPERTIES LABELS meshfix_vol TIMEOUT 600
   PASS_REGULAR_EXPRESSION "batch-crash-ok")
 
+# A self-intersecting component (the coiled capsule) with another set through it (meshfix-vol-
+# repair-cases' coil_eye.off): only the coil goes through the flows, the small capsule stays at
+# the input and is tetrahedralized on its own; end to end VALID.
+add_test(NAME meshfix_vol_cli_components_partly
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> -DIN=${_mf_data}/coil_eye.off
+          -DOUT=${_mf_data}/coil_eye.mesh -DREPORT=${_mf_data}/coil_eye.json -DEXPECT=valid
+          "-DEXPECT_MESSAGE=1 of 2 components intersect themselves and went through the flows"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.cmake)
+set_tests_properties(meshfix_vol_cli_components_partly PROPERTIES FIXTURES_REQUIRED meshfix_vol_repair_inputs
+  LABELS meshfix_vol)
+
 # assimp's spider (assimp-testmodels, installed by scripts/install-deps.sh): repaired (welded,
 # degenerate faces dropped, faces flipped back, 6 holes filled), 18 closed components that
 # intersect only each other (401 pairs: its eyes, 1/800 of the area, are set into the head). cMCF

@@ -356,3 +356,47 @@ TEST_CASE("components_apart: not for one self-intersecting component, nor with a
   CHECK(a.inside_out == 1);
   CHECK_FALSE(a.apart);
 }
+
+TEST_CASE("components partly apart: the self-intersecting one flows, the others stay, covering = winding number") {
+  // The coiled capsule (its ends pass through its coil) and a small capsule set through its tube
+  // (an "eye"): cMCF on the whole would shrink the small one to a point; only the coil flows.
+  Eigen::MatrixXd V, V2;
+  Eigen::MatrixXi F, F2;
+  coiled_capsule(1.0, 0.3, 1.25, 0.35, 150, 10, V, F);
+  const Eigen::Index coil_vertices = V.rows();
+  tube_mesh([](double s) { return Eigen::Vector3d(1.0 - 0.5 + 1.0 * s, -0.1, 0.0); }, 0.12, 8, 10, 3, V2, F2);
+  append_component(V, F, V2, F2);
+  PipelineState s;
+  s.V0 = V;
+  s.F = F;
+  Pipeline::standard(PipelineOptions{}, "tets").run(s, {});
+  const PipelineReport& r = s.report;
+  CHECK(r.components_flowed == 1);
+  CHECK(r.components_meshed_apart == 1);
+  CHECK(r.flow_steps > 0);
+  REQUIRE(s.part);
+  CHECK(s.part->F.rows() == F.rows() - F2.rows());
+  // The small capsule stays at the input bit for bit; the coil is Ψ's (advanced) U_0.
+  CHECK(s.U0.bottomRows(V2.rows()) == V2);
+  REQUIRE(s.part_vertices.size() == static_cast<size_t>(coil_vertices));
+  int moved_right = 0;
+  for (size_t i = 0; i < s.part_vertices.size(); ++i) moved_right += s.U0.row(s.part_vertices[i]) == s.part->U0.row(static_cast<Eigen::Index>(i));
+  CHECK(moved_right == coil_vertices);
+  CHECK(brute_force_intersections(s.part->U0, s.part->F) == 0);
+  REQUIRE(s.TT.rows() > 0);
+  CHECK(s.TV.topRows(V.rows()) == s.U0);
+  CHECK(check_tet_mesh(s.TV, s.TT, F).ok());
+  // Where the capsules overlap at U_0, the tets cover twice: U_0's winding number, counted
+  // independently.
+  int twice = 0;
+  for (int i = 0; i < 11; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 5; ++k) {
+        const Eigen::Vector3d p(0.45 + 0.1 * i, -0.3 + 0.1 * j, -0.2 + 0.1 * k);
+        const double w = solid_angle_winding(s.U0, F, p);
+        if (std::abs(w - std::round(w)) > 0.05) continue;
+        CHECK(tets_containing(s.TV, s.TT, p) == static_cast<int>(std::round(w)));
+        twice += std::round(w) == 2;
+      }
+  CHECK(twice > 0);
+}

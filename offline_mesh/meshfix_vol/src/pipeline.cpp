@@ -89,6 +89,28 @@ std::string repair_preview(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, c
   return s.str();
 }
 
+namespace {
+// The options of the surface of self-intersecting components (PipelineState::part): no repair (the
+// whole surface was repaired), no intermediate files (they would overwrite the whole's).
+PipelineOptions part_options(PipelineOptions o) {
+  o.repair = false;
+  o.keep_intermediate.clear();
+  o.repair_log = {};
+  return o;
+}
+void run_stage(const PipelineOptions& options, const std::string& name, PipelineState& s, const ProgressFn& progress) {
+  const Pipeline p = Pipeline::standard(part_options(options), "surface");
+  for (const Stage& stage : p.stages())
+    if (stage.name == name) return stage.run(s, progress);
+  throw std::logic_error("pipeline: no stage " + name);
+}
+// U_0 of the whole surface: V0, with the part's vertices at the part's U_0.
+void lift_part(PipelineState& s) {
+  s.U0 = s.V0;
+  for (size_t i = 0; i < s.part_vertices.size(); ++i) s.U0.row(s.part_vertices[i]) = s.part->U0.row(static_cast<Eigen::Index>(i));
+}
+}  // namespace
+
 Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& last) {
   Pipeline p;
   if (options.repair)
@@ -152,6 +174,66 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
            const ComponentsApart apart = components_apart(V0n, s.F, s.input_pairs);
            s.components_apart = apart.apart && options.components_apart;
            s.report.components_meshed_apart = s.components_apart ? apart.components : 0;
+           if (s.components_apart) s.tet_groups = apart.component_of_face;
+           if (apart.partly && options.components_apart) {
+             // The self-intersecting components as a surface of their own; the others stay.
+             auto part = std::make_unique<PipelineState>();
+             std::vector<int> local(static_cast<size_t>(s.V0.rows()), -1), vertices, faces;
+             for (Eigen::Index f = 0; f < s.F.rows(); ++f) {
+               if (!apart.self_intersecting[static_cast<size_t>(apart.component_of_face[static_cast<size_t>(f)])]) continue;
+               faces.push_back(static_cast<int>(f));
+               for (int k = 0; k < 3; ++k)
+                 if (local[static_cast<size_t>(s.F(f, k))] < 0) {
+                   local[static_cast<size_t>(s.F(f, k))] = static_cast<int>(vertices.size());
+                   vertices.push_back(s.F(f, k));
+                 }
+             }
+             part->V0.resize(static_cast<Eigen::Index>(vertices.size()), 3);
+             for (size_t i = 0; i < vertices.size(); ++i) part->V0.row(static_cast<Eigen::Index>(i)) = s.V0.row(vertices[i]);
+             part->F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+             for (size_t i = 0; i < faces.size(); ++i)
+               for (int k = 0; k < 3; ++k) part->F(static_cast<Eigen::Index>(i), k) = local[static_cast<size_t>(s.F(faces[i], k))];
+             bool checked = true;
+             try {
+               run_stage(options, "check", *part, progress);
+             } catch (const InvalidInput&) {
+               // Alone, the part is no valid input (say a negative region that another component's
+               // positive one covered): the whole surface goes through the flows instead.
+               checked = false;
+             }
+             if (checked) {
+               const int flowing = static_cast<int>(
+                   std::count(apart.self_intersecting.begin(), apart.self_intersecting.end(), char(1)));
+               if (progress)
+                 progress("phi", 0.0,
+                          std::to_string(flowing) + " of " + std::to_string(apart.components) +
+                              " components intersect themselves: they go through the flows, the other " +
+                              std::to_string(apart.components - flowing) + " are meshed on their own");
+               run_stage(options, "phi", *part, progress);
+               s.part = std::move(part);
+               s.part_vertices = std::move(vertices);
+               // TetGen calls: the part's faces together, every other component on its own.
+               std::vector<int> group_of_component(static_cast<size_t>(apart.components), 0);
+               for (int c = 0, next = 1; c < apart.components; ++c)
+                 if (!apart.self_intersecting[static_cast<size_t>(c)]) group_of_component[static_cast<size_t>(c)] = next++;
+               s.tet_groups.resize(static_cast<size_t>(s.F.rows()));
+               for (Eigen::Index f = 0; f < s.F.rows(); ++f)
+                 s.tet_groups[static_cast<size_t>(f)] = group_of_component[static_cast<size_t>(apart.component_of_face[static_cast<size_t>(f)])];
+               s.report.components_meshed_apart = apart.components - flowing;
+               s.report.components_flowed = flowing;
+               const PipelineReport& pr = s.part->report;
+               s.report.flow_steps = pr.flow_steps;
+               s.report.detect_seconds = pr.detect_seconds;
+               s.report.detect_calls = pr.detect_calls;
+               s.report.pairs_per_second = pr.pairs_per_second;
+               s.flow = CmcfResult{};
+               s.flow.states.push_back(V0n);
+               s.flow.pairs.push_back(0);
+               s.flow.intersection_free = true;
+               s.report.phi_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+               return;
+             }
+           }
            if (s.components_apart) {
              s.flow = CmcfResult{};
              s.flow.states.push_back(V0n);
@@ -202,6 +284,24 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
            const auto t0 = Clock::now();
            ReverseFlowOptions ro = options.reverse;
            ro.margin = options.margin_edge_fraction * mean_edge_length(s.flow.states.front(), s.F);
+           if (s.part) {
+             run_stage(options, "psi", *s.part, progress);
+             lift_part(s);
+             s.reverse = ReverseFlowResult{};
+             s.reverse.U0 = s.normalization.apply(s.U0);
+             s.reverse.intersection_free = true;
+             const PipelineReport& pr = s.part->report;
+             s.report.contact_rounds = pr.contact_rounds;
+             s.report.max_fixed_vertices = pr.max_fixed_vertices;
+             s.report.relaxation_steps = pr.relaxation_steps;
+             s.report.arap_iterations = pr.arap_iterations;
+             s.report.registrations_dropped = pr.registrations_dropped;
+             s.report.near_pairs_u0 = pr.near_pairs_u0;
+             s.report.margin = pr.margin;
+             s.report.min_separation_u0 = pr.min_separation_u0;
+             s.report.psi_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+             return;
+           }
            if (s.components_apart) {
              // Nothing to reverse: each component is intersection-free on its own, and the
              // components are meshed apart, so the input is U_0 (bit-exact).
@@ -234,7 +334,8 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
              write_mesh(intermediate_path(options, "u0.obj"), s.U0, s.F);
            }
          }});
-  p.add({"measure", [](PipelineState& s, const ProgressFn&) {
+  p.add({"measure", [options](PipelineState& s, const ProgressFn&) {
+           if (s.part) run_stage(options, "measure", *s.part, {});
            const Eigen::MatrixXd& V0n = s.flow.states.front();
            std::tie(s.report.area_log_ratio_median, s.report.area_log_ratio_p99) =
                area_log_ratio_stats(s.reverse.U0, V0n, s.F);
@@ -242,8 +343,21 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
                area_log_ratio_stats(s.flow.states.back(), V0n, s.F);
            s.report.hausdorff_u0 = hausdorff_distance(s.U0, s.F, s.V0, s.F);
            s.report.hausdorff_vtstar = hausdorff_distance(s.normalization.invert(s.flow.states.back()), s.F, s.V0, s.F);
+           if (s.part) {  // V_t* is the part's (the other components do not flow)
+             s.report.vtstar_area_log_ratio_median = s.part->report.vtstar_area_log_ratio_median;
+             s.report.vtstar_area_log_ratio_p99 = s.part->report.vtstar_area_log_ratio_p99;
+             s.report.hausdorff_vtstar = s.part->report.hausdorff_vtstar;
+           }
          }});
   p.add({"advance", [options](PipelineState& s, const ProgressFn&) {
+           if (s.part) {
+             run_stage(options, "advance", *s.part, {});
+             lift_part(s);
+             s.report.advance_s = s.part->report.advance_s;
+             s.report.advance_tests = s.part->report.advance_tests;
+             s.report.hausdorff_start = hausdorff_distance(s.U0, s.F, s.V0, s.F);
+             return;
+           }
            // Nothing to advance when the input was intersection-free (U_0 is the input).
            s.report.advance_s = s.flow.states.size() == 1 ? 1 : 0;
            s.report.hausdorff_start = s.report.hausdorff_u0;
@@ -265,7 +379,7 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
          }});
   if (last == "surface") return p;
   p.add({"tets", [options](PipelineState& s, const ProgressFn&) {
-           if (s.components_apart) tetrahedralize_components(s.U0, s.F, options.tets, s.TV, s.TT);
+           if (!s.tet_groups.empty()) tetrahedralize_groups(s.U0, s.F, s.tet_groups, options.tets, s.TV, s.TT);
            else tetrahedralize(s.U0, s.F, options.tets, s.TV, s.TT);
            s.report.tets = static_cast<int>(s.TT.rows());
            s.report.tet_vertices = static_cast<int>(s.TV.rows());
@@ -348,6 +462,7 @@ std::string report_json(const PipelineReport& r) {
   s << "  \"vertices\": " << r.input.vertices << ",\n";
   s << "  \"components\": " << r.input.components << ",\n";
   s << "  \"components_meshed_apart\": " << r.components_meshed_apart << ",\n";
+  s << "  \"components_flowed\": " << r.components_flowed << ",\n";
   s << "  \"negative_winding_faces\": " << r.input.negative_winding_faces << ",\n";
   s << "  \"genus\": [";
   for (size_t i = 0; i < r.input.genus.size(); ++i) s << (i ? ", " : "") << r.input.genus[i];

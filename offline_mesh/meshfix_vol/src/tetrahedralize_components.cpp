@@ -1,6 +1,7 @@
 #include "meshfix_vol/tetrahedralize_components.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <string>
 
 #include "vertex_rings.h"
@@ -10,11 +11,17 @@ namespace meshfix_vol {
 ComponentsApart components_apart(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                  const std::vector<std::pair<int, int>>& pairs) {
   ComponentsApart r;
-  std::vector<int> comp;
+  std::vector<int>& comp = r.component_of_face;
   r.components = detail::face_components(F, V.rows(), comp);
+  r.self_intersecting.assign(static_cast<size_t>(r.components), 0);
   for (const auto& [f, g] : pairs) {
-    if (comp[static_cast<size_t>(f)] == comp[static_cast<size_t>(g)]) ++r.within_pairs;
-    else ++r.cross_pairs;
+    const int c = comp[static_cast<size_t>(f)];
+    if (c == comp[static_cast<size_t>(g)]) {
+      ++r.within_pairs;
+      r.self_intersecting[static_cast<size_t>(c)] = 1;
+    } else {
+      ++r.cross_pairs;
+    }
   }
   // Six times the signed volume per component (divergence theorem, origin-independent for a
   // closed component), about the bounding box's centre so that float64 does not cancel it away
@@ -28,13 +35,21 @@ ComponentsApart components_apart(const Eigen::MatrixXd& V, const Eigen::MatrixXi
   }
   for (double v : volume6) r.inside_out += !(v > 0);
   r.apart = r.components > 1 && r.within_pairs == 0 && r.inside_out == 0;
+  const long flowing = std::count(r.self_intersecting.begin(), r.self_intersecting.end(), char(1));
+  r.partly = r.components > 1 && r.inside_out == 0 && flowing > 0 && flowing < r.components;
   return r;
 }
 
 void tetrahedralize_components(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                const TetrahedralizeOptions& options, Eigen::MatrixXd& TV, Eigen::MatrixXi& TT) {
   std::vector<int> comp;
-  const int n = detail::face_components(F, V.rows(), comp);
+  detail::face_components(F, V.rows(), comp);
+  tetrahedralize_groups(V, F, comp, options, TV, TT);
+}
+
+void tetrahedralize_groups(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<int>& comp,
+                           const TetrahedralizeOptions& options, Eigen::MatrixXd& TV, Eigen::MatrixXi& TT) {
+  const int n = comp.empty() ? 0 : *std::max_element(comp.begin(), comp.end()) + 1;
   std::vector<Eigen::MatrixXd> extra(static_cast<size_t>(n));   // each component's Steiner points
   std::vector<Eigen::MatrixXi> tets(static_cast<size_t>(n));    // in local indices
   std::vector<std::vector<int>> global(static_cast<size_t>(n)); // local vertex -> V's row
@@ -54,6 +69,7 @@ void tetrahedralize_components(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
         }
       }
     }
+    if (faces.empty()) continue;  // an unused group id
     Eigen::MatrixXd Vc(static_cast<Eigen::Index>(g.size()), 3);
     for (size_t i = 0; i < g.size(); ++i) Vc.row(static_cast<Eigen::Index>(i)) = V.row(g[i]);
     Eigen::MatrixXi Fc(static_cast<Eigen::Index>(faces.size()), 3);
@@ -64,7 +80,7 @@ void tetrahedralize_components(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
     try {
       tetrahedralize(Vc, Fc, options, TVc, TTc);
     } catch (const TetGenError& e) {
-      throw TetGenError("component " + std::to_string(c) + " of " + std::to_string(n) + " (" +
+      throw TetGenError("group " + std::to_string(c) + " of " + std::to_string(n) + " (" +
                         std::to_string(faces.size()) + " faces from face " + std::to_string(faces.front()) +
                         "): " + e.what());
     }

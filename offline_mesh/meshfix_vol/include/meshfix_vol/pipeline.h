@@ -70,8 +70,10 @@ struct PipelineReport {
   int contact_rounds = 0, max_fixed_vertices = 0, near_pairs_u0 = 0, relaxation_steps = 0;
   long long arap_iterations = 0;
   int registrations_dropped = 0;
-  // Components meshed one by one (tetrahedralize_components.h), 0 when the surface went whole.
-  int components_meshed_apart = 0;
+  // Components meshed one by one (tetrahedralize_components.h), 0 when the surface went whole;
+  // components that went through the flows as a surface of their own beside them (the partly
+  // case), 0 otherwise.
+  int components_meshed_apart = 0, components_flowed = 0;
   double margin = 0, min_separation_u0 = 0;       // input units
   // The advance stage (advance_towards_input.h): the map starts from B(s) = U_0 + s W (V_0 - U_0),
   // the surfaces it tested, and the Hausdorff distance of that start to V_0 (input units).
@@ -101,6 +103,12 @@ struct PipelineState {
   std::vector<std::pair<int, int>> input_pairs;  // V0's intersecting pairs (the phi stage)
   CmcfResult flow;
   bool components_apart = false;  // the phi stage found components_apart(): no flow, tets per component
+  // components_apart().partly: the self-intersecting components go through check .. advance as a
+  // surface of their own, `part` (its vertex i is row part_vertices[i] of V0); the other components
+  // stay at V0. Null otherwise.
+  std::unique_ptr<PipelineState> part;
+  std::vector<int> part_vertices;
+  std::vector<int> tet_groups;  // face -> its TetGen call (tetrahedralize_groups); empty: one call
   ReverseFlowResult reverse;
   Eigen::MatrixXd U0;  // reverse flow result, input units; after the advance stage, the map's start
   Eigen::MatrixXd TV;  // tet mesh of U0: rows 0..#V0-1 are U0
