@@ -27,6 +27,7 @@ qiwarp_add_library(meshfix_vol
   src/tetgen_input.cpp
   src/tetrahedralize.cpp
   src/tetrahedralize_components.cpp
+  src/triangulate_polygon.cpp
   src/unfold_folds.cpp
   src/weld_vertices.cpp
   src/winding_probes.cpp

@@ -57,11 +57,12 @@ set_tests_properties(meshfix_vol_cli_tets PROPERTIES LABELS meshfix_vol
 # the pig and blobby_3cc as shipped (repair cases below).
 set(_mf_tar /usr/share/doc/libcgal-dev/data.tar.gz)
 set(_mf_pkg ${CMAKE_CURRENT_BINARY_DIR}/cgal_data)
-if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/blobby_3cc.off)
+if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/corner_poly.off)
   file(MAKE_DIRECTORY ${_mf_pkg})
   execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf ${_mf_tar} data/meshes/elephant.off data/meshes/bull.off data/meshes/cow.off
                           data/meshes/elk.off data/meshes/camel.off data/meshes/blobby-shuffled.off
                           data/meshes/pig.stl data/meshes/blobby_3cc.off
+                          data/meshes/corner_poly.off
                   WORKING_DIRECTORY ${_mf_pkg} RESULT_VARIABLE _mf_rc)
 endif()
 target_compile_definitions(meshfix_vol_pipeline_tests PRIVATE
@@ -251,6 +252,15 @@ add_test(NAME meshfix_vol_cli_batch_crash
           ${CMAKE_CURRENT_SOURCE_DIR}/../data/meshes/coil_small.obj ${_mf_data}/batch_crash)
 set_tests_properties(meshfix_vol_cli_batch_crash PROPERTIES LABELS meshfix_vol TIMEOUT 600
   PASS_REGULAR_EXPRESSION "batch-crash-ok")
+
+# CGAL's corner_poly as shipped: an L-shaped prism with concave hexagons. Fanned, the hexagons
+# made 12 intersecting pairs and Ω stalled at s = 0.93; ear-clipped (triangulate_polygon.h) it is
+# a plain solid: VALID without any flow.
+add_test(NAME meshfix_vol_cli_concave_polygons
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:meshfix-vol> -DIN=${_mf_pkg}/data/meshes/corner_poly.off
+          -DOUT=${_mf_data}/corner_poly.mesh -DREPORT=${_mf_data}/corner_poly.json -DEXPECT=valid
+          -DEXPECT_PAIRS=0 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.cmake)
+set_tests_properties(meshfix_vol_cli_concave_polygons PROPERTIES LABELS meshfix_vol)
 
 # A self-intersecting component (the coiled capsule) with another set through it (meshfix-vol-
 # repair-cases' coil_eye.off): only the coil goes through the flows, the small capsule stays at

@@ -8,7 +8,8 @@
 #                     which the validator rejects (exit 1).
 #   -DEXPECT=ill_posed: (an input with a region of negative winding number) exit 1 at the
 #                     check stage, with the message saying so; nothing at OUT or OUT.invalid.
-#   [-DEXTRA_ARGS=a;b] more arguments; [-DEXPECT_MESSAGE=text] text stderr must contain.
+#   [-DEXTRA_ARGS=a;b] more arguments; [-DEXPECT_MESSAGE=text] text stderr must contain;
+#   [-DEXPECT_PAIRS=N] valid: the input has exactly N intersecting pairs (default: some).
 get_filename_component(_ext ${OUT} LAST_EXT)
 string(REGEX REPLACE "\\.[^./]*$" ".invalid${_ext}" INVALID ${OUT})
 file(REMOVE ${OUT} ${INVALID} ${REPORT})
@@ -96,6 +97,10 @@ endif()
 if(NOT tets EQUAL num_tets)
   message(FATAL_ERROR "report says ${tets} tets, the written mesh has ${num_tets}")
 endif()
-if(NOT pairs GREATER 0)
+if(DEFINED EXPECT_PAIRS)
+  if(NOT pairs EQUAL EXPECT_PAIRS)
+    message(FATAL_ERROR "intersecting_pairs ${pairs}, expected ${EXPECT_PAIRS}")
+  endif()
+elseif(NOT pairs GREATER 0)
   message(FATAL_ERROR "the test input must self-intersect (intersecting_pairs ${pairs})")
 endif()

@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -12,7 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "meshfix_vol/check_input.h"
 #include "meshfix_vol/mesh_io.h"
+#include "meshfix_vol/self_intersections.h"
 #include "meshfix_vol/shapes.h"
 #include "meshfix_vol_map/read_surface_mesh.h"
 
@@ -271,4 +275,45 @@ TEST_CASE("the validator's OFF reader reads what meshfix-vol's reads, colours in
     CHECK_FALSE(meshfix_vol_map::read_surface_mesh_text("m.off", text, W, G, error));
     CHECK(error.find("m.off") != std::string::npos);
   }
+}
+
+TEST_CASE("polygons: convex faces fanned as before, concave faces ear-clipped, both readers alike") {
+  // CGAL's corner_poly: an L-shaped prism whose top and bottom are concave hexagons (the
+  // concave corner at vertex 6 / 7). A fan from the first corner would put triangle (8, 6, 10) in
+  // the notch, outside the face.
+  const std::string text =
+      "OFF\n12 8 0\n0 2 1\n2 2 1\n2 0 1\n0 2 -1\n2 2 -1\n2 0 -1\n1 1 1\n1 1 -1\n0 1 1\n0 1 -1\n1 0 1\n1 0 -1\n"
+      "4 3 0 1 4\n6 8 6 10 2 1 0\n4 9 8 0 3\n6 9 3 4 5 11 7\n4 5 4 1 2\n4 9 7 6 8\n4 11 5 2 10\n4 11 10 6 7\n";
+  Eigen::MatrixXd V, W;
+  Eigen::MatrixXi F, G;
+  read_mesh_data("corner_poly.off", text, V, F);
+  REQUIRE(F.rows() == 6 * 2 + 2 * 4);  // six quads, two hexagons
+  std::string error;
+  REQUIRE_MESSAGE(meshfix_vol_map::read_surface_mesh_text("corner_poly.off", text, W, G, error), error);
+  CHECK(W == V);
+  CHECK(G == F);  // the validator's reader: the same triangles
+  // The quads are convex: fanned from their first corner, as before (face 0: 3 0 1 4).
+  CHECK(F(0, 0) == 3);
+  CHECK(F(0, 1) == 0);
+  CHECK(F(0, 2) == 1);
+  CHECK(F(1, 0) == 3);
+  CHECK(F(1, 1) == 1);
+  CHECK(F(1, 2) == 4);
+  // Each hexagon's 4 triangles: all turn with the face (normal +z on top, -z below), none has a
+  // corner inside another (they tile the L), and their areas add up to the L's area, 3.
+  for (int h = 0; h < 2; ++h) {
+    const double up = h == 0 ? 1.0 : -1.0;
+    const int first = h == 0 ? 2 : 2 + 4 + 2;  // rows: quad (2), hexagon (4), quad (2), hexagon (4)
+    double area = 0;
+    for (int t = first; t < first + 4; ++t) {
+      const Eigen::Vector3d a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
+      const double z = up * (b - a).cross(c - a).z() / 2;
+      CHECK(z > 0);
+      area += z;
+    }
+    CHECK(area == doctest::Approx(3.0));
+  }
+  // Read, the prism is a valid closed surface without self-intersections (the fan had 12 pairs).
+  CHECK_NOTHROW(check_input(V, F));
+  CHECK(SelfIntersections(F).intersecting_pairs(V).empty());
 }

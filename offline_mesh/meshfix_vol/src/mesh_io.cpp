@@ -1,5 +1,6 @@
 #include <Eigen/Dense>
 #include "meshfix_vol/mesh_io.h"
+#include "meshfix_vol/triangulate_polygon.h"
 
 #include "rt_resample/atomic_output.h"
 
@@ -69,11 +70,10 @@ struct Builder {
     for (long long v : poly)
       if (v < 0 || v >= n) fail(path, "face index " + std::to_string(v) + " out of range [0," +
                                           std::to_string(n) + ")");
-    for (size_t k = 1; k + 1 < poly.size(); ++k) {
-      tri.push_back(static_cast<int>(poly[0]));
-      tri.push_back(static_cast<int>(poly[k]));
-      tri.push_back(static_cast<int>(poly[k + 1]));
-    }
+    // Fan for convex faces, ear clipping for concave ones (triangulate_polygon.h).
+    std::vector<long long> t;
+    triangulate_polygon(xyz.data(), n, poly, t);
+    for (long long v : t) tri.push_back(static_cast<int>(v));
   }
   void finish(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F) const {
     if (xyz.empty()) fail(path, "no vertices");

@@ -14,9 +14,10 @@ struct MeshIoError : std::runtime_error {
 
 // Reads a triangle mesh; the format comes from the extension (.obj .off .ply .stl, any case).
 // V: #V x 3 positions in file order. F: #F x 3 zero-based vertex indices; polygons with more
-// than three corners are fan-triangulated (vertices are never added or reordered). STL stores
-// no connectivity: corners with bit-identical coordinates become one vertex, in first-seen order.
-// max_elements bounds the vertices and the triangles (after fan triangulation), and every count a
+// than three corners are triangulated by triangulate_polygon (a fan when convex, ear clipping
+// when concave; vertices are never added or reordered). STL stores no connectivity: corners
+// with bit-identical coordinates become one vertex, in first-seen order.
+// max_elements bounds the vertices and the triangles (after triangulation), and every count a
 // header declares (OFF, PLY, binary STL); declared counts are also checked against the file size
 // before anything is allocated. Either failure is a MeshIoError naming the count and the limit.
 constexpr long long kDefaultMaxElements = 50'000'000;

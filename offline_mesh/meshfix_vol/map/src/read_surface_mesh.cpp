@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "meshfix_vol/triangulate_polygon.h"
 #include "text_tokens.h"
 
 namespace meshfix_vol_map {
@@ -38,12 +39,11 @@ bool finish(const std::vector<double>& xyz, const std::vector<long long>& faces,
   return true;
 }
 
-void fan(const std::vector<long long>& poly, std::vector<long long>& faces) {
-  for (size_t i = 1; i + 1 < poly.size(); ++i) {
-    faces.push_back(poly[0]);
-    faces.push_back(poly[i]);
-    faces.push_back(poly[i + 1]);
-  }
+// The triangles of a polygonal face: meshfix-vol's rule (a fan for a convex face, ear clipping
+// for a concave one), the one thing the validator takes from the tool: the input's triangles are
+// part of what the input is, and the output's boundary must be exactly those.
+void triangulate(const std::vector<double>& xyz, const std::vector<long long>& poly, std::vector<long long>& faces) {
+  meshfix_vol::triangulate_polygon(xyz.data(), static_cast<long long>(xyz.size() / 3), poly, faces);
 }
 
 bool read_obj(const std::string& path, const std::string& text, long long lim, Eigen::MatrixXd& V,
@@ -86,7 +86,7 @@ bool read_obj(const std::string& path, const std::string& text, long long lim, E
       if (!within_limit(static_cast<long long>(faces.size() / 3 + poly.size() - 2), lim,
                         "triangles or more", error))
         return error = path + ": line " + std::to_string(ln) + ": " + error, false;
-      fan(poly, faces);
+      triangulate(xyz, poly, faces);
     }
   }
   return finish(xyz, faces, V, F, error, path);
@@ -136,7 +136,7 @@ bool read_off(const std::string& path, const std::string& text, long long lim, E
     for (long long i = 0; i < k; ++i)
       if (!tok.next_int(poly[i], error, "face corner")) return error = path + ": " + error, false;
     tok.skip_line(tok.last_line());  // a colour after the corners
-    fan(poly, faces);
+    triangulate(xyz, poly, faces);
   }
   // Anything left (a count that is too small) would have been misread.
   if (!tok.done())
@@ -338,7 +338,7 @@ bool read_ply(const std::string& path, const std::string& text, long long lim, E
           }
           if (e.name == "face" && (pr.name == "vertex_indices" || pr.name == "vertex_index")) {
             if (poly.size() < 3) return fail("face with fewer than 3 corners");
-            fan(poly, faces);
+            triangulate(xyz, poly, faces);
           }
         }
       }

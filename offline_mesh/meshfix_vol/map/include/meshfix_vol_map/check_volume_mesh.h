@@ -1,5 +1,7 @@
 // Independent validator of a tetrahedral mesh inside a (possibly self-intersecting) surface,
-// thesis §5.4 requirements restated as checks. It shares no code with the mesh-building stages.
+// thesis §5.4 requirements restated as checks. It shares no code with the mesh-building stages
+// (its reader takes only the rule that turns an input polygon into triangles, triangulate_polygon.h,
+// which defines the input triangles the output must have as boundary).
 //
 // Inputs: the output mesh TV (#TV x 3), T (#T x 4) and the input surface V0 (#V0 x 3), F (#F x 3,
 // outward oriented). Requirements checked:
