@@ -263,6 +263,15 @@ void append_component(Eigen::MatrixXd& V, Eigen::MatrixXi& F, const Eigen::Matri
   F.bottomRows(F2.rows()) = F2.array() + static_cast<int>(nv);
 }
 
+// The standard pipeline through TetGen on (V, F), default options.
+PipelineState through_tets(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  PipelineState s;
+  s.V0 = V;
+  s.F = F;
+  Pipeline::standard(PipelineOptions{}, "tets").run(s, {});
+  return s;
+}
+
 // How many tets of (TV, TT) contain p strictly inside (exact orientation tests).
 int tets_containing(const Eigen::MatrixXd& TV, const Eigen::MatrixXi& TT, const Eigen::Vector3d& p) {
   const K::Point_3 q(p.x(), p.y(), p.z());
@@ -292,10 +301,7 @@ TEST_CASE("components that intersect only each other: meshed one by one, coverin
   append_component(V, F, V2, F2);
   REQUIRE(brute_force_intersections(V, F) > 0);
 
-  PipelineState s;
-  s.V0 = V;
-  s.F = F;
-  Pipeline::standard(PipelineOptions{}, "tets").run(s, {});
+  const PipelineState s = through_tets(V, F);
   const PipelineReport& r = s.report;
   CHECK(r.components_meshed_apart == 3);
   CHECK(r.intersecting_pairs > 0);
@@ -366,10 +372,7 @@ TEST_CASE("components partly apart: the self-intersecting one flows, the others 
   const Eigen::Index coil_vertices = V.rows();
   tube_mesh([](double s) { return Eigen::Vector3d(1.0 - 0.5 + 1.0 * s, -0.1, 0.0); }, 0.12, 8, 10, 3, V2, F2);
   append_component(V, F, V2, F2);
-  PipelineState s;
-  s.V0 = V;
-  s.F = F;
-  Pipeline::standard(PipelineOptions{}, "tets").run(s, {});
+  const PipelineState s = through_tets(V, F);
   const PipelineReport& r = s.report;
   CHECK(r.components_flowed == 1);
   CHECK(r.components_meshed_apart == 1);
