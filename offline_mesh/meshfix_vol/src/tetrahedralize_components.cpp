@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 
 #include "vertex_rings.h"
@@ -53,7 +54,7 @@ void tetrahedralize_groups(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, c
   std::vector<Eigen::MatrixXd> extra(static_cast<size_t>(n));   // each component's Steiner points
   std::vector<Eigen::MatrixXi> tets(static_cast<size_t>(n));    // in local indices
   std::vector<std::vector<int>> global(static_cast<size_t>(n)); // local vertex -> V's row
-  std::vector<int> local(static_cast<size_t>(V.rows()), -1);
+  std::vector<int> local(static_cast<size_t>(V.rows()), -1), owner(static_cast<size_t>(V.rows()), -1);
   Eigen::Index extra_rows = 0, tet_rows = 0;
   for (int c = 0; c < n; ++c) {
     std::vector<int>& g = global[static_cast<size_t>(c)];
@@ -62,10 +63,15 @@ void tetrahedralize_groups(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, c
       if (comp[static_cast<size_t>(f)] != c) continue;
       faces.push_back(f);
       for (int k = 0; k < 3; ++k) {
-        int& l = local[static_cast<size_t>(F(f, k))];
+        const size_t v = static_cast<size_t>(F(f, k));
+        int& l = local[v];
         if (l < 0) {
           l = static_cast<int>(g.size());
           g.push_back(F(f, k));
+          owner[v] = c;
+        } else if (owner[v] != c) {
+          throw std::invalid_argument("tetrahedralize_groups: vertex " + std::to_string(v) + " is in groups " +
+                                      std::to_string(owner[v]) + " and " + std::to_string(c));
         }
       }
     }

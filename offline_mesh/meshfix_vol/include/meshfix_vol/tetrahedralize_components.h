@@ -39,9 +39,10 @@ ComponentsApart components_apart(const Eigen::MatrixXd& V, const Eigen::MatrixXi
                                  const std::vector<std::pair<int, int>>& pairs);
 
 // tetrahedralize() of every group of faces of (V, F) on its own (group[f] in 0..n-1, each group a
-// closed intersection-free surface; faces of different groups share no vertex), merged: TV's
-// first #V rows are V unchanged, then each group's interior Steiner points in group order; TT
-// indexes TV, group by group. Throws TetGenError naming the group that TetGen refused.
+// closed intersection-free surface; faces of different groups share no vertex, else
+// std::invalid_argument), merged: TV's first #V rows are V unchanged, then each group's interior
+// Steiner points in group order; TT indexes TV, group by group. Throws TetGenError naming the
+// group that TetGen refused.
 void tetrahedralize_groups(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<int>& group,
                            const TetrahedralizeOptions& options, Eigen::MatrixXd& TV, Eigen::MatrixXi& TT);
 // tetrahedralize_groups with the connected components as groups.
