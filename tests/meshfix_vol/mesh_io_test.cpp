@@ -18,6 +18,7 @@
 #include "meshfix_vol/mesh_io.h"
 #include "meshfix_vol/self_intersections.h"
 #include "meshfix_vol/shapes.h"
+#include "meshfix_vol/triangulate_polygon.h"
 #include "meshfix_vol_map/read_surface_mesh.h"
 
 using namespace meshfix_vol;
@@ -316,4 +317,45 @@ TEST_CASE("polygons: convex faces fanned as before, concave faces ear-clipped, b
   // Read, the prism is a valid closed surface without self-intersections (the fan had 12 pairs).
   CHECK_NOTHROW(check_input(V, F));
   CHECK(SelfIntersections(F).intersecting_pairs(V).empty());
+}
+
+TEST_CASE("triangulate_polygon: the fan where ear clipping does not apply") {
+  // A square, a concave arrow, a bow tie (crosses itself: no ear, fanned), an index out of range
+  // (fanned, the reader rejects it), and a concave face beyond kMaxEarClipCorners (fanned).
+  const std::vector<double> xyz = {0, 0, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0,  // square 0-3
+                                   1, 1, 0};                           // 4: the square's centre
+  std::vector<long long> out;
+  triangulate_polygon(xyz.data(), 5, {0, 1, 2, 3}, out);
+  CHECK(out == std::vector<long long>{0, 1, 2, 0, 2, 3});
+  out.clear();
+  triangulate_polygon(xyz.data(), 5, {0, 1, 4, 3}, out);  // the arrow 0-1-4-3: concave at 4
+  REQUIRE(out.size() == 6);
+  for (size_t t = 0; t < 2; ++t) {  // both triangles turn with the face (+z)
+    const double* a = &xyz[3 * out[3 * t]];
+    const double* b = &xyz[3 * out[3 * t + 1]];
+    const double* c = &xyz[3 * out[3 * t + 2]];
+    CHECK((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) > 0);
+  }
+  out.clear();
+  triangulate_polygon(xyz.data(), 5, {0, 2, 1, 3}, out);  // bow tie
+  CHECK(out == std::vector<long long>{0, 2, 1, 0, 1, 3});
+  out.clear();
+  triangulate_polygon(xyz.data(), 5, {0, 1, 7, 3}, out);
+  CHECK(out == std::vector<long long>{0, 1, 7, 0, 7, 3});
+  // A comb of 2 * 150 corners (concave at every tooth's root), beyond the ear-clipping limit.
+  std::vector<double> comb;
+  std::vector<long long> face;
+  for (int i = 0; i < 150; ++i) {
+    comb.insert(comb.end(), {double(i), i % 2 ? 1.0 : 3.0, 0.0});
+    face.push_back(i);
+  }
+  for (int i = 149; i >= 0; --i) {
+    comb.insert(comb.end(), {double(i), -1.0, 0.0});
+    face.push_back(300 - 1 - i);
+  }
+  REQUIRE(face.size() > kMaxEarClipCorners);
+  out.clear();
+  triangulate_polygon(comb.data(), 300, face, out);
+  REQUIRE(out.size() == 3 * (face.size() - 2));
+  for (size_t t = 0; t < face.size() - 2; ++t) CHECK(out[3 * t] == face[0]);
 }

@@ -403,3 +403,15 @@ TEST_CASE("components partly apart: the self-intersecting one flows, the others 
       }
   CHECK(twice > 0);
 }
+
+TEST_CASE("tetrahedralize_groups: groups that share a vertex are refused") {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  coiled_capsule(1.0, 0.3, 1.25, 0.35, 40, 8, V, F);
+  std::vector<int> group(static_cast<size_t>(F.rows()), 0);
+  for (size_t f = group.size() / 2; f < group.size(); ++f) group[f] = 1;  // one surface cut in two
+  Eigen::MatrixXd TV;
+  Eigen::MatrixXi TT;
+  CHECK_THROWS_WITH_AS(tetrahedralize_groups(V, F, group, TetrahedralizeOptions{}, TV, TT),
+                       doctest::Contains("is in groups 0 and 1"), std::invalid_argument);
+}

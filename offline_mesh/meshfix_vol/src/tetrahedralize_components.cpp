@@ -55,6 +55,17 @@ void tetrahedralize_groups(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, c
   std::vector<Eigen::MatrixXi> tets(static_cast<size_t>(n));    // in local indices
   std::vector<std::vector<int>> global(static_cast<size_t>(n)); // local vertex -> V's row
   std::vector<int> local(static_cast<size_t>(V.rows()), -1), owner(static_cast<size_t>(V.rows()), -1);
+  // Groups must not share a vertex (its local index would be another group's): checked before
+  // any TetGen call.
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const size_t v = static_cast<size_t>(F(f, k));
+      const int c = comp[static_cast<size_t>(f)];
+      if (owner[v] < 0) owner[v] = c;
+      else if (owner[v] != c)
+        throw std::invalid_argument("tetrahedralize_groups: vertex " + std::to_string(v) + " is in groups " +
+                                    std::to_string(owner[v]) + " and " + std::to_string(c));
+    }
   Eigen::Index extra_rows = 0, tet_rows = 0;
   for (int c = 0; c < n; ++c) {
     std::vector<int>& g = global[static_cast<size_t>(c)];
@@ -68,10 +79,6 @@ void tetrahedralize_groups(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, c
         if (l < 0) {
           l = static_cast<int>(g.size());
           g.push_back(F(f, k));
-          owner[v] = c;
-        } else if (owner[v] != c) {
-          throw std::invalid_argument("tetrahedralize_groups: vertex " + std::to_string(v) + " is in groups " +
-                                      std::to_string(owner[v]) + " and " + std::to_string(c));
         }
       }
     }
