@@ -70,11 +70,13 @@ struct Builder {
     for (long long v : poly)
       if (v < 0 || v >= n) fail(path, "face index " + std::to_string(v) + " out of range [0," +
                                           std::to_string(n) + ")");
-    // Fan for convex faces, ear clipping for concave ones (triangulate_polygon.h).
-    std::vector<long long> t;
-    triangulate_polygon(xyz.data(), n, poly, t);
-    for (long long v : t) tri.push_back(static_cast<int>(v));
+    // Fan for convex faces, ear clipping for concave ones (triangulate_polygon.h); `corners` is
+    // reused from face to face, so reading allocates nothing per face.
+    corners.clear();
+    triangulate_polygon(xyz.data(), n, poly, corners);
+    for (long long v : corners) tri.push_back(static_cast<int>(v));
   }
+  std::vector<long long> corners;  // add_polygon's scratch
   void finish(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F) const {
     if (xyz.empty()) fail(path, "no vertices");
     if (tri.empty()) fail(path, "no faces");

@@ -6,11 +6,15 @@
 namespace meshfix_vol {
 
 namespace {
-void fan(const std::vector<long long>& poly, const std::vector<size_t>& corners, std::vector<long long>& out) {
-  for (size_t k = 1; k + 1 < corners.size(); ++k) {
-    out.push_back(poly[corners[0]]);
-    out.push_back(poly[corners[k]]);
-    out.push_back(poly[corners[k + 1]]);
+// The fan from the first of the corners poly[corners[0]], poly[corners[1]], ... (every corner of
+// the face when `corners` is null).
+void fan(const std::vector<long long>& poly, const std::vector<size_t>* corners, std::vector<long long>& out) {
+  const size_t m = corners ? corners->size() : poly.size();
+  const auto at = [&](size_t k) { return poly[corners ? (*corners)[k] : k]; };
+  for (size_t k = 1; k + 1 < m; ++k) {
+    out.push_back(at(0));
+    out.push_back(at(k));
+    out.push_back(at(k + 1));
   }
 }
 }  // namespace
@@ -18,13 +22,12 @@ void fan(const std::vector<long long>& poly, const std::vector<size_t>& corners,
 void triangulate_polygon(const double* xyz, long long n, const std::vector<long long>& poly,
                          std::vector<long long>& out) {
   const size_t m = poly.size();
-  std::vector<size_t> corners(m);
-  for (size_t i = 0; i < m; ++i) corners[i] = i;
   bool in_range = true;
   for (long long v : poly) in_range = in_range && v >= 0 && v < n;
   // Ear clipping costs up to m^3 turn tests: beyond kMaxEarClipCorners (no real face comes
-  // near) a face is fanned, so that a hostile file cannot make the reader hang.
-  if (m <= 3 || m > kMaxEarClipCorners || !in_range) return fan(poly, corners, out);
+  // near) a face is fanned, so that a hostile file cannot make the reader hang. Triangles, the
+  // readers' common case, allocate nothing.
+  if (m <= 3 || m > kMaxEarClipCorners || !in_range) return fan(poly, nullptr, out);
   // Newell's normal; the face is projected onto the coordinate plane it is least inclined to,
   // with the two kept axes in cyclic order so that the face turns counter-clockwise there when
   // that normal component is positive (sign s otherwise).
@@ -39,7 +42,7 @@ void triangulate_polygon(const double* xyz, long long n, const std::vector<long 
   int drop = 0;
   for (int k = 1; k < 3; ++k)
     if (std::abs(nrm[k]) > std::abs(nrm[drop])) drop = k;
-  if (!(std::abs(nrm[drop]) > 0)) return fan(poly, corners, out);
+  if (!(std::abs(nrm[drop]) > 0)) return fan(poly, nullptr, out);
   const int ua = (drop + 1) % 3, va = (drop + 2) % 3;
   const double s = nrm[drop] > 0 ? 1.0 : -1.0;
   // s * orientation of (a, b, c) in the projection: > 0 when the turn goes with the face.
@@ -48,7 +51,9 @@ void triangulate_polygon(const double* xyz, long long n, const std::vector<long 
   };
   bool convex = true;
   for (size_t i = 0; i < m && convex; ++i) convex = turn((i + m - 1) % m, i, (i + 1) % m) >= 0;
-  if (convex) return fan(poly, corners, out);
+  if (convex) return fan(poly, nullptr, out);
+  std::vector<size_t> corners(m);
+  for (size_t i = 0; i < m; ++i) corners[i] = i;
   while (corners.size() > 3) {
     const size_t r = corners.size();
     bool cut = false;
@@ -68,9 +73,9 @@ void triangulate_polygon(const double* xyz, long long n, const std::vector<long 
       corners.erase(corners.begin() + static_cast<std::ptrdiff_t>(t));
       cut = true;
     }
-    if (!cut) return fan(poly, corners, out);  // the face crosses itself
+    if (!cut) return fan(poly, &corners, out);  // the face crosses itself
   }
-  fan(poly, corners, out);
+  fan(poly, &corners, out);
 }
 
 }  // namespace meshfix_vol
