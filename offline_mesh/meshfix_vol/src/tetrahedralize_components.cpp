@@ -66,13 +66,14 @@ void tetrahedralize_groups(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, c
         throw std::invalid_argument("tetrahedralize_groups: vertex " + std::to_string(v) + " is in groups " +
                                     std::to_string(owner[v]) + " and " + std::to_string(c));
     }
+  // Each group's faces, in order, from one pass (not one pass over F per group).
+  std::vector<std::vector<Eigen::Index>> faces_of(static_cast<size_t>(n));
+  for (Eigen::Index f = 0; f < F.rows(); ++f) faces_of[static_cast<size_t>(comp[static_cast<size_t>(f)])].push_back(f);
   Eigen::Index extra_rows = 0, tet_rows = 0;
   for (int c = 0; c < n; ++c) {
     std::vector<int>& g = global[static_cast<size_t>(c)];
-    std::vector<Eigen::Index> faces;
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      if (comp[static_cast<size_t>(f)] != c) continue;
-      faces.push_back(f);
+    const std::vector<Eigen::Index>& faces = faces_of[static_cast<size_t>(c)];
+    for (Eigen::Index f : faces) {
       for (int k = 0; k < 3; ++k) {
         const size_t v = static_cast<size_t>(F(f, k));
         int& l = local[v];
