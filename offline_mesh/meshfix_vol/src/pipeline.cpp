@@ -104,6 +104,15 @@ void run_stage(const PipelineOptions& options, const std::string& name, Pipeline
     if (stage.name == name) return stage.run(s, progress);
   throw std::logic_error("pipeline: no stage " + name);
 }
+// The flow of a surface that does not flow (its U_0 is the input): its one state, V0n, counted
+// intersection-free.
+CmcfResult no_flow(const Eigen::MatrixXd& V0n) {
+  CmcfResult r;
+  r.states.push_back(V0n);
+  r.pairs.push_back(0);
+  r.intersection_free = true;
+  return r;
+}
 // U_0 of the whole surface: V0, with the part's vertices at the part's U_0.
 void lift_part(PipelineState& s) {
   s.U0 = s.V0;
@@ -226,19 +235,13 @@ Pipeline Pipeline::standard(const PipelineOptions& options, const std::string& l
                s.report.detect_seconds = pr.detect_seconds;
                s.report.detect_calls = pr.detect_calls;
                s.report.pairs_per_second = pr.pairs_per_second;
-               s.flow = CmcfResult{};
-               s.flow.states.push_back(V0n);
-               s.flow.pairs.push_back(0);
-               s.flow.intersection_free = true;
+               s.flow = no_flow(V0n);
                s.report.phi_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
                return;
              }
            }
            if (s.components_apart) {
-             s.flow = CmcfResult{};
-             s.flow.states.push_back(V0n);
-             s.flow.pairs.push_back(0);
-             s.flow.intersection_free = true;
+             s.flow = no_flow(V0n);
              if (progress)
                progress("phi", 1.0,
                         "no flow: the " + std::to_string(apart.components) + " components intersect only each other (" +
