@@ -421,24 +421,15 @@ void GatherRowF32(const float* const* planes, int channels, const StaticMap& map
 // int32 lane of a and b holds two int16 (lo in the low half).
 template <class D32, class V32>
 HWY_INLINE V32 PairMulAdd(D32 d32, V32 a, V32 b, V32 acc) {
-#if HWY_ARCH_X86 && HWY_TARGET != HWY_SCALAR
+#if HWY_TARGET != HWY_SCALAR
+  // Highway's pairwise product: ReorderWidenMulAccumulate leaves the products split over two sums
+  // in a target's own way (x86: already paired, `pmaddwd`; NEON: the low and the high halves;
+  // SVE: the even and the odd products), RearrangeToOddPlusEven adds them into the pairwise sums
+  // in lane order (NEON: one `addp`). From zero, so that acc is not itself added pairwise.
   const hn::Repartition<int16_t, D32> d16;
-  V32 unused = hn::Zero(d32);
-  return hn::ReorderWidenMulAccumulate(d32, hn::BitCast(d16, a), hn::BitCast(d16, b), acc, unused);
-#elif HWY_TARGET == HWY_NEON && HWY_ARCH_ARM_A64
-  // Highway's ReorderWidenMulAccumulate returns the low and high products in separate sums on
-  // NEON; widening multiplies of both halves and one pairwise add give the x86 lane order.
-  (void)d32;
-  const hn::Repartition<int16_t, D32> d16;
-  const int16x8_t a16 = hn::BitCast(d16, a).raw, b16 = hn::BitCast(d16, b).raw;
-  return hn::Add(acc, V32(vpaddq_s32(vmull_s16(vget_low_s16(a16), vget_low_s16(b16)), vmull_high_s16(a16, b16))));
-#elif HWY_TARGET == HWY_SVE || HWY_TARGET == HWY_SVE2 || HWY_TARGET == HWY_SVE_256 || HWY_TARGET == HWY_SVE2_128
-  // On SVE the two sums hold the low and the high products of each 32-bit lane (SVE2: the
-  // widening multiply-adds svmlalb / svmlalt), so their sum is the pairwise one.
-  const hn::Repartition<int16_t, D32> d16;
-  V32 high = hn::Zero(d32);
-  const V32 low = hn::ReorderWidenMulAccumulate(d32, hn::BitCast(d16, a), hn::BitCast(d16, b), acc, high);
-  return hn::Add(low, high);
+  V32 odd = hn::Zero(d32);
+  const V32 even = hn::ReorderWidenMulAccumulate(d32, hn::BitCast(d16, a), hn::BitCast(d16, b), hn::Zero(d32), odd);
+  return hn::Add(acc, hn::RearrangeToOddPlusEven(even, odd));
 #else
   (void)d32;
   const V32 alo = hn::ShiftRight<16>(hn::ShiftLeft<16>(a)), ahi = hn::ShiftRight<16>(a);
