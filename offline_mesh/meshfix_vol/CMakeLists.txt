@@ -7,6 +7,7 @@ qiwarp_add_library(meshfix_vol
   src/check_input.cpp
   src/cmcf_flow.cpp
   src/cotmatrix.cpp
+  src/crumpled_vertices.cpp
   src/exact_predicates.cpp
   src/fill_holes.cpp
   src/massmatrix.cpp

@@ -57,12 +57,12 @@ set_tests_properties(meshfix_vol_cli_tets PROPERTIES LABELS meshfix_vol
 # the pig and blobby_3cc as shipped (repair cases below).
 set(_mf_tar /usr/share/doc/libcgal-dev/data.tar.gz)
 set(_mf_pkg ${CMAKE_CURRENT_BINARY_DIR}/cgal_data)
-if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/corner_poly.off)
+if(EXISTS ${_mf_tar} AND NOT EXISTS ${_mf_pkg}/data/meshes/ChineseDragon-10kv.off)
   file(MAKE_DIRECTORY ${_mf_pkg})
   execute_process(COMMAND ${CMAKE_COMMAND} -E tar xzf ${_mf_tar} data/meshes/elephant.off data/meshes/bull.off data/meshes/cow.off
                           data/meshes/elk.off data/meshes/camel.off data/meshes/blobby-shuffled.off
                           data/meshes/pig.stl data/meshes/blobby_3cc.off
-                          data/meshes/corner_poly.off
+                          data/meshes/corner_poly.off data/meshes/ChineseDragon-10kv.off
                   WORKING_DIRECTORY ${_mf_pkg} RESULT_VARIABLE _mf_rc)
 endif()
 target_compile_definitions(meshfix_vol_pipeline_tests PRIVATE
@@ -139,7 +139,11 @@ set(_mf_repair_cases
   # CGAL's blobby_3cc as shipped: three blobs through each other (240 pairs, all between two of
   # them; each blob alone is embedded) and 4 holes. cMCF left 2752 pairs after 5000 steps; now each
   # blob is tetrahedralized on its own, without a flow (tetrahedralize_components.h).
-  "blobby_3cc|${_mf_pkg}/data/meshes/blobby_3cc.off|valid|(--repair fills holes of up to --max-hole-edges edges)")
+  "blobby_3cc|${_mf_pkg}/data/meshes/blobby_3cc.off|valid|(--repair fills holes of up to --max-hole-edges edges)"
+  # CGAL's ChineseDragon-10kv as shipped (19,996 faces, 2 holes): all 9 of its intersecting pairs
+  # are at flaps and crumpled vertices (crumpled_vertices.h); Ω used to stop at s = 0.34 after
+  # 60 s, now the repaired dragon is intersection-free and maps directly.
+  "dragon|${_mf_pkg}/data/meshes/ChineseDragon-10kv.off|valid|(--repair fills holes of up to --max-hole-edges edges)")
 foreach(_case ${_mf_repair_cases})
   string(REPLACE "|" ";" _f "${_case}")
   list(GET _f 0 _name)
@@ -152,7 +156,7 @@ foreach(_case ${_mf_repair_cases})
     list(GET _f 4 _extra)
   endif()
   set(_moved "")  # the fold's vertices move: --check against IN names the displacement
-  if(_name MATCHES "fold|bull750|elk")
+  if(_name MATCHES "fold|bull750|elk|dragon")
     set(_moved -DMOVED=1)
   endif()
   if(_name STREQUAL "blobby_3cc")

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "meshfix_vol/check_input.h"
+#include "meshfix_vol/crumpled_vertices.h"
 #include "meshfix_vol/mean_edge_length.h"
 #include "meshfix_vol/mesh_io.h"
 #include "meshfix_vol/orient_faces.h"
@@ -203,7 +204,7 @@ TEST_CASE("a face turned over its neighbours: found, smoothed away within the bo
   CHECK(same_bits(RV, V));
   REQUIRE(r.steps.back().name == "flaps");
   CHECK(r.steps.back().count == 0);
-  CHECK(r.steps.back().note.find("1 flap without an intersecting pair around it left as it is") != std::string::npos);
+  CHECK(r.steps.back().note.find("1 group without an intersecting pair around it left as it is") != std::string::npos);
   // The smoothing itself (as for a flap next to an intersection): no flap left, the flap's three
   // vertices moved within the bound, every other vertex bit-identical, still valid.
   FlapOptions o;
@@ -226,6 +227,36 @@ TEST_CASE("a face turned over its neighbours: found, smoothed away within the bo
   CHECK(tight.count == 0);
   CHECK(same_bits(UV, V));
   CHECK(tight.note.find("left as they are: face " + std::to_string(flaps[0])) != std::string::npos);
+}
+
+// #16: CGAL's cow and ChineseDragon-10kv have vertices whose own faces overlap (their link, the
+// ring seen from the vertex on the unit sphere, crosses itself once; by Whitney's formula a closed
+// curve with an odd number of double points has an even turning number, so it bounds no
+// immersed disk and no locally injective map keeps the vertex as it is). Here the smallest such
+// fan: four faces around the origin whose ring, seen from it, is a bowtie.
+TEST_CASE("a vertex whose faces overlap each other is crumpled; a convex or a saddle vertex is not") {
+  Eigen::MatrixXd V(5, 3);
+  V << 0, 0, 0, 1, 1, -1, -1, -1, -1, -1, 1, -1, 1, -1, -1;
+  Eigen::MatrixXi bowtie(4, 3), square(4, 3);
+  bowtie << 0, 1, 2, 0, 2, 3, 0, 3, 4, 0, 4, 1;  // ring 1, 2, 3, 4: (1,1), (-1,-1), (-1,1), (1,-1)
+  square << 0, 1, 3, 0, 3, 2, 0, 2, 4, 0, 4, 1;  // ring 1, 3, 2, 4: around the square
+  CHECK(crumpled_vertices(V, bowtie) == std::vector<int>{0});
+  CHECK(crumpled_vertices(V, square).empty());
+  // The overlap is real: the bowtie's faces 0 and 2 cross along a segment from the origin
+  // (exact test, faces sharing only the apex).
+  CHECK_FALSE(SelfIntersections(bowtie).intersecting_pairs(V).empty());
+  CHECK(SelfIntersections(square).intersecting_pairs(V).empty());
+  // A saddle (ring going up and down around the apex) is no crumpled vertex.
+  Eigen::MatrixXd S(7, 3);
+  Eigen::MatrixXi saddle(6, 3);
+  S.row(0) << 0, 0, 0;
+  for (int k = 0; k < 6; ++k)
+    S.row(k + 1) << std::cos(k * M_PI / 3), std::sin(k * M_PI / 3), (k % 2 ? 0.8 : -0.8);
+  for (int k = 0; k < 6; ++k) saddle.row(k) << 0, k + 1, (k + 1) % 6 + 1;
+  CHECK(crumpled_vertices(S, saddle).empty());
+  // Only the flagged vertices are tested.
+  const std::vector<char> none(5, 0);
+  CHECK(crumpled_vertices(V, bowtie, &none).empty());
 }
 
 TEST_CASE("a mesh that needs no repair is left bit for bit") {
