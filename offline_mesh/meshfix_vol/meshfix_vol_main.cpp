@@ -348,6 +348,7 @@ int main(int argc, char** argv) {
                     ", \"refinements\": " + std::to_string(map.refinements) +
                     ", \"s_reached\": " + std::to_string(map.reached) +
                     ", \"inverted\": " + std::to_string(map.inverted) +
+                    ", \"crumpled_vertices\": " + std::to_string(map.crumpled_vertices.size()) +
                     ", \"seconds\": " + std::to_string(map.seconds) +
                     ", \"reason\": " + json_text(map_failed ? why : map.message) + "}";
     r.omega_json = j;

@@ -3,9 +3,11 @@
 #include <doctest/doctest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cstring>
 #include <string>
 
+#include "meshfix_vol/crumpled_vertices.h"
 #include "meshfix_vol/shapes.h"
 #include "meshfix_vol_map/check_volume_mesh.h"
 #include "meshfix_vol_map/exact_orientation.h"
@@ -49,6 +51,49 @@ TEST_CASE("Ω takes the boundary at V_0 at once when its tets are already positi
   CHECK(w.path != "direct");
   CHECK(w.steps > 0);
   CHECK(w.valid == check_volume_mesh(w.TV, w.T, V0, F).valid);
+}
+
+// A crumpled vertex (crumpled_vertices.h) in V_0: refused at once with the vertex named; and
+// with the refusal off, Ω finds no valid map either (none exists: none of the 132 corpus models
+// that map has such a vertex).
+TEST_CASE("Ω refuses a V_0 with a crumpled vertex, which no locally injective map keeps") {
+  Eigen::MatrixXd V, U;
+  Eigen::MatrixXi F, T;
+  meshfix_vol::pulled_through_sphere(0.0, 10, 12, V, F);
+  std::string error;
+  REQUIRE_MESSAGE(tetrahedralize_surface(V, F, "pq2.0Y", U, T, error), error);
+  REQUIRE(meshfix_vol::crumpled_vertices(V, F).empty());
+  // A vertex near the equator and two neighbours next to each other around it (faces (v, a, b)
+  // and (v, b, c) share the edge v-b): a and c swap places, so v's ring, seen from v, runs
+  // ..., c's place, b, a's place, ... and two of its arcs cross.
+  const int v = static_cast<int>(V.rows()) / 2;
+  int a = -1, b = -1, c = -1;
+  for (Eigen::Index f = 0; f < F.rows() && a < 0; ++f)
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) == v) a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) == v && F(f, (k + 1) % 3) == b) c = F(f, (k + 2) % 3);
+  REQUIRE(c >= 0);
+  Eigen::MatrixXd V0 = V;
+  V0.row(a) = V.row(c);
+  V0.row(c) = V.row(a);
+  const std::vector<int> crumpled = meshfix_vol::crumpled_vertices(V0, F);
+  REQUIRE(std::find(crumpled.begin(), crumpled.end(), v) != crumpled.end());
+  MapToInputOptions o;
+  o.check_negative_winding = false;  // the crumpled-vertex refusal itself, whatever the winding
+  o.max_seconds = 2;
+  o.dihedral_sweeps = 0;
+  const MapToInputResult r = map_to_input(U, T, V0, F, o);
+  CHECK_FALSE(r.valid);
+  CHECK(r.crumpled_vertices == crumpled);
+  CHECK(r.message.find("no valid map exists: V_0 has " + std::to_string(crumpled.size()) + " crumpled vert") != std::string::npos);
+  CHECK(r.message.find(std::to_string(v)) != std::string::npos);
+  CHECK(r.steps == 0);
+  o.check_crumpled_vertices = false;
+  const MapToInputResult tried = map_to_input(U, T, V0, F, o);
+  CHECK_FALSE(tried.valid);
+  CHECK_FALSE(check_volume_mesh(tried.TV, tried.T, V0, F).valid);
 }
 
 // The hint reads the result only (no clock): made-up results stand for the two situations.

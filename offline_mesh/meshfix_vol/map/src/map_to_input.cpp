@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "meshfix_vol/check_input.h"
+#include "meshfix_vol/crumpled_vertices.h"
 #include "meshfix_vol_map/boundary_path.h"
 #include "meshfix_vol_map/exact_orientation.h"
 #include "meshfix_vol_map/improve_dihedral_angles.h"
@@ -612,6 +613,25 @@ MapToInputResult map_to_input(const MatrixXd& U_in, const MatrixXi& T_in, const 
       }
     } catch (const meshfix_vol::InvalidInput&) {
       // Other defects of V0 as a surface (e.g. a zero-area face) do not decide the map's existence.
+    }
+  }
+  if (opt.check_crumpled_vertices) {
+    const std::vector<int> crumpled = meshfix_vol::crumpled_vertices(V0, F);
+    if (!crumpled.empty()) {
+      res.TV = U_in;
+      res.TV.topRows(n) = V0;
+      res.T = T_in;
+      res.inverted = count_nonpositive_tets(res.TV, res.T);
+      res.crumpled_vertices = crumpled;
+      std::string list;
+      for (size_t i = 0; i < crumpled.size() && i < 12; ++i) list += (i ? ", " : "") + std::to_string(crumpled[i]);
+      if (crumpled.size() > 12) list += ", ... (" + std::to_string(crumpled.size() - 12) + " more)";
+      return fail("map_to_input: no valid map exists: V_0 has " + std::to_string(crumpled.size()) +
+                  (crumpled.size() == 1 ? " crumpled vertex (" : " crumpled vertices (") + list +
+                  "): a vertex whose own faces overlap each other (the ring of its faces, seen from it, "
+                  "crosses itself), which no locally injective map keeps as it is; --repair smooths "
+                  "crumpled vertices next to intersecting pairs where it can (best attempt: U_0's tets with the "
+                  "boundary at V_0, " + std::to_string(res.inverted) + " inverted)");
     }
   }
   MatrixXd U = U_in;

@@ -15,6 +15,11 @@
 // keeps both positive). The last boundary step lands on V_0 exactly (a copy, not arithmetic), and
 // the result is accepted only when every tet is positive by CGAL's exact orientation.
 //
+// Before the homotopy, V_0 is refused where no map can exist: a region of negative winding
+// number, or a crumpled vertex (its link, the ring of its faces seen from it on the unit sphere,
+// crosses itself: a curve with an odd number of double points bounds no immersed disk, so no
+// positive tets can fill the umbrella's inner side).
+//
 // Before the homotopy, split_boundary_only_elements() removes tets whose four vertices all lie on
 // the surface (their volume would be fixed at V_0) while still in U_0 space.
 #pragma once
@@ -22,6 +27,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace meshfix_vol_map {
 
@@ -45,6 +51,10 @@ struct MapToInputOptions {
   // Refuse at once when V_0 encloses a region of negative winding number (no map exists there);
   // a caller that has already checked V_0 exactly (meshfix-vol's check stage) may skip it.
   bool check_negative_winding = true;
+  // Refuse at once when V0 has crumpled vertices (meshfix_vol/crumpled_vertices.h: a vertex whose
+  // own faces overlap, which no locally injective map keeps; none of the 132 corpus models that
+  // map has one, docs/meshfix_vol_corpus.md run 7).
+  bool check_crumpled_vertices = true;
   double dihedral_target_deg = 20;  // tets below this angle have their free vertices moved
   // Progress lines ("Ω: s=0.42 ..."), at most about one per second; null = silent.
   std::function<void(const std::string&)> progress;
@@ -74,6 +84,8 @@ struct MapToInputResult {
   // and how many vertex moves that took (0 when it is off or the map is not valid).
   double min_dihedral_before_deg = 0, min_dihedral_deg = 0;
   long long dihedral_moves = 0;
+  // V_0's crumpled vertices when the map was refused for them (check_crumpled_vertices).
+  std::vector<int> crumpled_vertices;
 };
 
 // U: #U x 3 tet mesh vertices in U_0 space (rows 0..n-1 the surface vertices, in input order),
