@@ -259,6 +259,40 @@ TEST_CASE("a vertex whose faces overlap each other is crumpled; a convex or a sa
   CHECK(crumpled_vertices(V, bowtie, &none).empty());
 }
 
+// The flap step smooths a crumpled vertex too: on a sphere, two ring neighbours of a vertex
+// next to each other around it swap places (its ring, seen from it, then crosses itself, and
+// its faces cross: intersecting pairs); smoothed, no vertex is crumpled and no pair is left.
+TEST_CASE("a crumpled vertex next to intersecting pairs is smoothed away within the bound") {
+  Eigen::MatrixXd V, UV;
+  Eigen::MatrixXi F;
+  pulled_through_sphere(0.0, 10, 12, V, F);
+  const int v = static_cast<int>(V.rows()) / 2;
+  int a = -1, b = -1, c = -1;
+  for (Eigen::Index f = 0; f < F.rows() && a < 0; ++f)
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) == v) a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) == v && F(f, (k + 1) % 3) == b) c = F(f, (k + 2) % 3);
+  REQUIRE(c >= 0);
+  // Halfway: a and c each moved to the midpoint of the two places plus a little past it.
+  const Eigen::RowVector3d pa = V.row(a), pc = V.row(c);
+  V.row(a) = 0.4 * pa + 0.6 * pc;
+  V.row(c) = 0.6 * pa + 0.4 * pc;
+  const std::vector<int> crumpled = crumpled_vertices(V, F);
+  REQUIRE(std::find(crumpled.begin(), crumpled.end(), v) != crumpled.end());
+  REQUIRE_FALSE(SelfIntersections(F).intersecting_pairs(V).empty());
+  const double h = mean_edge_length(V, F);
+  FlapOptions o;
+  const RepairStepReport rep = smooth_flaps(V, F, o, UV);
+  MESSAGE(rep.note);
+  CHECK(rep.count >= 1);
+  CHECK(rep.max_displacement <= 1.0 * h);
+  CHECK(crumpled_vertices(UV, F).empty());
+  CHECK(SelfIntersections(F).intersecting_pairs(UV).empty());
+  CHECK(check_input(UV, F).min_winding == 0);
+}
+
 TEST_CASE("a mesh that needs no repair is left bit for bit") {
   Eigen::MatrixXd V, RV;
   Eigen::MatrixXi F, RF;
