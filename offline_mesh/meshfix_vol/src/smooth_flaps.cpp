@@ -176,31 +176,49 @@ RepairStepReport smooth_flaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
     // increment. After it, past_clearing of the increments again (at least 2), within the bound;
     // none if that would pass max_increments. Returns the furthest state from the clearing one on
     // that passes the checks (the further one has the better shaped triangles), or -1.
+    // Only the moved rows are kept per increment (a full copy each increment was most of the
+    // step's time on 27k-face models); X is the state being tested.
     std::vector<Eigen::MatrixXd> traj;
+    Eigen::MatrixXd X;
+    std::vector<int> traj_rows;
+    auto load = [&](size_t k) {
+      for (size_t i = 0; i < traj_rows.size(); ++i) X.row(traj_rows[i]) = traj[k].row(static_cast<Eigen::Index>(i));
+    };
     int cleared_at = -1;
     bool hit_limit = false;
     auto attempt = [&](const std::vector<int>& moved) {
       set_zone(moved);
-      traj.assign(1, UV);
+      X = UV;
+      traj_rows = moved;
+      Eigen::MatrixXd rows(static_cast<Eigen::Index>(moved.size()), 3);
+      for (size_t i = 0; i < moved.size(); ++i) rows.row(static_cast<Eigen::Index>(i)) = UV.row(moved[i]);
+      traj.assign(1, rows);
       cleared_at = -1;
       hit_limit = false;
       int last = o.max_increments;
       for (int it = 1; it <= last; ++it) {
-        Eigen::MatrixXd Z;
-        if (detail::umbrella_step(traj.back(), moved, nbrs, o.step, V, Z) > limit) {
+        double most = 0;
+        const double disp = detail::umbrella_step_rows(X, moved, nbrs, o.step, V, rows, &most);
+        if (disp > limit) {
           hit_limit = true;
           break;
         }
-        traj.push_back(std::move(Z));
-        if (cleared_at < 0 && cleared(traj.back())) {
+        // Settled (an increment moves no vertex by 1e-4 mean edges) without clearing: the rest
+        // of the increments would only repeat the state.
+        if (cleared_at < 0 && most < 1e-4 * mean_edge) break;
+        traj.push_back(rows);
+        load(traj.size() - 1);
+        if (cleared_at < 0 && cleared(X)) {
           cleared_at = it;
           const int extra = std::max(2, static_cast<int>(std::ceil(o.past_clearing * it)));
           last = it + extra > o.max_increments ? it : it + extra;
         }
       }
       if (cleared_at > 0)
-        for (int k = static_cast<int>(traj.size()) - 1; k >= cleared_at; --k)
-          if (passes(traj[static_cast<size_t>(k)])) return k;
+        for (int k = static_cast<int>(traj.size()) - 1; k >= cleared_at; --k) {
+          load(static_cast<size_t>(k));
+          if (passes(X)) return k;
+        }
       return -1;
     };
     // The group's own vertices first; if they cannot clear it, their one ring with them, then
@@ -225,7 +243,7 @@ RepairStepReport smooth_flaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
             << o.max_displacement << " mean edges)";
       continue;
     }
-    UV = traj[static_cast<size_t>(chosen)];
+    for (size_t i = 0; i < traj_rows.size(); ++i) UV.row(traj_rows[i]) = traj[static_cast<size_t>(chosen)].row(static_cast<Eigen::Index>(i));
     pairs_current = false;
     ++done;
     out << ": " << S.size() << (S.size() == 1 ? " vertex" : " vertices");

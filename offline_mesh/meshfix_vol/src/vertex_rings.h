@@ -103,23 +103,37 @@ inline int face_components(const Eigen::MatrixXi& F, Eigen::Index n, std::vector
   return count;
 }
 
+// The new positions of S's vertices only (row i for S[i]), every one from Y (Jacobi); returns
+// and sets as umbrella_step (smooth_flaps keeps only these rows per increment).
+inline double umbrella_step_rows(const Eigen::MatrixXd& Y, const std::vector<int>& S,
+                                 const std::vector<std::vector<int>>& nbrs, double step, const Eigen::MatrixXd& V,
+                                 Eigen::MatrixXd& rows, double* moved = nullptr) {
+  rows.resize(static_cast<Eigen::Index>(S.size()), 3);
+  double disp = 0, most = 0;
+  for (size_t i = 0; i < S.size(); ++i) {
+    const int v = S[i];
+    Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
+    for (int w : nbrs[static_cast<size_t>(v)]) c += Y.row(w);
+    c /= static_cast<double>(nbrs[static_cast<size_t>(v)].size());
+    const Eigen::Index r = static_cast<Eigen::Index>(i);
+    rows.row(r) = Y.row(v) + step * (c - Y.row(v));
+    most = std::max(most, (rows.row(r) - Y.row(v)).norm());
+    disp = std::max(disp, (rows.row(r) - V.row(v)).norm());
+  }
+  if (moved) *moved = most;
+  return disp;
+}
+
 // Z = Y with every vertex v of S moved `step` of the way to the mean of its neighbours in Y.
 // Returns the largest distance of a moved vertex from its position in V (the input) and sets
 // `moved` to the largest move of this increment.
 inline double umbrella_step(const Eigen::MatrixXd& Y, const std::vector<int>& S,
                             const std::vector<std::vector<int>>& nbrs, double step, const Eigen::MatrixXd& V,
                             Eigen::MatrixXd& Z, double* moved = nullptr) {
+  Eigen::MatrixXd rows;
+  const double disp = umbrella_step_rows(Y, S, nbrs, step, V, rows, moved);
   Z = Y;
-  double disp = 0, most = 0;
-  for (int v : S) {
-    Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
-    for (int w : nbrs[static_cast<size_t>(v)]) c += Y.row(w);
-    c /= static_cast<double>(nbrs[static_cast<size_t>(v)].size());
-    Z.row(v) = Y.row(v) + step * (c - Y.row(v));
-    most = std::max(most, (Z.row(v) - Y.row(v)).norm());
-    disp = std::max(disp, (Z.row(v) - V.row(v)).norm());
-  }
-  if (moved) *moved = most;
+  for (size_t i = 0; i < S.size(); ++i) Z.row(S[i]) = rows.row(static_cast<Eigen::Index>(i));
   return disp;
 }
 
