@@ -10,6 +10,7 @@
 #include "meshfix_vol/crumpled_vertices.h"
 #include "meshfix_vol/mean_edge_length.h"
 #include "meshfix_vol/self_intersections.h"
+#include "meshfix_vol/tetrahedralize.h"
 #include "meshfix_vol/winding_survey.h"
 #include "vertex_rings.h"
 
@@ -102,6 +103,7 @@ RepairStepReport smooth_flaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
 
   const SelfIntersections detector(F);
   const double mean_edge = mean_edge_length(V, F), limit = o.max_displacement * mean_edge;
+  const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
   std::ostringstream smoothed, left;
   int done = 0, apart = 0;
   // UV's intersecting pairs, detected again only after a group has moved vertices.
@@ -162,6 +164,13 @@ RepairStepReport smooth_flaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
       continue;
     }
     auto passes = [&](const Eigen::MatrixXd& X) {
+      // No edge of the zone below TetGen's relative tolerance (umbrella smoothing can draw two
+      // neighbours onto one point: assimp's 3DSMaxExport.STL got an edge of 2.2e-16, which the
+      // check then refused).
+      for (Eigen::Index f = 0; f < F.rows(); ++f)
+        if (zone[static_cast<size_t>(f)])
+          for (int k = 0; k < 3; ++k)
+            if (!((X.row(F(f, k)) - X.row(F(f, (k + 1) % 3))).norm() >= kMinEdgeExtentRatio * diagonal)) return false;
       const auto pairs = detector.intersecting_pairs(X);
       for (const auto& p : pairs) {
         if (p.first == p.second) return false;  // a degenerate face
@@ -197,15 +206,11 @@ RepairStepReport smooth_flaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
       hit_limit = false;
       int last = o.max_increments;
       for (int it = 1; it <= last; ++it) {
-        double most = 0;
-        const double disp = detail::umbrella_step_rows(X, moved, nbrs, o.step, V, rows, &most);
+        const double disp = detail::umbrella_step_rows(X, moved, nbrs, o.step, V, rows);
         if (disp > limit) {
           hit_limit = true;
           break;
         }
-        // Settled (an increment moves no vertex by 1e-4 mean edges) without clearing: the rest
-        // of the increments would only repeat the state.
-        if (cleared_at < 0 && most < 1e-4 * mean_edge) break;
         traj.push_back(rows);
         load(traj.size() - 1);
         if (cleared_at < 0 && cleared(X)) {
@@ -237,7 +242,8 @@ RepairStepReport smooth_flaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
     out << (out.tellp() > 0 ? "; " : "") << name.str();
     if (chosen < 0) {
       if (cleared_at < 0 && !hit_limit)
-        out << " (umbrella smoothing of " << S.size() << " vertices settles without clearing it)";
+        out << " (umbrella smoothing of " << S.size() << " vertices does not clear it in " << o.max_increments
+            << " increments)";
       else
         out << (cleared_at < 0 ? " (would move more than " : " (its moves fail the exact checks within ")
             << o.max_displacement << " mean edges)";
