@@ -54,7 +54,7 @@ TEST_CASE("Ω takes the boundary at V_0 at once when its tets are already positi
 }
 
 // A crumpled vertex (crumpled_vertices.h) in V_0: refused at once with the vertex named; and
-// with the refusal off, Ω finds no valid map either (none exists: none of the 132 corpus models
+// with the refusal off, Ω finds no valid map either (none exists: none of the 133 corpus models
 // that map has such a vertex).
 TEST_CASE("Ω refuses a V_0 with a crumpled vertex, which no locally injective map keeps") {
   Eigen::MatrixXd V, U;

@@ -52,7 +52,7 @@ struct MapToInputOptions {
   // a caller that has already checked V_0 exactly (meshfix-vol's check stage) may skip it.
   bool check_negative_winding = true;
   // Refuse at once when V0 has crumpled vertices (meshfix_vol/crumpled_vertices.h: a vertex whose
-  // own faces overlap, which no locally injective map keeps; none of the 132 corpus models that
+  // own faces overlap, which no locally injective map keeps; none of the 133 corpus models that
   // map has one, docs/meshfix_vol_corpus.md run 7).
   bool check_crumpled_vertices = true;
   double dihedral_target_deg = 20;  // tets below this angle have their free vertices moved
