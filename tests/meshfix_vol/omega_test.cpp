@@ -14,6 +14,7 @@
 #include "meshfix_vol_map/map_to_input.h"
 #include "meshfix_vol_map/omega_budget_hint.h"
 #include "meshfix_vol_map/tetrahedralize_surface.h"
+#include "repair_cases.h"
 
 using namespace meshfix_vol_map;
 
@@ -57,27 +58,13 @@ TEST_CASE("Ω takes the boundary at V_0 at once when its tets are already positi
 // with the refusal off, Ω finds no valid map either (none exists: none of the 133 corpus models
 // that map has such a vertex).
 TEST_CASE("Ω refuses a V_0 with a crumpled vertex, which no locally injective map keeps") {
-  Eigen::MatrixXd V, U;
+  Eigen::MatrixXd V, U, V0;
   Eigen::MatrixXi F, T;
-  meshfix_vol::pulled_through_sphere(0.0, 10, 12, V, F);
+  const int v = meshfix_vol_test::crumpled_sphere(1.0, V0, F, &V);  // two ring neighbours swap places
+  REQUIRE(v >= 0);
   std::string error;
   REQUIRE_MESSAGE(tetrahedralize_surface(V, F, "pq2.0Y", U, T, error), error);
   REQUIRE(meshfix_vol::crumpled_vertices(V, F).empty());
-  // A vertex near the equator and two neighbours next to each other around it (faces (v, a, b)
-  // and (v, b, c) share the edge v-b): a and c swap places, so v's ring, seen from v, runs
-  // ..., c's place, b, a's place, ... and two of its arcs cross.
-  const int v = static_cast<int>(V.rows()) / 2;
-  int a = -1, b = -1, c = -1;
-  for (Eigen::Index f = 0; f < F.rows() && a < 0; ++f)
-    for (int k = 0; k < 3; ++k)
-      if (F(f, k) == v) a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3);
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k)
-      if (F(f, k) == v && F(f, (k + 1) % 3) == b) c = F(f, (k + 2) % 3);
-  REQUIRE(c >= 0);
-  Eigen::MatrixXd V0 = V;
-  V0.row(a) = V.row(c);
-  V0.row(c) = V.row(a);
   const std::vector<int> crumpled = meshfix_vol::crumpled_vertices(V0, F);
   REQUIRE(std::find(crumpled.begin(), crumpled.end(), v) != crumpled.end());
   MapToInputOptions o;

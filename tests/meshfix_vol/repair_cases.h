@@ -12,6 +12,30 @@
 
 namespace meshfix_vol_test {
 
+// A crumpled vertex (crumpled_vertices.h) on the sphere pulled_through_sphere(0, 10, 12): for the
+// vertex v in the middle of the vertex list and two neighbours a and c next to each other around
+// it (faces (v, a, b) and (v, b, c) share the edge v-b), a moves to (1 - t) a + t c and c to
+// t a + (1 - t) c. With t past 1/2 they have passed each other: v's ring, seen from v, runs ...,
+// c's side, b, a's side, ... and two of its arcs cross. V is the moved sphere, V_sphere the
+// sphere as it was. Returns v, or -1 if the sphere had no such neighbours (never).
+inline int crumpled_sphere(double t, Eigen::MatrixXd& V, Eigen::MatrixXi& F, Eigen::MatrixXd* V_sphere = nullptr) {
+  meshfix_vol::pulled_through_sphere(0.0, 10, 12, V, F);
+  if (V_sphere) *V_sphere = V;
+  const int v = static_cast<int>(V.rows()) / 2;
+  int a = -1, b = -1, c = -1;
+  for (Eigen::Index f = 0; f < F.rows() && a < 0; ++f)
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) == v) a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) == v && F(f, (k + 1) % 3) == b) c = F(f, (k + 2) % 3);
+  if (c < 0) return -1;
+  const Eigen::RowVector3d pa = V.row(a), pc = V.row(c);
+  V.row(a) = (1 - t) * pa + t * pc;
+  V.row(c) = t * pa + (1 - t) * pc;
+  return v;
+}
+
 // A pancake (the unit sphere flattened to half-thickness c) with one vertex of its top sheet
 // pushed down through the bottom sheet, `poke` mean edge lengths below it (and a third of an
 // edge sideways, so that it does not pass through a vertex): the spike's tip below the bottom

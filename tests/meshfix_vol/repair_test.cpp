@@ -265,20 +265,8 @@ TEST_CASE("a vertex whose faces overlap each other is crumpled; a convex or a sa
 TEST_CASE("a crumpled vertex next to intersecting pairs is smoothed away within the bound") {
   Eigen::MatrixXd V, UV;
   Eigen::MatrixXi F;
-  pulled_through_sphere(0.0, 10, 12, V, F);
-  const int v = static_cast<int>(V.rows()) / 2;
-  int a = -1, b = -1, c = -1;
-  for (Eigen::Index f = 0; f < F.rows() && a < 0; ++f)
-    for (int k = 0; k < 3; ++k)
-      if (F(f, k) == v) a = F(f, (k + 1) % 3), b = F(f, (k + 2) % 3);
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k)
-      if (F(f, k) == v && F(f, (k + 1) % 3) == b) c = F(f, (k + 2) % 3);
-  REQUIRE(c >= 0);
-  // Halfway: a and c each moved to the midpoint of the two places plus a little past it.
-  const Eigen::RowVector3d pa = V.row(a), pc = V.row(c);
-  V.row(a) = 0.4 * pa + 0.6 * pc;
-  V.row(c) = 0.6 * pa + 0.4 * pc;
+  const int v = meshfix_vol_test::crumpled_sphere(0.6, V, F);  // just past each other
+  REQUIRE(v >= 0);
   const std::vector<int> crumpled = crumpled_vertices(V, F);
   REQUIRE(std::find(crumpled.begin(), crumpled.end(), v) != crumpled.end());
   REQUIRE_FALSE(SelfIntersections(F).intersecting_pairs(V).empty());
