@@ -254,9 +254,11 @@ TEST_CASE("a vertex whose faces overlap each other is crumpled; a convex or a sa
     S.row(k + 1) << std::cos(k * M_PI / 3), std::sin(k * M_PI / 3), (k % 2 ? 0.8 : -0.8);
   for (int k = 0; k < 6; ++k) saddle.row(k) << 0, k + 1, (k + 1) % 6 + 1;
   CHECK(crumpled_vertices(S, saddle).empty());
-  // Only the flagged vertices are tested.
-  const std::vector<char> none(5, 0);
-  CHECK(crumpled_vertices(V, bowtie, &none).empty());
+  // Only the listed vertices are tested (their faces given).
+  const std::vector<std::vector<int>> faces_of = {{0, 1, 2, 3}, {0, 3}, {0, 1}, {1, 2}, {2, 3}};
+  CHECK(crumpled_vertices(V, bowtie, faces_of, {}).empty());
+  CHECK(crumpled_vertices(V, bowtie, faces_of, {1, 2, 3, 4}).empty());
+  CHECK(crumpled_vertices(V, bowtie, faces_of, {0}) == std::vector<int>{0});
 }
 
 // The flap step smooths a crumpled vertex too: on a sphere, two ring neighbours of a vertex

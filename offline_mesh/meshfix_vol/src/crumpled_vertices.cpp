@@ -63,14 +63,11 @@ bool is_crumpled(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::
 
 }  // namespace
 
-std::vector<int> crumpled_vertices(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                                   const std::vector<char>* among) {
+std::vector<int> crumpled_vertices(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   const auto vfaces = detail::vertex_faces(F, V.rows());
   std::vector<int> out;
   for (Eigen::Index v = 0; v < V.rows(); ++v)
-    if ((!among || (*among)[static_cast<size_t>(v)]) &&
-        is_crumpled(V, F, vfaces[static_cast<size_t>(v)], static_cast<int>(v)))
-      out.push_back(static_cast<int>(v));
+    if (is_crumpled(V, F, vfaces[static_cast<size_t>(v)], static_cast<int>(v))) out.push_back(static_cast<int>(v));
   return out;
 }
 

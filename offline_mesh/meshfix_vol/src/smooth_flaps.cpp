@@ -117,22 +117,20 @@ RepairStepReport smooth_flaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
                                         seeds[static_cast<size_t>(i)].vertices.end());
     std::sort(S.begin(), S.end());
     S.erase(std::unique(S.begin(), S.end()), S.end());
+    // "faces 12,15 and crumpled vertices 7,9": the group's seeds of one kind, with their count.
+    auto seeds_named = [&](bool faces) {
+      std::ostringstream o;
+      int count = 0;
+      for (int i : entry.second)
+        if (seeds[static_cast<size_t>(i)].is_face == faces) o << (count++ ? "," : "") << seeds[static_cast<size_t>(i)].index;
+      return std::make_pair(count, o.str());
+    };
+    const auto [faces_named, face_list] = seeds_named(true);
+    const auto [vertices_named, vertex_list] = seeds_named(false);
     std::ostringstream name;
-    int faces_named = 0, vertices_named = 0;
-    for (int i : entry.second) faces_named += seeds[static_cast<size_t>(i)].is_face;
-    vertices_named = static_cast<int>(entry.second.size()) - faces_named;
-    if (faces_named) {
-      name << "face" << (faces_named > 1 ? "s " : " ");
-      int k = 0;
-      for (int i : entry.second)
-        if (seeds[static_cast<size_t>(i)].is_face) name << (k++ ? "," : "") << seeds[static_cast<size_t>(i)].index;
-    }
-    if (vertices_named) {
-      name << (faces_named ? " and " : "") << (vertices_named > 1 ? "crumpled vertices " : "crumpled vertex ");
-      int k = 0;
-      for (int i : entry.second)
-        if (!seeds[static_cast<size_t>(i)].is_face) name << (k++ ? "," : "") << seeds[static_cast<size_t>(i)].index;
-    }
+    if (faces_named) name << (faces_named > 1 ? "faces " : "face ") << face_list;
+    if (vertices_named)
+      name << (faces_named ? " and " : "") << (vertices_named > 1 ? "crumpled vertices " : "crumpled vertex ") << vertex_list;
     if (!pairs_current) {
       before_pairs = detector.intersecting_pairs(UV);
       before = std::set<std::pair<int, int>>(before_pairs.begin(), before_pairs.end());

@@ -11,8 +11,7 @@
 // such a vertex in U_0, and Ω would have to crumple it back.
 //
 // Input: V (#V x 3), F (#F x 3). Output: the vertices (sorted) whose faces form one closed fan
-// (a manifold vertex) whose link has two non-adjacent arcs that cross. `among`, when given, flags
-// the vertices to test (the others are skipped).
+// (a manifold vertex) whose link has two non-adjacent arcs that cross.
 #pragma once
 
 #include <Eigen/Core>
@@ -20,8 +19,7 @@
 
 namespace meshfix_vol {
 
-std::vector<int> crumpled_vertices(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                                   const std::vector<char>* among = nullptr);
+std::vector<int> crumpled_vertices(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
 
 // The same for the listed vertices only, with vertex_faces[v] the faces using v (for a caller
 // testing a few vertices many times: smooth_flaps, once per smoothing increment).

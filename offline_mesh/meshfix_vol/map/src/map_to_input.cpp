@@ -590,6 +590,15 @@ MapToInputResult map_to_input(const MatrixXd& U_in, const MatrixXi& T_in, const 
     return fail("map_to_input: " + why);
   }
   const int n = static_cast<int>(V0.rows());
+  // The best attempt when V_0 is refused before the homotopy: U_0's tets with the boundary at V_0.
+  auto refuse = [&](const std::string& why) {
+    res.TV = U_in;
+    res.TV.topRows(n) = V0;
+    res.T = T_in;
+    res.inverted = count_nonpositive_tets(res.TV, res.T);
+    return fail("map_to_input: no valid map exists: " + why +
+                " (best attempt: U_0's tets with the boundary at V_0, " + std::to_string(res.inverted) + " inverted)");
+  };
   // A point lies in as many positive tets of a mesh bounded by V0 as V0's winding number around
   // it, so where that number is negative no valid map exists: say so at once instead of spending
   // the budget (meshfix-vol I's exact check, which probes every region the surface bounds).
@@ -597,19 +606,13 @@ MapToInputResult map_to_input(const MatrixXd& U_in, const MatrixXi& T_in, const 
     try {
       const meshfix_vol::InputReport in = meshfix_vol::check_input(V0, F, /*allow_negative_winding=*/true);
       if (in.min_winding < 0) {
-        res.TV = U_in;
-        res.TV.topRows(n) = V0;
-        res.T = T_in;
-        res.inverted = count_nonpositive_tets(res.TV, res.T);
         char at[160];
         std::snprintf(at, sizeof at, "(%.9g, %.9g, %.9g)", in.min_winding_point(0), in.min_winding_point(1),
                       in.min_winding_point(2));
-        return fail("map_to_input: no valid map exists: V_0 encloses a region of winding number " +
-                    std::to_string(in.min_winding) + " (at " + at + ", " +
-                    std::to_string(in.negative_winding_faces) +
-                    " faces next to such regions), and every point lies in as many positive tets as V_0's "
-                    "winding number around it (best attempt: U_0's tets with the boundary at V_0, " +
-                    std::to_string(res.inverted) + " inverted)");
+        return refuse("V_0 encloses a region of winding number " + std::to_string(in.min_winding) + " (at " + at +
+                      ", " + std::to_string(in.negative_winding_faces) +
+                      " faces next to such regions), and every point lies in as many positive tets as V_0's "
+                      "winding number around it");
       }
     } catch (const meshfix_vol::InvalidInput&) {
       // Other defects of V0 as a surface (e.g. a zero-area face) do not decide the map's existence.
@@ -618,20 +621,15 @@ MapToInputResult map_to_input(const MatrixXd& U_in, const MatrixXi& T_in, const 
   if (opt.check_crumpled_vertices) {
     const std::vector<int> crumpled = meshfix_vol::crumpled_vertices(V0, F);
     if (!crumpled.empty()) {
-      res.TV = U_in;
-      res.TV.topRows(n) = V0;
-      res.T = T_in;
-      res.inverted = count_nonpositive_tets(res.TV, res.T);
       res.crumpled_vertices = crumpled;
       std::string list;
       for (size_t i = 0; i < crumpled.size() && i < 12; ++i) list += (i ? ", " : "") + std::to_string(crumpled[i]);
       if (crumpled.size() > 12) list += ", ... (" + std::to_string(crumpled.size() - 12) + " more)";
-      return fail("map_to_input: no valid map exists: V_0 has " + std::to_string(crumpled.size()) +
-                  (crumpled.size() == 1 ? " crumpled vertex (" : " crumpled vertices (") + list +
-                  "): a vertex whose own faces overlap each other (the ring of its faces, seen from it, "
-                  "crosses itself), which no locally injective map keeps as it is; --repair smooths "
-                  "crumpled vertices next to intersecting pairs where it can (best attempt: U_0's tets with the "
-                  "boundary at V_0, " + std::to_string(res.inverted) + " inverted)");
+      return refuse("V_0 has " + std::to_string(crumpled.size()) +
+                    (crumpled.size() == 1 ? " crumpled vertex (" : " crumpled vertices (") + list +
+                    "): a vertex whose own faces overlap each other (the ring of its faces, seen from it, "
+                    "crosses itself), which no locally injective map keeps as it is; --repair smooths "
+                    "crumpled vertices next to intersecting pairs where it can");
     }
   }
   MatrixXd U = U_in;
