@@ -67,16 +67,23 @@ HWY_INLINE void LineFir(typename A::D d, const LinePlan& plan, const typename A:
   const int r = int(plan.fir.size()) / 2;
   const typename A::T* f = A::fir(plan);
   const size_t N = hn::Lanes(d);
-  for (int i = 0; i < count; ++i) {
+  // extend_index (an out-of-line call) only within r of the ends: calling it per tap and position
+  // made a width-5 FIR cost more than the IFIR (the -stable kernels' FIR part, 2x the frame time).
+  // The same sums in the same order everywhere, so the output does not change.
+  auto position = [&](int i, bool edge) {
     for (std::ptrdiff_t k = 0; k < lane_count; ++k) {
       auto acc = hn::Zero(d);
       for (int j = -r; j <= r; ++j) {
-        const long s = extend_index(i + j, count, plan.mode);
+        const long s = edge ? extend_index(i + j, count, plan.mode) : long(i + j);
         acc = A::MulAdd(d, f[r + j], hn::LoadU(d, src + s * src_step + k * std::ptrdiff_t(N)), acc);
       }
       hn::StoreU(acc, d, dst + i * dst_step + k * std::ptrdiff_t(N));
     }
-  }
+  };
+  const int lo = std::min(r, count), hi = std::max(lo, count - r);
+  for (int i = 0; i < lo; ++i) position(i, true);
+  for (int i = lo; i < hi; ++i) position(i, false);
+  for (int i = hi; i < count; ++i) position(i, true);
 }
 
 template <class A>
@@ -484,6 +491,10 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
   const RowRing<T> cring{hring.base + std::size_t(rs.fir_rows) * S, m + 1, S};
   const bool vertical_fir = !cols.fir.empty();
   const int r = int(cols.fir.size()) / 2;
+  // The vertical FIR's input rows of one output row (no allocation per frame: a fixed array; wider
+  // FIRs, which no generated kernel has, look their rows up per vector as before).
+  constexpr int kMaxHoistedFirHalf = 8;
+  const T* fir_inputs[2 * kMaxHoistedFirHalf + 1];
   const RowRing<T>& hdst = vertical_fir ? hring : fring;
   // The forward recursion's first row, and the first row filtered along x (the FIR's reach above
   // it, rounded down to a multiple of N: a band of N rows is stored contiguously, so it must not
@@ -568,13 +579,22 @@ void PrefilterPlane(const ChannelSource& in, const LinePlan& rows, const LinePla
   auto forward_row = [&](int y) {
     T* row = fring.row(y);
     if (vertical_fir) {
-      // F row y = sum_j fir[r + j] H row extend(y + j).
+      // F row y = sum_j fir[r + j] H row extend(y + j); the rows once per output row, not per vector.
       const T* f = A::fir(cols);
-      for (int x = 0; x < w; x += int(N)) {
-        auto acc = hn::Zero(d);
-        for (int j = -r; j <= r; ++j)
-          acc = A::MulAdd(d, f[r + j], hn::LoadU(d, hring.row(int(extend_index(y + j, h, cols.mode))) + x), acc);
-        hn::StoreU(acc, d, row + x);
+      if (r <= kMaxHoistedFirHalf) {
+        for (int j = -r; j <= r; ++j) fir_inputs[r + j] = hring.row(int(extend_index(y + j, h, cols.mode)));
+        for (int x = 0; x < w; x += int(N)) {
+          auto acc = hn::Zero(d);
+          for (int j = -r; j <= r; ++j) acc = A::MulAdd(d, f[r + j], hn::LoadU(d, fir_inputs[r + j] + x), acc);
+          hn::StoreU(acc, d, row + x);
+        }
+      } else {
+        for (int x = 0; x < w; x += int(N)) {
+          auto acc = hn::Zero(d);
+          for (int j = -r; j <= r; ++j)
+            acc = A::MulAdd(d, f[r + j], hn::LoadU(d, hring.row(int(extend_index(y + j, h, cols.mode))) + x), acc);
+          hn::StoreU(acc, d, row + x);
+        }
       }
     }
     if (m > 0) {
