@@ -1,7 +1,7 @@
 # The quality bench (core issue): the thesis's experiments on natural images, double reference path.
 add_library(qiwarp_quality STATIC quality_experiments.cpp line_plot.cpp)
 target_include_directories(qiwarp_quality PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(qiwarp_quality PUBLIC rt_resample)
+target_link_libraries(qiwarp_quality PUBLIC rt_resample rt_platform)  # rt_platform: load_image (PNG, JPEG)
 qiwarp_target_warnings(qiwarp_quality)
 
 find_package(Threads REQUIRED)

@@ -1,8 +1,11 @@
 #include "quality_experiments.h"
 
+#include <algorithm>
 #include <random>
 #include <stdexcept>
 
+#include "platform/image_file.h"
+#include "rt_resample/image_convert.h"
 #include "rt_resample/quality.h"
 #include "rt_resample/reference.h"
 #include "rt_resample/warps.h"
@@ -26,6 +29,22 @@ Score score(const Image<double>& a, const Image<double>& b) {
 }
 
 }  // namespace
+
+Image<double> load_image(const std::string& path, int crop_w, int crop_h) {
+  const platform::ImageFile f = platform::read_image(path);
+  Image<double> img = f.format == platform::SampleFormat::kU8    ? convert_image<double>(f.u8.view())
+                      : f.format == platform::SampleFormat::kU16 ? convert_image<double>(f.u16.view())
+                                                                 : convert_image<double>(f.f32.view());
+  const int w = crop_w > 0 ? std::min(crop_w, img.width()) : img.width();
+  const int h = crop_h > 0 ? std::min(crop_h, img.height()) : img.height();
+  if (w == img.width() && h == img.height()) return img;
+  Image<double> c(w, h, img.channels());
+  const int x0 = (img.width() - w) / 2, y0 = (img.height() - h) / 2;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int ch = 0; ch < img.channels(); ++ch) c.view().at(x, y, ch) = img.view().at(x0 + x, y0 + y, ch);
+  return c;
+}
 
 Score compounded_rotations(const Image<double>& image, const KernelDef& k, int steps, double degrees) {
   const CoordMap map = projective(image, rotation(degrees, 0.5 * (image.width() - 1), 0.5 * (image.height() - 1)));

@@ -11,6 +11,14 @@
 
 namespace quality {
 
+// Where Debian's python3-skimage keeps its sample images (the bench's astronaut, camera, chelsea;
+// qi-design's training images are others of the same folder).
+inline constexpr const char* kSkimageData = "/usr/lib/python3/dist-packages/skimage/data/";
+
+// The central crop_w x crop_h of an image file (the whole image when a crop size is 0 or larger),
+// samples as doubles on the file's scale (0..255 for 8-bit files). Throws on unreadable files.
+rt_resample::Image<double> load_image(const std::string& path, int crop_w, int crop_h);
+
 struct Score {
   double psnr = 0;  // dB over the central disc (radius 0.4 min(W, H)), peak 255, unclipped
   double ssim = 0;  // mean SSIM over the same disc

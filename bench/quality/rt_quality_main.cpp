@@ -53,7 +53,7 @@ const char kAbout[] =
     "and the engine's ms per 1920x1080 RGB24 frame (1 thread, this machine).\n"
     "Every warp extends the image half-symmetrically (the thesis's border; --border is rt-warp's).";
 
-const char kSkimage[] = "/usr/lib/python3/dist-packages/skimage/data/";
+const char* const kSkimage = quality::kSkimageData;
 const char kBeginMarker[] = "<!-- rt-quality:begin -->";
 const char kEndMarker[] = "<!-- rt-quality:end -->";
 const char kDefaultSteps[] = "1,2,3,4,5,6,7,8,9,10,12,15,20,25,30,40,50,70,100";
@@ -64,23 +64,6 @@ const char* const kCompoundingBaselines[] = {"bspline1", "bspline3", "omoms3", "
 std::string base_name(const std::string& p) {
   std::string b = p.substr(p.rfind('/') == std::string::npos ? 0 : p.rfind('/') + 1);
   return b.substr(0, b.rfind('.'));
-}
-
-// The central crop_w x crop_h of the image (the whole image when a crop size is 0 or larger).
-Image<double> load(const std::string& path, int crop_w, int crop_h) {
-  const platform::ImageFile f = platform::read_image(path);
-  Image<double> img = f.format == platform::SampleFormat::kU8    ? convert_image<double>(f.u8.view())
-                      : f.format == platform::SampleFormat::kU16 ? convert_image<double>(f.u16.view())
-                                                                 : convert_image<double>(f.f32.view());
-  const int w = crop_w > 0 ? std::min(crop_w, img.width()) : img.width();
-  const int h = crop_h > 0 ? std::min(crop_h, img.height()) : img.height();
-  if (w == img.width() && h == img.height()) return img;
-  Image<double> c(w, h, img.channels());
-  const int x0 = (img.width() - w) / 2, y0 = (img.height() - h) / 2;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int ch = 0; ch < img.channels(); ++ch) c.view().at(x, y, ch) = img.view().at(x0 + x, y0 + y, ch);
-  return c;
 }
 
 struct Row {
@@ -360,7 +343,7 @@ using NamedImages = std::vector<std::pair<std::string, Image<double>>>;
 NamedImages load_and_prepare(const std::vector<std::string>& image_paths, int crop_w, int crop_h,
                              const std::string& out_dir, const std::string& first_output) {
   NamedImages imgs;
-  for (const auto& path : image_paths) imgs.emplace_back(base_name(path), load(path, crop_w, crop_h));
+  for (const auto& path : image_paths) imgs.emplace_back(base_name(path), quality::load_image(path, crop_w, crop_h));
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw std::runtime_error("cannot create " + out_dir + ": " + ec.message());
@@ -466,7 +449,7 @@ int run(int argc, char** argv) {
   if (compare) {
     if (compared.size() != 2) return p.usage_error("--compare needs REFERENCE and IMAGE");
     const std::string &ref = compared[0], &img = compared[1];
-    const Image<double> r = load(ref, 0, 0), t = load(img, 0, 0);
+    const Image<double> r = quality::load_image(ref, 0, 0), t = quality::load_image(img, 0, 0);
     if (r.width() != t.width() || r.height() != t.height() || r.channels() != t.channels())
       throw std::runtime_error("--compare: " + ref + " and " + img + " differ in size or channels");
     std::printf("psnr_db %.6f\nssim %.6f\n", psnr_disc(r.view(), t.view()), ssim_disc(r.view(), t.view()));
