@@ -9,6 +9,7 @@
 #include <exception>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <sys/stat.h>
@@ -19,9 +20,13 @@
 #include "qi_design/kernel_set.h"
 #include "qi_design/objective.h"
 #include "qi_design/optimize_quasi_interpolator.h"
+#include "qi_design/optimize_stable_measured.h"
 #include "qi_design/write_kernel_files.h"
 #include "rt_resample/atomic_output.h"
 #include "rt_resample/cli.h"
+#if QI_DESIGN_HAVE_MEASURED
+#include "training_rotations.h"
+#endif
 
 namespace {
 
@@ -43,7 +48,13 @@ struct Options {
   int starts = 40, threads = 2, bisection = 9, ifir_taps = 5, fir_taps = 1;
   unsigned long long seed = 20150601;
   double fixed_d = 0;
-  std::string stable_objective = "compounding";
+#if QI_DESIGN_HAVE_MEASURED
+  std::string stable_objective = "measured";
+#else
+  std::string stable_objective = "compounding";  // built without bench/quality (CMakeLists.txt)
+#endif
+  std::vector<std::string> training_images;  // empty: qi_design_tool::default_training_images()
+  int training_crop = 192;
   bool nondefault_search = false;
 };
 
@@ -112,14 +123,37 @@ Options parse(int argc, char** argv) {
             },
             "1,2,3 of --degrees")
       .text("--stable-objective", "OBJ",
-            "what the '-stable' kernels of degree >= 2 minimize: 'compounding' (the model C_30 of 30 "
-            "compounded rotations and translations, compounding_error.h, started from the F-optimal "
-            "stable kernel) or 'F' (F(d), as the linear always does)",
+            "what the '-stable' kernels of degree >= 2 minimize: 'measured' (the mean PSNR of 30 "
+            "compounded 12-degree rotations of the training images, each generator with its largest "
+            "stable width-5 IFIR + width-5 FIR prefilter; docs/qi_design.md \"Stage 3\"), 'compounding' "
+            "(the model C_30 of compounded rotations and translations, compounding_error.h) or 'F' "
+            "(F(d), as the linear always does)",
             [&](const std::string& v) {
-              if (v != "compounding" && v != "F") usage_error("--stable-objective must be 'compounding' or 'F'");
+              if (v != "measured" && v != "compounding" && v != "F")
+                usage_error("--stable-objective must be 'measured', 'compounding' or 'F'");
+#if !QI_DESIGN_HAVE_MEASURED
+              if (v == "measured")
+                usage_error("this qi-design was built without bench/quality (QIWARP_BUILD_BENCH or QIWARP_BUILD_PLATFORM off): no 'measured'");
+#endif
               o.stable_objective = v;
             },
-            "compounding")
+            defaults.stable_objective)
+      .text("--training-images", "LIST",
+            "comma-separated PNG/JPEG files for --stable-objective measured (default: python3-skimage's "
+            "coffee, motorcycle_left, coins, moon, brick, ihc; not the quality bench's images)",
+            [&](const std::string& v) {
+              o.training_images.clear();
+              std::size_t b = 0;
+              for (;;) {
+                const std::size_t e = v.find(',', b);
+                const std::string item = v.substr(b, e == std::string::npos ? std::string::npos : e - b);
+                if (item.empty()) throw std::invalid_argument("has an empty item");
+                o.training_images.push_back(item);
+                if (e == std::string::npos) break;
+                b = e + 1;
+              }
+            })
+      .integer("--training-crop", "N", "central N x N crop of every training image", &o.training_crop, 32, 4096)
       .flag("--no-optimize", "emit only the baselines and the published kernels", [&] { o.optimize = false; })
       .integer("--starts", "N", "Nelder-Mead starts per bandwidth", &o.starts, 1, 100000)
       .integer("--seed", "S", "seed of the deterministic start stream", &seed, 0, 1LL << 62)
@@ -151,11 +185,16 @@ Options parse(int argc, char** argv) {
   o.nondefault_search = o.continuous || o.degrees != defaults.degrees || o.stable_degrees != defaults.stable_degrees || o.starts != defaults.starts ||
                         o.seed != defaults.seed || o.bisection != defaults.bisection ||
                         o.ifir_taps != defaults.ifir_taps || o.fir_taps != defaults.fir_taps || o.fixed_d > 0 ||
-                        o.stable_objective != defaults.stable_objective;
+                        o.stable_objective != defaults.stable_objective || !o.training_images.empty() ||
+                        o.training_crop != defaults.training_crop;
   if (o.ifir_taps == 0 && o.fir_taps == 1) usage_error("--ifir-taps 0 needs --fir-taps > 1 (a filter to optimize)");
   if (o.regenerate && !o.out_dir.empty()) usage_error("--regenerate and --out-dir exclude each other");
   if (o.regenerate && (o.fast || o.nondefault_search || !o.optimize))
     usage_error("--regenerate writes the committed files: only with the default full search");
+#if !QI_DESIGN_HAVE_MEASURED
+  if (o.regenerate)
+    usage_error("--regenerate needs the stable kernels' stage 3, which this build lacks (QIWARP_BUILD_BENCH or QIWARP_BUILD_PLATFORM off)");
+#endif
   if (o.regenerate) o.out_dir = std::string(QI_DESIGN_SOURCE_ROOT) + "/rt_resample/generated";
   if (!o.out_dir.empty() && !is_dir(o.out_dir)) usage_error("output directory '" + o.out_dir + "' does not exist");
   if (!o.plots_dir.empty() && !is_dir(o.plots_dir)) usage_error("plot directory '" + o.plots_dir + "' does not exist");
@@ -207,9 +246,24 @@ int main(int argc, char** argv) {
   try {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<KernelRecord> records;
+    char line[256];
+#if QI_DESIGN_HAVE_MEASURED
+    // Stage 3's training images, read before any search: a missing file fails in a second, not
+    // after the unconstrained searches.
+    std::unique_ptr<qi_design_tool::TrainingRotations> training;
+    const bool stage3 = opt.optimize && opt.stable_objective == "measured" &&
+                        std::any_of(opt.stable_degrees.begin(), opt.stable_degrees.end(), [](int d) { return d >= 2; });
+    if (stage3) {
+      training = std::make_unique<qi_design_tool::TrainingRotations>(
+          opt.training_images.empty() ? qi_design_tool::default_training_images() : opt.training_images,
+          opt.training_crop, opt.threads);
+      std::snprintf(line, sizeof line, "stage 3: %zu training images, central %d x %d crops", training->size(),
+                    opt.training_crop, opt.training_crop);
+      log(line);
+    }
+#endif
     for (const auto& k : baseline_kernels()) records.push_back(derive_kernel_record(k, "baseline"));
     for (const auto& k : published_kernels()) records.push_back(derive_kernel_record(k, "published"));
-    char line[256];
     std::snprintf(line, sizeof line, "derived %zu baseline and published kernels in %.2f s", records.size(), seconds_since(t0));
     log(line);
 
@@ -284,6 +338,27 @@ int main(int argc, char** argv) {
             c.d_max = k.d;
             k = opt.fixed_d > 0 ? minimize_F(c, opt.fixed_d).front().kernel : design_quasi_interpolator(c).kernel;
           }
+#if QI_DESIGN_HAVE_MEASURED
+          if (stable && opt.stable_objective == "measured" && n >= 2) {
+            // Stage 3 (instead of the model's stage 2): the measured rotations on training images,
+            // over the generator, each with its largest stable IFIR-FIR prefilter, from the
+            // unconstrained twin's generator and the F-optimal stable one. The model ranks the
+            // committed stage-2 cubic level with the unconstrained one but it measured 0.20 dB
+            // below it; this stage measures what the goal is stated in (docs/qi_design.md).
+            MeasuredSearchOptions m;
+            m.evaluations = opt.fast ? 12 : 150;
+            m.progress = log;
+            QuasiInterpolator twin = records.back().kernel;
+            twin.name = k.name;
+            twin.d = k.d;
+            const MeasuredSearchResult r = optimize_stable_measured(
+                {twin, k}, [&](const QuasiInterpolator& c) { return -training->mean_psnr(c); }, m);
+            std::snprintf(line, sizeof line, "%s: stage 3 training rot30x12 %.3f dB (best start %.3f), %d evaluations",
+                          s.name.c_str(), -r.objective, -r.start_objective, r.evaluations);
+            log(line);
+            k = r.kernel;
+          }
+#endif
           records.push_back(derive_kernel_record(k, "optimized"));
           const KernelRecord& r = records.back();
           std::snprintf(line, sizeof line, "%s: d = %.5f, F(d) = %.9e, %s, shift gain %.6f, %.1f s", s.name.c_str(),

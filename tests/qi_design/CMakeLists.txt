@@ -3,7 +3,7 @@
 # (fast searches from starts that exclude the published kernels) and the command line.
 qiwarp_add_doctest(NAME qi_design_tests
   SOURCES eigen_smoke_test.cpp error_kernel_test.cpp committed_kernels_test.cpp stability_test.cpp
-          compounding_error_test.cpp
+          compounding_error_test.cpp stable_prefilter_test.cpp
           polynomial_reproduction_test.cpp
   LIBS qi_design
   LABELS qi_design)

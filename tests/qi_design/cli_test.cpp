@@ -37,7 +37,8 @@ TEST_CASE("bad command lines exit 2 with a message") {
                        "--degrees 1,2 --stable-degrees 3", "--stable-degrees 2,2", "--stable-degrees 0",
                        "--regenerate --stable-degrees none", "--stable-objective G", "--regenerate --stable-objective F",
                        "--ifir-taps 4", "--out-dir /nonexistent/dir", "--regenerate --fast",
-                       "--regenerate --starts 3", "--regenerate --out-dir /tmp", "--starts"};
+                       "--regenerate --starts 3", "--regenerate --out-dir /tmp", "--starts",
+                       "--regenerate --training-crop 64", "--training-crop 8", "--training-images a.png,,b.png"};
   for (const char* a : bad) {
     CAPTURE(a);
     const Run r = run(a);
@@ -47,6 +48,17 @@ TEST_CASE("bad command lines exit 2 with a message") {
 }
 
 TEST_CASE("--help exits 0") { CHECK(run("--help").status == 0); }
+
+TEST_CASE("a missing training image fails before any search, names the file and writes nothing") {
+  const fs::path dir = fs::temp_directory_path() / ("qi_cli_train_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const Run r = run("--degrees 2 --out-dir " + dir.string() + " --training-images " + (dir / "missing.png").string());
+  CHECK(r.status == 1);
+  CHECK(r.err.find("missing.png") != std::string::npos);
+  CHECK(r.err.find("derived") == std::string::npos);  // refused before the kernels were even derived
+  CHECK(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
 
 TEST_CASE("--degrees alone implies the stable twins of just those degrees") {
   // The default --stable-degrees 1,2,3 is cut to --degrees; only an explicit list is checked.

@@ -136,11 +136,13 @@ TEST_CASE("committed stable kernels: the guarantee costs F, and the stable linea
   }
 }
 
-TEST_CASE("committed stable kernels: better than every stable baseline of their support in their objective") {
-  // The -stable kernels minimize the compounding model (compounding_error.h); the baselines whose
-  // shift gain is proved <= 1.001 and that have the same support are the competition a user could
-  // compound instead (linear: linear interpolation; quadratic: B-spline 2 and O-MOMS2 interpolation,
-  // Dodgson; cubic: B-spline 3 interpolation, Keys, Mitchell-Netravali, Schaum).
+TEST_CASE("committed stable kernels: better than every stable baseline of their support in the compounding model") {
+  // The compounding model (compounding_error.h), which the -stable kernels of degree >= 2 no longer
+  // optimize (stage 3 measures rotations of training images), as an independent judge: the
+  // baselines whose shift gain is proved <= 1.001 and that have the same support are the
+  // competition a user could compound instead (linear: linear interpolation; quadratic: B-spline 2
+  // and O-MOMS2 interpolation, Dodgson; cubic: B-spline 3 interpolation, Keys, Mitchell-Netravali,
+  // Schaum).
   for (const char* n : {"linear", "quadratic", "cubic"}) {
     const QuasiInterpolator s = committed(("sacht-" + std::string(n) + "-stable").c_str());
     const double c = compounding_error(ErrorKernel(s));

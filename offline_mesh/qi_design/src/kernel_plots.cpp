@@ -180,9 +180,11 @@ std::vector<std::pair<std::string, std::string>> kernel_doc_files(const std::vec
         "bound in brackets): only kernels with `proved` may be compounded without amplifying any frequency "
         "by more than 1.001 per step.\n"
         "- `C30` is the compounding model's `-10 log10 C_30` in dB (`compounding_error.h`: 30 compounded "
-        "12-degree rotations plus 30 translations by random offsets, spectrum `|w|^-2.5`), the objective "
-        "of the `-stable` kernels of degree >= 2; higher is better, and up to a constant it follows the "
-        "mean of rt-quality's rot30x12 and Fig. 3.12 PSNRs (below; docs/qi_design.md has the fit).\n\n"
+        "12-degree rotations plus 30 translations by random offsets, spectrum `|w|^-2.5`); higher is better, "
+        "and up to a constant it follows the mean of rt-quality's rot30x12 and Fig. 3.12 PSNRs (below; "
+        "docs/qi_design.md has the fit). The `-stable` kernels of degree >= 2 maximize the measured rot30x12 "
+        "PSNR of training images instead (docs/qi_design.md, \"Stage 3\"), with a width-5 FIR part in front "
+        "of the IFIR.\n\n"
         "| kernel | kind | N | W | L | d | F(d) | F(0.34) | F(0.35) | F(0.5) | C_asymp | C30 | adm | gain | proof |\n"
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const KernelRecord& r : records) {

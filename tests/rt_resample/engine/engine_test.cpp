@@ -367,8 +367,10 @@ TEST_CASE("fixed-point prefilter: SIMD equals its scalar definition bit for bit,
           worst = std::max(worst, std::fabs(simd[L.index(x, y)] / double(1 << q.coeff_bits) - exact[y * w + x]));
       CAPTURE(q.coeff_bits);
       CAPTURE(q.work_bits);
-      // int16 rounding, plus the int32 recursions (Q15 coefficients: ~2^-16 relative per product)
-      CHECK(worst <= 0.5 / (1 << q.coeff_bits) + 0.03);
+      // int16 rounding, plus the int32 recursions (Q15 coefficients: ~2^-16 relative per product);
+      // a FIR part adds its own products ahead of the IFIR, which amplifies their rounding by its
+      // gain: 0.005 per extra tap (sacht-cubic-stable, width-5 FIR, line gain 7.9: 0.043).
+      CHECK(worst <= 0.5 / (1 << q.coeff_bits) + 0.03 + 0.005 * (k.fir_taps - 1));
     }
   }
 }
