@@ -188,6 +188,11 @@ Options parse(int argc, char** argv) {
                         o.stable_objective != defaults.stable_objective || !o.training_images.empty() ||
                         o.training_crop != defaults.training_crop;
   if (o.ifir_taps == 0 && o.fir_taps == 1) usage_error("--ifir-taps 0 needs --fir-taps > 1 (a filter to optimize)");
+  if ((!o.training_images.empty() || o.training_crop != defaults.training_crop) && o.stable_objective != "measured")
+    usage_error("--training-images and --training-crop belong to --stable-objective measured");
+  if (o.stable_objective == "measured" && o.ifir_taps == 0 && o.optimize &&
+      std::any_of(o.stable_degrees.begin(), o.stable_degrees.end(), [](int d) { return d >= 2; }))
+    usage_error("--stable-objective measured needs an IFIR (--ifir-taps >= 3): stage 3 fits a FIR part in front of it");
   if (o.regenerate && !o.out_dir.empty()) usage_error("--regenerate and --out-dir exclude each other");
   if (o.regenerate && (o.fast || o.nondefault_search || !o.optimize))
     usage_error("--regenerate writes the committed files: only with the default full search");
@@ -347,6 +352,9 @@ int main(int argc, char** argv) {
             // below it; this stage measures what the goal is stated in (docs/qi_design.md).
             MeasuredSearchOptions m;
             m.evaluations = opt.fast ? 12 : 150;
+            m.continuous = opt.continuous;
+            m.ifir_half = opt.ifir_taps / 2;  // >= 1: refused with --ifir-taps 0 (parse)
+            m.fir_half = std::max(2, opt.fir_taps / 2);  // at least the width-5 FIR part stage 3 needs
             m.progress = log;
             QuasiInterpolator twin = records.back().kernel;
             twin.name = k.name;

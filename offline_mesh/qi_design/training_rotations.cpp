@@ -82,7 +82,11 @@ double TrainingRotations::mean_psnr(const qi_design::QuasiInterpolator& k) const
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(work, t);
+  try {
+    for (int t = 1; t < n; ++t) pool.emplace_back(work, t);
+  } catch (...) {  // no thread could be started: the rest runs here
+    for (int t = static_cast<int>(pool.size()) + 1; t < n; ++t) work(t);
+  }
   work(0);
   for (auto& th : pool) th.join();
   for (const auto& e : failed)

@@ -23,3 +23,6 @@ qiwarp_add_doctest(NAME qi_design_cli_tests
   LABELS qi_design)
 add_dependencies(qi_design_cli_tests qi-design)
 target_compile_definitions(qi_design_cli_tests PRIVATE QI_DESIGN_EXE="$<TARGET_FILE:qi-design>")
+if(QIWARP_BUILD_BENCH AND QIWARP_BUILD_PLATFORM)  # qi-design has stage 3 (offline_mesh/qi_design/CMakeLists.txt)
+  target_compile_definitions(qi_design_cli_tests PRIVATE QI_DESIGN_HAVE_MEASURED=1)
+endif()

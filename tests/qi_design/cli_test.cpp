@@ -38,7 +38,8 @@ TEST_CASE("bad command lines exit 2 with a message") {
                        "--regenerate --stable-degrees none", "--stable-objective G", "--regenerate --stable-objective F",
                        "--ifir-taps 4", "--out-dir /nonexistent/dir", "--regenerate --fast",
                        "--regenerate --starts 3", "--regenerate --out-dir /tmp", "--starts",
-                       "--regenerate --training-crop 64", "--training-crop 8", "--training-images a.png,,b.png"};
+                       "--regenerate --training-crop 64", "--training-crop 8", "--training-images a.png,,b.png",
+                       "--stable-objective F --training-images a.png", "--stable-objective compounding --training-crop 64"};
   for (const char* a : bad) {
     CAPTURE(a);
     const Run r = run(a);
@@ -48,6 +49,13 @@ TEST_CASE("bad command lines exit 2 with a message") {
 }
 
 TEST_CASE("--help exits 0") { CHECK(run("--help").status == 0); }
+
+#if QI_DESIGN_HAVE_MEASURED
+TEST_CASE("stage 3 needs an IFIR to put its FIR part in front of") {
+  const Run r = run("--ifir-taps 0 --fir-taps 5 --degrees 2");
+  CHECK(r.status == 2);
+  CHECK(r.err.find("needs an IFIR") != std::string::npos);
+}
 
 TEST_CASE("a missing training image fails before any search, names the file and writes nothing") {
   const fs::path dir = fs::temp_directory_path() / ("qi_cli_train_" + std::to_string(::getpid()));
@@ -59,6 +67,7 @@ TEST_CASE("a missing training image fails before any search, names the file and 
   CHECK(fs::is_empty(dir));
   fs::remove_all(dir);
 }
+#endif
 
 TEST_CASE("--degrees alone implies the stable twins of just those degrees") {
   // The default --stable-degrees 1,2,3 is cut to --degrees; only an explicit list is checked.

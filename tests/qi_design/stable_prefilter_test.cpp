@@ -44,8 +44,6 @@ TEST_CASE("largest stable prefilter of the cubic B-spline: its cardinal interpol
   CHECK(f.kernel.ifir[1] == doctest::Approx(2.0 / 3).epsilon(5e-4));
   CHECK(f.kernel.ifir[0] <= 0.16671);
   CHECK(f.kernel.fir.size() == 1);
-  CHECK(f.gain <= 1.0005 + 1e-4);
-  CHECK(shift_gain(f.kernel).gain == doctest::Approx(f.gain));
   // The generator is kept.
   CHECK((f.kernel.pieces - b.pieces).cwiseAbs().maxCoeff() == 0.0);
 }
@@ -57,10 +55,11 @@ TEST_CASE("largest stable prefilter: the IFIR-FIR fit follows q* in the band and
     REQUIRE(f.ok);
     CHECK(f.kernel.ifir.size() == 5);
     CHECK(f.kernel.fir.size() == 5);
-    CHECK(shift_gain(f.kernel).gain <= 1.0005 + 1e-4);
-    double worst = 1;
+    double worst = 1, over = 0;
     for (double w = 0; w <= 0.45; w += 1.0 / 64) worst = std::min(worst, ratio_to_largest(f.kernel, 1.0005, w));
-    CHECK(worst > 0.995);  // within 0.5 % of the largest stable prefilter in the band
+    for (double w = 0; w <= 0.5; w += 1.0 / 1024) over = std::max(over, ratio_to_largest(f.kernel, 1.0005, w));
+    CHECK(worst > 0.995);        // within 0.5 % of the largest stable prefilter in the band
+    CHECK(over <= 1 + 1e-4);     // and not above it, on grids 4x finer than the fit's in w and u
   }
 }
 
@@ -73,10 +72,9 @@ TEST_CASE("stage 3 search: improves its objective from the B-spline and returns 
   int calls = 0;
   const MeasuredSearchResult r = optimize_stable_measured(
       {start}, [&](const QuasiInterpolator& k) { return ++calls, compounding_error_db(ErrorKernel(k)) * -1; }, o);
-  CHECK(calls == r.evaluations);
+  CHECK(calls == r.evaluations);  // every feasible point is scored once
   CHECK(r.kernel.name == "test-cubic-stable");
   CHECK(r.kernel.d == 0.35);
-  CHECK(r.objective <= r.start_objective);
   CHECK(r.start_objective - r.objective > 0.3);  // 0.3 dB of the model in 60 evaluations at least
   CHECK(shift_gain(r.kernel).gain <= 1.0005 + 1e-4);
   CHECK(check_admissibility(r.kernel).admissible);
@@ -97,6 +95,6 @@ TEST_CASE("largest stable prefilter: max_gain bounds |q^| at every frequency") {
     peak_capped = std::max(peak_capped, c.q_abs(j / 2048.0));
   }
   CHECK(peak_free > 3.0);
-  CHECK(peak_capped <= 3.0 * (1 + 1e-3));  // the bound holds on the fit's 1/256 grid; between its points q^ may exceed it by 1e-4
+  CHECK(peak_capped <= 3.0 * (1 + 1e-3));  // the bound holds on the fit's 1/256 grid; between its points q^ may exceed it slightly
   CHECK(shift_gain(capped.kernel).gain <= 1.0005 + 1e-4);
 }

@@ -17,7 +17,7 @@ MeasuredSearchResult optimize_stable_measured(const std::vector<QuasiInterpolato
                                               const MeasuredSearchOptions& o) {
   if (starts.empty()) throw std::invalid_argument("optimize_stable_measured: no start");
   const QuasiInterpolator& first = starts.front();
-  const GeneratorSpace s = make_generator_space(first.degree, first.support);
+  const GeneratorSpace s = make_generator_space(first.degree, first.support, o.continuous);
   auto candidate = [&](const Eigen::VectorXd& theta, QuasiInterpolator* out) {
     QuasiInterpolator k = first;
     k.pieces = s.pieces(theta);

@@ -85,7 +85,9 @@ StablePrefilterFit fit_stable_prefilter(const QuasiInterpolator& k, int ifir_hal
     double peak = 0;  // |q^| on the grid, against max_gain
     for (int j = 0; j <= kFrequencies; ++j) peak = std::max(peak, std::fabs(cosine_sum(g.fir, w[j]) / cosine_sum(g.ifir, w[j])));
     out.ok = sg.gain <= cap + tolerance && (max_gain <= 0 || peak <= max_gain * (1 + 1e-6));
-    if (out.ok) break;
+    // A refit only helps the shift gain (lowering the ratio allowed around its arg max); a missed
+    // max_gain is the fit's own penalty and does not change with another round.
+    if (out.ok || sg.gain <= cap + tolerance) break;
     for (int j = 0; j <= kFrequencies; ++j)
       if (std::fabs(w[j] - sg.w) < 0.03) limit[j] *= cap / sg.gain;
   }

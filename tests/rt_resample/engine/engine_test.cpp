@@ -1054,3 +1054,34 @@ TEST_CASE("grayf32: fixed point refuses float samples with a message") {
   CHECK_THROWS_AS(r.process(interleaved_view<const uint8_t>(a.data(), 10, 10, 1), interleaved_view(b.data(), 10, 10, 1)),
                   std::invalid_argument);
 }
+
+TEST_CASE("FIR part on lines shorter than the FIR: SIMD equals its scalar definition, float near the reference") {
+  // The FIR pass skips the border lookup away from the ends; lines of 1 to 2r + 2 samples are all
+  // ends. sacht-cubic-stable has a width-5 FIR part in front of its IFIR.
+  const KernelDef& k = kernel("sacht-cubic-stable");
+  REQUIRE(k.fir_taps == 5);
+  for (int w : {1, 2, 3, 4, 5, 6, 9})
+    for (int h : {1, 2, 5, 6, 17}) {
+      CAPTURE(w);
+      CAPTURE(h);
+      const auto img = test_image(w, h, 1, 255, 7);
+      const auto bytes = to_u8(img);
+      const PlaneLayout L = plane_layout_for(w, h, k.support);
+      const LinePlan rows(k, w, Border::kHalfSymmetric), cols(k, h, Border::kHalfSymmetric);
+      const ChannelSource src{bytes.data(), w, 1, 1};
+      std::vector<float> pf(L.elements()), scratch(prefilter_scratch_elements(L, cols));
+      prefilter_f32(src, rows, cols, L, pf.data(), scratch.data());
+      std::vector<double> exact = img;
+      rr::prefilter(interleaved_view(exact.data(), w, h, 1), k, {});
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          REQUIRE(pf[L.index(x, y)] == doctest::Approx(exact[y * w + x]).epsilon(1e-5).scale(255));
+      if (!fixed_point_accepted(k, rows, cols, 14)) continue;
+      const FixedFormat q = fixed_format_for(rows, cols, 14);
+      std::vector<int16_t> simd(L.elements()), ref(L.elements());
+      std::vector<int32_t> iscratch(prefilter_scratch_elements(L, cols));
+      prefilter_fixed(src, rows, cols, q, L, iscratch.data(), simd.data());
+      er::prefilter_fixed(src, rows, cols, q, L, iscratch.data(), ref.data());
+      CHECK(same_padded_plane(simd, ref, L));
+    }
+}

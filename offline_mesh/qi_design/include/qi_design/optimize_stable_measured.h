@@ -6,13 +6,14 @@
 //
 // Why the generator alone: a joint search over generator and taps starts on the constraint's
 // boundary, where Nelder-Mead barely moves (125 evaluations from the stage-2 cubic gained 0.01 dB
-// on the training images); with the prefilter projected, every generator is feasible with its best
-// prefilter and the search moves freely (the same budget gained 0.6 dB).
+// of the penalized objective on the training images); with the prefilter projected, every
+// generator is feasible with its best prefilter and the search moves freely (150 evaluations
+// gained 0.4 dB).
 //
 // A candidate counts as +inf when its prefilter fit misses the bound, its IFIR is not strictly
-// positive, or it is not admissible (admissibility.h). Each start runs to `evaluations`
-// objective calls (one Nelder-Mead pass, no restarts); the best start wins. Deterministic: the
-// objective is called serially, so the caller may use threads inside it.
+// positive, or it is not admissible (admissibility.h). Each start is one Nelder-Mead pass (no
+// restarts) with a budget of about `evaluations` points, infeasible ones included; the best start
+// wins. Deterministic: the objective is called serially, so the caller may use threads inside it.
 #pragma once
 
 #include <functional>
@@ -25,9 +26,11 @@ namespace qi_design {
 
 struct MeasuredSearchOptions {
   int ifir_half = 2, fir_half = 2;  // the prefilter's shape (width-5 IFIR and FIR)
+  bool continuous = false;          // the generator space's regularity (generator_space.h)
   double cap = 1.0005;              // the fit's bound: kStableShiftGain minus the search margin
   // |q^| <= 7.9: the engine's fixed-point prefilter keeps 13 working bits for line gains (the l1
-  // norm of q's impulse response, >= max |q^|) up to 8.01 (stable_prefilter.h); 0.11 of margin.
+  // norm of q's impulse response, >= max |q^|) up to 8.01 (stable_prefilter.h), and below 7.95 a
+  // second coefficient bit; 0.11 of margin.
   double max_prefilter_gain = 7.9;
   int evaluations = 150;            // objective calls per start
   double initial_step = 0.1;        // Nelder-Mead simplex edge in generator coordinates

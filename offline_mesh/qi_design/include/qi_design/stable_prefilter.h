@@ -29,10 +29,11 @@ struct StablePrefilterFit {
 
 // k's pieces are used, its taps ignored. ifir_half m >= 1 (taps e_{-m}..e_m), fir_half r >= 0;
 // cap > 1 (the search uses kStableShiftGain - 5e-4), tolerance on the refined gain. max_gain
-// bounds |q^| at every frequency as well (0: no bound): the engine's fixed-point prefilter stores
-// coefficients in int16 with floor(log2(32767 / (127.5 (1 + g^2)))) fractional bits for a line gain
-// g, so a gain above 8 (the quartic's and quintic's floor, kMinIfirHighDegree) costs a bit of
-// headroom and doubles its rounding (a stable cubic at g = 8.66: 0.066 against 0.023 at g = 8).
+// bounds |q^| at every frequency as well (0: no bound): the engine's fixed-point prefilter works
+// with floor(27 - log2(255 g^2)) fractional bits for a line gain g (and stores coefficients in int16
+// with floor(log2(32767 / (127.5 (1 + g^2)))) of them), so above g = 8.01 it loses a working bit
+// (a stable cubic at g = 8.66: recursion error 0.066 of a level against the quartic's 0.023 at
+// g = 8).
 StablePrefilterFit fit_stable_prefilter(const QuasiInterpolator& k, int ifir_half, int fir_half, double cap,
                                         double w_max = 0.45, double tolerance = 1e-4, double max_gain = 0);
 
