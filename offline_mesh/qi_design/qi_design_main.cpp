@@ -88,6 +88,12 @@ bool is_dir(const std::string& p) {
   return stat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
+// Whether the run designs a stable kernel of degree >= 2 by stage 3 (the measured objective).
+bool runs_stage3(const Options& o) {
+  return o.optimize && o.stable_objective == "measured" &&
+         std::any_of(o.stable_degrees.begin(), o.stable_degrees.end(), [](int d) { return d >= 2; });
+}
+
 Options parse(int argc, char** argv) {
   namespace cli = rt_resample::cli;
   Options o;
@@ -190,8 +196,7 @@ Options parse(int argc, char** argv) {
   if (o.ifir_taps == 0 && o.fir_taps == 1) usage_error("--ifir-taps 0 needs --fir-taps > 1 (a filter to optimize)");
   if ((!o.training_images.empty() || o.training_crop != defaults.training_crop) && o.stable_objective != "measured")
     usage_error("--training-images and --training-crop belong to --stable-objective measured");
-  if (o.stable_objective == "measured" && o.ifir_taps == 0 && o.optimize &&
-      std::any_of(o.stable_degrees.begin(), o.stable_degrees.end(), [](int d) { return d >= 2; }))
+  if (runs_stage3(o) && o.ifir_taps == 0)
     usage_error("--stable-objective measured needs an IFIR (--ifir-taps >= 3): stage 3 fits a FIR part in front of it");
   if (o.regenerate && !o.out_dir.empty()) usage_error("--regenerate and --out-dir exclude each other");
   if (o.regenerate && (o.fast || o.nondefault_search || !o.optimize))
@@ -256,9 +261,7 @@ int main(int argc, char** argv) {
     // Stage 3's training images, read before any search: a missing file fails in a second, not
     // after the unconstrained searches.
     std::unique_ptr<qi_design_tool::TrainingRotations> training;
-    const bool stage3 = opt.optimize && opt.stable_objective == "measured" &&
-                        std::any_of(opt.stable_degrees.begin(), opt.stable_degrees.end(), [](int d) { return d >= 2; });
-    if (stage3) {
+    if (runs_stage3(opt)) {
       training = std::make_unique<qi_design_tool::TrainingRotations>(
           opt.training_images.empty() ? qi_design_tool::default_training_images() : opt.training_images,
           opt.training_crop, opt.threads);

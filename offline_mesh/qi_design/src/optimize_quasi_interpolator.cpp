@@ -38,14 +38,6 @@ double uniform(uint64_t& s, double lo, double hi) {
   return lo + (hi - lo) * static_cast<double>(splitmix64(s) >> 11) * 0x1.0p-53;
 }
 
-Eigen::VectorXd full_taps(const Eigen::VectorXd& x, int offset, int half) {
-  Eigen::VectorXd t(2 * half + 1);
-  double sum = 0;
-  for (int k = 1; k <= half; ++k) t[half + k] = t[half - k] = x[offset + k - 1], sum += x[offset + k - 1];
-  t[half] = 1 - 2 * sum;
-  return t;
-}
-
 // c_0 + 2 sum c_k cos(2 pi k w) > floor for every w (floor = 1e-9: strict positivity): exact for
 // m <= 2 (a quadratic in cos), a 512-point grid otherwise.
 bool positive_cosine_sum(const Eigen::VectorXd& t, double floor = 1e-9) {
@@ -93,8 +85,8 @@ QuasiInterpolator kernel_from_unknowns(const SearchOptions& o, const GeneratorSp
   k.degree = o.degree;
   k.support = support_of(o);
   k.pieces = s.pieces(x.head(s.dim()));
-  if (o.ifir_half > 0) k.ifir = full_taps(x, s.dim(), o.ifir_half);
-  k.fir = o.fir_half > 0 ? full_taps(x, s.dim() + o.ifir_half, o.fir_half) : Eigen::VectorXd::Ones(1);
+  if (o.ifir_half > 0) k.ifir = filter::full_taps(x, s.dim(), o.ifir_half);
+  k.fir = o.fir_half > 0 ? filter::full_taps(x, s.dim() + o.ifir_half, o.fir_half) : Eigen::VectorXd::Ones(1);
   return k;
 }
 

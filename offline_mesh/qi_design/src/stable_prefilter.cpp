@@ -7,6 +7,7 @@
 #include "qi_design/nelder_mead.h"
 #include "qi_design/shift_gain.h"
 #include "qi_design/shift_response.h"
+#include "symmetric_filter.h"
 
 namespace qi_design {
 
@@ -22,15 +23,6 @@ double cosine_sum(const Eigen::VectorXd& t, double w) {
   double s = t[n];
   for (int k = 1; k <= n; ++k) s += 2 * t[n + k] * std::cos(2 * M_PI * w * k);
   return s;
-}
-
-// Unit-sum symmetric taps from their half t_1..t_n (t_0 = 1 - 2 sum t_k).
-Eigen::VectorXd unit_sum_taps(const Eigen::VectorXd& half) {
-  const int n = static_cast<int>(half.size());
-  Eigen::VectorXd t(2 * n + 1);
-  t[n] = 1 - 2 * half.sum();
-  for (int k = 1; k <= n; ++k) t[n + k] = t[n - k] = half[k - 1];
-  return t;
 }
 
 }  // namespace
@@ -51,8 +43,8 @@ StablePrefilterFit fit_stable_prefilter(const QuasiInterpolator& k, int ifir_hal
     q_star[j] = cap / m;
   }
   auto split = [&](const Eigen::VectorXd& x, Eigen::VectorXd* e, Eigen::VectorXd* d) {
-    *e = unit_sum_taps(x.head(ifir_half));
-    *d = fir_half > 0 ? unit_sum_taps(x.tail(fir_half)) : Eigen::VectorXd::Ones(1);
+    *e = filter::full_taps(x, 0, ifir_half);
+    *d = fir_half > 0 ? filter::full_taps(x, ifir_half, fir_half) : Eigen::VectorXd::Ones(1);
   };
   Eigen::VectorXd x = Eigen::VectorXd::Zero(ifir_half + fir_half);
   x[0] = 0.2;  // near the cubic B-spline's interpolation IFIR (1/6): e^ > 0 everywhere

@@ -22,6 +22,16 @@ std::vector<T> half_taps(const Eigen::VectorXd& taps) {
   return h;
 }
 
+// The odd tap vector t_{-n}..t_n of unit sum from x[offset], ..., x[offset + n - 1] = t_1..t_n
+// (t_0 = 1 - 2 sum t_k): how the searches hold a symmetric filter as unknowns.
+inline Eigen::VectorXd full_taps(const Eigen::VectorXd& x, int offset, int half) {
+  Eigen::VectorXd t(2 * half + 1);
+  double sum = 0;
+  for (int k = 1; k <= half; ++k) t[half + k] = t[half - k] = x[offset + k - 1], sum += x[offset + k - 1];
+  t[half] = 1 - 2 * sum;
+  return t;
+}
+
 // c_0 + 2 sum_{k >= 1} c_k cos(2 pi k w).
 template <typename T>
 T cosine_sum(const std::vector<T>& c, T w) {
