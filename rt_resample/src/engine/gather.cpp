@@ -281,10 +281,11 @@ HWY_INLINE hn::Vec<D> RowWeight(D d, const hn::TFromD<D>* wy, size_t N, int W, i
   return w;
 }
 
-// The window of a tile chunk (map data at `off`): its first element tb, its row count R = rows +
-// W - 1, every lane's column dx in it, and per window row the lanes' vertical weights: wy itself
-// when the chunk has one first-tap row (the common case), else selected per lane (RowWeight) into
-// wv. Returns where the row weights are.
+// The window of a tile chunk (map data at `off`) with any row count (the chunks of one or two
+// first-tap rows take the unrolled cases below when W is known at compile time): its first element
+// tb, its row count R = rows + W - 1, every lane's column dx in it, and per window row the lanes'
+// vertical weights: wy itself for one first-tap row, else selected per lane (RowWeight) into wv.
+// Returns where the row weights are.
 template <class D>
 HWY_INLINE const hn::TFromD<D>* TileWindow(D d, const RowChunks& rc, int chunk, const int32_t* off, size_t N,
                                            int W, float s, float inv_s, const hn::TFromD<D>* wy,
@@ -299,6 +300,58 @@ HWY_INLINE const hn::TFromD<D>* TileWindow(D d, const RowChunks& rc, int chunk, 
   if (rows == 1) return wy;
   for (int rr = 0; rr < R; ++rr) hn::Store(RowWeight(d, wy, N, W, rows, rr, dy), d, wv + rr * N);
   return wv;
+}
+
+// A chunk of kRows = 2 or 3 first-tap rows (rel = offset - tile base = dy * S + dx): every lane's
+// column dx, returned, and the kW + kRows - 1 window rows' weights, into wv. Integer only: dx < S
+// (a column of the plane), so dy = #{k in 1..kRows-1 : rel >= k S}, no division; the row-weight
+// selections have compile-time bounds and unroll.
+template <int kW, int kRows, class D>
+HWY_INLINE hn::Vec<hn::RebindToSigned<D>> FewRowWindow(D d, hn::Vec<hn::RebindToSigned<D>> rel, std::ptrdiff_t S,
+                                                       const hn::TFromD<D>* wy, size_t N, hn::TFromD<D>* wv) {
+  const hn::RebindToSigned<D> di;
+  auto dx = rel, dy = hn::Zero(di);
+  for (int k = 1; k < kRows; ++k) {
+    const auto below = hn::Gt(rel, hn::Set(di, int32_t(k * S - 1)));  // rel >= k S
+    dy = hn::Sub(dy, hn::VecFromMask(di, below));                    // mask lanes are -1
+    dx = hn::IfThenElse(below, hn::Sub(rel, hn::Set(di, int32_t(k * S))), dx);
+  }
+  for (int rr = 0; rr < kW + kRows - 1; ++rr) hn::Store(RowWeight(d, wy, N, kW, kRows, rr, dy), d, wv + rr * N);
+  return dx;
+}
+
+// One channel of a float tile chunk: sum over the R window rows (kR > 0: known at compile time,
+// so the row loop unrolls; else R) of wrow[rr] * (sum over the W taps of wx[tx] * row[dx + tx]).
+template <int kW, int kR, class D>
+HWY_INLINE hn::Vec<D> TileSumF32(D d, const float* window, std::ptrdiff_t S, int W, int R, size_t N,
+                                 hn::Vec<hn::RebindToSigned<D>> dx, const float* wx, const float* wrow) {
+  const hn::RebindToSigned<D> di;
+  if constexpr (kW > 0) W = kW;
+  if constexpr (kR > 0) R = kR;
+  // Two partial sums per row and two accumulators over rows: the multiply-add chains are the
+  // critical path, halving their length lets consecutive taps overlap.
+  auto acc0 = hn::Zero(d), acc1 = hn::Zero(d);
+  // The next output row's window starts about one input row lower: fetch that row now.
+  hwy::Prefetch(window + R * S);
+  hwy::Prefetch(window + R * S + N);
+  for (int rr = 0; rr < R; ++rr) {
+    const float* src = window + rr * S;
+    hwy::Prefetch(src + 16 * N);  // rows stream left to right: a few chunks ahead
+    auto lo = hn::LoadU(d, src), hi = hn::LoadU(d, src + N);
+    PinRegister(lo);
+    PinRegister(hi);
+    auto h0 = hn::Mul(hn::Load(d, wx), Lookup2(d, lo, hi, dx));
+    auto h1 = hn::Zero(d);
+    for (int tx = 1; tx < W; ++tx) {
+      const auto t = Lookup2(d, lo, hi, hn::Add(dx, hn::Set(di, tx)));
+      if (tx & 1) h1 = hn::MulAdd(hn::Load(d, wx + tx * N), t, h1);
+      else h0 = hn::MulAdd(hn::Load(d, wx + tx * N), t, h0);
+    }
+    const auto h = hn::Add(h0, h1);
+    if (rr & 1) acc1 = hn::MulAdd(hn::Load(d, wrow + rr * N), h, acc1);
+    else acc0 = hn::MulAdd(hn::Load(d, wrow + rr * N), h, acc0);
+  }
+  return hn::Add(acc0, acc1);
 }
 
 // kW > 0: the kernel has kW taps and degree kW - 1 (every generated kernel but nearest), known at
@@ -341,36 +394,34 @@ void GatherRowF32T(const float* const* planes, int channels, const StaticMap& ma
       hn::Store(b, d, wy + t * N);
     }
     if (rc.tile_rows && n == int(N) && rc.tile_rows[chunk]) {
-      int R;
-      int32_t tb;
-      hn::Vec<decltype(di)> dx;
-      const float* wrow = TileWindow(d, rc, chunk, off, N, W, Sf, inv_S, wy, wv, R, tb, dx);
-      for (int c = 0; c < channels; ++c) {
-        // Two partial sums per row and two accumulators over rows: the multiply-add chains are
-        // the critical path, halving their length lets consecutive taps overlap.
-        auto acc0 = hn::Zero(d), acc1 = hn::Zero(d);
-        // The next output row's window starts about one input row lower: fetch that row now.
-        hwy::Prefetch(planes[c] + tb + R * S);
-        hwy::Prefetch(planes[c] + tb + R * S + N);
-        for (int rr = 0; rr < R; ++rr) {
-          const float* src = planes[c] + tb + rr * S;
-          hwy::Prefetch(src + 16 * N);  // rows stream left to right: a few chunks ahead
-          auto lo = hn::LoadU(d, src), hi = hn::LoadU(d, src + N);
-          PinRegister(lo);
-          PinRegister(hi);
-          auto h0 = hn::Mul(hn::Load(d, wx), Lookup2(d, lo, hi, dx));
-          auto h1 = hn::Zero(d);
-          for (int tx = 1; tx < W; ++tx) {
-            const auto t = Lookup2(d, lo, hi, hn::Add(dx, hn::Set(di, tx)));
-            if (tx & 1) h1 = hn::MulAdd(hn::Load(d, wx + tx * N), t, h1);
-            else h0 = hn::MulAdd(hn::Load(d, wx + tx * N), t, h0);
-          }
-          const auto h = hn::Add(h0, h1);
-          if (rr & 1) acc1 = hn::MulAdd(hn::Load(d, wrow + rr * N), h, acc1);
-          else acc0 = hn::MulAdd(hn::Load(d, wrow + rr * N), h, acc0);
+      // Most chunks have one to three first-tap rows (undistortion: 58 % one, 42 % two; the 7
+      // degree rotation: two or three): those take the unrolled cases, without TileCoords' float
+      // division or RowWeight's run-time loops.
+      const int rows = rc.tile_rows[chunk];
+      const int32_t tb = rc.tile_base[chunk];
+      if (kW > 0 && rows <= 3) {
+        constexpr int kW1 = kW > 0 ? kW : 1;
+        const auto rel = hn::Sub(hn::LoadU(di, off), hn::Set(di, tb));
+        if (rows == 1) {  // dy = 0: dx = rel, the row weights are wy
+          for (int c = 0; c < channels; ++c)
+            hn::StoreU(TileSumF32<kW1, kW1>(d, planes[c] + tb, S, W, W, N, rel, wx, wy), d, out[c] + i);
+        } else if (rows == 2) {
+          const auto dx = FewRowWindow<kW1, 2>(d, rel, S, wy, N, wv);
+          for (int c = 0; c < channels; ++c)
+            hn::StoreU(TileSumF32<kW1, kW1 + 1>(d, planes[c] + tb, S, W, W + 1, N, dx, wx, wv), d, out[c] + i);
+        } else {
+          const auto dx = FewRowWindow<kW1, 3>(d, rel, S, wy, N, wv);
+          for (int c = 0; c < channels; ++c)
+            hn::StoreU(TileSumF32<kW1, kW1 + 2>(d, planes[c] + tb, S, W, W + 2, N, dx, wx, wv), d, out[c] + i);
         }
-        hn::StoreU(hn::Add(acc0, acc1), d, out[c] + i);  // tiles are whole vectors
+        continue;
       }
+      int R;
+      int32_t tb_any;
+      hn::Vec<decltype(di)> dx;
+      const float* wrow = TileWindow(d, rc, chunk, off, N, W, Sf, inv_S, wy, wv, R, tb_any, dx);
+      for (int c = 0; c < channels; ++c)
+        hn::StoreU(TileSumF32<kW, 0>(d, planes[c] + tb, S, W, R, N, dx, wx, wrow), d, out[c] + i);  // tiles are whole vectors
       continue;
     }
     // Off the tile path: one gather per tap, from offsets clamped into the plane.
@@ -452,6 +503,43 @@ HWY_INLINE void SplitPairs(D32 d32, const int32_t* pairs, hn::Vec<D32> idx, int 
   }
 }
 
+// The output pixels [i, i + N) of every channel from a fixed-point tile chunk at window element
+// tb: per channel, the sum over the R window rows (kR > 0: known at compile time, so the row loop
+// unrolls; else R) of wrow[rr] * round(sum over the K tap pairs of the pairwise products, >> sb),
+// rounded by out_shift and clamped to 8 bits. dx: every lane's column in the window.
+template <int kW, int kR, class D32>
+HWY_INLINE void TileChannelsFixed(D32 d32, const int16_t* const* planes, int channels, std::ptrdiff_t S, int32_t tb,
+                                  int K, int R, size_t N, int sb, int out_shift, hn::Vec<D32> dx,
+                                  const int32_t* wx, const int32_t* wrow, uint8_t* const* out, int i) {
+  const hn::Repartition<int16_t, D32> d16;
+  const hn::Rebind<uint8_t, D32> du8;
+  if constexpr (kW > 0) K = (kW + 1) / 2;
+  if constexpr (kR > 0) R = kR;
+  const auto row_round = hn::Set(d32, 1 << (sb - 1));
+  const auto out_round = hn::Set(d32, 1 << (out_shift - 1));
+  // The pair (src[dx + 2kk], src[dx + 2kk + 1]) is lane dx / 2 of the view at src + 2kk (even dx)
+  // or of the one at src + 2kk + 1 (odd dx): see the caller.
+  const auto pair_idx = hn::Add(hn::ShiftRight<1>(dx), hn::Mul(hn::And(dx, hn::Set(d32, 1)), hn::Set(d32, int32_t(N))));
+  for (int c = 0; c < channels; ++c) {
+    auto acc = hn::Zero(d32);
+    for (int rr = 0; rr < R; ++rr) {
+      const int16_t* src = planes[c] + tb + rr * S;
+      hwy::Prefetch(src + 4 * N);
+      auto h = hn::Zero(d32);
+      for (int kk = 0; kk < K; ++kk) {
+        const auto even = hn::BitCast(d32, hn::LoadU(d16, src + 2 * kk));
+        const auto odd = hn::BitCast(d32, hn::LoadU(d16, src + 2 * kk + 1));
+        h = PairMulAdd(d32, Lookup2(d32, even, odd, pair_idx), hn::Load(d32, wx + kk * N), h);
+      }
+      h = hn::ShiftRightSame(hn::Add(h, row_round), sb);
+      acc = hn::Add(acc, hn::Mul(h, hn::Load(d32, wrow + rr * N)));
+    }
+    auto v = hn::ShiftRightSame(hn::Add(acc, out_round), out_shift);
+    v = hn::Min(hn::Max(v, hn::Zero(d32)), hn::Set(d32, 255));
+    hn::StoreU(hn::DemoteTo(du8, v), du8, out[c] + i);
+  }
+}
+
 // kW > 0: the kernel has kW taps (known at compile time, as for GatherRowF32T; the degree does not
 // matter here, the weights come from tables); kW == 0: any support, read at run time.
 //
@@ -487,7 +575,6 @@ void GatherRowFixedT(const int16_t* const* planes, int channels, const StaticMap
   const auto max8 = hn::Set(d32, 255);
   const auto max_off = hn::Set(d32, map.max_offset());
 #if HWY_TARGET != HWY_SCALAR
-  const hn::Repartition<int16_t, decltype(d32)> d16;
   HWY_ALIGN int32_t wv[(StaticMap::kMaxTileRows + 16) * detail::kMaxLanes];
   const float Sf = float(S), inv_S = float(1.0 / double(S));
 #endif
@@ -519,28 +606,27 @@ void GatherRowFixedT(const int16_t* const* planes, int channels, const StaticMap
       // (exactly the same integer sums: the products are summed in int32 either way). The loads
       // reach at most W - 1 samples past the 2N of a window row, within the stride's slack
       // (plane_layout_for). Tiles hold dx + W - 1 < 2N, so dx / 2 < N.
-      int R;
-      int32_t tb;
-      hn::Vec<decltype(d32)> dx;
-      const int32_t* wrow = TileWindow(d32, rc, chunk, off, N, W, Sf, inv_S, wy, wv, R, tb, dx);
-      const auto pair_idx = hn::Add(hn::ShiftRight<1>(dx), hn::Mul(hn::And(dx, hn::Set(d32, 1)), hn::Set(d32, int32_t(N))));
-      for (int c = 0; c < channels; ++c) {
-        auto acc = zero;
-        for (int rr = 0; rr < R; ++rr) {
-          const int16_t* src = planes[c] + tb + rr * S;
-          hwy::Prefetch(src + 4 * N);
-          auto h = zero;
-          for (int kk = 0; kk < K; ++kk) {
-            const auto even = hn::BitCast(d32, hn::LoadU(d16, src + 2 * kk));
-            const auto odd = hn::BitCast(d32, hn::LoadU(d16, src + 2 * kk + 1));
-            h = PairMulAdd(d32, Lookup2(d32, even, odd, pair_idx), hn::Load(d32, wx + kk * N), h);
-          }
-          h = hn::ShiftRightSame(hn::Add(h, row_round), sb);
-          acc = hn::Add(acc, hn::Mul(h, hn::Load(d32, wrow + rr * N)));
-        }
-        auto v = hn::ShiftRightSame(hn::Add(acc, out_round), out_shift);
-        v = hn::Min(hn::Max(v, zero), max8);
-        hn::StoreU(hn::DemoteTo(du8, v), du8, out[c] + i);
+      const int rows = rc.tile_rows[chunk];
+      const int32_t tb = rc.tile_base[chunk];
+      // As in the float kernel: one to three first-tap rows unrolled, more through TileWindow;
+      // with several channels only one row (see the comment above TileChannelsFixed).
+      if (kW > 0 && rows <= (channels == 1 ? 3 : 1)) {
+        constexpr int kW1 = kW > 0 ? kW : 1;
+        const auto rel = hn::Sub(hn::LoadU(d32, off), hn::Set(d32, tb));
+        if (rows == 1)
+          TileChannelsFixed<kW1, kW1>(d32, planes, channels, S, tb, K, W, N, sb, out_shift, rel, wx, wy, out, i);
+        else if (rows == 2)
+          TileChannelsFixed<kW1, kW1 + 1>(d32, planes, channels, S, tb, K, W + 1, N, sb, out_shift,
+                                         FewRowWindow<kW1, 2>(d32, rel, S, wy, N, wv), wx, wv, out, i);
+        else
+          TileChannelsFixed<kW1, kW1 + 2>(d32, planes, channels, S, tb, K, W + 2, N, sb, out_shift,
+                                         FewRowWindow<kW1, 3>(d32, rel, S, wy, N, wv), wx, wv, out, i);
+      } else {
+        int R;
+        int32_t tb_any;
+        hn::Vec<decltype(d32)> dx;
+        const int32_t* wrow = TileWindow(d32, rc, chunk, off, N, W, Sf, inv_S, wy, wv, R, tb_any, dx);
+        TileChannelsFixed<kW, 0>(d32, planes, channels, S, tb, K, R, N, sb, out_shift, dx, wx, wrow, out, i);
       }
       continue;
     }

@@ -453,6 +453,88 @@ TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double 
   }
 }
 
+TEST_CASE("gather: tile chunks of one to eight first-tap rows, one and two channels, agree with per-tap gathers") {
+  // The tile kernels take chunks of one, two and three first-tap rows through cases unrolled at
+  // compile time (integer window coordinates; fixed point: three rows for one channel only) and
+  // more rows through the general case. Rotations of 0-25 degrees give chunks of every row
+  // count; each tiled row must equal (fixed point: exactly) or match (float: 1e-4 of the 8-bit
+  // range) the same map without tiles, which fetches every tap by a gather.
+  const int w = 131, h = 97, ow = 120, oh = 88;
+  const auto img = test_image(w, h, 2, 255, 5);
+  const std::vector<uint8_t> bytes = to_u8(img);
+  const int lanes = vector_lanes32();
+  if (lanes < 2) {  // StaticMap::plan_tiles makes no tiles for one lane (the scalar target)
+    MESSAGE("one lane: no tiles to test");
+    return;
+  }
+  for (const char* name : {"sacht-linear", "sacht-quadratic", "sacht-cubic", "keys", "bspline5"}) {
+    const KernelDef& k = kernel(name);
+    if (k.support > lanes + 1) continue;  // no tiles (two vectors cannot hold a window row)
+    const Border b = Border::kHalfSymmetric;
+    const BorderSpec border{b, 0.0};
+    const PlaneLayout L = plane_layout_for(w, h, k.support);
+    const LinePlan rows(k, w, b), cols(k, h, b);
+    const GatherKernel gk(k);
+    const bool fixed = fixed_point_accepted(k, rows, cols, gk.scale_bits);
+    const FixedFormat q = fixed ? fixed_format_for(rows, cols, gk.scale_bits) : FixedFormat{};
+    std::vector<float> pf[2], scratch(prefilter_scratch_elements(L, cols));
+    std::vector<int16_t> pq[2];
+    std::vector<int32_t> iscratch(prefilter_scratch_elements(L, cols));
+    for (int c = 0; c < 2; ++c) {
+      pf[c].resize(L.elements());
+      pq[c].resize(L.elements());
+      const ChannelSource src{bytes.data() + c, 2 * w, 2, 1};
+      prefilter_f32(src, rows, cols, L, pf[c].data(), scratch.data());
+      if (fixed) prefilter_fixed(src, rows, cols, q, L, iscratch.data(), pq[c].data());
+    }
+    const float* planes_f[2] = {pf[0].data(), pf[1].data()};
+    const int16_t* planes_q[2] = {pq[0].data(), pq[1].data()};
+    int row_counts[StaticMap::kMaxTileRows + 1] = {};
+    for (double deg : {0.0, 3.0, 7.0, 12.0, 18.0, 25.0}) {
+      CAPTURE(std::string(name));
+      CAPTURE(deg);
+      const StaticMap untiled(warp_map(ow, oh, w, h, deg, 1.0), k.support, L, border);
+      StaticMap tiled = untiled;
+      tiled.plan_tiles(lanes);
+      for (int j = 0; j < oh; ++j)
+        for (int c = 0; c < tiled.chunks_per_row(); ++c) ++row_counts[tiled.tile_rows()[std::size_t(j) * tiled.chunks_per_row() + c]];
+      for (int channels : {1, 2}) {
+        CAPTURE(channels);
+        std::vector<float> tf[2], uf[2];
+        std::vector<uint8_t> tq[2], uq[2];
+        for (int c = 0; c < 2; ++c) tf[c].resize(ow), uf[c].resize(ow), tq[c].resize(ow), uq[c].resize(ow);
+        float* ptf[2] = {tf[0].data(), tf[1].data()};
+        float* puf[2] = {uf[0].data(), uf[1].data()};
+        uint8_t* ptq[2] = {tq[0].data(), tq[1].data()};
+        uint8_t* puq[2] = {uq[0].data(), uq[1].data()};
+        for (int j = 0; j < oh; ++j) {
+          CAPTURE(j);
+          gather_row_f32(planes_f, channels, tiled, gk, border, j, ptf);
+          gather_row_f32(planes_f, channels, untiled, gk, border, j, puf);
+          for (int c = 0; c < channels; ++c)
+            for (int i = 0; i < ow; ++i) REQUIRE(std::fabs(tf[c][i] - uf[c][i]) <= 1e-4 * 255);
+          if (fixed) {
+            gather_row_fixed(planes_q, channels, tiled, gk, q, border, j, ptq);
+            gather_row_fixed(planes_q, channels, untiled, gk, q, border, j, puq);
+            for (int c = 0; c < channels; ++c) REQUIRE(tq[c] == uq[c]);
+          }
+        }
+      }
+    }
+    // Every case was exercised: chunks of 1, 2 and 3 rows, and of 4 or more (the general case).
+    CAPTURE(std::string(name));
+    CAPTURE(lanes);
+    int many = 0;
+    for (int r = 4; r <= StaticMap::kMaxTileRows; ++r) many += row_counts[r];
+    CHECK(row_counts[1] > 0);
+    CHECK(row_counts[2] > 0);
+    if (lanes >= 8) {
+      CHECK(row_counts[3] > 0);
+      CHECK(many > 0);
+    }
+  }
+}
+
 TEST_CASE("fixed-point gather: every kernel's weights keep the int32 sums in range") {
   // gather.cpp (GatherRowFixedT) bounds every int32 intermediate for l1(weights) < 2 per phase.
   for (const KernelDef& k : all_kernels()) {
