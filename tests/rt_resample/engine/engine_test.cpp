@@ -375,6 +375,53 @@ TEST_CASE("fixed-point prefilter: SIMD equals its scalar definition bit for bit,
   }
 }
 
+// The float and (when the kernel's gains allow it) fixed-point coefficient planes of both
+// channels of a two-channel interleaved 8-bit image, with the gather's kernel and Q format.
+struct TwoChannelPlanes {
+  GatherKernel gk;
+  bool fixed = false;
+  FixedFormat q;
+  std::vector<float> pf[2];
+  std::vector<int16_t> pq[2];
+  const float* planes_f[2];  // pf[c].data(), pq[c].data(): what the gathers take
+  const int16_t* planes_q[2];
+  TwoChannelPlanes(const TwoChannelPlanes&) = delete;  // planes_f/q point into this object
+  TwoChannelPlanes& operator=(const TwoChannelPlanes&) = delete;
+  TwoChannelPlanes(const std::vector<uint8_t>& bytes, int w, int h, const KernelDef& k, Border b, const PlaneLayout& L)
+      : gk(k) {
+    const LinePlan rows(k, w, b), cols(k, h, b);
+    fixed = fixed_point_accepted(k, rows, cols, gk.scale_bits);
+    if (fixed) q = fixed_format_for(rows, cols, gk.scale_bits);
+    std::vector<float> scratch(prefilter_scratch_elements(L, cols));
+    std::vector<int32_t> iscratch(prefilter_scratch_elements(L, cols));
+    for (int c = 0; c < 2; ++c) {
+      pf[c].resize(L.elements());
+      pq[c].resize(L.elements());
+      const ChannelSource src{bytes.data() + c, 2 * w, 2, 1};
+      prefilter_f32(src, rows, cols, L, pf[c].data(), scratch.data());
+      if (fixed) prefilter_fixed(src, rows, cols, q, L, iscratch.data(), pq[c].data());
+      planes_f[c] = pf[c].data();
+      planes_q[c] = pq[c].data();
+    }
+  }
+};
+
+// One output row of both channels, float and 8-bit, with the pointer arrays the gathers take.
+struct TwoChannelRows {
+  std::vector<float> f[2];
+  std::vector<uint8_t> q[2];
+  float* pf[2];
+  uint8_t* pq[2];
+  explicit TwoChannelRows(int n) {
+    for (int c = 0; c < 2; ++c) {
+      f[c].resize(std::size_t(n));
+      q[c].resize(std::size_t(n));
+      pf[c] = f[c].data();
+      pq[c] = q[c].data();
+    }
+  }
+};
+
 TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double reference") {
   const int w = 47, h = 41, ow = 45, oh = 43;
   const auto img = test_image(w, h, 2, 255, 9);
@@ -402,46 +449,25 @@ TEST_CASE("gather: float within 1e-4 and fixed point within 1 LSB of the double 
         CHECK(map.bytes_per_pixel() <= 8.0);
         const CoordMap qmap = map.quantized_positions();
         const auto want = reference_output(img, w, h, 2, k, qmap, border);
-        const LinePlan rows(k, w, b), cols(k, h, b);
-        const GatherKernel gk(k);
-        const bool fixed = fixed_point_accepted(k, rows, cols, gk.scale_bits);
-        const FixedFormat q = fixed ? fixed_format_for(rows, cols, gk.scale_bits) : FixedFormat{};
-        std::vector<float> pf[2], scratch(prefilter_scratch_elements(L, cols));
-        std::vector<int16_t> pq[2];
-        std::vector<int32_t> iscratch(prefilter_scratch_elements(L, cols));
-        for (int c = 0; c < 2; ++c) {
-          pf[c].resize(L.elements());
-          pq[c].resize(L.elements());
-          const ChannelSource src{bytes.data() + c, 2 * w, 2, 1};
-          prefilter_f32(src, rows, cols, L, pf[c].data(), scratch.data());
-          if (fixed) prefilter_fixed(src, rows, cols, q, L, iscratch.data(), pq[c].data());
-        }
-        const float* planes_f[2] = {pf[0].data(), pf[1].data()};
-        const int16_t* planes_q[2] = {pq[0].data(), pq[1].data()};
-        std::vector<float> of[2], rf[2];
-        std::vector<uint8_t> oq[2], rq[2];
-        for (int c = 0; c < 2; ++c) of[c].resize(ow), rf[c].resize(ow), oq[c].resize(ow), rq[c].resize(ow);
-        float* pof[2] = {of[0].data(), of[1].data()};
-        float* prf[2] = {rf[0].data(), rf[1].data()};
-        uint8_t* poq[2] = {oq[0].data(), oq[1].data()};
-        uint8_t* prq[2] = {rq[0].data(), rq[1].data()};
+        const TwoChannelPlanes tp(bytes, w, h, k, b, L);
+        TwoChannelRows simd(ow), scalar(ow);
         double worst_f = 0;
         int worst_q = 0;
         for (int j = 0; j < oh; ++j) {
-          gather_row_f32(planes_f, 2, map, gk, border, j, pof);
-          er::gather_row_f32(planes_f, 2, map, gk, border, j, prf);
-          if (fixed) {
-            gather_row_fixed(planes_q, 2, map, gk, q, border, j, poq);
-            er::gather_row_fixed(planes_q, 2, map, gk, q, border, j, prq);
+          gather_row_f32(tp.planes_f, 2, map, tp.gk, border, j, simd.pf);
+          er::gather_row_f32(tp.planes_f, 2, map, tp.gk, border, j, scalar.pf);
+          if (tp.fixed) {
+            gather_row_fixed(tp.planes_q, 2, map, tp.gk, tp.q, border, j, simd.pq);
+            er::gather_row_fixed(tp.planes_q, 2, map, tp.gk, tp.q, border, j, scalar.pq);
           }
           for (int c = 0; c < 2; ++c) {
-            REQUIRE(oq[c] == rq[c]);
+            REQUIRE(simd.q[c] == scalar.q[c]);
             for (int i = 0; i < ow; ++i) {
               const double r = want[(std::size_t(j) * ow + i) * 2 + c];
-              worst_f = std::max(worst_f, std::fabs(of[c][i] - r));
-              REQUIRE(std::fabs(rf[c][i] - of[c][i]) <= 1e-4 * 255);
+              worst_f = std::max(worst_f, std::fabs(simd.f[c][i] - r));
+              REQUIRE(std::fabs(scalar.f[c][i] - simd.f[c][i]) <= 1e-4 * 255);
               const double rr = std::min(255.0, std::max(0.0, r));
-              if (fixed) worst_q = std::max(worst_q, int(std::ceil(std::fabs(oq[c][i] - rr) - 0.5)));
+              if (tp.fixed) worst_q = std::max(worst_q, int(std::ceil(std::fabs(simd.q[c][i] - rr) - 0.5)));
             }
           }
         }
@@ -473,22 +499,7 @@ TEST_CASE("gather: tile chunks of one to eight first-tap rows, one and two chann
     const Border b = Border::kHalfSymmetric;
     const BorderSpec border{b, 0.0};
     const PlaneLayout L = plane_layout_for(w, h, k.support);
-    const LinePlan rows(k, w, b), cols(k, h, b);
-    const GatherKernel gk(k);
-    const bool fixed = fixed_point_accepted(k, rows, cols, gk.scale_bits);
-    const FixedFormat q = fixed ? fixed_format_for(rows, cols, gk.scale_bits) : FixedFormat{};
-    std::vector<float> pf[2], scratch(prefilter_scratch_elements(L, cols));
-    std::vector<int16_t> pq[2];
-    std::vector<int32_t> iscratch(prefilter_scratch_elements(L, cols));
-    for (int c = 0; c < 2; ++c) {
-      pf[c].resize(L.elements());
-      pq[c].resize(L.elements());
-      const ChannelSource src{bytes.data() + c, 2 * w, 2, 1};
-      prefilter_f32(src, rows, cols, L, pf[c].data(), scratch.data());
-      if (fixed) prefilter_fixed(src, rows, cols, q, L, iscratch.data(), pq[c].data());
-    }
-    const float* planes_f[2] = {pf[0].data(), pf[1].data()};
-    const int16_t* planes_q[2] = {pq[0].data(), pq[1].data()};
+    const TwoChannelPlanes tp(bytes, w, h, k, b, L);
     int row_counts[StaticMap::kMaxTileRows + 1] = {};
     for (double deg : {0.0, 3.0, 7.0, 12.0, 18.0, 25.0}) {
       CAPTURE(std::string(name));
@@ -500,23 +511,17 @@ TEST_CASE("gather: tile chunks of one to eight first-tap rows, one and two chann
         for (int c = 0; c < tiled.chunks_per_row(); ++c) ++row_counts[tiled.tile_rows()[std::size_t(j) * tiled.chunks_per_row() + c]];
       for (int channels : {1, 2}) {
         CAPTURE(channels);
-        std::vector<float> tf[2], uf[2];
-        std::vector<uint8_t> tq[2], uq[2];
-        for (int c = 0; c < 2; ++c) tf[c].resize(ow), uf[c].resize(ow), tq[c].resize(ow), uq[c].resize(ow);
-        float* ptf[2] = {tf[0].data(), tf[1].data()};
-        float* puf[2] = {uf[0].data(), uf[1].data()};
-        uint8_t* ptq[2] = {tq[0].data(), tq[1].data()};
-        uint8_t* puq[2] = {uq[0].data(), uq[1].data()};
+        TwoChannelRows t(ow), u(ow);  // tiled, untiled
         for (int j = 0; j < oh; ++j) {
           CAPTURE(j);
-          gather_row_f32(planes_f, channels, tiled, gk, border, j, ptf);
-          gather_row_f32(planes_f, channels, untiled, gk, border, j, puf);
+          gather_row_f32(tp.planes_f, channels, tiled, tp.gk, border, j, t.pf);
+          gather_row_f32(tp.planes_f, channels, untiled, tp.gk, border, j, u.pf);
           for (int c = 0; c < channels; ++c)
-            for (int i = 0; i < ow; ++i) REQUIRE(std::fabs(tf[c][i] - uf[c][i]) <= 1e-4 * 255);
-          if (fixed) {
-            gather_row_fixed(planes_q, channels, tiled, gk, q, border, j, ptq);
-            gather_row_fixed(planes_q, channels, untiled, gk, q, border, j, puq);
-            for (int c = 0; c < channels; ++c) REQUIRE(tq[c] == uq[c]);
+            for (int i = 0; i < ow; ++i) REQUIRE(std::fabs(t.f[c][i] - u.f[c][i]) <= 1e-4 * 255);
+          if (tp.fixed) {
+            gather_row_fixed(tp.planes_q, channels, tiled, tp.gk, tp.q, border, j, t.pq);
+            gather_row_fixed(tp.planes_q, channels, untiled, tp.gk, tp.q, border, j, u.pq);
+            for (int c = 0; c < channels; ++c) REQUIRE(t.q[c] == u.q[c]);
           }
         }
       }
