@@ -64,13 +64,13 @@ MUL_OPS = r"^(fmul|fmla|fmls|mul|mla|mls)$"
 W_ROW = "{W} iterations (window rows, one-row tile: R = W) per chunk of 4 pixels and channel"
 TARGETS = [
     dict(key="f32_tile_w2", file="gather.cpp", label="gather f32 tile, W=2 (bilinear-class)",
-         asm=[r"N_NEON::GatherRowF32T<2>\("], func="GatherRowF32T", anchor=[r"for \(int rr = 0"],
+         asm=[r"N_NEON::GatherRowF32T<2>\("], func="TileSumF32", anchor=[r"for \(int rr = 0"],
          iters_per_unit=2 / NEON_LANES, unit="pixel·channel", note=W_ROW.format(W=2), alternate=True, sig=(TBL_OPS, 2 * 2)),
     dict(key="f32_tile_w3", file="gather.cpp", label="gather f32 tile, W=3 (sacht-quadratic)",
-         asm=[r"N_NEON::GatherRowF32T<3>\("], func="GatherRowF32T", anchor=[r"for \(int rr = 0"],
+         asm=[r"N_NEON::GatherRowF32T<3>\("], func="TileSumF32", anchor=[r"for \(int rr = 0"],
          iters_per_unit=3 / NEON_LANES, unit="pixel·channel", note=W_ROW.format(W=3), alternate=True, sig=(TBL_OPS, 2 * 3)),
     dict(key="f32_tile_w4", file="gather.cpp", label="gather f32 tile, W=4 (sacht-cubic)",
-         asm=[r"N_NEON::GatherRowF32T<4>\("], func="GatherRowF32T", anchor=[r"for \(int rr = 0"],
+         asm=[r"N_NEON::GatherRowF32T<4>\("], func="TileSumF32", anchor=[r"for \(int rr = 0"],
          iters_per_unit=4 / NEON_LANES, unit="pixel·channel", note=W_ROW.format(W=4), alternate=True, sig=(TBL_OPS, 2 * 4)),
     dict(key="f32_gather_w3", file="gather.cpp", label="gather f32 off-tile (lane gathers), W=3",
          asm=[r"N_NEON::GatherRowF32T<3>\("], func="GatherRowF32T",
@@ -78,7 +78,7 @@ TARGETS = [
          unit="pixel·channel", note="1 iteration (one channel, W² = 9 taps) per chunk of 4 pixels",
          alternate=False, sig=(MUL_OPS, 9 + 3)),
     dict(key="fixed_tile_w3", file="gather.cpp", label="gather fixed-point tile, W=3",
-         asm=[r"N_NEON::GatherRowFixedT<3>\("], func="GatherRowFixedT", anchor=[r"for \(int rr = 0"],
+         asm=[r"N_NEON::GatherRowFixedT<3>\("], func="TileChannelsFixed", anchor=[r"for \(int rr = 0"],
          iters_per_unit=3 / NEON_LANES, unit="pixel·channel", note=W_ROW.format(W=3), alternate=False,
          sig=(TBL_OPS, 2 * 2)),  # two taps per lookup: 2 TBL per pair, ceil(3 / 2) = 2 pairs per window row
     dict(key="f32_row_fwd", file="prefilter.cpp", label="prefilter f32 vertical forward (RowForward, m=2)",
