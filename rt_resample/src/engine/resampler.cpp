@@ -279,13 +279,9 @@ struct Resampler::Impl {
               continue;
             }
             if (g.packs) continue;
-            if (arithmetic == Arithmetic::kFloat) convert_f32_to_u8(rf[c] + x0, ru[c] + x0, std::size_t(n));
-            if (pl.step == 1) {
-              std::memcpy(dst, ru[c] + x0, std::size_t(n));
-            } else {
-              const uint8_t* src = ru[c] + x0;
-              for (int i = 0; i < n; ++i) dst[std::ptrdiff_t(i) * pl.step] = src[i];
-            }
+            // dst - pl.offset: the row's interleaved groups, whose byte pl.offset is this channel.
+            if (arithmetic == Arithmetic::kFloat) store_strided_row_f32(rf[c] + x0, pl.step, pl.offset, n, dst - pl.offset);
+            else store_strided_row(ru[c] + x0, pl.step, pl.offset, n, dst - pl.offset);
           }
           if (g.packs) {
             uint8_t* dst = out.plane[g.plane_of_channels] + std::ptrdiff_t(j) * out.stride[g.plane_of_channels] +

@@ -951,7 +951,7 @@ TEST_CASE("Resampler refuses to run on a wider SIMD target than it was prepared 
   force_simd_target(started == targets.front() ? "" : started);
 }
 
-TEST_CASE("unpack_row / pack_row equal their scalar definitions for every step and tail") {
+TEST_CASE("unpack_row / pack_row / store_strided_row equal their scalar definitions for every step and tail") {
   for (int step = 1; step <= 4; ++step) {
     for (int n : {1, 7, 64, 131}) {
       std::vector<uint8_t> src(std::size_t(n) * step);
@@ -990,6 +990,27 @@ TEST_CASE("unpack_row / pack_row equal their scalar definitions for every step a
       er::pack_row_f32(pf.data(), step, n, got_ref.data());
       CHECK(got == want);
       CHECK(got_ref == want);
+      // One channel into the interleaved row, every other byte kept: against the scalar definition
+      // and against the bytes themselves.
+      for (int offset = 0; offset < step; ++offset) {
+        CAPTURE(offset);
+        std::vector<uint8_t> s1 = src, s2 = src;
+        store_strided_row(a[0].data(), step, offset, n, s1.data());
+        er::store_strided_row(a[0].data(), step, offset, n, s2.data());
+        CHECK(s1 == s2);
+        for (std::size_t k = 0; k < src.size(); ++k) {
+          const std::size_t i = k / std::size_t(step);
+          CHECK(s1[k] == (int(k % std::size_t(step)) == offset ? a[0][i] : src[k]));
+        }
+        // From float: convert_f32_to_u8's rounding (u[0], out of range and ties included), then
+        // the same store.
+        std::vector<uint8_t> t1 = src, t2 = src, t3 = src;
+        store_strided_row_f32(f[0].data(), step, offset, n, t1.data());
+        er::store_strided_row_f32(f[0].data(), step, offset, n, t2.data());
+        er::store_strided_row(u[0].data(), step, offset, n, t3.data());
+        CHECK(t1 == t3);
+        CHECK(t2 == t3);
+      }
     }
   }
 }
