@@ -281,20 +281,20 @@ HWY_INLINE hn::Vec<D> RowWeight(D d, const hn::TFromD<D>* wy, size_t N, int W, i
   return w;
 }
 
-// The window of a tile chunk (map data at `off`) with any row count (the chunks of one or two
-// first-tap rows take the unrolled cases below when W is known at compile time): its first element
-// tb, its row count R = rows + W - 1, every lane's column dx in it, and per window row the lanes'
-// vertical weights: wy itself for one first-tap row, else selected per lane (RowWeight) into wv.
-// Returns where the row weights are.
+// The window of a tile chunk (map data at `off`) with any row count, the general case (the
+// kernels take chunks of one to three first-tap rows through the unrolled cases below when W is
+// known at compile time; fixed point with several channels only those of one row): its row count
+// R = rows + W - 1, every lane's column dx in it, and per window row the lanes' vertical weights:
+// wy itself for one first-tap row, else selected per lane (RowWeight) into wv. Returns where the
+// row weights are.
 template <class D>
 HWY_INLINE const hn::TFromD<D>* TileWindow(D d, const RowChunks& rc, int chunk, const int32_t* off, size_t N,
                                            int W, float s, float inv_s, const hn::TFromD<D>* wy,
-                                           hn::TFromD<D>* wv, int& R, int32_t& tb,
-                                           hn::Vec<hn::RebindToSigned<D>>& dx) {
+                                           hn::TFromD<D>* wv, int& R, hn::Vec<hn::RebindToSigned<D>>& dx) {
   const hn::RebindToSigned<D> di;
   const int rows = rc.tile_rows[chunk];
   R = rows + W - 1;
-  tb = rc.tile_base[chunk];
+  const int32_t tb = rc.tile_base[chunk];
   hn::Vec<decltype(di)> dy;
   TileCoords(di, hn::Sub(hn::LoadU(di, off), hn::Set(di, tb)), s, inv_s, dx, dy);
   if (rows == 1) return wy;
@@ -399,27 +399,27 @@ void GatherRowF32T(const float* const* planes, int channels, const StaticMap& ma
       // division or RowWeight's run-time loops.
       const int rows = rc.tile_rows[chunk];
       const int32_t tb = rc.tile_base[chunk];
-      if (kW > 0 && rows <= 3) {
-        constexpr int kW1 = kW > 0 ? kW : 1;
-        const auto rel = hn::Sub(hn::LoadU(di, off), hn::Set(di, tb));
-        if (rows == 1) {  // dy = 0: dx = rel, the row weights are wy
-          for (int c = 0; c < channels; ++c)
-            hn::StoreU(TileSumF32<kW1, kW1>(d, planes[c] + tb, S, W, W, N, rel, wx, wy), d, out[c] + i);
-        } else if (rows == 2) {
-          const auto dx = FewRowWindow<kW1, 2>(d, rel, S, wy, N, wv);
-          for (int c = 0; c < channels; ++c)
-            hn::StoreU(TileSumF32<kW1, kW1 + 1>(d, planes[c] + tb, S, W, W + 1, N, dx, wx, wv), d, out[c] + i);
-        } else {
-          const auto dx = FewRowWindow<kW1, 3>(d, rel, S, wy, N, wv);
-          for (int c = 0; c < channels; ++c)
-            hn::StoreU(TileSumF32<kW1, kW1 + 2>(d, planes[c] + tb, S, W, W + 2, N, dx, wx, wv), d, out[c] + i);
+      if constexpr (kW > 0) {
+        if (rows <= 3) {
+          const auto rel = hn::Sub(hn::LoadU(di, off), hn::Set(di, tb));
+          if (rows == 1) {  // dy = 0: dx = rel, the row weights are wy
+            for (int c = 0; c < channels; ++c)
+              hn::StoreU(TileSumF32<kW, kW>(d, planes[c] + tb, S, W, W, N, rel, wx, wy), d, out[c] + i);
+          } else if (rows == 2) {
+            const auto dx = FewRowWindow<kW, 2>(d, rel, S, wy, N, wv);
+            for (int c = 0; c < channels; ++c)
+              hn::StoreU(TileSumF32<kW, kW + 1>(d, planes[c] + tb, S, W, W + 1, N, dx, wx, wv), d, out[c] + i);
+          } else {
+            const auto dx = FewRowWindow<kW, 3>(d, rel, S, wy, N, wv);
+            for (int c = 0; c < channels; ++c)
+              hn::StoreU(TileSumF32<kW, kW + 2>(d, planes[c] + tb, S, W, W + 2, N, dx, wx, wv), d, out[c] + i);
+          }
+          continue;
         }
-        continue;
       }
       int R;
-      int32_t tb_any;
       hn::Vec<decltype(di)> dx;
-      const float* wrow = TileWindow(d, rc, chunk, off, N, W, Sf, inv_S, wy, wv, R, tb_any, dx);
+      const float* wrow = TileWindow(d, rc, chunk, off, N, W, Sf, inv_S, wy, wv, R, dx);
       for (int c = 0; c < channels; ++c)
         hn::StoreU(TileSumF32<kW, 0>(d, planes[c] + tb, S, W, R, N, dx, wx, wrow), d, out[c] + i);  // tiles are whole vectors
       continue;
@@ -608,26 +608,29 @@ void GatherRowFixedT(const int16_t* const* planes, int channels, const StaticMap
       // (plane_layout_for). Tiles hold dx + W - 1 < 2N, so dx / 2 < N.
       const int rows = rc.tile_rows[chunk];
       const int32_t tb = rc.tile_base[chunk];
-      // As in the float kernel: one to three first-tap rows unrolled, more through TileWindow;
-      // with several channels only one row (see the comment above TileChannelsFixed).
-      if (kW > 0 && rows <= (channels == 1 ? 3 : 1)) {
-        constexpr int kW1 = kW > 0 ? kW : 1;
-        const auto rel = hn::Sub(hn::LoadU(d32, off), hn::Set(d32, tb));
-        if (rows == 1)
-          TileChannelsFixed<kW1, kW1>(d32, planes, channels, S, tb, K, W, N, sb, out_shift, rel, wx, wy, out, i);
-        else if (rows == 2)
-          TileChannelsFixed<kW1, kW1 + 1>(d32, planes, channels, S, tb, K, W + 1, N, sb, out_shift,
-                                         FewRowWindow<kW1, 2>(d32, rel, S, wy, N, wv), wx, wv, out, i);
-        else
-          TileChannelsFixed<kW1, kW1 + 2>(d32, planes, channels, S, tb, K, W + 2, N, sb, out_shift,
-                                         FewRowWindow<kW1, 3>(d32, rel, S, wy, N, wv), wx, wv, out, i);
-      } else {
-        int R;
-        int32_t tb_any;
-        hn::Vec<decltype(d32)> dx;
-        const int32_t* wrow = TileWindow(d32, rc, chunk, off, N, W, Sf, inv_S, wy, wv, R, tb_any, dx);
-        TileChannelsFixed<kW, 0>(d32, planes, channels, S, tb, K, R, N, sb, out_shift, dx, wx, wrow, out, i);
+      // As in the float kernel: one to three first-tap rows unrolled, more through TileWindow.
+      // With several channels only chunks of one row: on AVX3 the unrolled two- and three-row
+      // cases made the RGB24 gather 1.2-1.5x slower (a stall on a window-row load in the profile,
+      // cause not found; bench/README.md), where one row is 2-14 % faster (undistortion). Two channels (the
+      // chroma of NV12 and YUYV) follow the measured three-channel case.
+      if constexpr (kW > 0) {
+        if (rows <= (channels == 1 ? 3 : 1)) {
+          const auto rel = hn::Sub(hn::LoadU(d32, off), hn::Set(d32, tb));
+          if (rows == 1)
+            TileChannelsFixed<kW, kW>(d32, planes, channels, S, tb, K, W, N, sb, out_shift, rel, wx, wy, out, i);
+          else if (rows == 2)
+            TileChannelsFixed<kW, kW + 1>(d32, planes, channels, S, tb, K, W + 1, N, sb, out_shift,
+                                          FewRowWindow<kW, 2>(d32, rel, S, wy, N, wv), wx, wv, out, i);
+          else
+            TileChannelsFixed<kW, kW + 2>(d32, planes, channels, S, tb, K, W + 2, N, sb, out_shift,
+                                          FewRowWindow<kW, 3>(d32, rel, S, wy, N, wv), wx, wv, out, i);
+          continue;
+        }
       }
+      int R;
+      hn::Vec<decltype(d32)> dx;
+      const int32_t* wrow = TileWindow(d32, rc, chunk, off, N, W, Sf, inv_S, wy, wv, R, dx);
+      TileChannelsFixed<kW, 0>(d32, planes, channels, S, tb, K, R, N, sb, out_shift, dx, wx, wrow, out, i);
       continue;
     }
 #endif

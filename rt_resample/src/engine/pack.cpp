@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "rt_resample/convert.h"
 #include "rt_resample/engine/stages.h"
 
 #undef HWY_TARGET_INCLUDE
@@ -252,6 +253,10 @@ void store_strided_row(const uint8_t* src, int step, int offset, int n, uint8_t*
 }
 
 void store_strided_row_f32(const float* src, int step, int offset, int n, uint8_t* dst) {
+  if (step == 1) {  // a planar channel (I420's U and V): the plain conversion
+    convert_f32_to_u8(src, dst, std::size_t(n));
+    return;
+  }
   HWY_DYNAMIC_DISPATCH(StoreStridedRowF32)(src, step, offset, n, dst);
 }
 

@@ -416,6 +416,13 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
     m.row_capacity = std::max(m.row_capacity, std::size_t(g.map.width()) + 64);
     m.grids.push_back(std::move(g));
   }
+  // gather_band splits every grid's rows into the same bands when the grids have the same height,
+  // so a task writes each output row of every grid; grids that share an output plane (YUYV's luma
+  // and chroma, written into each other's rows by read-modify-write) rely on that.
+  for (const Grid& a : m.grids)
+    for (const Grid& b : m.grids)
+      if (&a != &b && a.places[0].plane == b.places[0].plane && a.map.height() != b.map.height())
+        throw std::logic_error("Resampler: grids sharing an output plane must have the same height");
   m.pool = std::make_unique<detail::WorkerPool>(options.threads);
   m.scratch.resize(std::size_t(options.threads));
   for (Impl::Scratch& s : m.scratch) {

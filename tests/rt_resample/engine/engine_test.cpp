@@ -493,7 +493,8 @@ TEST_CASE("gather: tile chunks of one to eight first-tap rows, one and two chann
     MESSAGE("one lane: no tiles to test");
     return;
   }
-  for (const char* name : {"sacht-linear", "sacht-quadratic", "sacht-cubic", "keys", "bspline5"}) {
+  // nearest (W = 1) takes the kernel compiled for any W (kW = 0), the others W = 2 .. 6.
+  for (const char* name : {"nearest", "sacht-linear", "sacht-quadratic", "sacht-cubic", "keys", "bspline5"}) {
     const KernelDef& k = kernel(name);
     if (k.support > lanes + 1) continue;  // no tiles (two vectors cannot hold a window row)
     const Border b = Border::kHalfSymmetric;
@@ -660,6 +661,17 @@ TEST_CASE("Resampler: YUYV and NV12 chroma is warped on its own grid with the fo
       o.arithmetic = a;
       Resampler r(k, f, w, h, map, o);
       r.process(packed_frame(f, w, h, static_cast<const uint8_t*>(in.data())), packed_frame(f, w, h, out.data()));
+      // YUYV's luma and chroma grids write the same output rows (each keeping the other's bytes):
+      // bands of rows on several threads must give the same bytes.
+      for (int threads : {2, 3}) {
+        CAPTURE(threads);
+        ResamplerOptions ot = o;
+        ot.threads = threads;
+        Resampler rt(k, f, w, h, map, ot);
+        std::vector<uint8_t> out_t(out.size());
+        rt.process(packed_frame(f, w, h, static_cast<const uint8_t*>(in.data())), packed_frame(f, w, h, out_t.data()));
+        CHECK(out_t == out);
+      }
       const StaticMap cm(cmap, k.support, plane_layout_for(w / 2, ch, k.support), {});
       const auto uv_want = reference_output(uv_img, w / 2, ch, 2, k, cm.quantized_positions(), {});
       double worst_y = 0, worst_c = 0;
@@ -975,7 +987,7 @@ TEST_CASE("unpack_row / pack_row / store_strided_row equal their scalar definiti
       std::vector<std::vector<float>> f(step, std::vector<float>(n));
       std::vector<const float*> pf;
       for (int c = 0; c < step; ++c) {
-        for (int i = 0; i < n; ++i) f[c][i] = float((i * 53 + c * 17) % 301) * 0.5f - 20.25f + (i % 5 == 0 ? 0.25f : 0.0f);
+        for (int i = 0; i < n; ++i) f[c][i] = float((i * 53 + c * 17) % 601) * 0.5f - 20.25f + (i % 5 == 0 ? 0.25f : 0.0f);  // -20.25 .. 279.75
         pf.push_back(f[c].data());
       }
       std::vector<std::vector<uint8_t>> u(step, std::vector<uint8_t>(n));
