@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstring>
 
-#include "rt_resample/convert.h"
 #include "rt_resample/engine/stages.h"
 
 #undef HWY_TARGET_INCLUDE
@@ -89,78 +88,34 @@ void PackRow(const uint8_t* const* src, int channels, int n, uint8_t* dst) {
     for (int c = 0; c < channels; ++c) dst[std::ptrdiff_t(i) * channels + c] = src[c][i];
 }
 
-// One channel's row into an interleaved row whose other bytes stay as they are: dst[i * step +
-// offset] = src[i]. What the gather writes for the channels that no single pack covers (YUYV's
-// luma, step 2, and chroma, step 4): each group of `step` bytes is loaded, its byte `offset`
-// replaced and stored back, the vector's worth of groups at once.
-void StoreStridedRow(const uint8_t* src, int step, int offset, int n, uint8_t* dst) {
+// A YUYV row from its luma row (2 * pairs samples) and chroma rows (pairs samples each): Y0 U Y1 V
+// per pair. The luma row is split into even and odd samples by an interleaved load.
+void PackYuyvRow(const uint8_t* y, const uint8_t* u, const uint8_t* v, int pairs, uint8_t* dst) {
   const hn::ScalableTag<uint8_t> d;
   const int N = int(hn::Lanes(d));
   int i = 0;
-  // (Sizeless SVE vectors allow no arrays of vectors: one branch per component.)
-  if (step == 2) {
-    for (; i + N <= n; i += N) {
-      hn::Vec<decltype(d)> v0, v1;
-      hn::LoadInterleaved2(d, dst + 2 * i, v0, v1);
-      const auto s = hn::LoadU(d, src + i);
-      if (offset == 0) v0 = s;
-      else v1 = s;
-      hn::StoreInterleaved2(v0, v1, d, dst + 2 * i);
-    }
-  } else if (step == 3) {
-    for (; i + N <= n; i += N) {
-      hn::Vec<decltype(d)> v0, v1, v2;
-      hn::LoadInterleaved3(d, dst + 3 * i, v0, v1, v2);
-      const auto s = hn::LoadU(d, src + i);
-      if (offset == 0) v0 = s;
-      else if (offset == 1) v1 = s;
-      else v2 = s;
-      hn::StoreInterleaved3(v0, v1, v2, d, dst + 3 * i);
-    }
-  } else if (step == 4) {
-    for (; i + N <= n; i += N) {
-      hn::Vec<decltype(d)> v0, v1, v2, v3;
-      hn::LoadInterleaved4(d, dst + 4 * i, v0, v1, v2, v3);
-      const auto s = hn::LoadU(d, src + i);
-      if (offset == 0) v0 = s;
-      else if (offset == 1) v1 = s;
-      else if (offset == 2) v2 = s;
-      else v3 = s;
-      hn::StoreInterleaved4(v0, v1, v2, v3, d, dst + 4 * i);
-    }
+  for (; i + N <= pairs; i += N) {
+    hn::Vec<decltype(d)> ye, yo;
+    hn::LoadInterleaved2(d, y + 2 * i, ye, yo);
+    hn::StoreInterleaved4(ye, hn::LoadU(d, u + i), yo, hn::LoadU(d, v + i), d, dst + 4 * i);
   }
-  for (; i < n; ++i) dst[std::ptrdiff_t(i) * step + offset] = src[i];
+  if (i < pairs) reference::pack_yuyv_row(y + 2 * i, u + i, v + i, pairs - i, dst + std::ptrdiff_t(4) * i);
 }
 
-// StoreStridedRow from the float gather's row, rounded as convert_f32_to_u8 rounds (see
-// PackRowF32 for the clamp): one pass instead of convert_f32_to_u8 into a byte row and then
-// StoreStridedRow.
-void StoreStridedRowF32(const float* src, int step, int offset, int n, uint8_t* dst) {
+// The same from the float gather's rows, rounded as PackRowF32 rounds, in the same pass.
+void PackYuyvRowF32(const float* y, const float* u, const float* v, int pairs, uint8_t* dst) {
   const hn::ScalableTag<float> df;
   const hn::Rebind<uint8_t, decltype(df)> du8;
   const int N = int(hn::Lanes(df));
-  auto to_u8 = [&](const float* p) { return hn::DemoteTo(du8, hn::NearestInt(hn::LoadU(df, p))); };
+  auto to_u8 = [&](hn::Vec<decltype(df)> x) { return hn::DemoteTo(du8, hn::NearestInt(x)); };
   int i = 0;
-  if (step == 2) {
-    for (; i + N <= n; i += N) {
-      hn::Vec<decltype(du8)> v0, v1;
-      hn::LoadInterleaved2(du8, dst + 2 * i, v0, v1);
-      if (offset == 0) v0 = to_u8(src + i);
-      else v1 = to_u8(src + i);
-      hn::StoreInterleaved2(v0, v1, du8, dst + 2 * i);
-    }
-  } else if (step == 4) {
-    for (; i + N <= n; i += N) {
-      hn::Vec<decltype(du8)> v0, v1, v2, v3;
-      hn::LoadInterleaved4(du8, dst + 4 * i, v0, v1, v2, v3);
-      if (offset == 0) v0 = to_u8(src + i);
-      else if (offset == 1) v1 = to_u8(src + i);
-      else if (offset == 2) v2 = to_u8(src + i);
-      else v3 = to_u8(src + i);
-      hn::StoreInterleaved4(v0, v1, v2, v3, du8, dst + 4 * i);
-    }
+  for (; i + N <= pairs; i += N) {
+    hn::Vec<decltype(df)> ye, yo;
+    hn::LoadInterleaved2(df, y + 2 * i, ye, yo);
+    hn::StoreInterleaved4(to_u8(ye), to_u8(hn::LoadU(df, u + i)), to_u8(yo), to_u8(hn::LoadU(df, v + i)), du8,
+                          dst + 4 * i);
   }
-  if (i < n) reference::store_strided_row_f32(src + i, step, offset, n - i, dst + std::ptrdiff_t(i) * step);
+  if (i < pairs) reference::pack_yuyv_row_f32(y + 2 * i, u + i, v + i, pairs - i, dst + std::ptrdiff_t(4) * i);
 }
 
 // The float gather's rows rounded to 8 bits and interleaved in one pass (convert_f32_to_u8's
@@ -221,8 +176,8 @@ namespace engine {
 HWY_EXPORT(UnpackRow);
 HWY_EXPORT(PackRow);
 HWY_EXPORT(PackRowF32);
-HWY_EXPORT(StoreStridedRow);
-HWY_EXPORT(StoreStridedRowF32);
+HWY_EXPORT(PackYuyvRow);
+HWY_EXPORT(PackYuyvRowF32);
 
 void unpack_row(const uint8_t* src, int step, const int* offsets, int channels, int n, uint8_t* const* dst) {
   if (step == 1 && channels == 1 && offsets[0] == 0) {
@@ -244,20 +199,12 @@ void pack_row_f32(const float* const* src, int channels, int n, uint8_t* dst) {
   HWY_DYNAMIC_DISPATCH(PackRowF32)(src, channels, n, dst);
 }
 
-void store_strided_row(const uint8_t* src, int step, int offset, int n, uint8_t* dst) {
-  if (step == 1) {
-    std::memcpy(dst, src, std::size_t(n));
-    return;
-  }
-  HWY_DYNAMIC_DISPATCH(StoreStridedRow)(src, step, offset, n, dst);
+void pack_yuyv_row(const uint8_t* y, const uint8_t* u, const uint8_t* v, int pairs, uint8_t* dst) {
+  HWY_DYNAMIC_DISPATCH(PackYuyvRow)(y, u, v, pairs, dst);
 }
 
-void store_strided_row_f32(const float* src, int step, int offset, int n, uint8_t* dst) {
-  if (step == 1) {  // a planar channel (I420's U and V): the plain conversion
-    convert_f32_to_u8(src, dst, std::size_t(n));
-    return;
-  }
-  HWY_DYNAMIC_DISPATCH(StoreStridedRowF32)(src, step, offset, n, dst);
+void pack_yuyv_row_f32(const float* y, const float* u, const float* v, int pairs, uint8_t* dst) {
+  HWY_DYNAMIC_DISPATCH(PackYuyvRowF32)(y, u, v, pairs, dst);
 }
 
 namespace reference {
@@ -274,12 +221,22 @@ void pack_row(const uint8_t* const* src, int channels, int n, uint8_t* dst) {
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < channels; ++c) dst[std::ptrdiff_t(i) * channels + c] = src[c][i];
 }
-void store_strided_row(const uint8_t* src, int step, int offset, int n, uint8_t* dst) {
-  for (int i = 0; i < n; ++i) dst[std::ptrdiff_t(i) * step + offset] = src[i];
+void pack_yuyv_row(const uint8_t* y, const uint8_t* u, const uint8_t* v, int pairs, uint8_t* dst) {
+  for (int i = 0; i < pairs; ++i) {
+    dst[4 * std::ptrdiff_t(i)] = y[2 * std::ptrdiff_t(i)];
+    dst[4 * std::ptrdiff_t(i) + 1] = u[i];
+    dst[4 * std::ptrdiff_t(i) + 2] = y[2 * std::ptrdiff_t(i) + 1];
+    dst[4 * std::ptrdiff_t(i) + 3] = v[i];
+  }
 }
-void store_strided_row_f32(const float* src, int step, int offset, int n, uint8_t* dst) {
-  for (int i = 0; i < n; ++i)
-    dst[std::ptrdiff_t(i) * step + offset] = uint8_t(std::nearbyint(std::min(std::max(src[i], 0.0f), 255.0f)));
+void pack_yuyv_row_f32(const float* y, const float* u, const float* v, int pairs, uint8_t* dst) {
+  auto to_u8 = [](float x) { return uint8_t(std::nearbyint(std::min(std::max(x, 0.0f), 255.0f))); };
+  for (int i = 0; i < pairs; ++i) {
+    dst[4 * std::ptrdiff_t(i)] = to_u8(y[2 * std::ptrdiff_t(i)]);
+    dst[4 * std::ptrdiff_t(i) + 1] = to_u8(u[i]);
+    dst[4 * std::ptrdiff_t(i) + 2] = to_u8(y[2 * std::ptrdiff_t(i) + 1]);
+    dst[4 * std::ptrdiff_t(i) + 3] = to_u8(v[i]);
+  }
 }
 }  // namespace reference
 

@@ -234,8 +234,10 @@ struct Resampler::Impl {
   void gather_band_f32(int task, int tasks);
 
   // Gather task t: a band of output rows of every grid.
+  void gather_band_yuyv(int task, int tasks);
   void gather_band(int task, int tasks) {
     if (format == PixelFormat::kGrayF32) return gather_band_f32(task, tasks);
+    if (format == PixelFormat::kYuyv) return gather_band_yuyv(task, tasks);
     Scratch& s = scratch[std::size_t(task)];
     for (Grid& g : grids) {
       const int H = g.map.height(), W = g.map.width();
@@ -279,9 +281,13 @@ struct Resampler::Impl {
               continue;
             }
             if (g.packs) continue;
-            // dst - pl.offset: the row's interleaved groups, whose byte pl.offset is this channel.
-            if (arithmetic == Arithmetic::kFloat) store_strided_row_f32(rf[c] + x0, pl.step, pl.offset, n, dst - pl.offset);
-            else store_strided_row(ru[c] + x0, pl.step, pl.offset, n, dst - pl.offset);
+            if (arithmetic == Arithmetic::kFloat) convert_f32_to_u8(rf[c] + x0, ru[c] + x0, std::size_t(n));
+            if (pl.step == 1) {
+              std::memcpy(dst, ru[c] + x0, std::size_t(n));
+            } else {
+              const uint8_t* src = ru[c] + x0;
+              for (int i = 0; i < n; ++i) dst[std::ptrdiff_t(i) * pl.step] = src[i];
+            }
           }
           if (g.packs) {
             uint8_t* dst = out.plane[g.plane_of_channels] + std::ptrdiff_t(j) * out.stride[g.plane_of_channels] +
@@ -318,6 +324,39 @@ void Resampler::Impl::gather_band_f32(int task, int tasks) {
       gather_row_f32(pf, 1, g.map, gk, options.border, j, x0, x1, rf);
       std::memcpy(out.plane[0] + std::ptrdiff_t(j) * out.stride[0] + std::ptrdiff_t(x0) * 4, rf[0] + x0,
                   std::size_t(n) * 4);
+    }
+  }
+}
+
+// gather_band for kYuyv: its luma grid (Y0, Y1 of each pair) and its chroma grid (U, V) share
+// every output row, so row by row both are gathered and the row is written once, interleaved
+// (pack_yuyv_row): nothing is read back from the output, which may be uncached device memory
+// (a V4L2 or DRM buffer), and the per-byte strided stores of the general loop are avoided (they
+// were 14 % of a YUYV frame's profile). Whole rows (kGatherStrip is wider than any frame).
+void Resampler::Impl::gather_band_yuyv(int task, int tasks) {
+  Scratch& s = scratch[std::size_t(task)];
+  const Grid& gy = grids[0];
+  const Grid& gc = grids[1];
+  const int H = gy.map.height(), W = gy.map.width(), pairs = gc.map.width();
+  const int j0 = int(int64_t(H) * task / tasks), j1 = int(int64_t(H) * (task + 1) / tasks);
+  for (int j = j0; j < j1; ++j) {
+    uint8_t* dst = out.plane[0] + std::ptrdiff_t(j) * out.stride[0];
+    if (arithmetic == Arithmetic::kFloat) {
+      const float* py[1] = {gy.planes_f[0].get()};
+      const float* puv[2] = {gc.planes_f[0].get(), gc.planes_f[1].get()};  // places: U, then V
+      float* ry[1] = {s.row_f.get()};
+      float* ruv[2] = {s.row_f.get() + row_capacity, s.row_f.get() + 2 * row_capacity};
+      gather_row_f32(py, 1, gy.map, gk, options.border, j, 0, W, ry);
+      gather_row_f32(puv, 2, gc.map, gk, options.border, j, 0, pairs, ruv);
+      pack_yuyv_row_f32(ry[0], ruv[0], ruv[1], pairs, dst);
+    } else {
+      const int16_t* py[1] = {gy.planes_q[0].get()};
+      const int16_t* puv[2] = {gc.planes_q[0].get(), gc.planes_q[1].get()};
+      uint8_t* ry[1] = {s.row_u8.get()};
+      uint8_t* ruv[2] = {s.row_u8.get() + row_capacity, s.row_u8.get() + 2 * row_capacity};
+      gather_row_fixed(py, 1, gy.map, gk, gy.q, options.border, j, 0, W, ry);
+      gather_row_fixed(puv, 2, gc.map, gk, gc.q, options.border, j, 0, pairs, ruv);
+      pack_yuyv_row(ry[0], ruv[0], ruv[1], pairs, dst);
     }
   }
 }
@@ -416,13 +455,11 @@ Resampler::Resampler(const KernelDef& kernel, PixelFormat format, int in_width, 
     m.row_capacity = std::max(m.row_capacity, std::size_t(g.map.width()) + 64);
     m.grids.push_back(std::move(g));
   }
-  // gather_band splits every grid's rows into the same bands when the grids have the same height,
-  // so a task writes each output row of every grid; grids that share an output plane (YUYV's luma
-  // and chroma, written into each other's rows by read-modify-write) rely on that.
-  for (const Grid& a : m.grids)
-    for (const Grid& b : m.grids)
-      if (&a != &b && a.places[0].plane == b.places[0].plane && a.map.height() != b.map.height())
-        throw std::logic_error("Resampler: grids sharing an output plane must have the same height");
+  // gather_band_yuyv gathers YUYV's luma and chroma grids row by row into the same output rows:
+  // chroma_grid_map gives the chroma grid the luma grid's height and half its width.
+  if (format == PixelFormat::kYuyv &&
+      (m.grids[1].map.height() != m.grids[0].map.height() || 2 * m.grids[1].map.width() != m.grids[0].map.width()))
+    throw std::logic_error("Resampler: YUYV's chroma grid must have the luma grid's height and half its width");
   m.pool = std::make_unique<detail::WorkerPool>(options.threads);
   m.scratch.resize(std::size_t(options.threads));
   for (Impl::Scratch& s : m.scratch) {

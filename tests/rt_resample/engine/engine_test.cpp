@@ -963,7 +963,7 @@ TEST_CASE("Resampler refuses to run on a wider SIMD target than it was prepared 
   force_simd_target(started == targets.front() ? "" : started);
 }
 
-TEST_CASE("unpack_row / pack_row / store_strided_row equal their scalar definitions for every step and tail") {
+TEST_CASE("unpack_row / pack_row equal their scalar definitions for every step and tail") {
   for (int step = 1; step <= 4; ++step) {
     for (int n : {1, 7, 64, 131}) {
       std::vector<uint8_t> src(std::size_t(n) * step);
@@ -1002,28 +1002,42 @@ TEST_CASE("unpack_row / pack_row / store_strided_row equal their scalar definiti
       er::pack_row_f32(pf.data(), step, n, got_ref.data());
       CHECK(got == want);
       CHECK(got_ref == want);
-      // One channel into the interleaved row, every other byte kept: against the scalar definition
-      // and against the bytes themselves.
-      for (int offset = 0; offset < step; ++offset) {
-        CAPTURE(offset);
-        std::vector<uint8_t> s1 = src, s2 = src;
-        store_strided_row(a[0].data(), step, offset, n, s1.data());
-        er::store_strided_row(a[0].data(), step, offset, n, s2.data());
-        CHECK(s1 == s2);
-        for (std::size_t k = 0; k < src.size(); ++k) {
-          const std::size_t i = k / std::size_t(step);
-          CHECK(s1[k] == (int(k % std::size_t(step)) == offset ? a[0][i] : src[k]));
-        }
-        // From float: convert_f32_to_u8's rounding (u[0], out of range and ties included), then
-        // the same store.
-        std::vector<uint8_t> t1 = src, t2 = src, t3 = src;
-        store_strided_row_f32(f[0].data(), step, offset, n, t1.data());
-        er::store_strided_row_f32(f[0].data(), step, offset, n, t2.data());
-        er::store_strided_row(u[0].data(), step, offset, n, t3.data());
-        CHECK(t1 == t3);
-        CHECK(t2 == t3);
-      }
     }
+  }
+}
+
+TEST_CASE("pack_yuyv_row(_f32) equal their scalar definitions, and the definition is Y0 U Y1 V") {
+  for (int pairs : {1, 7, 64, 131}) {
+    CAPTURE(pairs);
+    const std::size_t np = std::size_t(pairs);
+    std::vector<uint8_t> y(2 * np), u(np), v(np);
+    std::vector<float> yf(y.size()), uf(u.size()), vf(v.size());
+    for (std::size_t i = 0; i < y.size(); ++i) y[i] = uint8_t(i * 29 + 3), yf[i] = float(i % 613) * 0.5f - 20.25f;
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      u[i] = uint8_t(i * 41 + 7), v[i] = uint8_t(i * 13 + 200);
+      uf[i] = float((i * 7) % 577) * 0.5f - 10.5f, vf[i] = float((i * 11) % 601) * 0.5f - 20.0f;  // ties, < 0, > 255
+    }
+    std::vector<uint8_t> got(4 * np), want(got.size());
+    pack_yuyv_row(y.data(), u.data(), v.data(), pairs, got.data());
+    er::pack_yuyv_row(y.data(), u.data(), v.data(), pairs, want.data());
+    CHECK(got == want);
+    for (int i = 0; i < pairs; ++i) {
+      CHECK(want[4 * i] == y[2 * i]);
+      CHECK(want[4 * i + 1] == u[i]);
+      CHECK(want[4 * i + 2] == y[2 * i + 1]);
+      CHECK(want[4 * i + 3] == v[i]);
+    }
+    // From float: convert_f32_to_u8's rounding, then the same interleaving.
+    std::vector<uint8_t> y8(y.size()), u8(u.size()), v8(v.size());
+    rt_resample::reference::convert_f32_to_u8(yf.data(), y8.data(), y8.size());
+    rt_resample::reference::convert_f32_to_u8(uf.data(), u8.data(), u8.size());
+    rt_resample::reference::convert_f32_to_u8(vf.data(), v8.data(), v8.size());
+    er::pack_yuyv_row(y8.data(), u8.data(), v8.data(), pairs, want.data());
+    std::vector<uint8_t> got_f(got.size()), ref_f(got.size());
+    pack_yuyv_row_f32(yf.data(), uf.data(), vf.data(), pairs, got_f.data());
+    er::pack_yuyv_row_f32(yf.data(), uf.data(), vf.data(), pairs, ref_f.data());
+    CHECK(got_f == want);
+    CHECK(ref_f == want);
   }
 }
 

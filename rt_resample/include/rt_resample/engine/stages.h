@@ -163,19 +163,18 @@ void pack_row(const uint8_t* const* src, int channels, int n, uint8_t* dst);
 // as convert_f32_to_u8 rounds (clamp to [0, 255], nearest, ties to even) and interleaved as
 // pack_row interleaves (channels 1..4).
 void pack_row_f32(const float* const* src, int channels, int n, uint8_t* dst);
-// One channel into an interleaved row, the other bytes left as they are: dst[i * step + offset] =
-// src[i] (step 1..4, 0 <= offset < step): the pack of a channel that shares its row with another
-// grid's (YUYV: luma step 2, chroma step 4).
-void store_strided_row(const uint8_t* src, int step, int offset, int n, uint8_t* dst);
-// The same from the float gather's row, rounded as pack_row_f32 rounds.
-void store_strided_row_f32(const float* src, int step, int offset, int n, uint8_t* dst);
+// A YUYV row from the luma row (2 * pairs samples) and the U and V rows (pairs samples each):
+// dst[4i .. 4i + 3] = y[2i], u[i], y[2i + 1], v[i]; the _f32 form from the float gather's rows,
+// rounded as pack_row_f32 rounds. YUYV's two grids share the output row; it is written once.
+void pack_yuyv_row(const uint8_t* y, const uint8_t* u, const uint8_t* v, int pairs, uint8_t* dst);
+void pack_yuyv_row_f32(const float* y, const float* u, const float* v, int pairs, uint8_t* dst);
 
 namespace reference {
 void unpack_row(const uint8_t* src, int step, const int* offsets, int channels, int n, uint8_t* const* dst);
 void pack_row(const uint8_t* const* src, int channels, int n, uint8_t* dst);
 void pack_row_f32(const float* const* src, int channels, int n, uint8_t* dst);
-void store_strided_row(const uint8_t* src, int step, int offset, int n, uint8_t* dst);
-void store_strided_row_f32(const float* src, int step, int offset, int n, uint8_t* dst);
+void pack_yuyv_row(const uint8_t* y, const uint8_t* u, const uint8_t* v, int pairs, uint8_t* dst);
+void pack_yuyv_row_f32(const float* y, const float* u, const float* v, int pairs, uint8_t* dst);
 
 // The scalar definitions the kernels above are tested against (same signatures and results:
 // fixed point exactly, including the streaming prefilter's banded backward sweeps; the float
