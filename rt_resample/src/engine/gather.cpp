@@ -503,6 +503,13 @@ HWY_INLINE void SplitPairs(D32 d32, const int32_t* pairs, hn::Vec<D32> idx, int 
   }
 }
 
+// A fixed-point column sum (Q(coeff + sb)) rounded to an integer and saturated to 8 bits.
+template <class D32>
+HWY_INLINE hn::Vec<hn::Rebind<uint8_t, D32>> RoundedU8(D32 d32, hn::Vec<D32> acc, int out_shift) {
+  const auto v = hn::ShiftRightSame(hn::Add(acc, hn::Set(d32, 1 << (out_shift - 1))), out_shift);
+  return hn::DemoteTo(hn::Rebind<uint8_t, D32>(), hn::Min(hn::Max(v, hn::Zero(d32)), hn::Set(d32, 255)));
+}
+
 // The output pixels [i, i + N) of every channel from a fixed-point tile chunk at window element
 // tb: per channel, the sum over the R window rows (kR > 0: known at compile time, so the row loop
 // unrolls; else R) of wrow[rr] * round(sum over the K tap pairs of the pairwise products, >> sb),
@@ -516,7 +523,6 @@ HWY_INLINE void TileChannelsFixed(D32 d32, const int16_t* const* planes, int cha
   if constexpr (kW > 0) K = (kW + 1) / 2;
   if constexpr (kR > 0) R = kR;
   const auto row_round = hn::Set(d32, 1 << (sb - 1));
-  const auto out_round = hn::Set(d32, 1 << (out_shift - 1));
   // The pair (src[dx + 2kk], src[dx + 2kk + 1]) is lane dx / 2 of the view at src + 2kk (even dx)
   // or of the one at src + 2kk + 1 (odd dx): see the caller.
   const auto pair_idx = hn::Add(hn::ShiftRight<1>(dx), hn::Mul(hn::And(dx, hn::Set(d32, 1)), hn::Set(d32, int32_t(N))));
@@ -534,9 +540,7 @@ HWY_INLINE void TileChannelsFixed(D32 d32, const int16_t* const* planes, int cha
       h = hn::ShiftRightSame(hn::Add(h, row_round), sb);
       acc = hn::Add(acc, hn::Mul(h, hn::Load(d32, wrow + rr * N)));
     }
-    auto v = hn::ShiftRightSame(hn::Add(acc, out_round), out_shift);
-    v = hn::Min(hn::Max(v, hn::Zero(d32)), hn::Set(d32, 255));
-    hn::StoreU(hn::DemoteTo(du8, v), du8, out[c] + i);
+    hn::StoreU(RoundedU8(d32, acc, out_shift), du8, out[c] + i);
   }
 }
 
@@ -570,9 +574,7 @@ void GatherRowFixedT(const int16_t* const* planes, int channels, const StaticMap
   HWY_ALIGN int32_t wy[16 * detail::kMaxLanes];
   HWY_ALIGN uint8_t tail[detail::kMaxLanes];
   const auto row_round = hn::Set(d32, 1 << (sb - 1));
-  const auto out_round = hn::Set(d32, 1 << (out_shift - 1));
   const auto zero = hn::Zero(d32);
-  const auto max8 = hn::Set(d32, 255);
   const auto max_off = hn::Set(d32, map.max_offset());
 #if HWY_TARGET != HWY_SCALAR
   HWY_ALIGN int32_t wv[(StaticMap::kMaxTileRows + 16) * detail::kMaxLanes];
@@ -648,9 +650,7 @@ void GatherRowFixedT(const int16_t* const* planes, int channels, const StaticMap
         h = hn::ShiftRightSame(hn::Add(h, row_round), sb);
         acc = hn::Add(acc, hn::Mul(h, hn::Load(d32, wy + ty * N)));
       }
-      auto v = hn::ShiftRightSame(hn::Add(acc, out_round), out_shift);
-      v = hn::Min(hn::Max(v, zero), max8);
-      const auto b = hn::DemoteTo(du8, v);
+      const auto b = RoundedU8(d32, acc, out_shift);
       if (n == int(N)) {
         hn::StoreU(b, du8, out[c] + i);
       } else {

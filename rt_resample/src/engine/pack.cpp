@@ -88,6 +88,15 @@ void PackRow(const uint8_t* const* src, int channels, int n, uint8_t* dst) {
     for (int c = 0; c < channels; ++c) dst[std::ptrdiff_t(i) * channels + c] = src[c][i];
 }
 
+// Float lanes rounded to 8 bits as convert_f32_to_u8 rounds (clamp to [0, 255], nearest, ties to
+// even). Rounding first and then saturating to [0, 255] (DemoteTo saturates) is the same as
+// clamping first for every |v| < 2^31; the engine's values are bounded far below that (255 times
+// the kernel's gains), so the float clamp is left out.
+template <class DF>
+HWY_INLINE hn::Vec<hn::Rebind<uint8_t, DF>> RoundToU8(DF, hn::Vec<DF> v) {
+  return hn::DemoteTo(hn::Rebind<uint8_t, DF>(), hn::NearestInt(v));
+}
+
 // A YUYV row from its luma row (2 * pairs samples) and chroma rows (pairs samples each): Y0 U Y1 V
 // per pair. The luma row is split into even and odd samples by an interleaved load.
 void PackYuyvRow(const uint8_t* y, const uint8_t* u, const uint8_t* v, int pairs, uint8_t* dst) {
@@ -107,13 +116,12 @@ void PackYuyvRowF32(const float* y, const float* u, const float* v, int pairs, u
   const hn::ScalableTag<float> df;
   const hn::Rebind<uint8_t, decltype(df)> du8;
   const int N = int(hn::Lanes(df));
-  auto to_u8 = [&](hn::Vec<decltype(df)> x) { return hn::DemoteTo(du8, hn::NearestInt(x)); };
   int i = 0;
   for (; i + N <= pairs; i += N) {
     hn::Vec<decltype(df)> ye, yo;
     hn::LoadInterleaved2(df, y + 2 * i, ye, yo);
-    hn::StoreInterleaved4(to_u8(ye), to_u8(hn::LoadU(df, u + i)), to_u8(yo), to_u8(hn::LoadU(df, v + i)), du8,
-                          dst + 4 * i);
+    hn::StoreInterleaved4(RoundToU8(df, ye), RoundToU8(df, hn::LoadU(df, u + i)), RoundToU8(df, yo),
+                          RoundToU8(df, hn::LoadU(df, v + i)), du8, dst + 4 * i);
   }
   if (i < pairs) reference::pack_yuyv_row_f32(y + 2 * i, u + i, v + i, pairs - i, dst + std::ptrdiff_t(4) * i);
 }
@@ -124,10 +132,7 @@ void PackRowF32(const float* const* src, int channels, int n, uint8_t* dst) {
   const hn::ScalableTag<float> df;
   const hn::Rebind<uint8_t, decltype(df)> du8;
   const int N = int(hn::Lanes(df));
-  // Rounding first and then saturating to [0, 255] (DemoteTo saturates) is the same as clamping
-  // first for every |v| < 2^31; the engine's values are bounded far below that (255 times the
-  // kernel's gains), so the float clamp is left out.
-  auto to_u8 = [&](const float* p) { return hn::DemoteTo(du8, hn::NearestInt(hn::LoadU(df, p))); };
+  auto to_u8 = [&](const float* p) { return RoundToU8(df, hn::LoadU(df, p)); };
   int i = 0;
 #if HWY_TARGET == HWY_AVX3
   if (channels == 3) {
@@ -208,10 +213,12 @@ void pack_yuyv_row_f32(const float* y, const float* u, const float* v, int pairs
 }
 
 namespace reference {
+namespace {
+uint8_t round_to_u8(float x) { return uint8_t(std::nearbyint(std::min(std::max(x, 0.0f), 255.0f))); }
+}  // namespace
 void pack_row_f32(const float* const* src, int channels, int n, uint8_t* dst) {
   for (int i = 0; i < n; ++i)
-    for (int c = 0; c < channels; ++c)
-      dst[std::ptrdiff_t(i) * channels + c] = uint8_t(std::nearbyint(std::min(std::max(src[c][i], 0.0f), 255.0f)));
+    for (int c = 0; c < channels; ++c) dst[std::ptrdiff_t(i) * channels + c] = round_to_u8(src[c][i]);
 }
 void unpack_row(const uint8_t* src, int step, const int* offsets, int channels, int n, uint8_t* const* dst) {
   for (int i = 0; i < n; ++i)
@@ -230,12 +237,11 @@ void pack_yuyv_row(const uint8_t* y, const uint8_t* u, const uint8_t* v, int pai
   }
 }
 void pack_yuyv_row_f32(const float* y, const float* u, const float* v, int pairs, uint8_t* dst) {
-  auto to_u8 = [](float x) { return uint8_t(std::nearbyint(std::min(std::max(x, 0.0f), 255.0f))); };
   for (int i = 0; i < pairs; ++i) {
-    dst[4 * std::ptrdiff_t(i)] = to_u8(y[2 * std::ptrdiff_t(i)]);
-    dst[4 * std::ptrdiff_t(i) + 1] = to_u8(u[i]);
-    dst[4 * std::ptrdiff_t(i) + 2] = to_u8(y[2 * std::ptrdiff_t(i) + 1]);
-    dst[4 * std::ptrdiff_t(i) + 3] = to_u8(v[i]);
+    dst[4 * std::ptrdiff_t(i)] = round_to_u8(y[2 * std::ptrdiff_t(i)]);
+    dst[4 * std::ptrdiff_t(i) + 1] = round_to_u8(u[i]);
+    dst[4 * std::ptrdiff_t(i) + 2] = round_to_u8(y[2 * std::ptrdiff_t(i) + 1]);
+    dst[4 * std::ptrdiff_t(i) + 3] = round_to_u8(v[i]);
   }
 }
 }  // namespace reference

@@ -101,6 +101,15 @@ using Clock = std::chrono::steady_clock;
 // Measured: strips of 256 columns made the rotation no faster and RGB 30 % slower (per-call
 // overhead), so whole rows it is; the column-range gather stays for callers that tile.
 constexpr int kGatherStrip = 1 << 20;
+
+// Rows [first, last) of task `task` of `tasks` over `rows` rows: the bands every stage splits a
+// grid into, the same for grids of the same height.
+struct Band {
+  int first, last;
+};
+Band band_of(int rows, int task, int tasks) {
+  return {int(int64_t(rows) * task / tasks), int(int64_t(rows) * (task + 1) / tasks)};
+}
 double thread_cpu_ms() {
   timespec ts;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
@@ -220,7 +229,7 @@ struct Resampler::Impl {
     for (Grid& g : grids) {
       if (!g.unpack) continue;
       const int H = g.layout.height, W = g.layout.width;
-      const int j0 = int(int64_t(H) * task / tasks), j1 = int(int64_t(H) * (task + 1) / tasks);
+      const auto [j0, j1] = band_of(H, task, tasks);
       const int nc = int(g.places.size());
       uint8_t* dst[8];
       for (int j = j0; j < j1; ++j) {
@@ -241,7 +250,7 @@ struct Resampler::Impl {
     Scratch& s = scratch[std::size_t(task)];
     for (Grid& g : grids) {
       const int H = g.map.height(), W = g.map.width();
-      const int j0 = int(int64_t(H) * task / tasks), j1 = int(int64_t(H) * (task + 1) / tasks);
+      const auto [j0, j1] = band_of(H, task, tasks);
       const int nc = int(g.places.size());
       const float* pf[8];
       const int16_t* pq[8];
@@ -315,7 +324,7 @@ void Resampler::Impl::gather_band_f32(int task, int tasks) {
   Scratch& s = scratch[std::size_t(task)];
   const Grid& g = grids[0];
   const int H = g.map.height(), W = g.map.width();
-  const int j0 = int(int64_t(H) * task / tasks), j1 = int(int64_t(H) * (task + 1) / tasks);
+  const auto [j0, j1] = band_of(H, task, tasks);
   const float* pf[1] = {g.planes_f[0].get()};
   float* rf[1] = {s.row_f.get()};
   for (int x0 = 0; x0 < W; x0 += kGatherStrip) {
@@ -338,7 +347,7 @@ void Resampler::Impl::gather_band_yuyv(int task, int tasks) {
   const Grid& gy = grids[0];
   const Grid& gc = grids[1];
   const int H = gy.map.height(), W = gy.map.width(), pairs = gc.map.width();
-  const int j0 = int(int64_t(H) * task / tasks), j1 = int(int64_t(H) * (task + 1) / tasks);
+  const auto [j0, j1] = band_of(H, task, tasks);
   for (int j = j0; j < j1; ++j) {
     uint8_t* dst = out.plane[0] + std::ptrdiff_t(j) * out.stride[0];
     if (arithmetic == Arithmetic::kFloat) {
